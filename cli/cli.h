@@ -1,0 +1,115 @@
+/* Shared plumbing of the slew command-line program: strict argument
+ * parsing, atomic output files, JSON, plots through gnuplot, progress.
+ * No physics here: every number comes from include/slew.h. */
+#ifndef SLEW_CLI_H
+#define SLEW_CLI_H
+
+#include <getopt.h>
+#include <jansson.h>
+#include <stdio.h>
+
+#include "slew.h"
+
+/* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
+enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
+
+/* Subcommands (one file each in cli/). argv[0] is the subcommand name. */
+int cmd_eigen(int argc, char **argv);
+int cmd_table2(int argc, char **argv);
+int cmd_modes(int argc, char **argv);
+int cmd_slope(int argc, char **argv);
+int cmd_bench_eigen(int argc, char **argv);
+int cmd_bench_step(int argc, char **argv);
+int cmd_info(int argc, char **argv);
+int cmd_model(int argc, char **argv);
+int cmd_poles(int argc, char **argv);
+int cmd_bode(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
+int cmd_step(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+
+/* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
+int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* The same with the status text appended; returns CLI_EXIT_FAIL. */
+int cli_fail(slew_status st, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+/* getopt_long for a subcommand: resets getopt, returns the option as
+ * getopt_long does, and turns unknown options or missing arguments into
+ * one error line and the return value -2. Use "+:" style is applied here:
+ * pass shortopts without the leading ':'. */
+int cli_getopt(int argc, char **argv, const char *shortopts,
+               const struct option *longopts);
+/* Call once before the first cli_getopt of a subcommand. */
+void cli_getopt_reset(void);
+
+/* Strict numbers: the whole text must be a number. Finite, in [lo, hi],
+ * unless flags say otherwise. Prints the error and returns -1 on failure. */
+enum { CLI_ALLOW_INF = 1, CLI_LO_OPEN = 2 };
+int cli_double(const char *opt, const char *text, double lo, double hi,
+               unsigned flags, double *out);
+int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
+             size_t *out);
+/* Comma-separated list of doubles (each as cli_double); *out malloc'ed. */
+int cli_double_list(const char *opt, const char *text, double lo, double hi,
+                    unsigned flags, double **out, size_t *n);
+
+typedef enum {
+    CLI_FMT_TABLE = 1,
+    CLI_FMT_CSV = 2,
+    CLI_FMT_JSON = 4,
+    CLI_FMT_MAT = 8
+} cli_format;
+int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
+
+/* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
+ * the error and returns -1 on failure. */
+int cli_load_system(const char *path, slew_system *sys);
+
+/* Output file written atomically: a temporary file beside the target,
+ * renamed into place by cli_file_close. path NULL or "-" is stdout. */
+typedef struct {
+    FILE *fp;
+    char *path;
+    char *tmp;
+} cli_file;
+int cli_file_open(cli_file *f, const char *path);
+/* Flushes, checks for write errors, renames. 0 on success, else prints and
+ * returns -1 (the target is left untouched). */
+int cli_file_close(cli_file *f);
+/* Abandons the output: removes the temporary file. */
+void cli_file_discard(cli_file *f);
+
+/* Creates a directory and its parents (mkdir -p). -1 and a message on
+ * failure. */
+int cli_mkdirs(const char *dir);
+
+/* JSON numbers: NULL for non-finite values, so callers can refuse them. */
+json_t *cli_json_real(double x);
+/* Array of n doubles; NULL if any is non-finite. */
+json_t *cli_json_array(const double *x, size_t n, size_t stride);
+/* Writes root with %.17g reals (round-trip) to path or stdout ("-"/NULL),
+ * atomically. Does not take ownership. 0 or -1 (message printed). */
+int cli_json_write(json_t *root, const char *path);
+
+/* Plot through a gnuplot pipe into FILE (.svg or .png by extension), via a
+ * temporary file. Write gnuplot commands (and $data << EOD blocks) to
+ * p->gp after cli_plot_open; cli_plot_close finishes and renames. */
+typedef struct {
+    FILE *gp;
+    char *path;
+    char *tmp;
+} cli_plot;
+int cli_plot_open(cli_plot *p, const char *path);
+int cli_plot_close(cli_plot *p);
+/* gnuplot string literal escaping of s into a static-free buffer. */
+void cli_plot_quote(FILE *gp, const char *s);
+
+/* Progress on stderr, only when stderr is a terminal. frac in [0,1];
+ * frac >= 1 ends the line. */
+void cli_progress(const char *what, double frac);
+
+/* Shared help text fragments. */
+#define CLI_FORMAT_HELP "  --format table|csv|json   output format (default table)\n"
+
+#endif

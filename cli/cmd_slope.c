@@ -1,0 +1,8 @@
+/* Placeholder until the subcommand lands. */
+#include "cli.h"
+
+int cmd_slope(int argc, char **argv)
+{
+    (void)argc;
+    return cli_error("%s: not implemented yet", argv[0]);
+}

@@ -1,0 +1,477 @@
+/* Plumbing shared by the subcommands. See cli.h. */
+#include <errno.h>
+#include <libgen.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+static void vmessage(const char *fmt, va_list ap)
+{
+    fputs("slew: ", stderr);
+    vfprintf(stderr, fmt, ap);
+}
+
+int cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmessage(fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return CLI_EXIT_USAGE;
+}
+
+int cli_fail(slew_status st, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmessage(fmt, ap);
+    va_end(ap);
+    fprintf(stderr, ": %s\n", slew_status_str(st));
+    return CLI_EXIT_FAIL;
+}
+
+void cli_getopt_reset(void)
+{
+    optind = 0; /* 0 makes glibc re-initialise its state */
+    opterr = 0;
+}
+
+int cli_getopt(int argc, char **argv, const char *shortopts,
+               const struct option *longopts)
+{
+    char spec[64];
+    /* '+': stop at the first non-option is not wanted (SYSTEM may come
+     * anywhere), ':' reports a missing argument as ':'. */
+    snprintf(spec, sizeof spec, ":%s", shortopts);
+    int c = getopt_long(argc, argv, spec, longopts, NULL);
+    if (c == '?') {
+        const char *arg = argv[optind - 1];
+        if (optopt && !(arg[0] == '-' && arg[1] == '-'))
+            cli_error("%s: unknown option '-%c' (see 'slew %s --help')",
+                      argv[0], optopt, argv[0]);
+        else
+            cli_error("%s: unknown option '%s' (see 'slew %s --help')",
+                      argv[0], arg, argv[0]);
+        return -2;
+    }
+    if (c == ':') {
+        cli_error("%s: option '%s' needs a value", argv[0], argv[optind - 1]);
+        return -2;
+    }
+    return c;
+}
+
+int cli_double(const char *opt, const char *text, double lo, double hi,
+               unsigned flags, double *out)
+{
+    if (!text || !*text) {
+        cli_error("%s: empty value (a number is needed)", opt);
+        return -1;
+    }
+    errno = 0;
+    char *end = NULL;
+    double v;
+    if (strcmp(text, "inf") == 0 || strcmp(text, "Inf") == 0 ||
+        strcmp(text, "infinity") == 0) {
+        v = INFINITY;
+        end = (char *)text + strlen(text);
+    } else {
+        v = strtod(text, &end);
+    }
+    if (end == text || *end != '\0') {
+        cli_error("%s: '%s' is not a number", opt, text);
+        return -1;
+    }
+    if (isnan(v)) {
+        cli_error("%s: NaN is not allowed", opt);
+        return -1;
+    }
+    if (isinf(v) && !(flags & CLI_ALLOW_INF && v > 0)) {
+        cli_error("%s: '%s' must be finite", opt, text);
+        return -1;
+    }
+    if (errno == ERANGE && !isinf(v) && fabs(v) > 1.0) {
+        cli_error("%s: '%s' is out of range", opt, text);
+        return -1;
+    }
+    int low_bad = (flags & CLI_LO_OPEN) ? !(v > lo) : !(v >= lo);
+    if (low_bad || (!isinf(v) && v > hi)) {
+        cli_error("%s: %s is outside the allowed range %s%g, %g]", opt, text,
+                  (flags & CLI_LO_OPEN) ? "(" : "[", lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
+             size_t *out)
+{
+    if (!text || !*text) {
+        cli_error("%s: empty value (a whole number is needed)", opt);
+        return -1;
+    }
+    const char *p = text;
+    while (*p == ' ')
+        p++;
+    if (*p == '-') {
+        cli_error("%s: '%s' must not be negative", opt, text);
+        return -1;
+    }
+    errno = 0;
+    char *end = NULL;
+    unsigned long long v = strtoull(p, &end, 10);
+    if (end == p || *end != '\0') {
+        cli_error("%s: '%s' is not a whole number", opt, text);
+        return -1;
+    }
+    if (errno == ERANGE || v < lo || v > hi) {
+        cli_error("%s: %s is outside the allowed range [%zu, %zu]", opt, text,
+                  lo, hi);
+        return -1;
+    }
+    *out = (size_t)v;
+    return 0;
+}
+
+int cli_double_list(const char *opt, const char *text, double lo, double hi,
+                    unsigned flags, double **out, size_t *n)
+{
+    size_t cap = 1;
+    for (const char *p = text; *p; p++)
+        cap += (*p == ',');
+    double *v = malloc(cap * sizeof *v);
+    char *copy = strdup(text);
+    if (!v || !copy) {
+        free(v);
+        free(copy);
+        cli_error("%s: out of memory", opt);
+        return -1;
+    }
+    size_t k = 0;
+    char *save = NULL;
+    char *tok = copy;
+    /* strtok would merge empty fields; walk by hand so "1,,2" is an error. */
+    for (;;) {
+        char *comma = strchr(tok, ',');
+        if (comma)
+            *comma = '\0';
+        if (cli_double(opt, tok, lo, hi, flags, &v[k]) != 0) {
+            free(v);
+            free(copy);
+            return -1;
+        }
+        k++;
+        if (!comma)
+            break;
+        tok = comma + 1;
+    }
+    (void)save;
+    free(copy);
+    *out = v;
+    *n = k;
+    return 0;
+}
+
+int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
+{
+    static const struct {
+        const char *name;
+        cli_format fmt;
+    } names[] = {{"table", CLI_FMT_TABLE},
+                 {"csv", CLI_FMT_CSV},
+                 {"json", CLI_FMT_JSON},
+                 {"mat", CLI_FMT_MAT}};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (strcmp(text, names[i].name) == 0 && (allowed & names[i].fmt)) {
+            *out = names[i].fmt;
+            return 0;
+        }
+    }
+    char list[64] = "";
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (allowed & names[i].fmt) {
+            if (*list)
+                strcat(list, "|");
+            strcat(list, names[i].name);
+        }
+    }
+    cli_error("--format: unknown format '%s' (expected %s)", text, list);
+    return -1;
+}
+
+int cli_load_system(const char *path, slew_system *sys)
+{
+    if (!path) {
+        slew_system_default(sys);
+        return 0;
+    }
+    char msg[512];
+    slew_status st = slew_system_load(path, sys, msg, sizeof msg);
+    if (st != SLEW_OK) {
+        cli_error("%s", msg);
+        return -1;
+    }
+    return 0;
+}
+
+static int is_stdout(const char *path)
+{
+    return !path || strcmp(path, "-") == 0;
+}
+
+/* A temporary name in the target's directory, so rename() is atomic. */
+static char *make_temp(const char *path, const char *suffix, FILE **fp)
+{
+    size_t len = strlen(path) + 32;
+    char *tmp = malloc(len);
+    if (!tmp)
+        return NULL;
+    /* mkstemps keeps the extension, which gnuplot does not need but which
+     * makes a stray temporary recognisable. */
+    snprintf(tmp, len, "%s.tmp-XXXXXX%s", path, suffix);
+    int fd = mkstemps(tmp, (int)strlen(suffix));
+    if (fd < 0) {
+        free(tmp);
+        return NULL;
+    }
+    if (fp) {
+        *fp = fdopen(fd, "w");
+        if (!*fp) {
+            close(fd);
+            unlink(tmp);
+            free(tmp);
+            return NULL;
+        }
+    } else {
+        close(fd);
+    }
+    return tmp;
+}
+
+int cli_file_open(cli_file *f, const char *path)
+{
+    memset(f, 0, sizeof *f);
+    if (is_stdout(path)) {
+        f->fp = stdout;
+        return 0;
+    }
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        cli_error("cannot write '%s': it is a directory", path);
+        return -1;
+    }
+    f->path = strdup(path);
+    f->tmp = f->path ? make_temp(path, "", &f->fp) : NULL;
+    if (!f->tmp) {
+        cli_error("cannot write '%s': %s", path, strerror(errno));
+        free(f->path);
+        f->path = NULL;
+        return -1;
+    }
+    return 0;
+}
+
+void cli_file_discard(cli_file *f)
+{
+    if (f->tmp) {
+        if (f->fp)
+            fclose(f->fp);
+        unlink(f->tmp);
+    }
+    free(f->tmp);
+    free(f->path);
+    memset(f, 0, sizeof *f);
+}
+
+int cli_file_close(cli_file *f)
+{
+    if (!f->tmp) {
+        int bad = fflush(stdout) != 0 || ferror(stdout);
+        memset(f, 0, sizeof *f);
+        if (bad) {
+            cli_error("cannot write to standard output: %s", strerror(errno));
+            return -1;
+        }
+        return 0;
+    }
+    int bad = fflush(f->fp) != 0 || ferror(f->fp);
+    bad |= fclose(f->fp) != 0;
+    f->fp = NULL;
+    if (bad || rename(f->tmp, f->path) != 0) {
+        cli_error("cannot write '%s': %s", f->path, strerror(errno));
+        cli_file_discard(f);
+        return -1;
+    }
+    free(f->tmp);
+    free(f->path);
+    memset(f, 0, sizeof *f);
+    return 0;
+}
+
+int cli_mkdirs(const char *dir)
+{
+    char *buf = strdup(dir);
+    if (!buf) {
+        cli_error("out of memory");
+        return -1;
+    }
+    for (char *p = buf + 1;; p++) {
+        if (*p == '/' || *p == '\0') {
+            char saved = *p;
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                cli_error("cannot create directory '%s': %s", buf,
+                          strerror(errno));
+                free(buf);
+                return -1;
+            }
+            *p = saved;
+            if (saved == '\0')
+                break;
+        }
+    }
+    struct stat sb;
+    int ok = stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode);
+    if (!ok)
+        cli_error("cannot create directory '%s': not a directory", dir);
+    free(buf);
+    return ok ? 0 : -1;
+}
+
+json_t *cli_json_real(double x)
+{
+    return isfinite(x) ? json_real(x) : NULL;
+}
+
+json_t *cli_json_array(const double *x, size_t n, size_t stride)
+{
+    json_t *a = json_array();
+    if (!a)
+        return NULL;
+    for (size_t i = 0; i < n; i++) {
+        json_t *v = cli_json_real(x[i * stride]);
+        if (!v || json_array_append_new(a, v) != 0) {
+            json_decref(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+int cli_json_write(json_t *root, const char *path)
+{
+    cli_file f;
+    if (cli_file_open(&f, path) != 0)
+        return -1;
+    if (json_dumpf(root, f.fp, JSON_REAL_PRECISION(17) | JSON_INDENT(1)) !=
+            0 ||
+        fputc('\n', f.fp) == EOF) {
+        int rc = cli_error("cannot write JSON to '%s'",
+                           f.path ? f.path : "standard output");
+        (void)rc;
+        cli_file_discard(&f);
+        return -1;
+    }
+    return cli_file_close(&f);
+}
+
+static const char *extension(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    const char *dot = strrchr(path, '.');
+    return (dot && (!slash || dot > slash)) ? dot : "";
+}
+
+void cli_plot_quote(FILE *gp, const char *s)
+{
+    fputc('"', gp);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            fputc('\\', gp);
+        fputc(*s, gp);
+    }
+    fputc('"', gp);
+}
+
+int cli_plot_open(cli_plot *p, const char *path)
+{
+    memset(p, 0, sizeof *p);
+    const char *ext = extension(path);
+    const char *term;
+    if (strcmp(ext, ".svg") == 0)
+        term = "svg size 900,600 dynamic enhanced font 'Helvetica,13' "
+               "background rgb 'white'";
+    else if (strcmp(ext, ".png") == 0)
+        term = "pngcairo size 1200,800 enhanced font 'Helvetica,13' "
+               "background rgb 'white'";
+    else {
+        cli_error("--plot: '%s' must end in .svg or .png", path);
+        return -1;
+    }
+    p->path = strdup(path);
+    p->tmp = p->path ? make_temp(path, ext, NULL) : NULL;
+    if (!p->tmp) {
+        cli_error("cannot write '%s': %s", path, strerror(errno));
+        free(p->path);
+        p->path = NULL;
+        return -1;
+    }
+    fflush(NULL);
+    p->gp = popen("gnuplot", "w");
+    if (!p->gp) {
+        cli_error("cannot start gnuplot: %s", strerror(errno));
+        unlink(p->tmp);
+        free(p->tmp);
+        free(p->path);
+        return -1;
+    }
+    fprintf(p->gp, "set terminal %s\nset output ", term);
+    cli_plot_quote(p->gp, p->tmp);
+    fputs("\nset grid\nset key box opaque\n", p->gp);
+    return 0;
+}
+
+int cli_plot_close(cli_plot *p)
+{
+    fputs("\nunset output\nexit\n", p->gp);
+    int rc = pclose(p->gp);
+    p->gp = NULL;
+    struct stat sb;
+    int ok = rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 0 &&
+             stat(p->tmp, &sb) == 0 && sb.st_size > 0;
+    if (!ok) {
+        cli_error("gnuplot failed to write '%s' (is gnuplot installed?)",
+                  p->path);
+        unlink(p->tmp);
+    } else if (rename(p->tmp, p->path) != 0) {
+        cli_error("cannot write '%s': %s", p->path, strerror(errno));
+        unlink(p->tmp);
+        ok = 0;
+    }
+    free(p->tmp);
+    free(p->path);
+    memset(p, 0, sizeof *p);
+    return ok ? 0 : -1;
+}
+
+void cli_progress(const char *what, double frac)
+{
+    static int tty = -1;
+    if (tty < 0)
+        tty = isatty(STDERR_FILENO);
+    if (!tty)
+        return;
+    if (frac >= 1.0)
+        fprintf(stderr, "\r%s: done      \n", what);
+    else
+        fprintf(stderr, "\r%s: %3.0f%%", what, 100.0 * frac);
+    fflush(stderr);
+}
