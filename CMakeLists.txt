@@ -28,13 +28,15 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# SLICOT (Fortran, no pkg-config file): MB05OD, the matrix exponential.
+find_library(SLICOT_LIBRARY slicot REQUIRED)
 
 # The library: numerics in src/, file formats in src/io/. New modules are
 # picked up by the glob so that parallel work does not fight over this file.
 file(GLOB SLEW_SOURCES CONFIGURE_DEPENDS src/*.c src/io/*.c)
 add_library(slew STATIC ${SLEW_SOURCES})
 target_include_directories(slew PUBLIC include PRIVATE src)
-target_link_libraries(slew PUBLIC PkgConfig::LAPACKE PkgConfig::INIH PkgConfig::MATIO m)
+target_link_libraries(slew PUBLIC PkgConfig::LAPACKE PkgConfig::INIH PkgConfig::MATIO ${SLICOT_LIBRARY} m)
 
 # The command-line program: a thin client of include/slew.h.
 file(GLOB SLEW_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c)

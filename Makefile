@@ -8,10 +8,11 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 SLEW       := $(BUILD)/slew
 
-# What building and testing need. octave-cli: MAT-file interoperability test.
+# What building and testing need. octave: MAT-file interoperability test;
+# libslicot-dev: MB05OD matrix exponential for the exact zero-order hold.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 \
 	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
-	libmatio-dev libcmocka-dev gnuplot-nox octave
+	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave
 
 .PHONY: all deps build build-asan run test test-release test-asan bench clean
 
