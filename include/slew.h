@@ -295,7 +295,25 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
 /** @name The exact closed loop (physics notes §5)                           */
 /* ------------------------------------------------------------------------ */
 
-/* (section owned by exact.c) */
+/**
+ * The first n exact closed-loop poles of the distributed system sys (roots
+ * of F(s) = kappa(s) N - P, physics notes §5), one entry per conjugate pair
+ * and per real pole, sorted by wn [rad/s], into poles[0..n-1]. The roots
+ * are counted with a guaranteed count (argument principle) over the region
+ * searched; *counted (if not NULL) receives that count, which equals the
+ * number of roots found there (else SLEW_ERR_COUNT).
+ */
+slew_status slew_exact_poles(const slew_system *sys, size_t n,
+                             slew_pole *poles, size_t *counted);
+
+/**
+ * Exact frequency response of output `out` per unit theta_ref at n
+ * frequencies w [rad/s] into H: hub angle, tip angle and tip deflection
+ * (in m/rad), voltage (V/rad), current (A/rad), torque (N m/rad). Stable at
+ * any w.
+ */
+slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
+                                const double *w, size_t n, double complex *H);
 
 /* ------------------------------------------------------------------------ */
 /** @name Time simulation                                                    */
