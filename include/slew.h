@@ -141,7 +141,7 @@ typedef struct {
     double length;      /**< beam length L [m], > 0 */
     double EI;          /**< flexural rigidity [N m^2], > 0 */
     double rho;         /**< mass per unit length [kg/m], > 0 */
-    double Kt;          /**< motor torque constant [N m/A], >= 0 */
+    double Kt;          /**< motor torque constant [N m/A], > 0 */
     double Kb;          /**< back-emf constant [V s/rad], >= 0 */
     double Ra;          /**< armature resistance [ohm], > 0 */
     double Im;          /**< rotor inertia [kg m^2], >= 0 */
@@ -153,11 +153,16 @@ typedef struct {
 } slew_system;
 
 /** The embedded default system: a direct-drive rig with kL/EI = 1
- *  (documented in the README). */
+ *  (documented in the README): L = 1 m, EI = 7.875 N m^2, rho = 0.405 kg/m
+ *  (an aluminium strip 50 mm x 3 mm), Kt = 0.1 N m/A, Kb = 0.1 V s/rad,
+ *  Ra = 2 ohm, Im = 1e-4 kg m^2, cv = 1e-4 N m s/rad, N_g = 1, no hub
+ *  inertia, Kp = 157.5 V/rad, Kv = 0. */
 void slew_system_default(slew_system *sys);
 
-/** SLEW_OK if every field is finite and physical; otherwise SLEW_ERR_ARG
- *  and, if bad_field is not NULL, the offending field's name. */
+/** SLEW_OK if every field is finite and physical (the bounds of each
+ *  field's comment); otherwise SLEW_ERR_ARG and, if bad_field is not NULL,
+ *  the offending field's name. SLEW_ERR_RANGE if the fields are fine one by
+ *  one but a derived quantity overflows or vanishes. */
 slew_status slew_system_check(const slew_system *sys, const char **bad_field);
 
 /** Quantities derived from a system (physics notes §1). */
@@ -170,7 +175,8 @@ typedef struct {
     double hub_inertia_nd; /**< j = J / (rho L^3) (nondimensional) */
     double damping_nd;     /**< b = b_v L / (EI tau0) (nondimensional) */
     double tau0;           /**< time unit L^2 sqrt(rho/EI) [s] */
-    int paper_case;        /**< 1: kappa > 10, 2: 1 <= kappa <= 10, 3: < 1 */
+    int paper_case;        /**< the paper's region: 1 for kappa > 10, 2 for
+                                1 <= kappa <= 10, 3 for kappa < 1 */
 } slew_derived;
 
 /** Derived quantities; checks sys first. */
@@ -295,31 +301,277 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
 /** @name The exact closed loop (physics notes §5)                           */
 /* ------------------------------------------------------------------------ */
 
+/** Nondimensional parameters of the exact closed loop (physics notes §1). */
+typedef struct {
+    double ratio;       /**< kappa = kL/EI, >= 0, finite */
+    double hub_inertia; /**< j = J / (rho L^3), >= 0, finite */
+    double damping;     /**< b = b_v L / (EI tau0), >= 0, finite */
+} slew_exact_nd;
+
+/** The nondimensional parameters of sys (checks sys first). */
+slew_status slew_exact_params(const slew_system *sys, slew_exact_nd *p);
+
+/** What the guaranteed root count saw. */
+typedef struct {
+    double radius;  /**< radius of the counting circle |s| = radius
+                         (nondimensional, s tau0) */
+    size_t zeros;   /**< roots of F inside it, with multiplicity, from the
+                         argument principle */
+    size_t entries; /**< pole entries (conjugate pair or real pole, the
+                         double root s = 0 of kappa = b = 0 once) inside */
+    size_t samples; /**< evaluations of F on the contour */
+} slew_exact_count;
+
+/**
+ * Exact closed-loop roots s (nondimensional, s tau0) of F(s) = kappa(s) N
+ * - P, one per conjugate pair (Im s > 0) and per real root, sorted by |s|.
+ * With n > 0: the first n (bound ignored). With n == 0: every root with
+ * |s| < bound, at most cap of them (SLEW_ERR_RANGE if there are more).
+ * *found receives the number written. The count is certified by the
+ * argument principle on a circle enclosing exactly the roots returned plus
+ * none other (SLEW_ERR_COUNT if the roots found do not add up); it is
+ * described in *count (may be NULL). Relative accuracy about 1e-13. The
+ * double root s = 0 (kappa = b = 0, the rigid mode) is returned once.
+ * No allocation (cap limits the work).
+ */
+slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
+                                double bound, double complex *s, size_t cap,
+                                size_t *found, slew_exact_count *count);
+
 /**
  * The first n exact closed-loop poles of the distributed system sys (roots
  * of F(s) = kappa(s) N - P, physics notes §5), one entry per conjugate pair
  * and per real pole, sorted by wn [rad/s], into poles[0..n-1]. The roots
  * are counted with a guaranteed count (argument principle) over the region
- * searched; *counted (if not NULL) receives that count, which equals the
- * number of roots found there (else SLEW_ERR_COUNT).
+ * searched; *counted (if not NULL) receives the number of pole entries in
+ * that region, which equals the number of roots found there (else
+ * SLEW_ERR_COUNT). n <= 100000.
  */
 slew_status slew_exact_poles(const slew_system *sys, size_t n,
                              slew_pole *poles, size_t *counted);
 
 /**
+ * Every exact pole with wn < wmax [rad/s] into poles (room for cap
+ * entries; SLEW_ERR_RANGE if more), *n receives how many; *counted as for
+ * slew_exact_poles.
+ */
+slew_status slew_exact_poles_below(const slew_system *sys, double wmax,
+                                   slew_pole *poles, size_t cap, size_t *n,
+                                   size_t *counted);
+
+/**
  * Exact frequency response of output `out` per unit theta_ref at n
  * frequencies w [rad/s] into H: hub angle, tip angle and tip deflection
  * (in m/rad), voltage (V/rad), current (A/rad), torque (N m/rad). Stable at
- * any w.
+ * any w (everything is scaled by cosh(beta); small-beta cancellations use
+ * series). Negative w gives the conjugate. kappa = 0 (no servo) gives
+ * H = 0 for the angles (theta_ref does nothing). No allocation.
  */
 slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
                                 const double *w, size_t n, double complex *H);
+
+/**
+ * Nondimensional exact responses at s = i w (w = w_SI tau0):
+ * h[0] = H_hub, h[1] = H_tip (u(L)/L), h[2] = H_tip - H_hub, h[3] =
+ * 1 - H_hub, each computed without cancellation.
+ */
+void slew_exact_response_nd(const slew_exact_nd *p, double w,
+                            double complex h[4]);
+
+/**
+ * F(s) / (e^{(1 -+ i) beta} / 4), the characteristic function scaled so
+ * that it never overflows (beta = sqrt(-i s) on the principal branch, the
+ * sign follows Im beta); *log_scale receives log of the scale divided out,
+ * so that F = result * exp(*log_scale). For tests and diagnostics.
+ */
+double complex slew_exact_charfn_nd(const slew_exact_nd *p, double complex s,
+                                    double complex *log_scale);
+
+/* ------------------------------------------------------------------------ */
+/** @name Compare truncated models with the exact solution                   */
+/* ------------------------------------------------------------------------ */
+
+/** One model at one mode count against the exact solution. */
+typedef struct {
+    slew_model_kind kind;   /**< resolved model (never AUTO) */
+    size_t modes;           /**< basis modes */
+    slew_status status;     /**< SLEW_OK, or why it could not be built
+                                 (e.g. SLEW_ERR_ILLCOND) */
+    double rcond;           /**< reciprocal condition number of M */
+    size_t npoles;          /**< exact poles it should resolve (entries of
+                                 pole_rel_errors) */
+    double *pole_rel_errors; /**< |p - p_i| / |p_i|, p its pole nearest to
+                                  exact pole p_i (for p_i = 0: |p| tau0) */
+    double hub_error;   /**< max |H_model - H_exact| / max |H_exact| of the
+                             hub angle over the band (NAN: not compared) */
+    double tip_error;   /**< the same for the tip angle */
+    double band;        /**< top of the band [rad/s] */
+    char verdict[200];  /**< one line */
+} slew_compare_row;
+
+/** The whole comparison (owned; slew_compare_free). */
+typedef struct {
+    size_t nexact;          /**< exact closed-loop poles listed */
+    slew_pole *exact;       /**< first nexact exact poles [rad/s] */
+    size_t counted;         /**< certified count of the exact roots */
+    size_t nrows;
+    slew_compare_row *rows;
+} slew_compare;
+
+/**
+ * Compares each model of kinds[0..nkinds-1] for every mode count in
+ * modes_lo..modes_hi with the exact solution of sys. Open-loop models
+ * are compared on poles only, against the exact system with kappa = 0 and
+ * the model's own hub damping. A model that cannot be built gets a row
+ * with its status; only a failure of the exact solution fails the call.
+ */
+slew_status slew_compare_run(const slew_system *sys,
+                             const slew_model_kind *kinds, size_t nkinds,
+                             size_t modes_lo, size_t modes_hi,
+                             slew_compare **out);
+
+/** Releases a comparison and nulls *c. */
+void slew_compare_free(slew_compare **c);
+
+/** Worst relative error of a model's first two poles against the exact
+ *  ones for sys with its kL/EI replaced by ratio (same j and b; the servo
+ *  gain Kp is what changes). *err2 receives it; the status of the model
+ *  build is returned (SLEW_ERR_ILLCOND etc. are not errors of the map). */
+slew_status slew_compare_first_two(const slew_system *sys, double ratio,
+                                   slew_model_kind kind, size_t modes,
+                                   double *err2);
 
 /* ------------------------------------------------------------------------ */
 /** @name Time simulation                                                    */
 /* ------------------------------------------------------------------------ */
 
-/* (section owned by sim.c) */
+/*
+ * Maneuvers are reference profiles u(t) (theta_ref [rad] for closed-loop
+ * models, motor torque [N m] for the open-loop ones) applied from t = 0.
+ * The model is discretized once with the matrix exponential (SLICOT MB05OD,
+ * Pade with scaling and squaring) of an augmented matrix, so the samples
+ * x_k = x(k dt) carry no integration error. Between samples the input is
+ * held by its cubic Hermite interpolant from the profile's exact value and
+ * rate (a "third-order hold"): exact for step, ramp and free responses,
+ * and within dt^4 max|u''''| / 384 of the smooth profiles (see
+ * slew_sim_info.hold_error). The profile's end t = duration is a
+ * breakpoint: when it falls between samples, that step is split there.
+ */
+
+/** Reference profiles (tau = t / duration). Each is 0 for t < 0. */
+typedef enum {
+    SLEW_PROFILE_STEP,      /**< angle for t >= 0 (duration unused) */
+    SLEW_PROFILE_RAMP,      /**< angle tau, then held: ramp-and-hold */
+    SLEW_PROFILE_CYCLOIDAL, /**< angle (tau - sin(2 pi tau) / (2 pi)), held;
+                                 rest-to-rest, zero acceleration at ends */
+    SLEW_PROFILE_QUINTIC,   /**< angle (10 tau^3 - 15 tau^4 + 6 tau^5),
+                                 held: minimum jerk, rest-to-rest */
+    SLEW_PROFILE_SINE,      /**< angle sin(2 pi tau) for all t >= 0:
+                                 period `duration` (frequency checks) */
+    SLEW_PROFILE_FREE,      /**< zero input: free response from x0 */
+    SLEW_PROFILE_COUNT_
+} slew_profile_kind;
+
+/** "step", "ramp", "cycloidal", "quintic", "sine", "free". */
+const char *slew_profile_name(slew_profile_kind kind);
+
+/** Parses a name of slew_profile_name(); SLEW_ERR_ARG if unknown. */
+slew_status slew_profile_parse(const char *name, slew_profile_kind *kind);
+
+/** A reference profile. */
+typedef struct {
+    slew_profile_kind kind;
+    double angle;    /**< final value (amplitude for SINE): rad, or N m for
+                          open-loop models; finite */
+    double duration; /**< maneuver time (period for SINE) [s], > 0 and
+                          finite; unused by STEP and FREE */
+} slew_profile;
+
+/** SLEW_OK if p is a valid profile, SLEW_ERR_ARG otherwise. */
+slew_status slew_profile_check(const slew_profile *p);
+
+/**
+ * Value, rate and acceleration of the profile at t [s] into d[0..2], and
+ * the third derivative into d[3]. At the breakpoints t = 0 and
+ * t = duration, side < 0 takes the limit from the left, side >= 0 from the
+ * right (a step at t = 0 is angle from the right, 0 from the left).
+ */
+void slew_profile_eval(const slew_profile *p, double t, int side,
+                       double d[4]);
+
+/** Largest |u''''| over t >= 0 away from breakpoints (input units / s^4):
+ *  the hold error is at most dt^4 times this over 384. 0 for step, ramp,
+ *  free. */
+double slew_profile_max_d4(const slew_profile *p);
+
+/** Steady state x of m for a constant input u: A x = -Bu u (LAPACK).
+ *  SLEW_ERR_ILLCOND if A is singular (a rigid-body mode), x[nstates]. */
+slew_status slew_model_equilibrium(const slew_model *m, double u, double *x);
+
+/** How the discrete system is stepped. */
+typedef enum {
+    SLEW_SIM_AUTO,  /**< modal when well conditioned, else dense */
+    SLEW_SIM_DENSE, /**< x+ = Phi x + ...: O(n^2) per step, always valid */
+    SLEW_SIM_MODAL  /**< real block-diagonal (2x2 blocks) coordinates:
+                         O(n) per step; SLEW_ERR_ILLCOND if the eigenvector
+                         matrix is ill-conditioned */
+} slew_sim_form;
+
+/** Reciprocal condition number of the eigenvector matrix below which
+ *  SLEW_SIM_AUTO steps the dense form (modal rounding error grows like
+ *  eps / rcond). */
+#define SLEW_SIM_RCOND_MODAL 1e-6
+
+/** What the discretization found. */
+typedef struct {
+    int modal;            /**< 1 when stepping in modal coordinates */
+    double rcond_modal;   /**< reciprocal 1-norm condition number of the
+                               eigenvector matrix (0 if not computed or
+                               defective) */
+    int expm_digits;      /**< MB05OD's accurate digits of exp(A dt) */
+    double hold_error;    /**< bound on |u - held u| (input units) */
+    double w_max;         /**< largest |eigenvalue| of A [rad/s] */
+    double w_min;         /**< smallest nonzero |eigenvalue| of A [rad/s] */
+    double nyquist_ratio; /**< w_max dt / pi: > 1 means the output samples
+                               alias the fastest mode (still exact) */
+    size_t breakpoint;    /**< step split at t = duration (SIZE_MAX if
+                               none) */
+} slew_sim_info;
+
+/** A discretized maneuver of one model (opaque; holds copies). */
+typedef struct slew_sim slew_sim;
+
+/**
+ * Discretizes m at output step dt [s] > 0 for profile p, starting from
+ * state x0 (nstates values, NULL = rest). Allocates everything the steps
+ * need; slew_sim_run then allocates nothing. The model may be freed after
+ * this call. SLEW_ERR_RANGE if dt * |A| overflows the exponential.
+ */
+slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
+                            double dt, const double *x0, slew_sim_form form,
+                            slew_sim **out);
+
+/** Releases a simulation and nulls *s. NULL and *s == NULL are fine. */
+void slew_sim_free(slew_sim **s);
+
+/** Discretization facts (valid after slew_sim_create). */
+void slew_sim_get_info(const slew_sim *s, slew_sim_info *info);
+
+/** States (nstates) of the model simulated. */
+size_t slew_sim_nstates(const slew_sim *s);
+
+/**
+ * Produces the next nrows samples k = K .. K + nrows - 1 (K = samples
+ * produced so far; the first is k = 0, t = 0): t[r] = k dt (computed as
+ * k * dt, never accumulated), u[r] = input at t_k, y[r * SLEW_OUT_COUNT +
+ * o] = output o (C x + Du u), x[r * nstates + i] = state i. Any of t, u, y,
+ * x may be NULL. No allocation: call repeatedly to stream.
+ */
+slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
+                         double *y, double *x);
+
+/** Back to sample 0 with initial state x0 (NULL = rest). */
+slew_status slew_sim_reset(slew_sim *s, const double *x0);
 
 /* ------------------------------------------------------------------------ */
 /** @name Input and output                                                   */
@@ -327,10 +579,14 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
 
 /**
  * Reads a system INI file (sections [beam] [motor] [gear] [hub] [servo],
- * SI units, `#` comments; see the README). Fields not in the file keep the
- * defaults of slew_system_default() only where the key is optional. On
- * failure returns SLEW_ERR_PARSE / SLEW_ERR_IO / SLEW_ERR_ARG and writes one
- * line "FILE:LINE: [section] key: problem" into msg.
+ * SI units, `#` and `;` comments; see the README). Required: [beam] length,
+ * EI (or E and I), rho (or density and area); [motor] Kt, Kb, Ra, Im;
+ * [servo] Kp. Optional keys default to absent: [motor] cv = 0, [gear]
+ * ratio = 1, [hub] inertia = 0, [servo] Kv = 0. Unknown sections or keys,
+ * duplicates, non-numeric or non-physical values are errors. On failure
+ * returns SLEW_ERR_PARSE / SLEW_ERR_IO / SLEW_ERR_ARG, leaves *sys untouched
+ * and writes one line "FILE:LINE: [section] key: problem" into msg (LINE is
+ * the section header's for a missing key, absent if there is none).
  */
 slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
                              size_t msglen);
