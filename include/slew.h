@@ -89,16 +89,42 @@ typedef struct {
 /** Largest number of modes any call accepts. */
 #define SLEW_MAX_MODES ((size_t)1000000)
 
-/** SLEW_OK when bc is a valid condition, SLEW_ERR_ARG otherwise. */
+/** Largest hub inertia j accepted (SLEW_ERR_RANGE above). */
+#define SLEW_HUB_INERTIA_MAX 1e12
+
+/** Smallest positive ratio kappa accepted (0 itself is fine; in between
+ *  beta_1^4 would be subnormal): SLEW_ERR_RANGE. */
+#define SLEW_RATIO_MIN 1e-300
+
+/**
+ * SLEW_OK when bc is a valid condition; SLEW_ERR_ARG for NULL, an unknown
+ * kind, NaN or negative ratio, NaN, negative or infinite hub inertia;
+ * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN or hub inertia above
+ * SLEW_HUB_INERTIA_MAX. ratio and hub_inertia are ignored for CLAMPED and
+ * PINNED.
+ */
 slew_status slew_bc_check(const slew_bc *bc);
 
 /**
  * The first n eigenvalues beta_i = a_i L (ascending, each once) of the beam
- * with hub condition bc and a free tip, into beta[0..n-1].
- * Roots are bracketed and counted, and solved to full double precision.
- * No allocation.
+ * with hub condition bc and a free tip, into beta[0..n-1], 1 <= n <=
+ * SLEW_MAX_MODES. Pinned (and spring with ratio 0) lists beta = 0 first.
+ *
+ * Roots are bracketed and counted: by the Wittrick-Williams count (see
+ * slew_eigen_count) exactly one root lies between consecutive clamped-free
+ * roots, for every ratio and hub inertia, and each is solved there to full
+ * double precision (relative error ~1e-16). No allocation.
+ * SLEW_ERR_ARG for NULL beta or n = 0, SLEW_ERR_RANGE for n too large.
  */
 slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
+
+/**
+ * Number of eigenvalues strictly below beta (>= 0, finite) for bc, from the
+ * Wittrick-Williams count: clamped-free roots below beta plus 1 if the hub's
+ * dynamic stiffness kappa - j beta^4 - beta (sC - cS)/(1 + cC) is negative.
+ * Independent of slew_eigen_roots' solver (use it to check a root list).
+ */
+slew_status slew_eigen_count(const slew_bc *bc, double beta, size_t *count);
 
 /* ------------------------------------------------------------------------ */
 /** @name Mode shapes and modal quantities (nondimensional)                  */
@@ -189,7 +215,18 @@ int slew_paper_case(double ratio);
 /** @name Models M q'' + D q' + K q = B u and their state space             */
 /* ------------------------------------------------------------------------ */
 
-/** Which truncated model. */
+/** Which truncated model. q = [theta, q_1 .. q_n] (SI: theta in rad, q_i
+ *  in sqrt(kg) m, mass-normalized modes) except for SERVO (no theta).
+ *  Open-loop models: M[0][0] = I_b + J (motor and hub inertia ride on the
+ *  rigid coordinate), D[0][0] = cv N_g^2, K[0][*] = 0, B = [1, 0 ..], input
+ *  the torque tau = N_g Kt i_a [N m]; with Im = cv = hub inertia = 0 this is
+ *  exactly the paper's Eq. 11 (so open-pinned shows its uncoupled modes,
+ *  Eq. 12). Closed loop (input theta_ref [rad]): M[0][0] = I_b + J,
+ *  M[0][i] = I_i, D[0][0] = b_v, K[0][0] = k, K[0][i] = K[i][0] = k Gamma_i,
+ *  K[i][i] = w_i^2, B = k [1, Gamma_1 ..] (Eqs. 19, 26-28; case 3 drops q_1
+ *  and the I_i, Eq. 31). The basis modes of case 2/3 are spring-free with
+ *  j = 0 (the paper's eigenanalysis neglects J); servo uses kappa and j
+ *  (M = I, D = b_v Gamma Gamma^T, K = diag(w_i^2), B = k Gamma). */
 typedef enum {
     SLEW_MODEL_OPEN_CLAMPED, /**< Eq. 11, clamped-free modes, torque input */
     SLEW_MODEL_OPEN_PINNED,  /**< Eq. 11, pinned-free modes, torque input */
@@ -208,7 +245,15 @@ const char *slew_model_name(slew_model_kind kind);
 /** Parses a name of slew_model_name(); SLEW_ERR_ARG if unknown. */
 slew_status slew_model_parse(const char *name, slew_model_kind *kind);
 
-/** Outputs of every model, in this order (rows of C). */
+/** Outputs of every model, in this order (rows of C). Tip deflection is
+ *  measured from the hub line (the tangent at the hub, u(L) - L u'(0)
+ *  = sum (phi_i(L) - L Gamma_i) q_i): the one tip quantity that means the
+ *  same in every model and in the exact solution; for case 1 (Gamma = 0) it
+ *  is the paper's sum phi_i(L) q_i. Closed loop: e_a = Kp (theta_ref - hub)
+ *  - Kv hub', i_a = (e_a - Kb N_g hub') / Ra, torque N_g Kt i_a (Du = Kp,
+ *  Kp/Ra, N_g Kt Kp/Ra). Open loop (torque input tau): i_a = tau/(N_g Kt),
+ *  e_a = Ra i_a + Kb N_g hub' (the voltage that produces tau), torque = tau.
+ *  The hub rate hub' is theta' + sum Gamma_i q_i'. */
 typedef enum {
     SLEW_OUT_HUB_ANGLE,      /**< sensor angle theta + sum Gamma_i q_i [rad] */
     SLEW_OUT_TIP_DEFLECTION, /**< tip deflection from the hub line,
@@ -240,7 +285,8 @@ typedef struct {
     double *Bu;           /**< nstates */
     double *C;            /**< SLEW_OUT_COUNT x nstates */
     double *Du;           /**< SLEW_OUT_COUNT */
-    double rcond_M;       /**< reciprocal 1-norm condition number of M */
+    double rcond_M;       /**< reciprocal 1-norm condition number of M
+                               scaled to a unit diagonal (units-free) */
     slew_system system;   /**< the system it was built from */
     slew_derived derived; /**< its derived quantities */
 } slew_model;
@@ -249,10 +295,15 @@ typedef struct {
  *  SLEW_ERR_ILLCOND (the paper's case-3 limit). */
 #define SLEW_RCOND_MIN 1e-12
 
+/** Largest number of basis modes a model accepts (A is 2N+2 square). */
+#define SLEW_MODEL_MAX_MODES ((size_t)400)
+
 /**
- * Builds model `kind` with `modes` basis modes for sys. On
- * SLEW_ERR_ILLCOND, *rcond (if not NULL) holds M's reciprocal condition
- * number and *out is NULL.
+ * Builds model `kind` with `modes` basis modes (1..SLEW_MODEL_MAX_MODES, else
+ * SLEW_ERR_ARG / SLEW_ERR_RANGE) for sys. *rcond (if not NULL) receives M's
+ * reciprocal condition number (NaN if M was never formed). On
+ * SLEW_ERR_ILLCOND (rcond < SLEW_RCOND_MIN or M not positive definite:
+ * case 2 as kL/EI -> 0 with no motor inertia, Eq. 30) *out is NULL.
  */
 slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                               size_t modes, slew_model **out, double *rcond);
@@ -261,7 +312,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
 void slew_model_free(slew_model **m);
 
 /** Name of state i ("theta", "q1", ..., "theta_dot", "q1_dot", ...) into
- *  buf. */
+ *  buf; q numbers are basis mode numbers (case 3 starts at "q2"). */
 slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
                                   size_t len);
 
