@@ -1,0 +1,391 @@
+/* Eigenvalues of the free-tip beam with a clamped, pinned or elastic hub
+ * (paper Table 1, generalized with a hub inertia: paper Eq. 20b without the
+ * damper; physics notes section 2).
+ *
+ * Counting.  Write K(beta) = kappa_eff - R(beta) for the dynamic rotational
+ * stiffness seen at the hub, where kappa_eff = kappa - j beta^4 and
+ * R = beta (s C - c S) / (1 + c C) is the moment the pinned-free beam needs
+ * per unit hub rotation.  By the Wittrick-Williams theorem the number of
+ * eigenvalues below beta is
+ *     count(beta) = Nc(beta) + [K(beta) < 0],
+ * Nc being the number of clamped-free roots c_k below beta (the system with
+ * the hub rotation locked).  K decreases strictly between its poles (which
+ * are the c_k: the numerator s C - c S never vanishes there for beta > 0),
+ * from +inf just after c_(i-1) to -inf just before c_i.  Hence exactly one
+ * root lies in each interval (c_(i-1), c_i), c_0 = 0, for every kappa in
+ * [0, inf) and every j >= 0 (kappa = 0 puts root 1 at beta = 0, the rigid
+ * mode).  The brackets are therefore proved, not assumed, also when a hub
+ * inertia moves the roots across the pinned-free ones.
+ *
+ * Solving.  For beta > 39 (root 14 on) sech beta < 2e-17 and tanh beta = 1
+ * in double precision, and the equation beta (s - c tanh) = kappa_eff
+ * (sech + c) becomes exactly the monotone phase condition
+ *     beta - atan(1 + kappa_eff / beta) = (i - 1) pi,
+ * (the asymptote tan beta = 1 + kappa / beta), solved by a Newton iteration
+ * with no trigonometric call.  Below, a safeguarded Newton iteration works
+ * on the full equation: as a power series for beta <= 2 (the textbook form
+ * cancels for the small first root of a soft spring) and divided by cosh
+ * beta above. */
+#include <float.h>
+#include <math.h>
+
+#include "beam_internal.h"
+
+/* Clamped-free roots 1 + cos b cosh b = 0, from mpmath at 40 digits.  From
+ * k = 13 on, c_k = (k - 1/2) pi to within 1e-17 relative. */
+static const double clamped_roots[] = {
+    0.0,
+    1.87510406871196116645,
+    4.69409113297417457644,
+    7.85475743823761256486,
+    10.9955407348754669907,
+    14.1371683910464705809,
+    17.2787595320882363335,
+    20.4203522510412509944,
+    23.5619449018064435015,
+    26.7035375555182988054,
+    29.8451302091028172638,
+    32.9867228626928384462,
+    36.1283155162826218343,
+    39.2699081698724154984,
+    42.4115008234622087185,
+    45.5530934770520019577,
+    48.6946861306417951962,
+};
+#define NTABLE (sizeof clamped_roots / sizeof clamped_roots[0])
+
+/* Roots from this index on are solved by the phase condition. */
+#define PHASE_FROM 14
+
+
+double slew_clamped_root_(size_t k)
+{
+    if (k < NTABLE)
+        return clamped_roots[k];
+    double h = (double)k - 0.5;
+    return h * SLEW_PI_HI_ + h * SLEW_PI_LO_;
+}
+
+slew_status slew_bc_check(const slew_bc *bc)
+{
+    slew_bc_num_ num;
+    return slew_bc_reduce_(bc, &num);
+}
+
+slew_status slew_bc_reduce_(const slew_bc *bc, slew_bc_num_ *out)
+{
+    if (!bc || !out)
+        return SLEW_ERR_ARG;
+    switch (bc->kind) {
+    case SLEW_BC_CLAMPED:
+        out->kappa = INFINITY;
+        out->j = 0.0;
+        out->clamped = 1;
+        return SLEW_OK;
+    case SLEW_BC_PINNED:
+        out->kappa = 0.0;
+        out->j = 0.0;
+        out->clamped = 0;
+        return SLEW_OK;
+    case SLEW_BC_SPRING:
+        break;
+    default:
+        return SLEW_ERR_ARG;
+    }
+    double k = bc->ratio, j = bc->hub_inertia;
+    if (isnan(k) || k < 0.0 || isnan(j) || j < 0.0 || isinf(j))
+        return SLEW_ERR_ARG;
+    if ((k > 0.0 && k < SLEW_RATIO_MIN) || j > SLEW_HUB_INERTIA_MAX)
+        return SLEW_ERR_RANGE;
+    out->kappa = k;
+    out->j = isinf(k) ? 0.0 : j;
+    out->clamped = isinf(k);
+    return SLEW_OK;
+}
+
+/* 1/m!, m = 0..75 (mpmath, 20 digits). */
+const double slew_inv_fact_[SLEW_INV_FACT_N_] = {
+    1.0, 1.0, 0.5, 0.16666666666666666667,
+    0.041666666666666666667, 0.0083333333333333333333, 0.0013888888888888888889, 0.0001984126984126984127,
+    0.000024801587301587301587, 2.7557319223985890653e-6, 2.7557319223985890653e-7, 2.5052108385441718775e-8,
+    2.0876756987868098979e-9, 1.6059043836821614599e-10, 1.1470745597729724714e-11, 7.6471637318198164759e-13,
+    4.7794773323873852974e-14, 2.8114572543455207632e-15, 1.5619206968586226462e-16, 8.220635246624329717e-18,
+    4.1103176233121648585e-19, 1.9572941063391261231e-20, 8.8967913924505732867e-22, 3.8681701706306840377e-23,
+    1.611737571096118349e-24, 6.4469502843844733962e-26, 2.4795962632247974601e-27, 9.1836898637955461484e-29,
+    3.2798892370698379102e-30, 1.1309962886447716932e-31, 3.7699876288159056439e-33, 1.2161250415535179496e-34,
+    3.8003907548547435926e-36, 1.1516335620771950281e-37, 3.3871575355211618472e-39, 9.6775929586318909921e-41,
+    2.6882202662866363867e-42, 7.2654601791530713154e-44, 1.9119632050402819251e-45, 4.9024697565135433977e-47,
+    1.2256174391283858494e-48, 2.9893108271424045108e-50, 7.1174067312914393114e-52, 1.6552108677421951887e-53,
+    3.7618428812322617925e-55, 8.3596508471828039833e-57, 1.8173154015614791268e-58, 3.8666285139605938868e-60,
+    8.0554760707512372642e-62, 1.6439747083165790335e-63, 3.287949416633158067e-65, 6.4469596404571726805e-67,
+    1.2397999308571485924e-68, 2.3392451525606577215e-70, 4.3319354677049217065e-72, 7.8762463049180394663e-74,
+    1.4064725544496499047e-75, 2.4674957095607893065e-77, 4.2543029475186022526e-79, 7.2106829618959360213e-81,
+    1.2017804936493226702e-82, 1.9701319568021683118e-84, 3.1776321883905940513e-86, 5.0438606164930064307e-88,
+    7.881032213270322548e-90, 1.212466494349280392e-91, 1.8370704459837581697e-93, 2.7418961880354599548e-95,
+    4.0322002765227352276e-97, 5.8437685166996162719e-99, 8.3482407381423089598e-101, 1.1758085546679308394e-102,
+    1.6330674370387928325e-104, 2.2370786808750586747e-106, 3.0230792984798090198e-108, 4.0307723979730786931e-110,
+};
+
+double slew_krylov_sum_(double x, int k, int nterms)
+{
+    double acc = 0.0;
+    for (int n = nterms - 1; n >= 0; n--)
+        acc = acc * x + slew_inv_fact_[4 * n + k];
+    return acc;
+}
+
+/* sum_{n>=0} x^n / (4n + k)!, x = -4 beta^4 with |x| <= 64: the series of
+ * 1 + cos cosh and of sin cosh - cos sinh.  18 terms reach 1e-30 there. */
+static double krylov_sum(double x, int k)
+{
+    return slew_krylov_sum_(x, k, 18);
+}
+
+/* The characteristic function, scaled to be O(1), and its derivative, with
+ * the sign convention g(c_(i-1)+) = (-1)^i (see count()):
+ *   beta <= 2:  f = beta (s C - c S) - kappa_eff (1 + c C)  (series)
+ *   beta > 2:   g = f / cosh beta.
+ * Both carry the sign of f. */
+static void charfun(double b, double kappa, double j, double *g, double *dg)
+{
+    double lam = b * b * b * b;
+    double w = 1.0 / fmax(1.0, fmax(kappa, j * lam));
+    double kw = kappa * w - j * lam * w; /* kappa_eff * w */
+    if (b <= 2.0) {
+        double x = -4.0 * lam;
+        double p = 4.0 * lam * krylov_sum(x, 3);      /* beta (sC - cS) */
+        double sc = 4.0 * b * b * b * krylov_sum(x, 3); /* sC - cS */
+        double n = 1.0 + krylov_sum(x, 0);            /* 1 + cC */
+        /* d/db [b (sC - cS)] = (sC - cS) + 2 b s S, with 2 s S from its
+         * own series: 2 sin sinh = 4 sum (-4)^m b^(4m+2) / (4m+2)!. */
+        double ss2 = 4.0 * b * b * krylov_sum(x, 2);
+        double dp = sc + b * ss2;
+        double dn = -sc;
+        *g = w * p - kw * n;
+        *dg = w * dp + 4.0 * j * b * b * b * w * n - kw * dn;
+        return;
+    }
+    double s = sin(b), c = cos(b);
+    double e = exp(-2.0 * b);
+    double t = (1.0 - e) / (1.0 + e);
+    double sg = 2.0 * exp(-b) / (1.0 + e);
+    double u = s - c * t;
+    double v = sg + c;
+    *g = w * b * u - kw * v;
+    *dg = w * (u + b * (c + s * t - c * sg * sg)) +
+          4.0 * j * b * b * b * w * v + kw * (sg * t + s);
+}
+
+/* Safeguarded Newton on (a, b), where g has sign sa just right of a and
+ * -sa just left of b.  The endpoint signs are known from the counting
+ * argument and never evaluated, so a root closer to an endpoint than the
+ * rounding of g converges to that endpoint instead of being lost. */
+static slew_status solve_bracket(double a, double b, int sa, double x,
+                                 double kappa, double j, double *root)
+{
+    if (!(x > a && x < b))
+        x = 0.5 * (a + b);
+    for (int it = 0; it < 400; it++) {
+        double g, dg;
+        charfun(x, kappa, j, &g, &dg);
+        if (g == 0.0) {
+            *root = x;
+            return SLEW_OK;
+        }
+        if ((g > 0) == (sa > 0))
+            a = x;
+        else
+            b = x;
+        double xn = x - g / dg;
+        if (!(xn > a && xn < b) || !isfinite(xn))
+            xn = (a == 0.0) ? 0.25 * b : 0.5 * (a + b);
+        double dx = fabs(xn - x);
+        x = xn;
+        if (dx <= 2e-16 * x || b - a <= 2.0 * DBL_EPSILON * b) {
+            if (dx <= 2e-16 * x) {
+                *root = x;
+                return SLEW_OK;
+            }
+            *root = 0.5 * (a + b);
+            return SLEW_OK;
+        }
+    }
+    return SLEW_ERR_NOCONV;
+}
+
+/* The phase alpha(beta) = atan(1 + kappa_eff / beta) in (-pi/2, pi/2) and
+ * its derivative. */
+static inline void phase(double b, double kappa, double j, double *al,
+                         double *dal)
+{
+    double u = 1.0 + kappa / b - j * b * b * b;
+    double du = -kappa / (b * b) - 3.0 * j * b * b;
+    *al = atan(u);
+    *dal = du / (1.0 + u * u);
+}
+
+/* Root i (>= PHASE_FROM) from beta = (i - 1) pi + alpha(beta); alpha0 is a
+ * starting phase.  theta(beta) = beta - alpha(beta) has theta' >= 1 and
+ * theta'' = O(1/beta^2), so Newton converges from any start in the bracket
+ * ((i - 3/2) pi, (i - 1/2) pi); once a step is below 1e-7 the next error is
+ * below 1e-17 beta and the iteration stops. */
+static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
+                               double *root, double *alpha_out)
+{
+    double m = (double)(i - 1);
+    double mhi = m * SLEW_PI_HI_, mlo = m * SLEW_PI_LO_;
+    double al = alpha0, dal;
+    double b = mhi + (mlo + al);
+    for (int it = 0; it < 60; it++) {
+        phase(b, kappa, j, &al, &dal);
+        /* h = beta - m pi - alpha; evaluate as (beta - mhi) - mlo - alpha:
+         * beta - mhi is exact (Sterbenz) so no digit of beta is lost. */
+        double h = ((b - mhi) - mlo) - al;
+        double step = h / (1.0 - dal);
+        double bn = b - step;
+        double lo = mhi - 0.5 * SLEW_PI_HI_, hi = mhi + 0.5 * SLEW_PI_HI_;
+        if (!(bn > lo && bn < hi))
+            bn = 0.5 * (b + (h > 0 ? lo : hi));
+        b = bn;
+        if (fabs(step) <= 1e-7) {
+            /* Round once from the exact parts: beta = m pi + alpha. */
+            phase(b, kappa, j, &al, &dal);
+            (void)dal;
+            *root = mhi + (mlo + al);
+            *alpha_out = al;
+            return SLEW_OK;
+        }
+    }
+    return SLEW_ERR_NOCONV;
+}
+
+/* Root i (1-based) of a spring hub with kappa in [0, inf), j >= 0, solved
+ * in its bracket (c_(i-1), c_i). */
+static slew_status spring_root(size_t i, double kappa, double j,
+                               double *root)
+{
+    double a = slew_clamped_root_(i - 1), b = slew_clamped_root_(i);
+    int sa = (i % 2) ? -1 : 1;
+    double x0;
+    if (i == 1) {
+        if (kappa == 0.0) {
+            *root = 0.0; /* rigid mode */
+            return SLEW_OK;
+        }
+        /* kappa = (j + 1/3) beta^4 (1 + O(beta^4)) for a soft spring. */
+        x0 = pow(kappa / (j + 1.0 / 3.0), 0.25);
+        if (!(x0 < b))
+            x0 = b * (1.0 - 0.2 / (1.0 + kappa));
+    } else {
+        /* The asymptotic phase condition, exact up to sech beta. */
+        double m = (double)(i - 1) * SLEW_PI_HI_;
+        double al = 0.0, dal, x = m;
+        for (int it = 0; it < 3; it++) {
+            phase(x, kappa, j, &al, &dal);
+            x = m + al;
+        }
+        x0 = x;
+    }
+    return solve_bracket(a, b, sa, x0, kappa, j, root);
+}
+
+slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
+                                  double *beta, size_t stride)
+{
+    /* beta[i * stride]: lets slew_modes write into its structs in place. */
+    char *base = (char *)beta;
+#define ROOT_(i) (*(double *)(base + (i) * stride))
+    if (num->clamped) {
+        for (size_t i = 0; i < n; i++)
+            ROOT_(i) = slew_clamped_root_(i + 1);
+        return SLEW_OK;
+    }
+    double kappa = num->kappa, j = num->j;
+    size_t nsmall = n < PHASE_FROM - 1 ? n : PHASE_FROM - 1;
+    for (size_t i = 1; i <= nsmall; i++) {
+        double r;
+        slew_status st = spring_root(i, kappa, j, &r);
+        if (st != SLEW_OK)
+            return st;
+        ROOT_(i - 1) = r;
+    }
+    /* Phase roots: start each from the phase extrapolated linearly from
+     * the two previous roots (alpha varies as 1/beta). */
+    double al1 = 0.0, al2 = 0.0;
+    if (n >= PHASE_FROM) {
+        double x = (double)(PHASE_FROM - 1) * SLEW_PI_HI_, d;
+        phase(x + 0.7, kappa, j, &al1, &d);
+        al2 = al1;
+    }
+    for (size_t i = PHASE_FROM; i <= n; i++) {
+        double guess = 2.0 * al1 - al2, al, r;
+        if (!(guess > -1.5707963267948966 && guess < 1.5707963267948966))
+            guess = al1;
+        slew_status st = solve_phase(i, kappa, j, guess, &r, &al);
+        if (st != SLEW_OK)
+            return st;
+        ROOT_(i - 1) = r;
+        al2 = al1;
+        al1 = al;
+    }
+#undef ROOT_
+    return SLEW_OK;
+}
+
+slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta)
+{
+    slew_bc_num_ num;
+    slew_status st = slew_bc_reduce_(bc, &num);
+    if (st != SLEW_OK)
+        return st;
+    if (!beta || n == 0)
+        return SLEW_ERR_ARG;
+    if (n > SLEW_MAX_MODES)
+        return SLEW_ERR_RANGE;
+    return slew_eigen_roots_num_(&num, n, beta, sizeof(double));
+}
+
+slew_status slew_eigen_count(const slew_bc *bc, double b, size_t *count)
+{
+    slew_bc_num_ num;
+    slew_status st = slew_bc_reduce_(bc, &num);
+    if (st != SLEW_OK)
+        return st;
+    if (!count || isnan(b) || b < 0.0 || isinf(b))
+        return SLEW_ERR_ARG;
+    /* Nc(b): clamped-free roots below b. */
+    size_t k;
+    if (b <= clamped_roots[NTABLE - 1]) {
+        k = 0;
+        while (k + 1 < NTABLE && clamped_roots[k + 1] < b)
+            k++;
+    } else {
+        k = (size_t)floor(b / SLEW_PI_HI_ + 0.5);
+        while (k > 0 && !(slew_clamped_root_(k) < b))
+            k--;
+        while (slew_clamped_root_(k + 1) < b)
+            k++;
+    }
+    if (num.clamped || b == 0.0) {
+        *count = k;
+        return SLEW_OK;
+    }
+    if (k == 0 && num.kappa == 0.0) {
+        /* K = -j b^4 - R(b) < 0 on (0, c_1): only the rigid mode, whose
+         * f underflows to 0 for tiny b. */
+        *count = 1;
+        return SLEW_OK;
+    }
+    /* Sign of K = kappa_eff - R from the characteristic function f:
+     * f = -(1 + c C) K, and sign(1 + c C) = (-1)^k between roots. */
+    double g, dg;
+    charfun(b, num.kappa, num.j, &g, &dg);
+    (void)dg;
+    int neg_k; /* K < 0 */
+    if (k % 2 == 0)
+        neg_k = g > 0;
+    else
+        neg_k = g < 0;
+    *count = k + (size_t)neg_k;
+    return SLEW_OK;
+}

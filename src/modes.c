@@ -1,0 +1,224 @@
+/* Mode shapes of the free-tip beam, stable for every mode number, and the
+ * modal quantities from closed forms (physics notes section 3).
+ *
+ * Shapes.  The textbook form A sin + B cos + C sinh + D cosh cancels once
+ * cosh(beta xi) dwarfs the mode.  Here
+ *     phi(xi) = A cos(beta eta) + B sin(beta eta) + F e^(-beta eta)
+ *             + E e^(-beta xi),       eta = 1 - xi,
+ * every term bounded by its coefficient on [0, 1].  The free tip
+ * (phi'' = phi''' = 0 at xi = 1) gives F = A - q E, B = -A + 2 q E with
+ * q = e^(-beta); phi(0) = 0 gives A (c - s + q) + E (1 + 2 q s - q^2) = 0,
+ * c, s = cos, sin beta.  Taking A = 1 + 2 q s - q^2 (>= 0.129 for beta >= 1)
+ * needs no cancelling difference; the hub moment condition holds because
+ * beta is a root.  The tip value is phi(1) = A + F + q E = 2 A.
+ *
+ * For beta < 1 (only the first root of a soft spring) these four functions
+ * are nearly dependent, and the shape is written in the Krylov power series
+ * phi = p1 W1 + p2 W2 + p3 W3, W_k = sum (beta xi)^(4n+k) / (4n+k)! / beta^k,
+ * whose terms are all positive: no cancellation for any small beta.
+ *
+ * Norms.  For phi'''' = beta^4 phi, phi(0) = 0, free tip:
+ *     int phi^2 = phi(1)^2 / 4 + phi'(0) phi''(0) / (4 beta^4),
+ *     int xi phi = phi''(0) / beta^4,
+ * and phi''(0) = kappa_eff phi'(0), kappa_eff = kappa - j beta^4, so the
+ * weighted norm int phi^2 + j phi'(0)^2 is
+ *     phi(1)^2 / 4 + phi'(0)^2 (kappa / (4 beta^4) + 3 j / 4),
+ * a sum of positive terms. */
+#include <math.h>
+
+#include "beam_internal.h"
+
+enum { KIND_EXP = 0, KIND_SERIES = 1, KIND_RIGID = 2 };
+
+/* Terms of the Krylov series: for z = lambda xi^4 <= 1 the 8th term is
+ * below 1/(28)! ~ 3e-30. */
+#define SERIES_TERMS 8
+
+/* beta below which the series form is used. */
+#define SERIES_BELOW 1.0
+
+static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
+{
+    double kappa = num->kappa, j = num->j;
+    for (int k = 0; k < 8; k++)
+        m->coef_[k] = 0.0;
+    m->beta = b;
+    m->omega = b * b;
+    if (b == 0.0) {
+        /* Rigid rotation phi = a xi, int a^2 xi^2 + j a^2 = 1. */
+        double a = 1.0 / sqrt(1.0 / 3.0 + j);
+        m->kind_ = KIND_RIGID;
+        m->coef_[0] = a;
+        m->slope0 = a;
+        m->tip = a;
+        m->inertia = a / 3.0;
+        return;
+    }
+    double lam = b * b * b * b;
+    if (b < SERIES_BELOW && !num->clamped) {
+        double keff = kappa - j * lam;
+        double u0 = slew_krylov_sum_(lam, 0, SERIES_TERMS);
+        double u1 = slew_krylov_sum_(lam, 1, SERIES_TERMS);
+        double u2 = slew_krylov_sum_(lam, 2, SERIES_TERMS);
+        double u3 = slew_krylov_sum_(lam, 3, SERIES_TERMS);
+        /* phi'(0) = 1, phi''(0) = kappa_eff, phi'''(0) from phi''(1) = 0. */
+        double p3 = -(lam * u3 + keff * u0) / u1;
+        double tip = u1 + keff * u2 + p3 * u3;
+        double norm2 = 0.25 * tip * tip + 0.25 * kappa / lam + 0.75 * j;
+        double sc = (tip > 0 ? 1.0 : -1.0) / sqrt(norm2);
+        m->kind_ = KIND_SERIES;
+        m->coef_[0] = sc;
+        m->coef_[1] = keff * sc;
+        m->coef_[2] = p3 * sc;
+        m->coef_[3] = lam;
+        m->slope0 = sc;
+        m->tip = tip * sc;
+        m->inertia = (kappa / lam - j) * sc;
+        return;
+    }
+    double s = sin(b), c = cos(b), q = exp(-b);
+    double A = 1.0 + 2.0 * q * s - q * q;
+    double E = s - c - q;
+    double B = -A + 2.0 * q * E;
+    double F = A - q * E;
+    double p2 = -A * c - B * s + F * q + E; /* phi''(0) / beta^2 */
+    double p1;                              /* phi'(0) / beta */
+    double norm2 = A * A;
+    if (num->clamped) {
+        p1 = 0.0;
+    } else {
+        double keff = kappa - j * lam;
+        /* A stiff hub makes phi'(0) small: take it from the moment
+         * condition phi'(0) = phi''(0) / kappa_eff instead of from the
+         * difference of O(1) terms. */
+        if (fabs(keff) > b)
+            p1 = b * p2 / keff;
+        else
+            p1 = A * s - B * c + F * q - E;
+        norm2 += 0.25 * (kappa * p1) * p1 / (b * b) + 0.75 * j * lam * p1 * p1 / (b * b);
+    }
+    double sc = 1.0 / sqrt(norm2); /* A > 0 here: phi(1) = 2 A > 0 */
+    m->kind_ = KIND_EXP;
+    m->coef_[0] = A * sc;
+    m->coef_[1] = B * sc;
+    m->coef_[2] = F * sc;
+    m->coef_[3] = E * sc;
+    m->slope0 = b * p1 * sc;
+    m->tip = 2.0 * A * sc;
+    m->inertia = p2 * sc / (b * b);
+}
+
+slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes)
+{
+    slew_bc_num_ num;
+    slew_status st = slew_bc_reduce_(bc, &num);
+    if (st != SLEW_OK)
+        return st;
+    if (!modes || n == 0)
+        return SLEW_ERR_ARG;
+    if (n > SLEW_MAX_MODES)
+        return SLEW_ERR_RANGE;
+    st = slew_eigen_roots_num_(&num, n, &modes[0].beta, sizeof(slew_mode));
+    if (st != SLEW_OK)
+        return st;
+    for (size_t i = 0; i < n; i++)
+        mode_from_root(modes[i].beta, &num, &modes[i]);
+    return SLEW_OK;
+}
+
+slew_status slew_mode_from_root(const slew_bc *bc, double beta,
+                                slew_mode *mode)
+{
+    slew_bc_num_ num;
+    slew_status st = slew_bc_reduce_(bc, &num);
+    if (st != SLEW_OK)
+        return st;
+    if (!mode || !(beta >= 0.0) || isinf(beta))
+        return SLEW_ERR_ARG;
+    mode_from_root(beta, &num, mode);
+    return SLEW_OK;
+}
+
+/* W_k(xi) = xi^k sum_n (lam xi^4)^n / (4n+k)!, k = 0..3. */
+static void series_w(double lam, double xi, double w[4])
+{
+    double x2 = xi * xi;
+    double z = lam * x2 * x2;
+    w[0] = slew_krylov_sum_(z, 0, SERIES_TERMS);
+    w[1] = xi * slew_krylov_sum_(z, 1, SERIES_TERMS);
+    w[2] = x2 * slew_krylov_sum_(z, 2, SERIES_TERMS);
+    w[3] = x2 * xi * slew_krylov_sum_(z, 3, SERIES_TERMS);
+}
+
+void slew_mode_eval(const slew_mode *m, double xi, double d[4])
+{
+    const double *k = m->coef_;
+    if (m->kind_ == KIND_RIGID) {
+        d[0] = k[0] * xi;
+        d[1] = k[0];
+        d[2] = 0.0;
+        d[3] = 0.0;
+        return;
+    }
+    if (m->kind_ == KIND_SERIES) {
+        double w[4], lam = k[3];
+        series_w(lam, xi, w);
+        d[0] = k[0] * w[1] + k[1] * w[2] + k[2] * w[3];
+        d[1] = k[0] * w[0] + k[1] * w[1] + k[2] * w[2];
+        d[2] = k[0] * lam * w[3] + k[1] * w[0] + k[2] * w[1];
+        d[3] = k[0] * lam * w[2] + k[1] * lam * w[3] + k[2] * w[0];
+        return;
+    }
+    double b = m->beta;
+    double eta = 1.0 - xi;
+    double ce = cos(b * eta), se = sin(b * eta);
+    double e1 = exp(-b * eta), e0 = exp(-b * xi);
+    double A = k[0], B = k[1], F = k[2], E = k[3];
+    d[0] = A * ce + B * se + F * e1 + E * e0;
+    d[1] = b * (A * se - B * ce + F * e1 - E * e0);
+    d[2] = b * b * (-A * ce - B * se + F * e1 + E * e0);
+    d[3] = b * b * b * (-A * se + B * ce + F * e1 - E * e0);
+}
+
+void slew_mode_eval_many(const slew_mode *m, const double *xi, size_t np,
+                         double *phi)
+{
+    const double *k = m->coef_;
+    if (m->kind_ != KIND_EXP) {
+        for (size_t i = 0; i < np; i++) {
+            double d[4];
+            slew_mode_eval(m, xi[i], d);
+            phi[i] = d[0];
+        }
+        return;
+    }
+    double b = m->beta, A = k[0], B = k[1], F = k[2], E = k[3];
+    for (size_t i = 0; i < np; i++) {
+        double eta = 1.0 - xi[i];
+        double be = b * eta;
+        double v = A * cos(be) + B * sin(be);
+        /* e^-40 * |coef| < 1e-17: below the rounding of v. */
+        if (be < 40.0)
+            v += F * exp(-be);
+        if (b * xi[i] < 40.0)
+            v += E * exp(-b * xi[i]);
+        phi[i] = v;
+    }
+}
+
+slew_status slew_mode_si(const slew_mode *m, double length, double EI,
+                         double rho, slew_mode_dim *out)
+{
+    if (!m || !out || !(length > 0) || !(EI > 0) || !(rho > 0) ||
+        isinf(length) || isinf(EI) || isinf(rho))
+        return SLEW_ERR_ARG;
+    double tau0 = length * length * sqrt(rho / EI);
+    double srl = sqrt(rho * length);
+    out->omega = m->omega / tau0;
+    out->freq = SLEW_HZ(out->omega);
+    out->slope0 = m->slope0 / (length * srl);
+    out->tip = m->tip / srl;
+    out->inertia = sqrt(rho * length * length * length) * m->inertia;
+    out->tau0 = tau0;
+    return SLEW_OK;
+}
