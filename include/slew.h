@@ -146,17 +146,44 @@ typedef struct {
 } slew_mode;
 
 /** The first n modes for bc into modes[0..n-1] (roots, shapes, modal
- *  quantities from closed forms, no quadrature). No allocation. */
+ *  quantities from closed forms, no quadrature), 1 <= n <= SLEW_MAX_MODES.
+ *  With ratio 0 (or PINNED) modes[0] is the rigid mode
+ *  phi = xi / sqrt(1/3 + j) (sqrt(3) xi without hub inertia). For CLAMPED
+ *  slope0 is 0. No allocation. Errors as slew_eigen_roots. */
 slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes);
 
+/** The mode of one eigenvalue beta (>= 0, a root of bc as returned by
+ *  slew_eigen_roots; a non-root gives a shape that misses the hub moment
+ *  condition). */
+slew_status slew_mode_from_root(const slew_bc *bc, double beta,
+                                slew_mode *mode);
+
 /** phi(xi) and its first three derivatives with respect to xi into
- *  d[0..3]. Accurate for every mode number (no cancelling cosh/sinh). */
+ *  d[0..3], for 0 <= xi <= 1. Accurate for every mode number (no
+ *  cancelling cosh/sinh: absolute error ~1e-16 beta^k |phi^(k)|max). */
 void slew_mode_eval(const slew_mode *mode, double xi, double d[4]);
 
-/** phi at np points xi[0..np-1] into phi[0..np-1] (fast path, no
- *  derivatives). */
+/** phi at np points xi[0..np-1] (each in [0, 1]) into phi[0..np-1] (fast
+ *  path, no derivatives, no allocation). */
 void slew_mode_eval_many(const slew_mode *mode, const double *xi, size_t np,
                          double *phi);
+
+/** A mode's quantities in SI units (physics notes section 3, "Dimensional
+ *  values": phi_dim(x) = phi(x/L) / sqrt(rho L), so that the modal
+ *  coordinate q is in sqrt(kg) m). */
+typedef struct {
+    double omega;   /**< natural frequency beta^2 / tau0 [rad/s] */
+    double freq;    /**< omega / (2 pi) [Hz] */
+    double slope0;  /**< Gamma_i = phi_dim'(0) [1/(m sqrt(kg))] */
+    double tip;     /**< phi_dim(L) [1/sqrt(kg)] */
+    double inertia; /**< I_i = sqrt(rho L^3) int xi phi dxi [sqrt(kg) m] */
+    double tau0;    /**< time unit L^2 sqrt(rho / EI) [s] */
+} slew_mode_dim;
+
+/** SI values of mode for a beam of length [m], EI [N m^2] and rho [kg/m]
+ *  (each finite and > 0, else SLEW_ERR_ARG). */
+slew_status slew_mode_si(const slew_mode *mode, double length, double EI,
+                         double rho, slew_mode_dim *out);
 
 /* ------------------------------------------------------------------------ */
 /** @name Physical system and derived quantities (SI)                       */
