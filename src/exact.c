@@ -1,23 +1,694 @@
-/* Placeholder: the exact closed-loop solution lands here (issue 4). */
+/* The exact closed loop of the distributed beam (physics notes §5):
+ * characteristic function F(s) = kappa(s) N - P with beta^4 = -s^2,
+ * its roots (certified by the argument principle), and exact frequency
+ * responses.
+ *
+ * Scaling. With beta = x + i y on the principal branch of sqrt(-i s)
+ * (x >= |y|), cos(beta) cosh(beta) grows like e^{x + |y|} / 4. We divide
+ * F by Phi = e^{(1 - i sg) beta} / 4 (sg = sign of y), which leaves only
+ * e^{-2 beta} and e^{2 i sg beta}, both of modulus <= 1: nothing overflows
+ * for any s. Phi is analytic and nonzero, so zeros are unchanged, and its
+ * phase Im log Phi = y - sg x is known in closed form, which the argument
+ * principle adds back. For |beta| < 1.2 the closed forms cancel (P ~
+ * beta^4 is a difference of O(1) terms), so power series in z = beta^4
+ * are used there, unscaled. */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "slew.h"
+
+#define SERIES_BETA 1.2
+#define NSERIES 12
+
+typedef struct {
+    double kappa, j, b;
+} nd;
+
+/* Coefficients in z = beta^4 of N, P, T = (sin + sinh)/beta and T - N. */
+typedef struct {
+    double n[NSERIES], p[NSERIES], t[NSERIES], tn[NSERIES];
+} series_tab;
+
+static void series_init(series_tab *c)
+{
+    /* fact(m) built incrementally; 4k+3 <= 47 stays far below overflow */
+    double f[4 * NSERIES + 4];
+    f[0] = 1.0;
+    for (int m = 1; m < 4 * NSERIES + 4; m++)
+        f[m] = f[m - 1] * m;
+    for (int k = 0; k < NSERIES; k++) {
+        double m4 = pow(-4.0, k);
+        c->n[k] = (k == 0 ? 2.0 : m4 / f[4 * k]);
+        /* P = sum_k (-1)^k 4^{k+1} z^{k+1} / (4k+3)!: coefficient of z^k */
+        c->p[k] = k == 0 ? 0.0 : -pow(-4.0, k) / f[4 * k - 1];
+        c->t[k] = 2.0 / f[4 * k + 1];
+        c->tn[k] = c->t[k] - c->n[k];
+    }
+    c->tn[0] = 0.0; /* T(0) = N(0) = 2: exact cancellation */
+}
+
+/* Built once per call (cheap, 12 terms): no static state. */
+static double complex horner(const double *c, double complex z)
+{
+    double complex r = c[NSERIES - 1];
+    for (int k = NSERIES - 2; k >= 0; k--)
+        r = r * z + c[k];
+    return r;
+}
+
+static double complex dhorner(const double *c, double complex z)
+{
+    double complex r = (NSERIES - 1) * c[NSERIES - 1];
+    for (int k = NSERIES - 2; k >= 1; k--)
+        r = r * z + k * c[k];
+    return r;
+}
+
+static double complex kappa_s(const nd *p, double complex s)
+{
+    return p->kappa + s * (p->b + p->j * s);
+}
+
+/* G(beta) = F(s(beta)) / Phi with s = i beta^2, and dG/dbeta. *logphi =
+ * log Phi (0 for the series). */
+static double complex charfn_beta(const nd *p, const series_tab *ct,
+                                  double complex beta, double complex *dG,
+                                  double complex *logphi)
+{
+    double complex s = I * beta * beta;
+    double complex ks = kappa_s(p, s);
+    double complex dks = (p->b + 2.0 * p->j * s) * 2.0 * I * beta;
+    if (cabs(beta) < SERIES_BETA) {
+        double complex z = -s * s;
+        double complex N = horner(ct->n, z), P = horner(ct->p, z);
+        double complex dz = 4.0 * beta * beta * beta;
+        if (dG)
+            *dG = dks * N + ks * dhorner(ct->n, z) * dz -
+                  dhorner(ct->p, z) * dz;
+        if (logphi)
+            *logphi = 0;
+        return ks * N - P;
+    }
+    double sg = cimag(beta) >= 0 ? 1.0 : -1.0;
+    double complex ex = cexp(-beta), eix = cexp(I * sg * beta);
+    double complex E1 = ex * ex, E2 = eix * eix, e12 = ex * eix;
+    double complex A = 4.0 * e12 + (1.0 + E2) * (1.0 + E1);
+    double complex B = I * sg * (1.0 - E2) * (1.0 + E1) - (1.0 + E2) * (1.0 - E1);
+    if (dG) {
+        double complex dA = 4.0 * (-1.0 + I * sg) * e12 +
+                            2.0 * I * sg * E2 * (1.0 + E1) -
+                            2.0 * E1 * (1.0 + E2);
+        double complex dB = 2.0 * E2 * (1.0 + E1) -
+                            2.0 * I * sg * E1 * (1.0 - E2) -
+                            2.0 * I * sg * E2 * (1.0 - E1) -
+                            2.0 * E1 * (1.0 + E2);
+        *dG = dks * A + ks * dA - B - beta * dB;
+    }
+    if (logphi)
+        *logphi = (1.0 - I * sg) * beta - log(4.0);
+    return ks * A - beta * B;
+}
+
+static double complex beta_of(double complex s)
+{
+    return csqrt(-I * s);
+}
+
+double complex slew_exact_charfn_nd(const slew_exact_nd *p, double complex s,
+                                    double complex *log_scale)
+{
+    series_tab ct;
+    series_init(&ct);
+    nd q = {p->ratio, p->hub_inertia, p->damping};
+    double complex lp;
+    double complex g = charfn_beta(&q, &ct, beta_of(s), NULL, &lp);
+    if (log_scale)
+        *log_scale = lp;
+    return g;
+}
+
+/* ---------------------------------------------------------------------- */
+/* Roots                                                                   */
+
+/* Newton in beta from beta0; the root as s = i beta^2 into *s. Returns 1 on
+ * convergence. The iteration stays in x > 0 (principal sector). */
+static int newton(const nd *p, const series_tab *ct, double complex beta,
+                  double complex *s)
+{
+    for (int it = 0; it < 60; it++) {
+        double complex dG;
+        double complex G = charfn_beta(p, ct, beta, &dG, NULL);
+        if (G == 0) {
+            *s = I * beta * beta;
+            return 1;
+        }
+        if (!(cabs(dG) > 0) || !isfinite(creal(dG)) || !isfinite(cimag(dG)))
+            return 0;
+        double complex d = G / dG;
+        /* damp wild steps: a step larger than the distance to the origin
+         * jumps between root families */
+        double lim = 0.5 * cabs(beta) + 0.5;
+        if (cabs(d) > lim)
+            d *= lim / cabs(d);
+        beta -= d;
+        if (creal(beta) <= 0 || cimag(beta) < -0.5 * creal(beta))
+            return 0;
+        if (cabs(d) <= 4.0 * DBL_EPSILON * cabs(beta)) {
+            /* one more step: the quadratic convergence makes it final */
+            G = charfn_beta(p, ct, beta, &dG, NULL);
+            if (cabs(dG) > 0)
+                beta -= G / dG;
+            *s = I * beta * beta;
+            return isfinite(creal(*s)) && isfinite(cimag(*s));
+        }
+    }
+    return 0;
+}
+
+/* F on the negative real axis, s = -sigma, scaled by a positive factor
+ * (Phi is real and positive there): the sign is F's. */
+static double f_real(const nd *p, const series_tab *ct, double sigma)
+{
+    double complex beta = sqrt(sigma) * (M_SQRT1_2 + I * M_SQRT1_2);
+    return creal(charfn_beta(p, ct, beta, NULL, NULL));
+}
+
+/* Root of f_real in (a, c) with opposite signs fa, fc: bisection with
+ * secant (Illinois) steps, to full precision. */
+static double real_root(const nd *p, const series_tab *ct, double a,
+                        double fa, double c, double fc)
+{
+    int side = 0;
+    for (int it = 0; it < 200; it++) {
+        double m = (a * fc - c * fa) / (fc - fa);
+        if (!(m > a && m < c))
+            m = 0.5 * (a + c);
+        if (c - a <= 2.0 * DBL_EPSILON * c)
+            return m;
+        double fm = f_real(p, ct, m);
+        if (fm == 0)
+            return m;
+        if ((fm > 0) == (fa > 0)) {
+            a = m;
+            fa = fm;
+            if (side == -1)
+                fc *= 0.5;
+            side = -1;
+        } else {
+            c = m;
+            fc = fm;
+            if (side == 1)
+                fa *= 0.5;
+            side = 1;
+        }
+    }
+    return 0.5 * (a + c);
+}
+
+typedef struct {
+    double complex *r;
+    size_t n, cap;
+    int overflow;
+} rootset;
+
+/* Adds a root unless already there. Complex roots are kept with Im > 0;
+ * real ones only come from the real-axis search. */
+static void add_root(rootset *rs, double complex s)
+{
+    if (cimag(s) < 0)
+        s = conj(s);
+    for (size_t i = 0; i < rs->n; i++)
+        if (cabs(rs->r[i] - s) <= 1e-9 * (cabs(s) + 1e-300))
+            return;
+    if (rs->n == rs->cap) {
+        rs->overflow = 1;
+        return;
+    }
+    rs->r[rs->n++] = s;
+}
+
+static int is_real(double complex s)
+{
+    return cimag(s) == 0;
+}
+
+/* Newton from beta0, keeping genuinely complex roots in the closed left
+ * half plane (real ones are found on the axis). */
+static void try_complex(const nd *p, const series_tab *ct, rootset *rs,
+                        double complex beta0)
+{
+    double complex s;
+    if (!newton(p, ct, beta0, &s))
+        return;
+    if (creal(s) > 1e-9 * cabs(s))
+        return; /* the system is passive: only numerical noise lands here */
+    if (fabs(cimag(s)) <= 1e-9 * cabs(s))
+        return;
+    if (creal(s) > 0)
+        s = I * cimag(s); /* undamped: exactly on the axis */
+    add_root(rs, s);
+}
+
+/* Initial guesses for the complex roots of mode family m: the large-beta
+ * form tan(beta) = 1 + kappa(s) / beta, iterated as a fixed point. */
+static double complex asym_guess(const nd *p, int m)
+{
+    double complex beta = m * M_PI + M_PI / 4 + 0.01 * I;
+    for (int it = 0; it < 12; it++) {
+        double complex s = I * beta * beta;
+        double complex g = kappa_s(p, s) / beta;
+        double complex nb = m * M_PI + catan(1.0 + g);
+        if (!isfinite(creal(nb)) || !isfinite(cimag(nb)))
+            break;
+        beta = nb;
+    }
+    if (creal(beta) <= 0)
+        beta = m * M_PI + M_PI / 4;
+    return beta;
+}
+
+/* Real roots on [-smax, 0): sign changes of F on a log grid (F does not
+ * oscillate there: N and P are sums of squares along that ray). */
+static void real_scan(const nd *p, const series_tab *ct, rootset *rs,
+                      double smax)
+{
+    double lo = 1e-9;
+    if (p->kappa > 0)
+        lo = fmin(lo, 1e-3 * p->kappa / (p->b + 1.0));
+    if (smax <= lo)
+        return;
+    size_t np = (size_t)(16.0 * log10(smax / lo)) + 8;
+    double a = lo, fa = f_real(p, ct, a);
+    for (size_t i = 1; i <= np; i++) {
+        double c = lo * pow(smax / lo, (double)i / (double)np);
+        double fc = f_real(p, ct, c);
+        if (fa == 0) {
+            add_root(rs, -a);
+        } else if ((fa > 0) != (fc > 0) && fc != 0) {
+            add_root(rs, -real_root(p, ct, a, fa, c, fc));
+        }
+        a = c;
+        fa = fc;
+    }
+}
+
+/* Argument principle: zeros of F in |s| < R (with multiplicity). By the
+ * conjugate symmetry F(conj s) = conj F(s), the upper semicircle carries
+ * half the winding. Returns -1 if the contour passes (numerically) through
+ * a root. */
+static long count_zeros(const nd *p, const series_tab *ct, double R,
+                        size_t *samples)
+{
+    double total = 0;
+    size_t ns = 0;
+    /* two pieces: theta in [0, pi/2] (Im beta <= 0), [pi/2, pi] (>= 0),
+     * each in one representation so that the scale phase is continuous */
+    for (int piece = 0; piece < 2; piece++) {
+        double t0 = piece ? M_PI / 2 : 0, t1 = piece ? M_PI : M_PI / 2;
+        /* at most a quarter of the root spacing in beta (pi) per step */
+        double hmax = fmin((t1 - t0) / 16.0, 0.5 / sqrt(R));
+        double h = hmax, hmin = 1e-13;
+        double th = t0;
+        double complex beta = csqrt(R) * cexp(I * 0.5 * (th - M_PI / 2));
+        /* force the piece's representation at the shared endpoint */
+        double ysg = piece ? 1e-300 : -1e-300;
+        beta = creal(beta) + I * (cimag(beta) == 0 ? ysg : cimag(beta));
+        double complex lp;
+        double complex G = charfn_beta(p, ct, beta, NULL, &lp);
+        ns++;
+        double arg_a = carg(G), ph_a = cimag(lp);
+        while (th < t1) {
+            double tb = th + h;
+            if (tb > t1)
+                tb = t1;
+            double complex bb = csqrt(R) * cexp(I * 0.5 * (tb - M_PI / 2));
+            if (cimag(bb) == 0)
+                bb = creal(bb) + I * ysg;
+            double complex lpb;
+            double complex Gb = charfn_beta(p, ct, bb, NULL, &lpb);
+            ns++;
+            if (ns > 4000000)
+                return -1;
+            double d = carg(Gb) - arg_a;
+            d -= 2 * M_PI * floor((d + M_PI) / (2 * M_PI));
+            double rel = cabs(Gb - G) / fmax(cabs(Gb), cabs(G));
+            if ((fabs(d) > M_PI / 6 || rel > 0.5) && (tb - th) > hmin) {
+                h = 0.5 * (tb - th);
+                continue;
+            }
+            if (!(cabs(Gb) > 0))
+                return -1;
+            if ((tb - th) <= hmin && fabs(d) > M_PI / 2)
+                return -1;
+            total += d + (cimag(lpb) - ph_a);
+            th = tb;
+            G = Gb;
+            arg_a = carg(Gb);
+            ph_a = cimag(lpb);
+            h = fmin(2 * h, hmax);
+        }
+    }
+    if (samples)
+        *samples = ns;
+    double z = total / M_PI;
+    long zi = lround(z);
+    if (fabs(z - (double)zi) > 0.1 || zi < 0)
+        return -1;
+    return zi;
+}
+
+static int cmp_abs(const void *a, const void *b)
+{
+    double x = cabs(*(const double complex *)a);
+    double y = cabs(*(const double complex *)b);
+    return (x > y) - (x < y);
+}
+
+/* Multiplicity a root entry stands for in the count. */
+static long mult(const nd *p, double complex s)
+{
+    if (s == 0)
+        return p->b == 0 ? 2 : 1;
+    return is_real(s) ? 1 : 2;
+}
+
+/* Finds candidate roots up to |s| ~ smax into rs. */
+static void search(const nd *p, const series_tab *ct, rootset *rs,
+                   double smax, int thorough)
+{
+    if (p->kappa == 0)
+        add_root(rs, 0.0);
+    /* low-frequency quadratic F ~ 2 kappa + 2 b s + (2 j + kappa/6 + 2/3)
+     * s^2: the rigid/servo pair, often outside the asymptotic form */
+    double a2 = 2 * p->j + p->kappa / 6 + 2.0 / 3, a1 = 2 * p->b,
+           a0 = 2 * p->kappa;
+    double complex disc = csqrt((double complex)(a1 * a1 - 4 * a2 * a0));
+    double complex q1 = (-a1 + disc) / (2 * a2), q2 = (-a1 - disc) / (2 * a2);
+    double complex qs[2] = {q1, q2};
+    for (int i = 0; i < 2; i++)
+        if (qs[i] != 0)
+            try_complex(p, ct, rs, beta_of(creal(qs[i]) + I * fabs(cimag(qs[i])) +
+                                           I * 1e-3 * cabs(qs[i])));
+    int mmax = (int)(sqrt(smax) / M_PI) + 3;
+    for (int m = 0; m <= mmax && !rs->overflow; m++)
+        try_complex(p, ct, rs, asym_guess(p, m));
+    real_scan(p, ct, rs, smax * 1.05 + 10);
+    if (!thorough)
+        return;
+    /* Fallback: Newton from a polar grid over the beta sector 0..pi/4,
+     * and continuation from the undamped roots. */
+    double rmax = sqrt(smax) + 2;
+    for (double r = 0.25; r <= rmax && !rs->overflow; r += M_PI / 16)
+        for (int k = 0; k <= 8; k++) {
+            double ph = (k + 0.5) * (M_PI / 4) / 9;
+            try_complex(p, ct, rs, r * cexp(I * ph));
+        }
+    nd q = *p;
+    for (int m = 0; m <= mmax; m++) {
+        double complex beta = asym_guess(&(nd){p->kappa, p->j, 0}, m);
+        double complex s = 0;
+        int ok = 1;
+        for (int st = 0; st <= 24 && ok; st++) {
+            q.b = p->b * st / 24.0;
+            ok = newton(&q, ct, beta, &s);
+            if (ok)
+                beta = beta_of(s);
+        }
+        if (ok)
+            try_complex(p, ct, rs, beta);
+    }
+}
+
+slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
+                                double bound, double complex *out, size_t cap,
+                                size_t *found, slew_exact_count *count)
+{
+    if (!par || !out || !found)
+        return SLEW_ERR_ARG;
+    *found = 0;
+    nd p = {par->ratio, par->hub_inertia, par->damping};
+    if (!(p.kappa >= 0 && isfinite(p.kappa)) || !(p.j >= 0 && isfinite(p.j)) ||
+        !(p.b >= 0 && isfinite(p.b)))
+        return SLEW_ERR_ARG;
+    if (n == 0 && !(bound > 0 && isfinite(bound)))
+        return SLEW_ERR_ARG;
+    if (n > 100000 || (n > 0 && cap < n) || cap == 0)
+        return n > 100000 ? SLEW_ERR_RANGE : SLEW_ERR_ARG;
+    /* beta^2 must stay well inside double range with room for the
+     * fourth power of kappa(s) */
+    if (n == 0 && bound > 1e30)
+        return SLEW_ERR_RANGE;
+    series_tab ct;
+    series_init(&ct);
+
+    /* Work space: candidates are kept in a local buffer sized by the
+     * modes expected; no heap in the common case. */
+    double smax;
+    if (n > 0) {
+        double bn = (n + 1.5) * M_PI;
+        smax = bn * bn;
+    } else {
+        smax = bound;
+    }
+    size_t want = (size_t)(sqrt(smax) / M_PI) + 40 + (n > 0 ? n : 0);
+    double complex stackbuf[512];
+    double complex *buf = stackbuf;
+    if (want > 512) {
+        buf = malloc(want * sizeof *buf);
+        if (!buf)
+            return SLEW_ERR_NOMEM;
+    }
+    slew_status st = SLEW_ERR_COUNT;
+    for (int thorough = 0; thorough < 2; thorough++) {
+        rootset rs = {buf, 0, want, 0};
+        search(&p, &ct, &rs, smax, thorough);
+        qsort(rs.r, rs.n, sizeof *rs.r, cmp_abs);
+        double R;
+        size_t take;
+        if (n > 0) {
+            if (rs.n < n + 1)
+                continue;
+            double a = cabs(rs.r[n - 1]), c = cabs(rs.r[n]);
+            if (!(c > a * (1 + 1e-9)))
+                continue;
+            R = 0.5 * (a + c);
+            take = n;
+        } else {
+            R = bound;
+            take = 0;
+            while (take < rs.n && cabs(rs.r[take]) < R)
+                take++;
+            if (take == rs.n && rs.n == rs.cap)
+                continue;
+        }
+        long expect = 0;
+        for (size_t i = 0; i < take; i++)
+            expect += mult(&p, rs.r[i]);
+        size_t ns = 0;
+        long z = count_zeros(&p, &ct, R, &ns);
+        if (count) {
+            count->radius = R;
+            count->zeros = z < 0 ? 0 : (size_t)z;
+            count->entries = take;
+            count->samples = ns;
+        }
+        if (z < 0 && n > 0) {
+            /* contour too close to a root: move it */
+            R = cabs(rs.r[n - 1]) + 0.37 * (cabs(rs.r[n]) - cabs(rs.r[n - 1]));
+            z = count_zeros(&p, &ct, R, &ns);
+        }
+        if (z < 0) {
+            st = SLEW_ERR_ILLCOND;
+            continue;
+        }
+        if (z != expect) {
+            st = SLEW_ERR_COUNT;
+            continue;
+        }
+        if (n == 0 && take > cap) {
+            st = SLEW_ERR_RANGE;
+            break;
+        }
+        memcpy(out, rs.r, take * sizeof *out);
+        *found = take;
+        st = SLEW_OK;
+        break;
+    }
+    if (buf != stackbuf)
+        free(buf);
+    return st;
+}
+
+slew_status slew_exact_params(const slew_system *sys, slew_exact_nd *p)
+{
+    slew_derived d;
+    if (!p)
+        return SLEW_ERR_ARG;
+    slew_status st = slew_system_derive(sys, &d);
+    if (st != SLEW_OK)
+        return st;
+    p->ratio = d.ratio;
+    p->hub_inertia = d.hub_inertia_nd;
+    p->damping = d.damping_nd;
+    return SLEW_OK;
+}
+
+static void to_pole(double complex s, double tau0, slew_pole *pl)
+{
+    pl->re = creal(s) / tau0;
+    pl->im = fabs(cimag(s)) / tau0;
+    pl->wn = cabs(s) / tau0;
+    pl->zeta = pl->wn > 0 ? -pl->re / pl->wn : 1.0;
+}
+
+static slew_status poles_common(const slew_system *sys, size_t n,
+                                double wmax, slew_pole *poles, size_t cap,
+                                size_t *nout, size_t *counted)
+{
+    slew_derived d;
+    slew_status st = slew_system_derive(sys, &d);
+    if (st != SLEW_OK)
+        return st;
+    slew_exact_nd p = {d.ratio, d.hub_inertia_nd, d.damping_nd};
+    double complex local[256];
+    size_t room = n > 0 ? n : cap;
+    double complex *s = room <= 256 ? local : malloc(room * sizeof *s);
+    if (!s)
+        return SLEW_ERR_NOMEM;
+    size_t found = 0;
+    slew_exact_count c = {0};
+    st = slew_exact_roots_nd(&p, n, wmax * d.tau0, s, room, &found, &c);
+    if (st == SLEW_OK) {
+        for (size_t i = 0; i < found; i++)
+            to_pole(s[i], d.tau0, &poles[i]);
+        if (nout)
+            *nout = found;
+        if (counted)
+            *counted = c.entries;
+    }
+    if (s != local)
+        free(s);
+    return st;
+}
 
 slew_status slew_exact_poles(const slew_system *sys, size_t n,
                              slew_pole *poles, size_t *counted)
 {
-    (void)sys;
-    (void)n;
-    (void)poles;
-    (void)counted;
-    return SLEW_ERR_UNSUPPORTED;
+    if (!poles || n == 0)
+        return SLEW_ERR_ARG;
+    return poles_common(sys, n, 0, poles, n, NULL, counted);
+}
+
+slew_status slew_exact_poles_below(const slew_system *sys, double wmax,
+                                   slew_pole *poles, size_t cap, size_t *n,
+                                   size_t *counted)
+{
+    if (!poles || !n || cap == 0 || !(wmax > 0) || !isfinite(wmax))
+        return SLEW_ERR_ARG;
+    return poles_common(sys, 0, wmax, poles, cap, n, counted);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Frequency responses                                                     */
+
+static void response(const nd *p, const series_tab *ct, double w,
+                     double complex h[4])
+{
+    int neg = w < 0;
+    w = fabs(w);
+    if (p->kappa == 0) {
+        h[0] = h[1] = h[2] = 0;
+        h[3] = 1;
+        return;
+    }
+    double beta = sqrt(w);
+    double complex ks = p->kappa - p->j * w * w + I * p->b * w; /* w <= 1 */
+    double Nn, Pp, Tt, TN;
+    if (beta < SERIES_BETA) {
+        double z = w * w;
+        Nn = creal(horner(ct->n, z));
+        Pp = creal(horner(ct->p, z));
+        Tt = creal(horner(ct->t, z));
+        TN = creal(horner(ct->tn, z));
+    } else {
+        /* divided by cosh(beta) */
+        double th = tanh(beta), sh = beta < 700 ? 1.0 / cosh(beta) : 0.0;
+        double c = cos(beta), s = sin(beta);
+        Nn = sh + c;
+        Pp = beta * (s - c * th);
+        Tt = (s * sh + th) / beta;
+        TN = Tt - Nn;
+    }
+    /* Above w = 1 everything is divided by w^2, so that kappa(i w) ~ -j w^2
+     * cannot overflow however large w is. */
+    double sc = 1.0;
+    double complex kss = ks;
+    if (w > 1 && p->j > 0) {
+        sc = (1.0 / w) * (1.0 / w);
+        kss = p->kappa * sc - p->j + I * p->b / w;
+    } else if (w > 1 && p->b > 0) {
+        sc = 1.0 / w;
+        kss = p->kappa * sc + I * p->b;
+    } else if (w > 1) {
+        sc = 1.0 / beta; /* P ~ beta dominates */
+        kss = p->kappa * sc;
+    }
+    double ksc = p->kappa * sc;
+    double complex F = kss * Nn - Pp * sc;
+    h[0] = ksc * Nn / F;
+    h[1] = ksc * Tt / F;
+    h[2] = ksc * TN / F;
+    h[3] = ((kss - ksc) * Nn - Pp * sc) / F;
+    if (neg)
+        for (int i = 0; i < 4; i++)
+            h[i] = conj(h[i]);
+}
+
+void slew_exact_response_nd(const slew_exact_nd *par, double w,
+                            double complex h[4])
+{
+    series_tab ct;
+    series_init(&ct);
+    nd p = {par->ratio, par->hub_inertia, par->damping};
+    response(&p, &ct, w, h);
 }
 
 slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
                                 const double *w, size_t n, double complex *H)
 {
-    (void)sys;
-    (void)out;
-    (void)w;
-    (void)n;
-    (void)H;
-    return SLEW_ERR_UNSUPPORTED;
+    slew_derived d;
+    if (!w || !H || (int)out < 0 || out >= SLEW_OUT_COUNT)
+        return SLEW_ERR_ARG;
+    slew_status st = slew_system_derive(sys, &d);
+    if (st != SLEW_OK)
+        return st;
+    series_tab ct;
+    series_init(&ct);
+    nd p = {d.ratio, d.hub_inertia_nd, d.damping_nd};
+    double ng = sys->gear_ratio;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(w[i]))
+            return SLEW_ERR_ARG;
+        double complex h[4];
+        response(&p, &ct, w[i] * d.tau0, h);
+        if (!isfinite(creal(h[0])) || !isfinite(cimag(h[0])) ||
+            !isfinite(creal(h[3])) || !isfinite(cimag(h[3])))
+            return SLEW_ERR_RANGE; /* exactly on an undamped pole */
+        double complex rate = I * w[i] * h[0];
+        double complex ea = sys->Kp * h[3] - sys->Kv * rate;
+        double complex ia = (ea - sys->Kb * ng * rate) / sys->Ra;
+        switch (out) {
+        case SLEW_OUT_HUB_ANGLE: H[i] = h[0]; break;
+        case SLEW_OUT_TIP_ANGLE: H[i] = h[1]; break;
+        case SLEW_OUT_TIP_DEFLECTION: H[i] = sys->length * h[2]; break;
+        case SLEW_OUT_VOLTAGE: H[i] = ea; break;
+        case SLEW_OUT_CURRENT: H[i] = ia; break;
+        case SLEW_OUT_TORQUE: H[i] = ng * sys->Kt * ia; break;
+        default: return SLEW_ERR_ARG;
+        }
+    }
+    return SLEW_OK;
 }
