@@ -604,9 +604,10 @@ typedef enum {
 typedef struct {
     int modal;            /**< 1 when stepping in modal coordinates */
     double rcond_modal;   /**< reciprocal 1-norm condition number of the
-                               eigenvector matrix (0 if not computed or
-                               defective) */
-    int expm_digits;      /**< MB05OD's accurate digits of exp(A dt) */
+                               row-equilibrated eigenvector matrix (0 if
+                               not computed or defective) */
+    int expm_digits;      /**< MB05OD's (pessimistic) lower bound on the
+                               accurate digits of exp(A dt) */
     double hold_error;    /**< bound on |u - held u| (input units) */
     double w_max;         /**< largest |eigenvalue| of A [rad/s] */
     double w_min;         /**< smallest nonzero |eigenvalue| of A [rad/s] */
