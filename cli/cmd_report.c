@@ -208,6 +208,19 @@ static void arg(arglist *a, const char *fmt, ...)
     a->argv[a->argc] = NULL;
 }
 
+/* A number as an argument: the shortest text that reads back as the same
+ * double, so the commands in the report stay readable. */
+static void arg_num(arglist *a, double x)
+{
+    char buf[40];
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, sizeof buf, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x)
+            break;
+    }
+    arg(a, "%s", buf);
+}
+
 /* The command name, then SYSTEM when the command takes one. */
 static void arg_cmd(arglist *a, const report *r, const char *cmd, int system)
 {
@@ -653,11 +666,11 @@ static void gather_eigen(report *r)
                                          : "spring");
         if (e == EIG_SPRING || e == EIG_SPRING_J) {
             arg(&a, "--ratio");
-            arg(&a, "%.17g", kappa);
+            arg_num(&a, kappa);
         }
         if (e == EIG_SPRING_J) {
             arg(&a, "--hub-inertia");
-            arg(&a, "%.17g", j);
+            arg_num(&a, j);
         }
         arg(&a, "--modes");
         arg(&a, "%zu", eig_count(r));
@@ -686,10 +699,10 @@ static void gather_eigen(report *r)
     arg(&a, "--bc");
     arg(&a, "spring");
     arg(&a, "--ratio");
-    arg(&a, "%.17g", kappa);
+    arg_num(&a, kappa);
     if (j > 0) {
         arg(&a, "--hub-inertia");
-        arg(&a, "%.17g", j);
+        arg_num(&a, j);
     }
     arg(&a, "--modes");
     arg(&a, "%zu", r->modes < 4 ? r->modes : (size_t)4);
@@ -932,13 +945,13 @@ static void gather_step(report *r)
     arg(&a, "--profile");
     arg(&a, "cycloidal");
     arg(&a, "--angle");
-    arg(&a, "%.17g", r->angle);
+    arg_num(&a, r->angle);
     arg(&a, "--duration");
-    arg(&a, "%.17g", T);
+    arg_num(&a, T);
     arg(&a, "--time");
-    arg(&a, "%.17g", r->step_tend);
+    arg_num(&a, r->step_tend);
     arg(&a, "--dt");
-    arg(&a, "%.17g", r->step_dt);
+    arg_num(&a, r->step_dt);
     arg(&a, "--format");
     arg(&a, "json");
     arg(&a, "-o");
@@ -1147,6 +1160,8 @@ static int maneuver_figure(report *r)
                                            "tip deflection [mm]",
                                            "voltage [V]"};
         fprintf(gp, "set ylabel '%s'\n", ylab[panel]);
+        if (panel == 1)
+            fputs("unset key\n", gp);
         if (panel == 2)
             fputs("set xlabel 'time [s]'\nset format x '%g'\n", gp);
         else
