@@ -1,8 +1,146 @@
-/* Placeholder until the subcommand lands. */
+/* slew info [SYSTEM]: the system and its derived quantities. */
+#include <stdio.h>
+#include <string.h>
+
 #include "cli.h"
+
+static const char *help =
+    "usage: slew info [SYSTEM] [--format table|csv|json] [-o FILE]\n"
+    "\n"
+    "Derived quantities of a system (SI): servo stiffness k = N_g Kt Kp/Ra,\n"
+    "hub damper b_v = (cv + Kb Kt/Ra) N_g^2 + N_g Kt Kv/Ra, hub inertia\n"
+    "J = Im N_g^2 + hub inertia, rigid-beam inertia I_b = rho L^3/3, time\n"
+    "unit tau0 = L^2 sqrt(rho/EI), compliance ratio kL/EI, j = J/(rho L^3),\n"
+    "b = b_v L/(EI tau0), and the paper's case (1: kL/EI > 10, 2: 1..10,\n"
+    "3: < 1). SYSTEM is an INI file; without it the embedded default.\n"
+    "\n" CLI_FORMAT_HELP
+    "  -o, --output FILE         write to FILE instead of standard output\n"
+    "  -h, --help                this text\n";
+
+typedef struct {
+    const char *key, *unit, *what;
+    double value;
+} row;
 
 int cmd_info(int argc, char **argv)
 {
-    (void)argc;
-    return cli_error("%s: not implemented yet", argv[0]);
+    static const struct option longopts[] = {
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL;
+    cli_format fmt = CLI_FMT_TABLE;
+    int c;
+    while ((c = cli_getopt(argc, argv, "f:o:h", longopts)) != -1) {
+        switch (c) {
+        case 'f':
+            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
+                                             CLI_FMT_JSON,
+                                 &fmt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    for (; optind < argc; optind++) {
+        if (path)
+            return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
+                             argv[0], path, argv[optind]);
+        path = argv[optind];
+    }
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
+    slew_derived d;
+    slew_status st = slew_system_derive(&sys, &d);
+    if (st != SLEW_OK)
+        return cli_fail(st, "%s: cannot derive the system's quantities",
+                        argv[0]);
+
+    const row rows[] = {
+        {"k", "N m/rad", "servo stiffness", d.k},
+        {"b_v", "N m s/rad", "hub damper", d.b_v},
+        {"J", "kg m^2", "hub inertia (motor + added)", d.J},
+        {"I_b", "kg m^2", "rigid-beam inertia", d.I_b},
+        {"ratio", "-", "compliance ratio kL/EI", d.ratio},
+        {"hub_inertia_nd", "-", "j = J/(rho L^3)", d.hub_inertia_nd},
+        {"damping_nd", "-", "b = b_v L/(EI tau0)", d.damping_nd},
+        {"tau0", "s", "time unit L^2 sqrt(rho/EI)", d.tau0},
+    };
+    const size_t nrows = sizeof rows / sizeof rows[0];
+    const row inputs[] = {
+        {"length", "m", "beam length", sys.length},
+        {"EI", "N m^2", "flexural rigidity", sys.EI},
+        {"rho", "kg/m", "mass per length", sys.rho},
+        {"Kt", "N m/A", "torque constant", sys.Kt},
+        {"Kb", "V s/rad", "back-emf constant", sys.Kb},
+        {"Ra", "ohm", "armature resistance", sys.Ra},
+        {"Im", "kg m^2", "rotor inertia", sys.Im},
+        {"cv", "N m s/rad", "bearing friction", sys.cv},
+        {"gear_ratio", "-", "gear ratio N_g", sys.gear_ratio},
+        {"hub_inertia", "kg m^2", "added hub inertia", sys.hub_inertia},
+        {"Kp", "V/rad", "position gain", sys.Kp},
+        {"Kv", "V s/rad", "velocity gain", sys.Kv},
+    };
+    const size_t ninputs = sizeof inputs / sizeof inputs[0];
+
+    if (fmt == CLI_FMT_JSON) {
+        json_t *root = json_object(), *js = json_object();
+        int bad = !root || !js;
+        for (size_t i = 0; i < nrows && !bad; i++)
+            bad = json_object_set_new(root, rows[i].key,
+                                      cli_json_real(rows[i].value)) != 0;
+        bad = bad || json_object_set_new(root, "case",
+                                         json_integer(d.paper_case)) != 0;
+        for (size_t i = 0; i < ninputs && !bad; i++)
+            bad = json_object_set_new(js, inputs[i].key,
+                                      cli_json_real(inputs[i].value)) != 0;
+        bad = bad || json_object_set(root, "system", js) != 0;
+        int rc = bad ? (cli_error("%s: cannot build the JSON output", argv[0]),
+                        -1)
+                     : cli_json_write(root, out);
+        json_decref(js);
+        json_decref(root);
+        return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+    }
+
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    if (fmt == CLI_FMT_CSV) {
+        fputs("quantity,value,unit\n", f.fp);
+        for (size_t i = 0; i < ninputs; i++)
+            fprintf(f.fp, "%s,%.17g,%s\n", inputs[i].key, inputs[i].value,
+                    inputs[i].unit);
+        for (size_t i = 0; i < nrows; i++)
+            fprintf(f.fp, "%s,%.17g,%s\n", rows[i].key, rows[i].value,
+                    rows[i].unit);
+        fprintf(f.fp, "case,%d,-\n", d.paper_case);
+    } else {
+        fprintf(f.fp, "System: %s\n\n", path ? path : "(embedded default)");
+        fprintf(f.fp, "%-16s %-28s %14s  %s\n", "parameter", "meaning",
+                "value", "unit");
+        for (size_t i = 0; i < ninputs; i++)
+            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", inputs[i].key,
+                    inputs[i].what, inputs[i].value, inputs[i].unit);
+        fprintf(f.fp, "\n%-16s %-28s %14s  %s\n", "derived", "meaning",
+                "value", "unit");
+        for (size_t i = 0; i < nrows; i++)
+            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rows[i].key,
+                    rows[i].what, rows[i].value, rows[i].unit);
+        static const char *const region[] = {"", "kL/EI > 10",
+                                              "1 <= kL/EI <= 10", "kL/EI < 1"};
+        fprintf(f.fp, "%-16s %-28s %14d  (%s)\n", "case", "the paper's case",
+                d.paper_case, region[d.paper_case]);
+    }
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

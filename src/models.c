@@ -199,8 +199,9 @@ static slew_status state_space(slew_model *m, double *work)
         m->A[i + (n + i) * ns] = 1.0;
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++) {
-            m->A[(n + i) + j * ns] = -scale[i] * X[i + j * n];
-            m->A[(n + i) + (n + j) * ns] = -scale[i] * X[i + (n + j) * n];
+            m->A[(n + i) + j * ns] = 0.0 - scale[i] * X[i + j * n];
+            m->A[(n + i) + (n + j) * ns] =
+                0.0 - scale[i] * X[i + (n + j) * n];
         }
     for (size_t i = 0; i < n; i++) {
         m->Bu[i] = 0.0;
@@ -232,9 +233,10 @@ static void outputs(slew_model *m, const double *hp, const double *tipdef,
          * / Ra (Eqs. 13, 17 with the inductance neglected), torque N_g Kt
          * i_a. */
         for (size_t j = 0; j < n; j++) {
-            double pv = -s->Kp * hp[j];
-            double vv = -s->Kv * hp[j];
-            double iv = -(s->Kv + s->Kb * ng) * hp[j] / s->Ra;
+            /* 0.0 - x: no negative zeros in the printed matrices */
+            double pv = 0.0 - s->Kp * hp[j];
+            double vv = 0.0 - s->Kv * hp[j];
+            double iv = 0.0 - (s->Kv + s->Kb * ng) * hp[j] / s->Ra;
             C[SLEW_OUT_VOLTAGE + j * no] = pv;
             C[SLEW_OUT_VOLTAGE + (n + j) * no] = vv;
             C[SLEW_OUT_CURRENT + j * no] = pv / s->Ra;

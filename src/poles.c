@@ -24,7 +24,8 @@ static slew_pole make_pole(double re, double im)
     p.re = re;
     p.im = im;
     p.wn = hypot(re, im);
-    p.zeta = p.wn > 0 ? -re / p.wn : 1.0;
+    /* re == 0 gives zeta = +0, never -0 */
+    p.zeta = p.wn > 0 ? (re == 0 ? 0.0 : -re / p.wn) : 1.0;
     return p;
 }
 
