@@ -1,8 +1,134 @@
-/* Placeholder until the subcommand lands. */
+/* slew bench step: speed of the time simulation (issue 5 §4). A case-1
+ * model of the default system with N modes (2N + 2 states), a step input,
+ * all six outputs computed at every step into a buffer, as lsim does. */
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
 #include "cli.h"
+
+static const char help[] =
+    "usage: slew bench step [--modes N] [--steps S] [--form auto|dense|modal]\n"
+    "\n"
+    "Steps a case-1 model of the default system with N modes (2N+2 states)\n"
+    "S times with a step input, computing all six outputs at every step,\n"
+    "and prints one line: steps=S seconds=T steps_per_s=R.\n"
+    "\n"
+    "  --modes N   flexible modes, 1..200 (default 10: 22 states)\n"
+    "  --steps S   time steps, 1..1e9 (default 2000000)\n"
+    "  --form F    stepping form (default auto: modal when well conditioned)\n"
+    "  -o FILE     write the line to FILE\n";
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 int cmd_bench_step(int argc, char **argv)
 {
-    (void)argc;
-    return cli_error("%s: not implemented yet", argv[0]);
+    static const struct option opts[] = {
+        {"modes", required_argument, NULL, 'm'},
+        {"steps", required_argument, NULL, 's'},
+        {"form", required_argument, NULL, 'F'},
+        {"output", required_argument, NULL, 'o'},
+        {"format", required_argument, NULL, 'f'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    size_t modes = 10, steps = 2000000;
+    slew_sim_form form = SLEW_SIM_AUTO;
+    const char *out = NULL;
+    cli_getopt_reset();
+    int c;
+    while ((c = cli_getopt(argc, argv, "m:s:o:h", opts)) != -1) {
+        switch (c) {
+        case 'm':
+            if (cli_size("--modes", optarg, 1, 200, &modes) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 's':
+            if (cli_size("--steps", optarg, 1, 1000000000, &steps) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'F':
+            if (strcmp(optarg, "auto") == 0)
+                form = SLEW_SIM_AUTO;
+            else if (strcmp(optarg, "dense") == 0)
+                form = SLEW_SIM_DENSE;
+            else if (strcmp(optarg, "modal") == 0)
+                form = SLEW_SIM_MODAL;
+            else
+                return cli_error("--form: unknown form '%s' (expected "
+                                 "auto|dense|modal)",
+                                 optarg);
+            break;
+        case 'f':
+            if (strcmp(optarg, "table") != 0)
+                return cli_error("--format: bench step prints one line "
+                                 "(only 'table')");
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (optind < argc)
+        return cli_error("bench step: unexpected argument '%s'", argv[optind]);
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_model *m = NULL;
+    slew_status st = slew_model_create(&sys, SLEW_MODEL_CASE1, modes, &m, NULL);
+    if (st != SLEW_OK)
+        return cli_fail(st, "bench step: case1 model with %zu modes", modes);
+    const slew_profile p = {SLEW_PROFILE_STEP, 1.0, 0.0};
+    slew_sim *s = NULL;
+    st = slew_sim_create(m, &p, 1e-4, NULL, form, &s);
+    slew_model_free(&m);
+    if (st != SLEW_OK)
+        return cli_fail(st, "bench step: discretization");
+    enum { CHUNK = 4096 };
+    double *t = malloc(CHUNK * sizeof *t), *u = malloc(CHUNK * sizeof *u);
+    double *y = malloc(CHUNK * SLEW_OUT_COUNT * sizeof *y);
+    if (!t || !u || !y) {
+        free(t);
+        free(u);
+        free(y);
+        slew_sim_free(&s);
+        return cli_error("bench step: out of memory");
+    }
+    double check = 0;
+    const double t0 = now();
+    double last = t0;
+    for (size_t done = 0; done < steps && st == SLEW_OK;) {
+        size_t n = steps - done < CHUNK ? steps - done : CHUNK;
+        st = slew_sim_run(s, n, t, u, y, NULL);
+        check += y[(n - 1) * SLEW_OUT_COUNT];
+        done += n;
+        double tn = now();
+        if (tn - last > 0.25) {
+            cli_progress("bench step", (double)done / (double)steps);
+            last = tn;
+        }
+    }
+    const double sec = now() - t0;
+    if (last > t0)
+        cli_progress("bench step", 1.0);
+    free(t);
+    free(u);
+    free(y);
+    slew_sim_free(&s);
+    if (st != SLEW_OK || !(check == check))
+        return cli_fail(st, "bench step: stepping");
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    fprintf(f.fp, "steps=%zu seconds=%.6f steps_per_s=%.0f\n", steps, sec,
+            sec > 0 ? (double)steps / sec : 0.0);
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

@@ -663,6 +663,13 @@ size_t slew_sim_nstates(const slew_sim *s)
 /* Stepping (no allocation from here on)                                   */
 /* ---------------------------------------------------------------------- */
 
+/* The build's -O2 leaves these short fixed-stride loops scalar; O3's
+ * vectorizer packs the six outputs and the 2x2 blocks (measured: see the
+ * README's benchmark). GCC only; other compilers ignore the pragma. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("O3")
+#endif
+
 /* xn = P x + E w (w: 4 Hermite data) or P x + Ec c (w NULL). */
 static void advance(slew_sim *s, const double *w, double c)
 {
