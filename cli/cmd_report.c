@@ -146,6 +146,8 @@ static void md(report *r, const char *fmt, ...)
 /* Number for the report: %.*g, or an em dash when it is missing. */
 static const char *num(char *buf, size_t len, double x, int prec)
 {
+    if (x == 0)
+        x = 0; /* no "-0" */
     if (!isfinite(x))
         snprintf(buf, len, "—");
     else
@@ -1258,9 +1260,11 @@ static void write_case_words(report *r)
         md(r, "*In plain words:* the servo and the beam are comparably stiff. "
               "When the beam vibrates it turns the hub noticeably against the "
               "servo, so the root is neither clamped nor free to rotate. A "
-              "clamped-free (cantilever) model overestimates the vibration "
-              "frequencies and, because its modes have zero slope at the hub, "
-              "misses that the servo feels the vibration. The paper's model is "
+              "clamped-free (cantilever) model gets the vibration frequencies "
+              "wrong (Section 4 shows by how much) and, because its modes have "
+              "zero slope at the hub, lets the vibration reach the servo only "
+              "through the hub's inertia, never by bending the root against "
+              "the servo spring. The paper's model is "
               "`case2`: modes of a beam pinned on a rotational spring of "
               "stiffness k (spring-free modes), coupled to the servo through "
               "their slope at the hub.\n\n");
@@ -1286,9 +1290,10 @@ static void write_case_words(report *r)
               "j = J/(ρL³) = %s (the rigid beam itself is 1/3 in these units, "
               "so the hub is %s times the beam's inertia about the axis). "
               "Back-emf and friction act as a rotary damper b = %s "
-              "(nondimensional). The paper neglects both in its "
-              "eigenanalysis; the exact solution and the `servo` model keep "
-              "them.\n\n",
+              "(nondimensional). The paper keeps both in the hub's equation "
+              "of motion but neglects them when it computes the mode shapes; "
+              "the exact solution keeps them in the boundary condition, and "
+              "the `servo` model's modes include the hub inertia.\n\n",
            N4(j), N4(3 * j), N4(b));
 }
 
@@ -1429,24 +1434,60 @@ static void write_eigen(report *r)
        N4(info_num(r, "ratio")), j > 0 ? ", j = " : "", j > 0 ? N4(j) : "");
 }
 
-/* For each exact pole in turn, the nearest model pole not yet taken. */
+/* Pairs model poles with exact ones in order of frequency (both lists
+ * are sorted by wn): an alignment that minimizes the summed distances
+ * |p - p_exact| / |p_exact| of the pairs, where a pole left unpaired costs
+ * 1/2 and no pair may be farther apart than that. So a model's spurious
+ * pole stays unpaired instead of pushing its neighbours into the wrong
+ * rows. match[i] is the model pole beside exact pole i, or -1. */
 static void match_poles(const pole_set *ex, const pole_set *mp, int *match)
 {
-    unsigned char used[REPORT_MAX_POLES] = {0};
-    for (size_t i = 0; i < ex->n; i++) {
-        int best = -1;
-        double bd = INFINITY;
-        for (size_t k = 0; k < mp->n; k++) {
-            double d = hypot(mp->p[k].re - ex->p[i].re,
-                             mp->p[k].im - ex->p[i].im);
-            if (!used[k] && d < bd) {
-                bd = d;
-                best = (int)k;
+    enum { W = REPORT_MAX_POLES + 1 };
+    static const double gap = 0.5;
+    size_t n = ex->n, m = mp->n;
+    double cost[W][W];
+    unsigned char how[W][W]; /* 0 pair, 1 skip exact, 2 skip model */
+    for (size_t i = 0; i <= n; i++)
+        for (size_t k = 0; k <= m; k++) {
+            if (i == 0 && k == 0) {
+                cost[0][0] = 0;
+                continue;
             }
+            double best = INFINITY;
+            unsigned char h = 0;
+            if (i > 0 && cost[i - 1][k] + gap < best) {
+                best = cost[i - 1][k] + gap;
+                h = 1;
+            }
+            if (k > 0 && cost[i][k - 1] + gap < best) {
+                best = cost[i][k - 1] + gap;
+                h = 2;
+            }
+            if (i > 0 && k > 0) {
+                const pole *e = &ex->p[i - 1], *q = &mp->p[k - 1];
+                double d = hypot(q->re - e->re, q->im - e->im) /
+                           (e->wn > 0 ? e->wn : 1);
+                if (d < gap && cost[i - 1][k - 1] + d < best) {
+                    best = cost[i - 1][k - 1] + d;
+                    h = 0;
+                }
+            }
+            cost[i][k] = best;
+            how[i][k] = h;
         }
-        match[i] = best;
-        if (best >= 0)
-            used[best] = 1;
+    for (size_t i = 0; i < n; i++)
+        match[i] = -1;
+    for (size_t i = n, k = m; i > 0 || k > 0;) {
+        unsigned char h = how[i][k];
+        if (h == 0) {
+            match[i - 1] = (int)(k - 1);
+            i--;
+            k--;
+        } else if (h == 1) {
+            i--;
+        } else {
+            k--;
+        }
     }
 }
 
@@ -1518,10 +1559,10 @@ static void write_poles(report *r)
     }
     md(r, "\n");
     if (rows) {
-        md(r, "Each model's column shows its pole nearest to the exact one "
-              "in the row (in the complex plane); — means the model has no "
-              "pole left there (`case3` and `servo` have no separate hub "
-              "coordinate and one pole fewer).");
+        md(r, "Each model's poles are set beside the exact ones in order of "
+              "frequency, pairing each with the exact pole it is closest to "
+              "in the complex plane; — means the model has no pole there (`case3` and `servo` have no separate hub "
+              "coordinate, hence one pole fewer).");
         for (int m = 0; m < NMODELS; m++) {
             if (!r->have_poles[m])
                 continue;
@@ -1533,10 +1574,11 @@ static void write_poles(report *r)
                 if (taken)
                     continue;
                 if (!extra)
-                    md(r, " Poles of `%s` beyond the exact ones listed:",
+                    md(r, " Poles of `%s` with no exact pole near them:",
                        model_names[m]);
-                md(r, "%s %s Hz", extra ? "," : "",
-                   N6(SLEW_HZ(r->poles[m].p[k].wn)));
+                md(r, "%s %s Hz (ζ = %s)", extra ? "," : "",
+                   N4(SLEW_HZ(r->poles[m].p[k].wn)),
+                   N4(r->poles[m].p[k].zeta));
                 extra = 1;
             }
             if (extra)
@@ -1805,9 +1847,11 @@ static void write_background(report *r)
        "freely (pinned-free). A servo-held beam is in between: pinned on a "
        "spring k. The wrong choice gives wrong frequencies and, worse, "
        "wrong coupling between hub and vibration. Clamped-free modes have "
-       "zero slope at the hub, so in such a model the vibration never "
-       "reaches the sensor or the servo; pinned-free modes have zero modal "
-       "inertia, so the hub's acceleration would never excite them.\n"
+       "zero slope at the hub, so in such a model the beam can never bend "
+       "its root against the servo (the paper's modal participation "
+       "factors Γ_i = φ_i'(0) vanish); pinned-free modes have zero modal "
+       "inertia, so the hub's acceleration would never excite them (the "
+       "paper's Eq. 12).\n"
        "- **The paper's three cases.** Case 1 (kL/EI > 10): clamped-free "
        "modes are adequate. Case 2 (1 to 10): use spring-free modes, which "
        "couple to the servo through their slope at the hub Γ_i. Case 3 "
