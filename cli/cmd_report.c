@@ -94,6 +94,7 @@ typedef struct {
     size_t nstep_models;
     double step_T, step_tend, step_dt;
     int compare_fig;
+    double pole_floor; /* ζ floor line of the pole map, 0 if none */
     FILE *md;
 } report;
 
@@ -1029,16 +1030,28 @@ static int pole_figure(report *r)
           "set ylabel 'damping ratio ζ'\nset logscale x\n"
           "set key outside right top\n",
           gp);
-    /* Damping spans decades unless some pole is undamped. */
-    if (zmin > 0 && zmax / zmin > 20)
-        fputs("set logscale y\nset format y '10^{%T}'\n", gp);
-    else
-        fputs("set yrange [0:*]\n", gp);
+    /* Damping spans decades, so log ζ; a pole with (next to) no damping
+     * sits on a floor line instead of vanishing from the plot. */
+    double floor_z = zmin < 1e-6 ? 1e-6 : zmin / 2;
+    fprintf(gp,
+            "set logscale y\nset format y '10^{%%T}'\n"
+            "set yrange [%.17g:%.17g]\n",
+            floor_z / 1.5, zmax > 1 ? 1.5 * zmax : 1.5);
+    r->pole_floor = zmin < 1e-6 ? floor_z : 0;
+    if (r->pole_floor > 0)
+        fprintf(gp,
+                "set arrow from graph 0, first %.17g to graph 1, first %.17g "
+                "nohead dt 3 lc rgb 'gray'\n"
+                "set label 'ζ ≤ 10^{-6}' at graph 0.99, first %.17g right offset "
+                "0,0.7 textcolor rgb 'gray40'\n",
+                floor_z, floor_z, floor_z);
     for (int s = 0; s < ns; s++) {
         fprintf(gp, "$%s << EOD\n", names[s]);
-        for (size_t i = 0; i < sets[s]->n; i++)
+        for (size_t i = 0; i < sets[s]->n; i++) {
+            double z = sets[s]->p[i].zeta;
             fprintf(gp, "%.17g %.17g\n", SLEW_HZ(sets[s]->p[i].wn),
-                    sets[s]->p[i].zeta);
+                    z > floor_z ? z : floor_z);
+        }
         fputs("EOD\n", gp);
     }
     static const char *const style[] = {
@@ -1596,9 +1609,13 @@ static void write_poles(report *r)
     } else {
         md(r, "![Pole map](poles%s)\n\n", r->fig_ext);
         md(r, "*Natural frequency and damping of every pole. A model is "
-              "right where its marker sits on the exact circle. Data: "
-              "[poles.csv](poles.csv) (all poles, rad/s and Hz), and the raw "
-              "outputs poles-*.json.*\n\n");
+              "right where its marker sits on the exact circle.");
+        if (r->pole_floor > 0)
+            md(r, " Poles with ζ below %s (undamped or unstable ones "
+                  "included) are drawn on the bottom line.",
+               N4(r->pole_floor));
+        md(r, " Data: [poles.csv](poles.csv) (all poles, rad/s and Hz), "
+              "and the raw outputs poles-*.json.*\n\n");
     }
 }
 
