@@ -9,6 +9,8 @@ its sections must say they are unavailable (and name it); once every
 subcommand exists, no section may be missing."""
 import csv
 import glob
+import pty
+import subprocess
 import json
 import math
 import os
@@ -281,6 +283,27 @@ def main():
     before = sorted(os.listdir(d))
     bad(["report", "--modes", "0", "-o", d], "--modes")
     check(sorted(os.listdir(d)) == before, "a failed run changed the existing report")
+    # Progress goes to stderr only when stderr is a terminal; stdout is
+    # still just the path.
+    master, slave = pty.openpty()
+    p = subprocess.run([SLEW, "report", "--modes", "2", "-o", os.path.join(base, "tty")],
+                       stdout=subprocess.PIPE, stderr=slave, stdin=subprocess.DEVNULL, timeout=900)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            c = os.read(master, 65536)
+        except OSError:
+            break
+        if not c:
+            break
+        chunks.append(c)
+    os.close(master)
+    tty_err = b"".join(chunks).decode(errors="replace")
+    check(p.returncode == 0, f"report with a terminal on stderr: exit {p.returncode}")
+    check("report:" in tty_err and "done" in tty_err, f"no progress on a terminal: {tty_err[:200]!r}")
+    check(p.stdout.decode() == os.path.join(base, "tty", "report.md") + "\n",
+          f"stdout with a terminal on stderr: {p.stdout[:200]!r}")
     # --help: stdout, exit 0.
     rc, out, err = run("report", "--help")
     check(rc == 0 and "usage: slew report" in out and err == "", f"report --help: {rc} {err!r}")
