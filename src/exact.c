@@ -252,15 +252,23 @@ static void try_complex(const nd *p, const series_tab *ct, rootset *rs,
     add_root(rs, s);
 }
 
-/* Initial guesses for the complex roots of mode family m: the large-beta
- * form tan(beta) = 1 + kappa(s) / beta, iterated as a fixed point. */
-static double complex asym_guess(const nd *p, int m)
+/* Initial guess for the complex root of mode family m: the large-beta
+ * form tan(beta) = 1 + kappa(s) / beta, iterated as a fixed point, with
+ * atan on the principal branch (shift 0: continuous through tan = 0, the
+ * pinned-like regime) or in (0, pi) (shift 1: continuous through tan =
+ * +-inf, the clamped-like regime that a hub inertia or a strong damper
+ * produces). Either alone skips a family where the regime changes;
+ * together, after removing duplicates, they hit every one. */
+static double complex asym_guess(const nd *p, int m, int shift)
 {
     double complex beta = m * M_PI + M_PI / 4 + 0.01 * I;
-    for (int it = 0; it < 12; it++) {
+    for (int it = 0; it < 8; it++) {
         double complex s = I * beta * beta;
         double complex g = kappa_s(p, s) / beta;
-        double complex nb = m * M_PI + catan(1.0 + g);
+        double complex a = catan(1.0 + g);
+        if (shift && creal(a) < 0)
+            a += M_PI;
+        double complex nb = m * M_PI + a;
         if (!isfinite(creal(nb)) || !isfinite(cimag(nb)))
             break;
         beta = nb;
@@ -270,8 +278,72 @@ static double complex asym_guess(const nd *p, int m)
     return beta;
 }
 
+/* Newton from both guesses of every family up to mmax, skipping guesses
+ * that repeat (the two branches agree in the pinned-like regime, and in
+ * the clamped-like one branch 0 of family m is branch 1 of m - 1). */
+static void try_families(const nd *p, const series_tab *ct, rootset *rs,
+                         int mmax)
+{
+    double complex recent[4] = {0};
+    int nrec = 0;
+    for (int m = 0; m <= mmax && !rs->overflow; m++)
+        for (int sh = 0; sh < 2; sh++) {
+            double complex g = asym_guess(p, m, sh);
+            int dup = 0;
+            for (int k = 0; k < nrec && k < 4; k++)
+                if (cabs(recent[k] - g) <= 1e-3 * cabs(g))
+                    dup = 1;
+            if (dup)
+                continue;
+            recent[nrec++ % 4] = g;
+            try_complex(p, ct, rs, g);
+        }
+}
+
+/* Between a and c, where f_real keeps its sign but |f| has a local
+ * minimum: a nearly double pair of real roots (near critical damping)
+ * hides there, or a complex pair just off the axis. Golden-section search
+ * for the extremum; two roots if it crosses, else Newton from just off
+ * the axis. */
+static void real_dip(const nd *p, const series_tab *ct, rootset *rs,
+                     double a, double fa, double c, double fc)
+{
+    double sg = fa > 0 ? 1.0 : -1.0;
+    double a0 = a, c0 = c;
+    const double gr = 0.6180339887498949;
+    double x1 = c - gr * (c - a), x2 = a + gr * (c - a);
+    double f1 = sg * f_real(p, ct, x1), f2 = sg * f_real(p, ct, x2);
+    for (int it = 0; it < 60 && c - a > 1e-13 * c; it++) {
+        if (f1 < f2) {
+            c = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = c - gr * (c - a);
+            f1 = sg * f_real(p, ct, x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + gr * (c - a);
+            f2 = sg * f_real(p, ct, x2);
+        }
+        if (f1 < 0 || f2 < 0)
+            break;
+    }
+    double xm = f1 < f2 ? x1 : x2, fm = fmin(f1, f2);
+    if (fm < 0) {
+        add_root(rs, -real_root(p, ct, a0, fa, xm, sg * fm));
+        add_root(rs, -real_root(p, ct, xm, sg * fm, c0, fc));
+        return;
+    }
+    static const double off[3] = {1e-4, 1e-2, 0.3};
+    for (int k = 0; k < 3; k++)
+        try_complex(p, ct, rs, beta_of(-xm + I * off[k] * xm));
+}
+
 /* Real roots on [-smax, 0): sign changes of F on a log grid (F does not
- * oscillate there: N and P are sums of squares along that ray). */
+ * oscillate there: N and P are sums of squares along that ray), and dips
+ * of |F| that may hide a close pair. */
 static void real_scan(const nd *p, const series_tab *ct, rootset *rs,
                       double smax)
 {
@@ -282,6 +354,7 @@ static void real_scan(const nd *p, const series_tab *ct, rootset *rs,
         return;
     size_t np = (size_t)(16.0 * log10(smax / lo)) + 8;
     double a = lo, fa = f_real(p, ct, a);
+    double xp = 0, fp = 0; /* the point before a */
     for (size_t i = 1; i <= np; i++) {
         double c = lo * pow(smax / lo, (double)i / (double)np);
         double fc = f_real(p, ct, c);
@@ -289,7 +362,12 @@ static void real_scan(const nd *p, const series_tab *ct, rootset *rs,
             add_root(rs, -a);
         } else if ((fa > 0) != (fc > 0) && fc != 0) {
             add_root(rs, -real_root(p, ct, a, fa, c, fc));
+        } else if (i >= 2 && (fp > 0) == (fa > 0) && fabs(fa) < fabs(fp) &&
+                   fabs(fa) < fabs(fc)) {
+            real_dip(p, ct, rs, xp, fp, c, fc);
         }
+        xp = a;
+        fp = fa;
         a = c;
         fa = fc;
     }
@@ -393,8 +471,7 @@ static void search(const nd *p, const series_tab *ct, rootset *rs,
             try_complex(p, ct, rs, beta_of(creal(qs[i]) + I * fabs(cimag(qs[i])) +
                                            I * 1e-3 * cabs(qs[i])));
     int mmax = (int)(sqrt(smax) / M_PI) + 3;
-    for (int m = 0; m <= mmax && !rs->overflow; m++)
-        try_complex(p, ct, rs, asym_guess(p, m));
+    try_families(p, ct, rs, mmax);
     real_scan(p, ct, rs, smax * 1.05 + 10);
     if (!thorough)
         return;
@@ -408,7 +485,7 @@ static void search(const nd *p, const series_tab *ct, rootset *rs,
         }
     nd q = *p;
     for (int m = 0; m <= mmax; m++) {
-        double complex beta = asym_guess(&(nd){p->kappa, p->j, 0}, m);
+        double complex beta = asym_guess(&(nd){p->kappa, p->j, 0}, m, 1);
         double complex s = 0;
         int ok = 1;
         for (int st = 0; st <= 24 && ok; st++) {
