@@ -89,13 +89,13 @@ slew_status slew_system_check(const slew_system *sys, const char **bad_field)
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
         if (!isfinite(vals[i])) {
             if (bad_field)
-                *bad_field = "derived quantities (overflow)";
+                *bad_field = "derived quantities overflow";
             return SLEW_ERR_RANGE;
         }
     }
     if (!(d.I_b > 0) || !(d.tau0 > 0)) {
         if (bad_field)
-            *bad_field = "derived quantities (underflow)";
+            *bad_field = "derived quantities vanish";
         return SLEW_ERR_RANGE;
     }
     return SLEW_OK;

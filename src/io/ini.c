@@ -171,8 +171,13 @@ static char *reader(char *str, int num, void *stream)
     if (hash)
         *hash = '\0';
     s = trim(s);
-    if (*s == '[' && section_header(p, s) != 0)
-        return NULL;
+    if (*s == '[') {
+        if (section_header(p, s) != 0)
+            return NULL;
+        /* inih gets the canonical header, whatever the spacing or case */
+        snprintf(str, (size_t)num, "[%s]\n", section_names[p->section]);
+        return str;
+    }
     if (strlen(s) >= (size_t)num - 1 || strlen(s) > LINE_MAX_) {
         fail(p, p->line, "line too long (more than %d characters)",
              LINE_MAX_);
@@ -399,11 +404,28 @@ slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
 
     const char *bad = NULL;
     slew_status st = slew_system_check(&s, &bad);
+    /* Every single value passed its own check, so what fails is a product
+     * (E*I, density*area) or a derived quantity. */
+    if (st != SLEW_OK && bad && strcmp(bad, "EI") == 0 && !p.key_line[K_EI]) {
+        int ln = p.key_line[K_E] > p.key_line[K_I] ? p.key_line[K_E]
+                                                   : p.key_line[K_I];
+        fail(&p, ln, "[beam] EI: E * I overflows or vanishes; check the units");
+        return SLEW_ERR_ARG;
+    }
+    if (st != SLEW_OK && bad && strcmp(bad, "rho") == 0 &&
+        !p.key_line[K_RHO]) {
+        int ln = p.key_line[K_DENSITY] > p.key_line[K_AREA]
+                     ? p.key_line[K_DENSITY]
+                     : p.key_line[K_AREA];
+        fail(&p, ln,
+             "[beam] rho: density * area overflows or vanishes; check the "
+             "units");
+        return SLEW_ERR_ARG;
+    }
     if (st != SLEW_OK) {
-        /* Every single value passed its own check, so what fails is a
-         * product (E*I, density*area) or a derived quantity. */
-        fail(&p, 0, "%s: overflows or vanishes (%s); check the units",
-             bad ? bad : "system", slew_status_str(st));
+        fail(&p, 0, "%s %s; check the units", bad ? bad : "system",
+             st == SLEW_ERR_RANGE ? "(the system's scale is not representable)"
+                                  : "is not physical");
         return SLEW_ERR_ARG;
     }
     *sys = s;
