@@ -757,7 +757,8 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
     for (size_t r = 0; r < nrows; r++) {
         const size_t k = s->k;
         const double tk = (double)k * dt;
-        if (k >= s->k_const && s->has_eq && !s->shifted) {
+        /* From sample 1 on, so that sample 0 is exactly C x0 + Du u0. */
+        if (k >= s->k_const && k > 0 && s->has_eq && !s->shifted) {
             for (size_t i = 0; i < n; i++)
                 s->x[i] -= s->xs_w[i];
             s->shifted = 1;
