@@ -32,6 +32,8 @@
 #define REPORT_MAX_RUNS 32
 #define REPORT_MAX_WARN 64
 #define REPORT_MAX_MODES 40
+/* Samples of the maneuver per model: enough for any plot, small files. */
+#define REPORT_MAX_SAMPLES 20000
 /* A model with n modes has at most 2n + 2 real poles. */
 #define REPORT_MAX_POLES (2 * REPORT_MAX_MODES + 8)
 
@@ -91,6 +93,7 @@ typedef struct {
     char *pole_fig_err;     /* why the pole map is missing, NULL if not */
     char *maneuver_fig_err; /* why the maneuver figure is missing */
     const char *step_models[2];
+    const char *step_first_why; /* why step_models[0] was chosen */
     size_t nstep_models;
     double step_T, step_tend, step_dt;
     int compare_fig;
@@ -899,6 +902,15 @@ static double nice_time(double x)
     return n * p;
 }
 
+/* The largest 1, 2 or 5 times a power of ten not above x. */
+static double nice_down(double x)
+{
+    double p = pow(10.0, floor(log10(x)));
+    double m = x / p;
+    double n = m >= 5 ? 5 : m >= 2 ? 2 : 1;
+    return n * p;
+}
+
 static void gather_step(report *r)
 {
     /* The models shown: the one compare rates best and the clamped-free
@@ -906,8 +918,13 @@ static void gather_step(report *r)
      * without compare, the paper's model for this kL/EI. */
     int best = best_model(r);
     int paper = info_case(r) - 1;
-    if (best < 0 && paper >= 0 && paper < 3 && r->have_poles[paper])
+    r->step_first_why = best >= 0 ? "the model the comparison in Section 7 "
+                                    "rates closest to the exact solution"
+                                  : NULL;
+    if (best < 0 && paper >= 0 && paper < 3 && r->have_poles[paper]) {
         best = paper;
+        r->step_first_why = "the paper's model for this kL/EI";
+    }
     r->nstep_models = 0;
     if (best >= 0)
         r->step_models[r->nstep_models++] = model_names[best];
@@ -931,8 +948,25 @@ static void gather_step(report *r)
     }
     double T = r->duration > 0 ? r->duration : nice_time(2 * 2 * M_PI / wlow);
     r->step_T = T;
-    r->step_dt = T / 400;
-    r->step_tend = 1200 * r->step_dt;
+    /* Output step: at most T/400 and below pi/w of the fastest pole of
+     * the models shown (else the samples alias it), as 1, 2 or 5 x 10^k;
+     * coarser only if that would exceed REPORT_MAX_SAMPLES. */
+    double wmax = 0;
+    for (size_t i = 0; i < r->nstep_models; i++) {
+        int m = is_closed_model(r->step_models[i]);
+        for (size_t k = 0; m >= 0 && r->have_poles[m] && k < r->poles[m].n;
+             k++)
+            if (r->poles[m].p[k].wn > wmax)
+                wmax = r->poles[m].p[k].wn;
+    }
+    double dt = T / 400;
+    if (wmax > 0 && 0.9 * M_PI / wmax < dt)
+        dt = 0.9 * M_PI / wmax;
+    dt = nice_down(dt);
+    if (3 * T / dt > REPORT_MAX_SAMPLES)
+        dt = 3 * T / REPORT_MAX_SAMPLES;
+    r->step_dt = dt;
+    r->step_tend = round(3 * T / dt) * dt;
     char models[64] = "";
     for (size_t i = 0; i < r->nstep_models; i++) {
         size_t l = strlen(models);
@@ -1310,10 +1344,44 @@ static void write_case_words(report *r)
            N4(j), N4(3 * j), N4(b));
 }
 
+/* The comment block at the top of a system file says where its numbers
+ * come from (the examples have one): quoted, it tells the reader what the
+ * hardware is. */
+static void write_file_comment(report *r)
+{
+    if (!r->system_path)
+        return;
+    FILE *fp = fopen(r->system_path, "r");
+    if (!fp)
+        return;
+    char *line = NULL;
+    size_t len = 0;
+    int n = 0;
+    while (n < 30 && getline(&line, &len, fp) > 0) {
+        line[strcspn(line, "\r\n")] = '\0';
+        const char *t = line + strspn(line, " \t");
+        if (*t == '\0' && n == 0)
+            continue;
+        if (*t != '#')
+            break;
+        t++;
+        if (*t == ' ')
+            t++;
+        if (n++ == 0)
+            md(r, "From the system file:\n\n");
+        md(r, "> %.300s\n", t);
+    }
+    if (n)
+        md(r, "\n");
+    free(line);
+    fclose(fp);
+}
+
 static void write_system(report *r)
 {
     const slew_system *s = &r->sys;
     md(r, "## 1. The system\n\n");
+    write_file_comment(r);
     md(r, "| part | quantity | value | unit |\n|---|---|---:|---|\n");
     md(r, "| beam | length L | %s | m |\n", N6(s->length));
     md(r, "| beam | flexural rigidity EI | %s | N m² |\n", N6(s->EI));
@@ -1690,9 +1758,22 @@ static void write_step(report *r)
           "then held (velocity and acceleration start and end at zero, so "
           "only the beam's flexibility makes it vibrate). T is about two "
           "periods of the lowest closed-loop pole: fast enough to excite the "
-          "beam. The simulation uses the exact zero-order-hold discretization "
-          "at a step of %s s.\n\n",
+          "beam. The simulation discretizes each model exactly (matrix "
+          "exponential) at an output step of %s s, so no integration error "
+          "builds up",
        N4(r->angle), N4(r->step_T), N4(r->step_dt));
+    double hold = r->step ? jnum(json_array_get(json_object_get(r->step,
+                                                                "models"),
+                                                0),
+                                 "hold_error")
+                          : NAN;
+    if (!isfinite(hold) && r->step)
+        hold = jnum(r->step, "hold_error");
+    if (isfinite(hold))
+        md(r, "; the error of holding the profile between samples is "
+              "estimated at %s rad",
+           N4(hold));
+    md(r, ".\n\n");
     if (!r->step) {
         unavailable(r, r->r_step);
         return;
@@ -1711,7 +1792,7 @@ static void write_step(report *r)
     if (ns == 0)
         return;
     md(r, "| model | peak tip deflection [mm] | residual tip vibration after "
-          "T [mm] | peak voltage [V] | final hub angle [rad] |\n"
+          "T [mm] | peak voltage [V] | hub angle at the end [rad] |\n"
           "|---|---:|---:|---:|---:|\n");
     for (size_t k = 0; k < ns; k++) {
         size_t nt = json_array_size(s[k].t);
@@ -1724,11 +1805,10 @@ static void write_step(report *r)
     md(r, "\nThe models are linear: every number scales with the slew angle, "
           "and nothing here saturates. Compare the peak voltage with what the "
           "amplifier can deliver before trusting a faster maneuver.");
-    if (ns > 1)
-        md(r, " `%s` is the model the comparison below rates closest to the "
-              "exact solution; `%s` is the clamped-free textbook model, shown "
+    if (ns > 1 && r->step_first_why)
+        md(r, " `%s` is %s; `%s` is the clamped-free textbook model, shown "
               "for what that assumption costs.",
-           s[0].model, s[1].model);
+           s[0].model, r->step_first_why, s[1].model);
     md(r, "\n\n");
 }
 
@@ -1797,7 +1877,15 @@ static void write_summary(report *r)
         for (size_t i = 0; i < r->exact.n && i < 3; i++)
             md(r, "%s %s Hz (ζ = %s)", i ? "," : "",
                N4(SLEW_HZ(r->exact.p[i].wn)), N4(r->exact.p[i].zeta));
-        md(r, ".\n");
+        size_t unstable = 0;
+        for (size_t i = 0; i < r->exact.n; i++)
+            unstable += r->exact.p[i].re > 0;
+        if (unstable)
+            md(r, ". **%zu of the %zu lowest exact poles are unstable "
+                  "(positive real part): this servo cannot hold the beam.**\n",
+               unstable, r->exact.n);
+        else
+            md(r, "; all %zu computed are stable.\n", r->exact.n);
     }
     int best = best_model(r);
     if (best >= 0) {
@@ -1810,6 +1898,15 @@ static void write_summary(report *r)
                    r->modes, m, jstr(e, "verdict"));
                 break;
             }
+        }
+        int paper = info_case(r) - 1;
+        for (size_t i = 0; i < json_array_size(ms); i++) {
+            json_t *e = json_array_get(ms, i);
+            const char *m = jstr(e, "model");
+            if (paper >= 0 && paper != best && paper != 0 && m &&
+                strcmp(m, model_names[paper]) == 0)
+                md(r, "- The paper's model for this kL/EI, `%s`: %s\n", m,
+                   jstr(e, "verdict") ? jstr(e, "verdict") : "see Section 7");
         }
         for (size_t i = 0; i < json_array_size(ms); i++) {
             json_t *e = json_array_get(ms, i);
