@@ -134,7 +134,8 @@ static int plot(const char *path, const char *model, const slew_pole *p,
     cli_plot_quote(gp, title);
     fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
           "[rad/s]'\nset key top left\nset xzeroaxis lt -1\nset yzeroaxis "
-          "lt -1\n$poles << EOD\n",
+          "lt -1\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+          "$poles << EOD\n",
           gp);
     /* Both members of each pair, as a control engineer draws them. */
     for (size_t i = 0; i < np; i++) {
@@ -206,6 +207,14 @@ int cmd_poles(int argc, char **argv)
             return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
                              argv[0], path, argv[optind]);
         path = argv[optind];
+    }
+    if (plotfile) {
+        /* refuse before any output is written */
+        size_t len = strlen(plotfile);
+        if (len < 5 || (strcmp(plotfile + len - 4, ".svg") != 0 &&
+                        strcmp(plotfile + len - 4, ".png") != 0))
+            return cli_error("--plot: '%s' must end in .svg or .png",
+                             plotfile);
     }
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
