@@ -108,7 +108,7 @@ typedef int (*row_fn)(void *ctx, size_t k0, size_t n, const double *t,
 static int pass(job *j, size_t i, row_fn fn, void *ctx, progress *pr)
 {
     slew_sim *s = j->s[i];
-    slew_sim_reset(s, NULL);
+    slew_sim_rewind(s);
     for (size_t k = 0; k < j->nsamples;) {
         size_t n = j->nsamples - k < CHUNK ? j->nsamples - k : CHUNK;
         slew_status st = slew_sim_run(s, n, j->buf_t, j->buf_u, j->buf_y, NULL);

@@ -464,6 +464,15 @@ slew_status slew_sim_reset(slew_sim *s, const double *x0)
     return SLEW_OK;
 }
 
+void slew_sim_rewind(slew_sim *s)
+{
+    if (!s)
+        return;
+    to_working(s, s->x0, s->x);
+    s->k = 0;
+    s->shifted = 0;
+}
+
 void slew_sim_free(slew_sim **sp)
 {
     if (!sp || !*sp)

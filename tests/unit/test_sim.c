@@ -296,6 +296,10 @@ static void streaming_is_seamless(void **state)
     }
     assert_memory_equal(y1, y2, sizeof y1);
     assert_memory_equal(t1, t2, sizeof t1);
+    /* Rewind replays from the creation's initial state. */
+    slew_sim_rewind(s);
+    assert_int_equal(slew_sim_run(s, NR, t2, NULL, y2, NULL), SLEW_OK);
+    assert_memory_equal(y1, y2, sizeof y1);
     slew_sim_info info;
     slew_sim_get_info(s, &info);
     assert_int_equal(info.breakpoint, 123); /* 0.01234 / 1e-4 = 123.4 */
