@@ -649,8 +649,12 @@ size_t slew_sim_nstates(const slew_sim *s);
 slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
                          double *y, double *x);
 
-/** Back to sample 0 with initial state x0 (NULL = rest). */
+/** Back to sample 0 with a new initial state x0 (NULL = rest). */
 slew_status slew_sim_reset(slew_sim *s, const double *x0);
+
+/** Back to sample 0 with the current initial state (the one given to
+ *  slew_sim_create or the last slew_sim_reset): replays the same run. */
+void slew_sim_rewind(slew_sim *s);
 
 /* ------------------------------------------------------------------------ */
 /** @name Input and output                                                   */
