@@ -98,6 +98,7 @@ typedef struct {
     double step_T, step_tend, step_dt;
     int compare_fig;
     double pole_floor; /* ζ floor line of the pole map, 0 if none */
+    char *self_cmd; /* this report's own command line */
     FILE *md;
 } report;
 
@@ -2005,9 +2006,9 @@ static int write_markdown(report *r)
     r->md = f.fp;
     md(r, "# Slewing flexible beam: model report\n\n");
     md(r, "System: **%s**. %zu modes per truncated model. Made by slew %s "
-          "(`slew report%s%s`).\n\n",
+          "with `%s`.\n\n",
        system_label(r), r->modes, SLEW_VERSION,
-       r->system_path ? " " : "", r->system_path ? r->system_path : "");
+       r->self_cmd ? r->self_cmd : "slew report");
     write_summary(r);
     write_background(r);
     write_system(r);
@@ -2067,6 +2068,7 @@ static void report_free(report *r)
     json_decref(r->bode[1]);
     json_decref(r->compare);
     json_decref(r->step);
+    free(r->self_cmd);
     free(r->pole_fig_err);
     free(r->maneuver_fig_err);
     free(r->tmp);
@@ -2161,6 +2163,12 @@ int cmd_report(int argc, char **argv)
         check_target(r->dir) != 0 || make_tmp(r) != 0) {
         report_free(r);
         return CLI_EXIT_USAGE;
+    }
+    {
+        arglist self = {.argc = argc < REPORT_MAX_ARGS ? argc : REPORT_MAX_ARGS};
+        for (int i = 0; i < self.argc; i++)
+            self.argv[i] = argv[i];
+        r->self_cmd = shell_line(r, &self);
     }
     /* Decide whether stderr is a terminal now, before the subcommands run
      * with stderr captured (cli_progress remembers the first answer). */
