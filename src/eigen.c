@@ -149,8 +149,11 @@ static double krylov_sum(double x, int k)
 static void charfun(double b, double kappa, double j, double *g, double *dg)
 {
     double lam = b * b * b * b;
-    double w = 1.0 / fmax(1.0, fmax(kappa, j * lam));
-    double kw = kappa * w - j * lam * w; /* kappa_eff * w */
+    /* Scale by max(1, kappa, j beta^4) so that any finite kappa works;
+     * divide rather than multiply by 1/max, which is subnormal for
+     * kappa ~ DBL_MAX. */
+    double big = fmax(1.0, fmax(kappa, j * lam));
+    double kw = (kappa - j * lam) / big; /* kappa_eff * w */
     if (b <= 2.0) {
         double x = -4.0 * lam;
         double p = 4.0 * lam * krylov_sum(x, 3);      /* beta (sC - cS) */
@@ -161,25 +164,26 @@ static void charfun(double b, double kappa, double j, double *g, double *dg)
         double ss2 = 4.0 * b * b * krylov_sum(x, 2);
         double dp = sc + b * ss2;
         double dn = -sc;
-        *g = w * p - kw * n;
-        *dg = w * dp + 4.0 * j * b * b * b * w * n - kw * dn;
+        *g = p / big - kw * n;
+        *dg = (dp + 4.0 * j * b * b * b * n) / big - kw * dn;
         return;
     }
     double s = sin(b), c = cos(b);
-    double e = exp(-2.0 * b);
+    double eb = exp(-b), e = eb * eb;
     double t = (1.0 - e) / (1.0 + e);
-    double sg = 2.0 * exp(-b) / (1.0 + e);
+    double sg = 2.0 * eb / (1.0 + e);
     double u = s - c * t;
     double v = sg + c;
-    *g = w * b * u - kw * v;
-    *dg = w * (u + b * (c + s * t - c * sg * sg)) +
-          4.0 * j * b * b * b * w * v + kw * (sg * t + s);
+    *g = b * u / big - kw * v;
+    *dg = (u + b * (c + s * t - c * sg * sg) + 4.0 * j * b * b * b * v) / big +
+          kw * (sg * t + s);
 }
 
 /* Safeguarded Newton on (a, b), where g has sign sa just right of a and
  * -sa just left of b.  The endpoint signs are known from the counting
  * argument and never evaluated, so a root closer to an endpoint than the
  * rounding of g converges to that endpoint instead of being lost. */
+long slew_dbg_iters;
 static slew_status solve_bracket(double a, double b, int sa, double x,
                                  double kappa, double j, double *root)
 {
@@ -188,73 +192,101 @@ static slew_status solve_bracket(double a, double b, int sa, double x,
     for (int it = 0; it < 400; it++) {
         double g, dg;
         charfun(x, kappa, j, &g, &dg);
-        if (g == 0.0) {
-            *root = x;
-            return SLEW_OK;
-        }
+        if (g == 0.0)
+            break;
         if ((g > 0) == (sa > 0))
             a = x;
         else
             b = x;
-        double xn = x - g / dg;
-        if (!(xn > a && xn < b) || !isfinite(xn))
+        double step = g / dg;
+        /* A step below half an ulp leaves x unchanged: converged. */
+        if (x - step == x)
+            break;
+        double xn = x - step;
+        if (!(xn > a && xn < b) || !isfinite(xn)) {
             xn = (a == 0.0) ? 0.25 * b : 0.5 * (a + b);
-        double dx = fabs(xn - x);
-        x = xn;
-        if (dx <= 2e-16 * x || b - a <= 2.0 * DBL_EPSILON * b) {
-            if (dx <= 2e-16 * x) {
-                *root = x;
-                return SLEW_OK;
-            }
-            *root = 0.5 * (a + b);
-            return SLEW_OK;
+        } else if (fabs(step) <= 1e-9 * x) {
+            /* Quadratic convergence: the error after this step is
+             * ~ (g''/2g') step^2, below 1e-17 x here. */
+            x = xn;
+            break;
         }
+        if (b - a <= 2.0 * DBL_EPSILON * b) {
+            x = 0.5 * (a + b);
+            break;
+        }
+        x = xn;
+        if (it == 399)
+            return SLEW_ERR_NOCONV;
     }
-    return SLEW_ERR_NOCONV;
+    *root = x;
+    return SLEW_OK;
 }
 
-/* The phase alpha(beta) = atan(1 + kappa_eff / beta) in (-pi/2, pi/2) and
- * its derivative. */
+/* The phase alpha(beta) = atan(u), u = 1 + kappa_eff / beta, in
+ * (-pi/2, pi/2), and its first two derivatives. */
 static inline void phase(double b, double kappa, double j, double *al,
-                         double *dal)
+                         double *dal, double *d2al)
 {
-    double u = 1.0 + kappa / b - j * b * b * b;
-    double du = -kappa / (b * b) - 3.0 * j * b * b;
+    double b2 = b * b;
+    double u = 1.0 + kappa / b - j * b2 * b;
+    double du = -kappa / b2 - 3.0 * j * b2;
+    double d2u = 2.0 * kappa / (b2 * b) - 6.0 * j * b;
+    double w = 1.0 / (1.0 + u * u);
     *al = atan(u);
-    *dal = du / (1.0 + u * u);
+    *dal = du * w;
+    *d2al = d2u * w - 2.0 * u * du * du * w * w;
 }
 
-/* Root i (>= PHASE_FROM) from beta = (i - 1) pi + alpha(beta); alpha0 is a
- * starting phase.  theta(beta) = beta - alpha(beta) has theta' >= 1 and
- * theta'' = O(1/beta^2), so Newton converges from any start in the bracket
- * ((i - 3/2) pi, (i - 1/2) pi); once a step is below 1e-7 the next error is
- * below 1e-17 beta and the iteration stops. */
+/* Root i (>= PHASE_FROM) of h(beta) = beta - (i - 1) pi - alpha(beta) = 0,
+ * h' = 1 - alpha' >= 1 (alpha decreases), in the bracket
+ * ((i - 3/2) pi, (i - 1/2) pi); alpha0 is a starting phase.  Newton steps,
+ * kept inside a shrinking bracket.  After a step s the error is about
+ * |h''| s^2 / (2 h'); once that is below 1e-17 beta the iteration stops:
+ * usually after 1 or 2 steps, more where kappa_eff changes sign near the
+ * root and alpha turns steeply. */
 static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
                                double *root, double *alpha_out)
 {
     double m = (double)(i - 1);
     double mhi = m * SLEW_PI_HI_, mlo = m * SLEW_PI_LO_;
-    double al = alpha0, dal;
-    double b = mhi + (mlo + al);
-    for (int it = 0; it < 60; it++) {
-        phase(b, kappa, j, &al, &dal);
-        /* h = beta - m pi - alpha; evaluate as (beta - mhi) - mlo - alpha:
-         * beta - mhi is exact (Sterbenz) so no digit of beta is lost. */
+    double lo = mhi - 0.5 * SLEW_PI_HI_, hi = mhi + 0.5 * SLEW_PI_HI_;
+    double b = mhi + (mlo + alpha0);
+    if (!(b > lo && b < hi))
+        b = mhi;
+    for (int it = 0; it < 200; it++) {
+        double al, dal, d2al;
+        phase(b, kappa, j, &al, &dal, &d2al);
+        /* (beta - mhi) is exact (Sterbenz), so no digit of beta is lost. */
         double h = ((b - mhi) - mlo) - al;
-        double step = h / (1.0 - dal);
+        if (h < 0)
+            lo = b;
+        else if (h > 0)
+            hi = b;
+        double dh = 1.0 - dal;
+        double step = h / dh;
         double bn = b - step;
-        double lo = mhi - 0.5 * SLEW_PI_HI_, hi = mhi + 0.5 * SLEW_PI_HI_;
-        if (!(bn > lo && bn < hi))
-            bn = 0.5 * (b + (h > 0 ? lo : hi));
-        b = bn;
-        if (fabs(step) <= 1e-7) {
-            /* Round once from the exact parts: beta = m pi + alpha. */
-            phase(b, kappa, j, &al, &dal);
-            (void)dal;
-            *root = mhi + (mlo + al);
+        /* Closed bracket: a step below rounding may land on an end. */
+        int inside = bn >= lo && bn <= hi;
+        if (bn == b || (inside && (h == 0.0 || fabs(d2al) * step * step <=
+                                                    2e-17 * dh * b))) {
+            /* Where alpha is flat, round once from the parts, beta = mhi +
+             * (mlo + alpha(bn)): that shrinks the error of bn by alpha'.
+             * Where kappa_eff changes sign near the root alpha' is large
+             * and bn itself is the better value. */
+            phase(bn, kappa, j, &al, &dal, &d2al);
+            *root = fabs(dal) < 0.5 ? mhi + (mlo + al) : bn;
             *alpha_out = al;
             return SLEW_OK;
         }
+        if (!(bn > lo && bn < hi))
+            bn = 0.5 * (lo + hi);
+        if (hi - lo <= 4.0 * DBL_EPSILON * hi) {
+            *root = 0.5 * (lo + hi);
+            phase(*root, kappa, j, alpha_out, &dal, &d2al);
+            return SLEW_OK;
+        }
+        b = bn;
     }
     return SLEW_ERR_NOCONV;
 }
@@ -279,9 +311,9 @@ static slew_status spring_root(size_t i, double kappa, double j,
     } else {
         /* The asymptotic phase condition, exact up to sech beta. */
         double m = (double)(i - 1) * SLEW_PI_HI_;
-        double al = 0.0, dal, x = m;
+        double al = 0.0, dal, d2al, x = m;
         for (int it = 0; it < 3; it++) {
-            phase(x, kappa, j, &al, &dal);
+            phase(x, kappa, j, &al, &dal, &d2al);
             x = m + al;
         }
         x0 = x;
@@ -313,8 +345,8 @@ slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
      * the two previous roots (alpha varies as 1/beta). */
     double al1 = 0.0, al2 = 0.0;
     if (n >= PHASE_FROM) {
-        double x = (double)(PHASE_FROM - 1) * SLEW_PI_HI_, d;
-        phase(x + 0.7, kappa, j, &al1, &d);
+        double x = (double)(PHASE_FROM - 1) * SLEW_PI_HI_, d, d2;
+        phase(x + 0.7, kappa, j, &al1, &d, &d2);
         al2 = al1;
     }
     for (size_t i = PHASE_FROM; i <= n; i++) {
