@@ -484,7 +484,10 @@ typedef struct {
                              hub angle over the band (NAN: not compared) */
     double tip_error;   /**< the same for the tip angle */
     double band;        /**< top of the band [rad/s] */
-    char verdict[200];  /**< one line */
+    double undamped_at; /**< > 0: an undamped model resonance [rad/s] in
+                             the band where the exact one is damped, which
+                             makes the response errors INFINITY */
+    char verdict[240];  /**< one line */
 } slew_compare_row;
 
 /** The whole comparison (owned; slew_compare_free). */

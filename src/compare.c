@@ -1,0 +1,345 @@
+/* Every truncated model against the exact distributed closed loop: pole
+ * errors, response errors over the band the model claims, a verdict, and
+ * the kL/EI map of where the first two poles are right.
+ *
+ * Conventions (stated in slew.h and docs/model-accuracy.md):
+ *  - a model with N basis modes "should resolve" the first N exact poles
+ *    (case 1/2 carry N + 1 degrees of freedom; the top one is the
+ *    truncation's guard mode, never converged);
+ *  - pole_rel_errors[i] = min over model poles p of |p - p_i| / |p_i|;
+ *  - the response error is the relative H-infinity error
+ *    max |H_m - H_e| / max |H_e| on a grid up to the geometric mean of the
+ *    last resolved and the first unresolved exact pole (about 1.3-2x the
+ *    last resolved one, never reaching an unresolved resonance), with
+ *    points clustered at every exact and model resonance. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "slew.h"
+
+static double nearest_rel(const slew_pole *mp, size_t nm, const slew_pole *e,
+                          double tau0)
+{
+    double best = INFINITY;
+    double complex pe = e->re + I * e->im;
+    for (size_t k = 0; k < nm; k++) {
+        double d = cabs(mp[k].re + I * mp[k].im - pe);
+        if (d < best)
+            best = d;
+    }
+    return e->wn > 0 ? best / e->wn : best * tau0;
+}
+
+/* Log grid [lo, hi] plus clusters around resonances, sorted; returns the
+ * count (<= cap). */
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static size_t add_cluster(double *w, size_t n, size_t cap, const slew_pole *p,
+                          double lo, double hi)
+{
+    static const double off[] = {-8, -4, -2, -1, -0.5, -0.25, 0,
+                                 0.25, 0.5, 1, 2, 4, 8};
+    if (p->im <= 0)
+        return n;
+    double width = fmax(-p->re, 1e-7 * p->im);
+    for (size_t k = 0; k < sizeof off / sizeof off[0] && n < cap; k++) {
+        double x = p->im + off[k] * width;
+        if (off[k] == 0 && p->re == 0)
+            continue; /* exactly on an undamped pole */
+        if (x >= lo && x <= hi)
+            w[n++] = x;
+    }
+    return n;
+}
+
+static size_t band_grid(double lo, double hi, const slew_pole *ex, size_t ne,
+                        const slew_pole *mp, size_t nm, double *w, size_t cap)
+{
+    size_t n = 0, nlog = 300;
+    for (size_t i = 0; i < nlog && n < cap; i++)
+        w[n++] = lo * pow(hi / lo, (double)i / (double)(nlog - 1));
+    for (size_t i = 0; i < ne; i++)
+        n = add_cluster(w, n, cap, &ex[i], lo, hi);
+    for (size_t i = 0; i < nm; i++)
+        n = add_cluster(w, n, cap, &mp[i], lo, hi);
+    qsort(w, n, sizeof *w, cmp_d);
+    return n;
+}
+
+static slew_status response_error(const slew_model *m, const slew_system *sys,
+                                  slew_output out, const double *w, size_t n,
+                                  double complex *hm, double complex *he,
+                                  double *err)
+{
+    slew_status st = slew_model_freqresp(m, out, w, n, hm);
+    if (st == SLEW_OK)
+        st = slew_exact_freqresp(sys, out, w, n, he);
+    if (st != SLEW_OK)
+        return st;
+    double num = 0, den = 0;
+    for (size_t i = 0; i < n; i++) {
+        num = fmax(num, cabs(hm[i] - he[i]));
+        den = fmax(den, cabs(he[i]));
+    }
+    *err = den > 0 ? num / den : INFINITY;
+    return isfinite(*err) ? SLEW_OK : SLEW_ERR_RANGE;
+}
+
+static void verdict(slew_compare_row *r, const slew_pole *ex)
+{
+    if (r->status != SLEW_OK) {
+        if (r->status == SLEW_ERR_ILLCOND)
+            snprintf(r->verdict, sizeof r->verdict,
+                     "cannot be built: M is singular or badly conditioned "
+                     "(rcond %.2g)", r->rcond);
+        else
+            snprintf(r->verdict, sizeof r->verdict, "cannot be built: %s",
+                     slew_status_str(r->status));
+        return;
+    }
+    double worst = 0, first2 = 0;
+    size_t iw = 0;
+    for (size_t i = 0; i < r->npoles; i++) {
+        if (r->pole_rel_errors[i] > worst) {
+            worst = r->pole_rel_errors[i];
+            iw = i;
+        }
+        if (i < 2)
+            first2 = fmax(first2, r->pole_rel_errors[i]);
+    }
+    char resp[128] = "";
+    if (r->undamped_at > 0)
+        snprintf(resp, sizeof resp, "; undamped resonance at %.4g rad/s "
+                 "(exact one damped): response error unbounded",
+                 r->undamped_at);
+    else if (isfinite(r->hub_error))
+        snprintf(resp, sizeof resp, "; hub/tip responses off by %.2g%%/%.2g%%",
+                 100 * r->hub_error, 100 * r->tip_error);
+    else
+        snprintf(resp, sizeof resp, " (open loop: poles only, vs kL/EI = 0)");
+    int resp_ok = isnan(r->hub_error) ||
+                  (r->hub_error < 0.1 && r->tip_error < 0.1);
+    if (worst < 0.01 && !resp_ok)
+        snprintf(r->verdict, sizeof r->verdict,
+                 "poles right (within %.2g%%), responses wrong%s",
+                 100 * worst, resp);
+    else if (worst < 0.01)
+        snprintf(r->verdict, sizeof r->verdict,
+                 "good: %s %zu pole%s within %.2g%%%s",
+                 r->npoles > 1 ? "all" : "its", r->npoles,
+                 r->npoles > 1 ? "s" : "", 100 * worst, resp);
+    else if (first2 < 0.01)
+        snprintf(r->verdict, sizeof r->verdict,
+                 "first two poles within %.2g%%, pole %zu (%.4g rad/s) off "
+                 "by %.3g%%%s",
+                 100 * first2, iw + 1, ex[iw].wn, 100 * worst, resp);
+    else
+        snprintf(r->verdict, sizeof r->verdict,
+                 "poor: pole %zu (%.4g rad/s) off by %.3g%%%s", iw + 1,
+                 ex[iw].wn, 100 * worst, resp);
+}
+
+/* One row; ex are exact poles of the system the model is compared with
+ * (ne >= modes + 1). */
+static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
+                            slew_model_kind kind, size_t modes,
+                            const slew_pole *ex_closed, size_t ne_closed)
+{
+    memset(r, 0, sizeof *r);
+    r->modes = modes;
+    r->kind = kind;
+    r->hub_error = r->tip_error = NAN;
+    slew_model *m = NULL;
+    double rc = NAN;
+    r->status = slew_model_create(sys, kind, modes, &m, &rc);
+    r->rcond = rc;
+    if (r->status != SLEW_OK) {
+        slew_derived d;
+        if (kind == SLEW_MODEL_AUTO && slew_system_derive(sys, &d) == SLEW_OK)
+            r->kind = (slew_model_kind)(SLEW_MODEL_CASE1 - 1 +
+                                        slew_paper_case(d.ratio));
+        verdict(r, ex_closed);
+        return SLEW_OK;
+    }
+    r->kind = m->kind;
+    slew_status st = SLEW_OK;
+    slew_pole *mp = malloc(m->nstates * sizeof *mp);
+    slew_pole *ex = NULL, *exbuf = NULL;
+    size_t nm = 0, ne = ne_closed;
+    if (!mp) {
+        st = SLEW_ERR_NOMEM;
+        goto done;
+    }
+    st = slew_model_poles(m, mp, &nm);
+    if (st != SLEW_OK)
+        goto done;
+    ex = (slew_pole *)ex_closed;
+    if (!m->closed_loop) {
+        /* open loop: the exact system with kappa = 0 and the model's own
+         * hub damper (whatever motor model produced it) */
+        slew_exact_nd p;
+        st = slew_exact_params(sys, &p);
+        if (st != SLEW_OK)
+            goto done;
+        p.ratio = 0;
+        p.damping = m->D[0] * sys->length / (sys->EI * m->derived.tau0);
+        exbuf = malloc((modes + 2) * sizeof *exbuf);
+        double complex *s = malloc((modes + 2) * sizeof *s);
+        size_t found = 0;
+        if (!exbuf || !s) {
+            free(s);
+            st = SLEW_ERR_NOMEM;
+            goto done;
+        }
+        st = slew_exact_roots_nd(&p, modes + 2, 0, s, modes + 2, &found, NULL);
+        for (size_t i = 0; st == SLEW_OK && i < found; i++) {
+            double t0 = m->derived.tau0;
+            exbuf[i].re = creal(s[i]) / t0;
+            exbuf[i].im = cimag(s[i]) / t0;
+            exbuf[i].wn = cabs(s[i]) / t0;
+            exbuf[i].zeta = exbuf[i].wn > 0 ? -exbuf[i].re / exbuf[i].wn : 1;
+        }
+        free(s);
+        if (st != SLEW_OK)
+            goto done;
+        ex = exbuf;
+        ne = found;
+    }
+    r->npoles = modes < nm ? modes : nm;
+    if (r->npoles > ne - 1)
+        r->npoles = ne - 1;
+    r->pole_rel_errors = malloc((r->npoles ? r->npoles : 1) * sizeof(double));
+    if (!r->pole_rel_errors) {
+        st = SLEW_ERR_NOMEM;
+        goto done;
+    }
+    for (size_t i = 0; i < r->npoles; i++)
+        r->pole_rel_errors[i] = nearest_rel(mp, nm, &ex[i], m->derived.tau0);
+    double top = ex[r->npoles - 1].wn, next = ex[r->npoles].wn;
+    r->band = sqrt(top * next);
+    /* An undamped model resonance inside the band where the exact poles
+     * are damped makes the error unbounded (case 2: its spring-free modes
+     * are exact undamped modes of its M, K whatever the damper, since
+     * K[0][i] = w_i^2 M[0][i]); say so instead of sampling a spike. */
+    double und = 0;
+    for (size_t k = 0; k < nm && !und && m->closed_loop; k++)
+        if (mp[k].re == 0 && mp[k].im > 0 && mp[k].im < r->band)
+            for (size_t i = 0; i < ne; i++)
+                if (ex[i].re < 0 && ex[i].im > 0 &&
+                    fabs(ex[i].im - mp[k].im) < 0.5 * mp[k].im) {
+                    und = mp[k].im;
+                    break;
+                }
+    r->undamped_at = und;
+    if (m->closed_loop && und > 0) {
+        r->hub_error = r->tip_error = INFINITY;
+    } else if (m->closed_loop && ex[0].wn > 0) {
+        size_t cap = 300 + 13 * (ne + nm);
+        double *w = malloc(cap * sizeof *w);
+        double complex *hm = malloc(cap * sizeof *hm);
+        double complex *he = malloc(cap * sizeof *he);
+        if (!w || !hm || !he) {
+            st = SLEW_ERR_NOMEM;
+        } else {
+            size_t n = band_grid(1e-3 * ex[0].wn, r->band, ex, ne, mp, nm, w,
+                                 cap);
+            st = response_error(m, sys, SLEW_OUT_HUB_ANGLE, w, n, hm, he,
+                                &r->hub_error);
+            if (st == SLEW_OK)
+                st = response_error(m, sys, SLEW_OUT_TIP_ANGLE, w, n, hm, he,
+                                    &r->tip_error);
+        }
+        free(w);
+        free(hm);
+        free(he);
+    }
+    if (st == SLEW_OK)
+        verdict(r, ex);
+done:
+    free(mp);
+    free(exbuf);
+    slew_model_free(&m);
+    return st;
+}
+
+void slew_compare_free(slew_compare **c)
+{
+    if (!c || !*c)
+        return;
+    for (size_t i = 0; i < (*c)->nrows; i++)
+        free((*c)->rows[i].pole_rel_errors);
+    free((*c)->rows);
+    free((*c)->exact);
+    free(*c);
+    *c = NULL;
+}
+
+slew_status slew_compare_run(const slew_system *sys,
+                             const slew_model_kind *kinds, size_t nkinds,
+                             size_t modes_lo, size_t modes_hi,
+                             slew_compare **out)
+{
+    if (!out || !kinds || nkinds == 0 || modes_lo < 1 || modes_hi < modes_lo ||
+        modes_hi > SLEW_MODEL_MAX_MODES)
+        return SLEW_ERR_ARG;
+    *out = NULL;
+    slew_compare *c = calloc(1, sizeof *c);
+    if (!c)
+        return SLEW_ERR_NOMEM;
+    c->nexact = modes_hi + 2;
+    c->exact = malloc(c->nexact * sizeof *c->exact);
+    c->rows = calloc(nkinds * (modes_hi - modes_lo + 1), sizeof *c->rows);
+    if (!c->exact || !c->rows) {
+        slew_compare_free(&c);
+        return SLEW_ERR_NOMEM;
+    }
+    slew_status st = slew_exact_poles(sys, c->nexact, c->exact, &c->counted);
+    for (size_t k = 0; st == SLEW_OK && k < nkinds; k++)
+        for (size_t n = modes_lo; st == SLEW_OK && n <= modes_hi; n++) {
+            st = fill_row(&c->rows[c->nrows], sys, kinds[k], n, c->exact,
+                          c->nexact);
+            c->nrows++;
+        }
+    if (st != SLEW_OK) {
+        slew_compare_free(&c);
+        return st;
+    }
+    *out = c;
+    return SLEW_OK;
+}
+
+slew_status slew_compare_first_two(const slew_system *sys, double ratio,
+                                   slew_model_kind kind, size_t modes,
+                                   double *err2)
+{
+    if (!sys || !err2 || !(ratio > 0) || !isfinite(ratio) ||
+        !(sys->Kt > 0))
+        return SLEW_ERR_ARG;
+    slew_system s2 = *sys;
+    /* kL/EI = N_g Kt Kp L / (Ra EI): only Kp moves, so j and b stay */
+    s2.Kp = ratio * sys->Ra * sys->EI / (sys->gear_ratio * sys->Kt * sys->length);
+    slew_pole ex[3];
+    slew_status st = slew_exact_poles(&s2, 3, ex, NULL);
+    if (st != SLEW_OK)
+        return st;
+    slew_model *m = NULL;
+    st = slew_model_create(&s2, kind, modes, &m, NULL);
+    if (st != SLEW_OK)
+        return st;
+    slew_pole *mp = malloc(m->nstates * sizeof *mp);
+    size_t nm = 0;
+    st = mp ? slew_model_poles(m, mp, &nm) : SLEW_ERR_NOMEM;
+    if (st == SLEW_OK)
+        *err2 = fmax(nearest_rel(mp, nm, &ex[0], m->derived.tau0),
+                     nearest_rel(mp, nm, &ex[1], m->derived.tau0));
+    free(mp);
+    slew_model_free(&m);
+    return st;
+}
