@@ -17,15 +17,16 @@
  * mode).  The brackets are therefore proved, not assumed, also when a hub
  * inertia moves the roots across the pinned-free ones.
  *
- * Solving.  For beta > 39 (root 14 on) sech beta < 2e-17 and tanh beta = 1
- * in double precision, and the equation beta (s - c tanh) = kappa_eff
- * (sech + c) becomes exactly the monotone phase condition
- *     beta - atan(1 + kappa_eff / beta) = (i - 1) pi,
- * (the asymptote tan beta = 1 + kappa / beta), solved by a Newton iteration
- * with no trigonometric call.  Below, a safeguarded Newton iteration works
- * on the full equation: as a power series for beta <= 2 (the textbook form
- * cancels for the small first root of a soft spring) and divided by cosh
- * beta above. */
+ * Solving.  For beta > 23 (root 8 on) tanh beta = 1 in double precision,
+ * and the equation beta (s - c tanh) = kappa_eff (sech + c) becomes the
+ * monotone phase condition
+ *     beta - atan(1 + kappa_eff / beta) - delta = (i - 1) pi,
+ * (the asymptote tan beta = 1 + kappa / beta) with a correction |delta| <
+ * 1.5 sech beta that vanishes in double precision from beta > 39 on; it is
+ * solved by a Newton iteration with no trigonometric call (see
+ * solve_phase).  Below, a safeguarded Newton iteration works on the full
+ * equation: as a power series for beta <= 2 (the textbook form cancels for
+ * the small first root of a soft spring) and divided by cosh beta above. */
 #include <float.h>
 #include <math.h>
 
@@ -55,7 +56,7 @@ static const double clamped_roots[] = {
 #define NTABLE (sizeof clamped_roots / sizeof clamped_roots[0])
 
 /* Roots from this index on are solved by the phase condition. */
-#define PHASE_FROM 14
+#define PHASE_FROM 8
 
 
 double slew_clamped_root_(size_t k)
@@ -232,33 +233,46 @@ static inline void phase(double b, double kappa, double j, double *al,
     double u = 1.0 + kappa / b - j * b2 * b;
     double du = -kappa / b2 - 3.0 * j * b2;
     double d2u = 2.0 * kappa / (b2 * b) - 6.0 * j * b;
-    double w = 1.0 / (1.0 + u * u);
+    /* 1 / (1 + u^2) without overflow for kappa up to DBL_MAX. */
+    double w = fabs(u) < 1e150 ? 1.0 / (1.0 + u * u) : (1.0 / u) * (1.0 / u);
     *al = atan(u);
     *dal = du * w;
-    *d2al = d2u * w - 2.0 * u * du * du * w * w;
+    *d2al = d2u * w - 2.0 * u * *dal * *dal;
 }
 
-/* Root i (>= PHASE_FROM) of h(beta) = beta - (i - 1) pi - alpha(beta) = 0,
- * h' = 1 - alpha' >= 1 (alpha decreases), in the bracket
- * ((i - 3/2) pi, (i - 1/2) pi); alpha0 is a starting phase.  Newton steps,
- * kept inside a shrinking bracket.  After a step s the error is about
- * |h''| s^2 / (2 h'); once that is below 1e-17 beta the iteration stops:
- * usually after 1 or 2 steps, more where kappa_eff changes sign near the
- * root and alpha turns steeply. */
+/* Root i (>= PHASE_FROM) in its bracket (c_(i-1), c_i) from the phase
+ * condition.  Writing the cosh-divided equation as
+ *     R sin(beta - alpha) = kappa_eff sech beta,
+ * R = beta sqrt(1 + u^2), alpha = atan(u), u = tanh beta + kappa_eff / beta,
+ * it reads h(beta) = beta - (i - 1) pi - alpha - delta = 0 with
+ * delta = (-1)^(i-1) asin(kappa_eff sech beta / R).  From beta > 23 on
+ * (root 8), tanh beta = 1 in double precision and |delta| <= 1.5 sech beta
+ * < 2e-10, so asin x = x; from beta > 39 (root 14) delta < 1e-17 beta and
+ * is dropped.  h' = 1 - alpha' >= 1 (alpha decreases) up to delta' ~ delta.
+ * Newton steps are kept inside a shrinking bracket.  After a step s the
+ * error is about |alpha''| s^2 / (2 h') + |delta| |s|; once that is below
+ * 1e-17 beta the iteration stops: after one step unless kappa_eff changes
+ * sign near the root, where alpha turns steeply.  alpha0 is a starting
+ * phase. */
 static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
                                double *root, double *alpha_out)
 {
     double m = (double)(i - 1);
     double mhi = m * SLEW_PI_HI_, mlo = m * SLEW_PI_LO_;
-    double lo = mhi - 0.5 * SLEW_PI_HI_, hi = mhi + 0.5 * SLEW_PI_HI_;
+    double lo = slew_clamped_root_(i - 1), hi = slew_clamped_root_(i);
+    double sgn = (i % 2) ? 1.0 : -1.0; /* (-1)^(i-1) */
     double b = mhi + (mlo + alpha0);
     if (!(b > lo && b < hi))
-        b = mhi;
+        b = 0.5 * (lo + hi);
     for (int it = 0; it < 200; it++) {
-        double al, dal, d2al;
+        double al, dal, d2al, x = 0.0;
         phase(b, kappa, j, &al, &dal, &d2al);
+        if (b < 40.0) {
+            double u = 1.0 + kappa / b - j * b * b * b;
+            x = sgn * ((u - 1.0) / hypot(1.0, u)) * 2.0 * exp(-b);
+        }
         /* (beta - mhi) is exact (Sterbenz), so no digit of beta is lost. */
-        double h = ((b - mhi) - mlo) - al;
+        double h = (((b - mhi) - mlo) - al) - x;
         if (h < 0)
             lo = b;
         else if (h > 0)
@@ -268,14 +282,11 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
         double bn = b - step;
         /* Closed bracket: a step below rounding may land on an end. */
         int inside = bn >= lo && bn <= hi;
-        if (bn == b || (inside && (h == 0.0 || fabs(d2al) * step * step <=
-                                                    2e-17 * dh * b))) {
-            /* Where alpha is flat, round once from the parts, beta = mhi +
-             * (mlo + alpha(bn)): that shrinks the error of bn by alpha'.
-             * Where kappa_eff changes sign near the root alpha' is large
-             * and bn itself is the better value. */
-            phase(bn, kappa, j, &al, &dal, &d2al);
-            *root = fabs(dal) < 0.5 ? mhi + (mlo + al) : bn;
+        if (bn == b ||
+            (inside && (h == 0.0 || fabs(d2al) * step * step +
+                                            2.0 * fabs(x * step) * dh <=
+                                        2e-17 * dh * b))) {
+            *root = bn;
             *alpha_out = al;
             return SLEW_OK;
         }
@@ -283,7 +294,7 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
             bn = 0.5 * (lo + hi);
         if (hi - lo <= 4.0 * DBL_EPSILON * hi) {
             *root = 0.5 * (lo + hi);
-            phase(*root, kappa, j, alpha_out, &dal, &d2al);
+            *alpha_out = al;
             return SLEW_OK;
         }
         b = bn;
