@@ -92,6 +92,11 @@ struct slew_sim {
      * converge to the discrete fixed point (I - Phi)^-1 Ec u, which rounding
      * in Phi = I + O(dt) moves by ~eps / (w_min dt). */
     int has_eq, shifted;
+    /* The profile at sample ck (not a breakpoint, so both one-sided limits
+     * agree), saved by the step that ended there: one evaluation per step
+     * instead of three. */
+    size_t ck;
+    double cu, cdu;
     double *xs_w, *xs_p; /* x* in working and physical coordinates */
     double ys[NOUT];     /* C x* + Du u */
     slew_sim_info info;
@@ -461,6 +466,7 @@ slew_status slew_sim_reset(slew_sim *s, const double *x0)
     to_working(s, s->x0, s->x);
     s->k = 0;
     s->shifted = 0;
+    s->ck = SIZE_MAX;
     return SLEW_OK;
 }
 
@@ -471,6 +477,7 @@ void slew_sim_rewind(slew_sim *s)
     to_working(s, s->x0, s->x);
     s->k = 0;
     s->shifted = 0;
+    s->ck = SIZE_MAX;
 }
 
 void slew_sim_free(slew_sim **sp)
@@ -776,6 +783,8 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
         double uk;
         if (k >= s->k_const) {
             uk = s->u_const;
+        } else if (k == s->ck) {
+            uk = s->cu;
         } else {
             double d[4];
             slew_profile_eval(p, k == s->ka ? p->duration : tk, +1, d);
@@ -810,10 +819,25 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
         } else if (k == s->kb) {
             advance_split(s);
         } else {
-            double w[4];
-            const double tb = (k + 1 == s->ka) ? p->duration
-                                               : (double)(k + 1) * dt;
-            hermite(p, tk, tb, dt, w);
+            double w[4], d[4];
+            if (k == s->ck) {
+                w[0] = s->cu;
+                w[1] = dt * s->cdu;
+            } else {
+                slew_profile_eval(p, tk, +1, d);
+                w[0] = d[0];
+                w[1] = dt * d[1];
+            }
+            const int end = k + 1 == s->ka;
+            slew_profile_eval(p, end ? p->duration : (double)(k + 1) * dt, -1,
+                              d);
+            w[2] = d[0];
+            w[3] = dt * d[1];
+            if (!end) {
+                s->ck = k + 1;
+                s->cu = d[0];
+                s->cdu = d[1];
+            }
             advance(s, w, 0.0);
         }
         s->k = k + 1;
