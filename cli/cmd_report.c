@@ -86,8 +86,8 @@ typedef struct {
     size_t nwarn;
     /* what came back */
     run_rec *r_info, *r_eig[NEIG], *r_modes, *r_poles[NMODELS], *r_exact;
-    run_rec *r_bode[2], *r_compare, *r_step;
-    json_t *info, *eig[NEIG], *modes_json, *bode[2], *compare, *step;
+    run_rec *r_bode[2], *r_compare, *r_map, *r_step;
+    json_t *info, *eig[NEIG], *modes_json, *bode[2], *compare, *map, *step;
     pole_set poles[NMODELS], exact;
     int have_poles[NMODELS], have_exact;
     char *pole_fig_err;     /* why the pole map is missing, NULL if not */
@@ -829,10 +829,15 @@ static void gather_bode(report *r)
 
 static void gather_compare(report *r)
 {
+    /* The comparison over 1..N modes (its figure shows how each model
+     * converges), then the kL/EI map at N modes. */
     arglist a;
     arg_cmd(&a, r, "compare", 1);
     arg(&a, "--modes");
-    arg(&a, "%zu", r->modes);
+    if (r->modes > 1)
+        arg(&a, "1..%zu", r->modes);
+    else
+        arg(&a, "1");
     arg(&a, "--format");
     arg(&a, "json");
     arg(&a, "-o");
@@ -845,6 +850,7 @@ static void gather_compare(report *r)
         !json_is_array(json_object_get(r->compare, "models"))) {
         run_bad(r, r->r_compare, "its JSON has no 'models'");
         json_decref(r->compare);
+    json_decref(r->map);
         r->compare = NULL;
     }
     char fig[32];
@@ -852,6 +858,45 @@ static void gather_compare(report *r)
     r->compare_fig = r->compare && file_ok(r, fig);
     if (r->compare && !r->compare_fig)
         warn(r, "report: %s wrote no figure", r->r_compare->name);
+
+    arg_cmd(&a, r, "compare", 1);
+    arg(&a, "--map");
+    arg(&a, "--modes");
+    arg(&a, "%zu", r->modes);
+    arg(&a, "--format");
+    arg(&a, "json");
+    arg(&a, "-o");
+    arg(&a, "%s/compare-map.json", r->tmp);
+    arg(&a, "--plot");
+    arg(&a, "%s/compare-map%s", r->tmp, r->fig_ext);
+    r->r_map = run(r, "accuracy map over kL/EI (slew compare --map)",
+                   cmd_compare, &a);
+    r->map = load(r, r->r_map, "compare-map.json");
+    if (r->map && (!json_is_array(json_object_get(r->map, "ratio")) ||
+                   !json_is_array(json_object_get(r->map, "models")))) {
+        run_bad(r, r->r_map, "its JSON has no 'ratio' or 'models'");
+        json_decref(r->map);
+        r->map = NULL;
+    }
+    snprintf(fig, sizeof fig, "compare-map%s", r->fig_ext);
+    if (r->map && !file_ok(r, fig)) {
+        run_bad(r, r->r_map, "it wrote no figure");
+        json_decref(r->map);
+        r->map = NULL;
+    }
+}
+
+/* compare's entry for model `name` at the report's mode count, or NULL. */
+static json_t *compare_entry(const report *r, const char *name)
+{
+    json_t *ms = r->compare ? json_object_get(r->compare, "models") : NULL;
+    for (size_t i = 0; i < json_array_size(ms); i++) {
+        json_t *e = json_array_get(ms, i);
+        const char *m = jstr(e, "model");
+        if (m && strcmp(m, name) == 0 && jnum(e, "modes") == (double)r->modes)
+            return e;
+    }
+    return NULL;
 }
 
 static int is_closed_model(const char *name)
@@ -877,17 +922,12 @@ static double compare_score(const json_t *e)
  * (at the report's mode count), or -1. */
 static int best_model(const report *r)
 {
-    if (!r->compare)
-        return -1;
-    json_t *ms = json_object_get(r->compare, "models");
     int best = -1;
     double best_s = INFINITY;
-    for (size_t i = 0; i < json_array_size(ms); i++) {
-        json_t *e = json_array_get(ms, i);
-        int m = is_closed_model(jstr(e, "model"));
-        double s = compare_score(e);
-        if (m >= 0 && r->have_poles[m] && isfinite(s) && s < best_s) {
-            best_s = s;
+    for (int m = 0; m < NMODELS; m++) {
+        double sc = compare_score(compare_entry(r, model_names[m]));
+        if (r->have_poles[m] && isfinite(sc) && sc < best_s) {
+            best_s = sc;
             best = m;
         }
     }
@@ -1813,50 +1853,119 @@ static void write_step(report *r)
     md(r, "\n\n");
 }
 
+/* "from A to B" runs of the kL/EI grid where a model is within 1%. */
+static void write_map_ranges(report *r, const json_t *ratio, const json_t *w)
+{
+    size_t n = json_array_size(ratio);
+    int any = 0;
+    for (size_t i = 0; i < n;) {
+        if (!json_is_true(json_array_get(w, i))) {
+            i++;
+            continue;
+        }
+        size_t j = i;
+        while (j + 1 < n && json_is_true(json_array_get(w, j + 1)))
+            j++;
+        md(r, "%s", any ? ", " : "");
+        if (i == 0 && j == n - 1)
+            md(r, "everywhere on the grid");
+        else if (i == 0)
+            md(r, "up to %s", N4(jat(ratio, j)));
+        else if (j == n - 1)
+            md(r, "from %s up", N4(jat(ratio, i)));
+        else if (i == j)
+            md(r, "at %s", N4(jat(ratio, i)));
+        else
+            md(r, "%s to %s", N4(jat(ratio, i)), N4(jat(ratio, j)));
+        any = 1;
+        i = j + 1;
+    }
+    if (!any)
+        md(r, "nowhere on the grid");
+}
+
 static void write_compare(report *r)
 {
     md(r, "## 7. Which model to trust\n\n");
     md(r, "Each model's closed-loop poles against the exact ones "
-          "(relative error |p − p_exact| / |p_exact| of the nearest model "
-          "pole) and the worst relative error of its hub and tip frequency "
-          "responses over the band it should resolve.\n\n");
+          "(relative error |p − p_exact| / |p_exact| of the model pole "
+          "nearest to each exact pole) and the worst relative error of its "
+          "hub and tip frequency responses over the band it should resolve "
+          "(`open-*` are the open-loop models, compared on poles "
+          "only).\n\n");
     if (!r->compare) {
         unavailable(r, r->r_compare);
+    } else {
+        json_t *ms = json_object_get(r->compare, "models");
+        md(r, "| model | modes | pole 1 error | pole 2 error | worst pole "
+              "error | hub response error | tip response error | verdict "
+              "|\n|---|---:|---:|---:|---:|---:|---:|---|\n");
+        for (size_t i = 0; i < json_array_size(ms); i++) {
+            json_t *e = json_array_get(ms, i);
+            if (jnum(e, "modes") != (double)r->modes)
+                continue;
+            json_t *pe = json_object_get(e, "pole_rel_errors");
+            double worst = NAN;
+            for (size_t k = 0; k < json_array_size(pe); k++)
+                if (!(jat(pe, k) <= worst))
+                    worst = jat(pe, k);
+            const char *v = jstr(e, "verdict");
+            md(r, "| %s | %zu | %s | %s | %s | %s | %s | %s |\n",
+               jstr(e, "model") ? jstr(e, "model") : "?", r->modes,
+               N4(jat(pe, 0)), N4(jat(pe, 1)), N4(worst),
+               N4(jnum(e, "hub_response_error")),
+               N4(jnum(e, "tip_response_error")), v ? v : "");
+        }
+        int best = best_model(r);
+        if (best >= 0)
+            md(r, "\nClosest to the exact solution with %zu modes (worst of "
+                  "its hub and tip response errors): **`%s`**.",
+               r->modes, model_names[best]);
+        md(r, "\n\n");
+        if (r->compare_fig) {
+            md(r, "![Pole error against modes](compare%s)\n\n", r->fig_ext);
+            md(r, "*How each model converges as modes are added: the worst "
+                  "relative pole error with 1 to %zu modes (below the dashed "
+                  "line: within 1%%). Data: [compare.json](compare.json).*"
+                  "\n\n",
+               r->modes);
+        } else {
+            md(r, "> **Convergence figure unavailable:** `slew compare` "
+                  "wrote no figure.\n\n");
+        }
+    }
+    md(r, "### Where each model holds, over kL/EI\n\n");
+    if (!r->map) {
+        unavailable(r, r->r_map);
         return;
     }
-    json_t *ms = json_object_get(r->compare, "models");
-    md(r, "| model | modes | pole 1 error | pole 2 error | worst pole error "
-          "| hub response error | tip response error | verdict |\n"
-          "|---|---:|---:|---:|---:|---:|---:|---|\n");
+    md(r, "The same system swept over the compliance ratio (by changing the "
+          "position gain K_p, at this system's hub inertia j = %s and damping "
+          "b = %s), each model with %s modes: where the worst relative error "
+          "of its first two poles stays below 1%%. This is the measured "
+          "version of the paper's three cases; this system sits at "
+          "kL/EI = %s.\n\n",
+       N4(jnum(r->map, "hub_inertia_nd")), N4(jnum(r->map, "damping_nd")),
+       N4(jnum(r->map, "modes")), N4(info_num(r, "ratio")));
+    json_t *ratio = json_object_get(r->map, "ratio");
+    json_t *ms = json_object_get(r->map, "models");
+    md(r, "| model | within 1%% for kL/EI |\n|---|---|\n");
     for (size_t i = 0; i < json_array_size(ms); i++) {
         json_t *e = json_array_get(ms, i);
-        json_t *pe = json_object_get(e, "pole_rel_errors");
-        double worst = NAN;
-        for (size_t k = 0; k < json_array_size(pe); k++)
-            if (!(jat(pe, k) <= worst))
-                worst = jat(pe, k);
-        const char *v = jstr(e, "verdict");
-        md(r, "| %s | %s | %s | %s | %s | %s | %s | %s |\n",
-           jstr(e, "model") ? jstr(e, "model") : "?", N4(jnum(e, "modes")),
-           N4(jat(pe, 0)), N4(jat(pe, 1)), N4(worst),
-           N4(jnum(e, "hub_response_error")),
-           N4(jnum(e, "tip_response_error")), v ? v : "");
+        json_t *w = json_object_get(e, "within_1pct");
+        md(r, "| %s | ", jstr(e, "model") ? jstr(e, "model") : "?");
+        if (json_array_size(w) == json_array_size(ratio))
+            write_map_ranges(r, ratio, w);
+        else
+            md(r, "—");
+        md(r, " |\n");
     }
-    int best = best_model(r);
-    if (best >= 0)
-        md(r, "\nClosest to the exact solution with %zu modes: **`%s`**.",
-           r->modes, model_names[best]);
-    md(r, "\n\n");
-    if (r->compare_fig)
-        md(r, "![Model accuracy map](compare%s)\n\n", r->fig_ext);
-    else
-        md(r, "> **Accuracy map unavailable:** `slew compare` wrote no "
-              "figure.\n\n");
-    md(r, "*Where each model is within 1%% of the exact first two poles, "
-          "over a sweep of kL/EI at this system's hub inertia and damping: the "
-          "measured version of the paper's three cases (this system: "
-          "kL/EI = %s). Data: [compare.json](compare.json).*\n\n",
-       N4(info_num(r, "ratio")));
+    md(r, "\n(grid from %s to %s, %zu points)\n\n", N4(jat(ratio, 0)),
+       N4(jat(ratio, json_array_size(ratio) - 1)), json_array_size(ratio));
+    md(r, "![Accuracy map over kL/EI](compare-map%s)\n\n", r->fig_ext);
+    md(r, "*Worst relative error of the first two poles against kL/EI, "
+          "%s modes. Data: [compare-map.json](compare-map.json).*\n\n",
+       N4(jnum(r->map, "modes")));
 }
 
 static void write_summary(report *r)
@@ -1890,31 +1999,19 @@ static void write_summary(report *r)
     }
     int best = best_model(r);
     if (best >= 0) {
-        json_t *ms = json_object_get(r->compare, "models");
-        for (size_t i = 0; i < json_array_size(ms); i++) {
-            json_t *e = json_array_get(ms, i);
-            const char *m = jstr(e, "model");
-            if (m && strcmp(m, model_names[best]) == 0 && jstr(e, "verdict")) {
-                md(r, "- Most accurate model with %zu modes: **`%s`** — %s\n",
-                   r->modes, m, jstr(e, "verdict"));
-                break;
-            }
-        }
+        const char *v = jstr(compare_entry(r, model_names[best]), "verdict");
+        md(r, "- Most accurate model with %zu modes: **`%s`**%s%s\n",
+           r->modes, model_names[best], v ? " — " : ".", v ? v : "");
         int paper = info_case(r) - 1;
-        for (size_t i = 0; i < json_array_size(ms); i++) {
-            json_t *e = json_array_get(ms, i);
-            const char *m = jstr(e, "model");
-            if (paper >= 0 && paper != best && paper != 0 && m &&
-                strcmp(m, model_names[paper]) == 0)
-                md(r, "- The paper's model for this kL/EI, `%s`: %s\n", m,
-                   jstr(e, "verdict") ? jstr(e, "verdict") : "see Section 7");
+        if (paper >= 0 && paper != best && paper != 0) {
+            v = jstr(compare_entry(r, model_names[paper]), "verdict");
+            md(r, "- The paper's model for this kL/EI, `%s`: %s\n",
+               model_names[paper], v ? v : "see Section 7.");
         }
-        for (size_t i = 0; i < json_array_size(ms); i++) {
-            json_t *e = json_array_get(ms, i);
-            const char *m = jstr(e, "model");
-            if (best != 0 && m && strcmp(m, "case1") == 0)
-                md(r, "- The clamped-free textbook model `case1`: %s\n",
-                   jstr(e, "verdict") ? jstr(e, "verdict") : "see Section 7");
+        if (best != 0) {
+            v = jstr(compare_entry(r, "case1"), "verdict");
+            md(r, "- The clamped-free textbook model `case1`: %s\n",
+               v ? v : "see Section 7.");
         }
     }
     step_series s[2];
@@ -2067,6 +2164,7 @@ static void report_free(report *r)
     json_decref(r->bode[0]);
     json_decref(r->bode[1]);
     json_decref(r->compare);
+    json_decref(r->map);
     json_decref(r->step);
     free(r->self_cmd);
     free(r->pole_fig_err);
@@ -2173,7 +2271,7 @@ int cmd_report(int argc, char **argv)
     /* Decide whether stderr is a terminal now, before the subcommands run
      * with stderr captured (cli_progress remembers the first answer). */
     cli_progress("report", 0);
-    r->nsteps_total = 17;
+    r->nsteps_total = 18;
     gather_info(r);
     gather_eigen(r);
     gather_poles(r);
