@@ -371,7 +371,13 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
 /* ------------------------------------------------------------------------ */
 
 /** H(i w) = C (i w - A)^-1 Bu + Du for one output at n frequencies w
- *  [rad/s] into H. */
+ *  [rad/s] (finite; w = 0 gives the static gain) into H, in the output's
+ *  unit per unit input (per rad of theta_ref, or per N m of torque).
+ *  Computed from the second-order form (K - w^2 M + i w D) Q = B (one
+ *  complex LU per frequency, buffers allocated once per call).
+ *  SLEW_ERR_RANGE if some i w is a pole (w = 0 for an open loop: its rigid
+ *  mode; an undamped mode's frequency); H[0..k-1] are then valid up to the
+ *  failing frequency k. */
 slew_status slew_model_freqresp(const slew_model *m, slew_output out,
                                 const double *w, size_t n, double complex *H);
 
