@@ -220,16 +220,23 @@ def main():
         ("chain", chain, "free", 0.0, 0.0, x0),
         ("open", opn, "step", 0.02, 0.0, None),
         ("open", opn, "cycloidal", 0.02, 0.0377, None),
+        # A coarse step that aliases the fastest modes (w dt up to 14): the
+        # zero-order hold of a step is still exact at the samples.
+        ("chain", chain, "step", 1.0, 0.0, None, 3.7e-3, [0, 1, 2, 5, 40, 100]),
+        ("open", opn, "ramp", 0.05, 0.02, None, 3.7e-3, [0, 1, 5, 6, 40, 100]),
     ]
     out = {"about": "x(t) = expm of the model augmented with an exosystem "
                     "generating the profile, mpmath 40 digits; see gen_sim.py",
            "dt": dt, "k": ks, "models": {"chain": chain, "open": opn},
            "cases": []}
-    for name, model, kind, a, T, xi in cases:
-        times = [k * mp.mpf(dt) for k in ks]
+    for case in cases:
+        name, model, kind, a, T, xi = case[:6]
+        cdt, cks = (case[6], case[7]) if len(case) > 6 else (dt, ks)
+        times = [k * mp.mpf(cdt) for k in cks]
         rows = response(model, kind, a, T, xi, times)
         out["cases"].append({"model": name, "profile": kind, "angle": a,
-                             "duration": T, "x0": xi, "rows": rows})
+                             "duration": T, "x0": xi, "dt": cdt, "k": cks,
+                             "rows": rows})
         print(name, kind, "done", flush=True)
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "sim.json")
     with open(path, "w") as f:

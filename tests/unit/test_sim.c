@@ -166,9 +166,9 @@ static void run_case(const json_t *ref, const json_t *c, slew_sim_form form)
         for (size_t i = 0; i < n; i++)
             x0[i] = ref_num(json_array_get(jx0, i));
     }
-    const double dt = ref_num(json_object_get(ref, "dt"));
-    const json_t *ks = json_object_get(ref, "k"), *rows =
-                                                      json_object_get(c, "rows");
+    const double dt = ref_num(json_object_get(c, "dt"));
+    const json_t *ks = json_object_get(c, "k"), *rows =
+                                                    json_object_get(c, "rows");
     const size_t nk = json_array_size(ks);
     const size_t kmax =
         (size_t)json_integer_value(json_array_get(ks, nk - 1));
@@ -220,7 +220,7 @@ static void reference_responses(void **state)
     (void)state;
     json_t *ref = load_ref("sim.json");
     const json_t *cases = json_object_get(ref, "cases");
-    assert_true(json_array_size(cases) >= 8);
+    assert_true(json_array_size(cases) >= 10);
     for (size_t i = 0; i < json_array_size(cases); i++) {
         const json_t *c = json_array_get(cases, i);
         run_case(ref, c, SLEW_SIM_AUTO);
@@ -583,6 +583,56 @@ static void real_model_final_value(void **state)
     free(y);
 }
 
+/* Large real models: the modal form (O(n) steps) agrees with the dense
+ * one (no eigenvectors involved) to 1e-10 of each output's range over a
+ * maneuver, so the conditioning test that picks modal is not too lax. */
+static void modal_agrees_with_dense(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const struct {
+        slew_model_kind kind;
+        size_t modes;
+    } cases[3] = {{SLEW_MODEL_CASE1, 40}, {SLEW_MODEL_CASE2, 20},
+                  {SLEW_MODEL_SERVO, 30}};
+    enum { N = 3000 };
+    double *y[2];
+    y[0] = malloc(N * SLEW_OUT_COUNT * sizeof(double));
+    y[1] = malloc(N * SLEW_OUT_COUNT * sizeof(double));
+    for (int c = 0; c < 3; c++) {
+        slew_model *m = NULL;
+        assert_int_equal(
+            slew_model_create(&sys, cases[c].kind, cases[c].modes, &m, NULL),
+            SLEW_OK);
+        const slew_profile p = {SLEW_PROFILE_CYCLOIDAL, 1.0, 0.05};
+        for (int f = 0; f < 2; f++) {
+            slew_sim *s = NULL;
+            assert_int_equal(slew_sim_create(m, &p, 2e-5, NULL,
+                                             f ? SLEW_SIM_DENSE : SLEW_SIM_MODAL,
+                                             &s),
+                             SLEW_OK);
+            slew_sim_info info;
+            slew_sim_get_info(s, &info);
+            assert_int_equal(info.modal, !f);
+            assert_int_equal(slew_sim_run(s, N, NULL, NULL, y[f], NULL),
+                             SLEW_OK);
+            slew_sim_free(&s);
+        }
+        for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+            double range = 0;
+            for (size_t k = 0; k < N; k++)
+                range = fmax(range, fabs(y[1][k * SLEW_OUT_COUNT + o]));
+            for (size_t k = 0; k < N; k += 13)
+                assert_close(y[0][k * SLEW_OUT_COUNT + o],
+                             y[1][k * SLEW_OUT_COUNT + o], 0, 1e-10 * range);
+        }
+        slew_model_free(&m);
+    }
+    free(y[0]);
+    free(y[1]);
+}
+
 /* ---------------------------------------------------------------------- */
 /* Error paths                                                             */
 /* ---------------------------------------------------------------------- */
@@ -673,6 +723,7 @@ int main(void)
         cmocka_unit_test(settles_to_equilibrium),
         cmocka_unit_test(smooth_start),
         cmocka_unit_test(real_model_final_value),
+        cmocka_unit_test(modal_agrees_with_dense),
         cmocka_unit_test(errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
