@@ -1,4 +1,4 @@
-/* Poles of a truncated model: eigenvalues of A by LAPACK dgeev. */
+/* Poles of a truncated model: eigenvalues of A by LAPACK dgeevx. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -77,37 +77,49 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
 
     slew_status st = SLEW_OK;
     if (nk > 0) {
-        double fro = 0.0;
         for (size_t jj = 0; jj < nk; jj++)
-            for (size_t ii = 0; ii < nk; ii++) {
-                double v = m->A[keep[ii] + keep[jj] * ns];
-                a[ii + jj * nk] = v;
-                fro = hypot(fro, v);
-            }
-        lapack_int n = (lapack_int)nk, info;
-        double wq;
-        double dummy[1];
-        info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, a, n, wr, wi,
-                                  dummy, 1, dummy, 1, &wq, -1);
-        lapack_int lwork = info == 0 ? (lapack_int)wq : 4 * n;
-        if (lwork < 4 * n)
-            lwork = 4 * n;
-        double *work = malloc((size_t)lwork * sizeof *work);
-        if (!work)
+            for (size_t ii = 0; ii < nk; ii++)
+                a[ii + jj * nk] = m->A[keep[ii] + keep[jj] * ns];
+        /* dgeevx: balancing (the modal block spans w_1^2 .. w_N^2), and the
+         * reciprocal condition number of each eigenvalue, which bounds its
+         * error by eps ||A_bal|| / rconde (LAPACK Users' Guide §4.8). */
+        lapack_int n = (lapack_int)nk, info, ilo, ihi;
+        double abnrm = 0.0, wq = 0.0;
+        double *vl = malloc((2 * nk * nk + 3 * nk) * sizeof *vl);
+        double *vr = vl ? vl + nk * nk : NULL;
+        double *scale = vr ? vr + nk * nk : NULL;
+        double *rconde = scale ? scale + nk : NULL;
+        double *rcondv = rconde ? rconde + nk : NULL;
+        double *work = NULL;
+        if (!vl)
             st = SLEW_ERR_NOMEM;
-        else {
-            info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, a, n, wr,
-                                      wi, dummy, 1, dummy, 1, work, lwork);
-            if (info != 0)
-                st = info > 0 ? SLEW_ERR_NOCONV : SLEW_ERR_LAPACK;
-            free(work);
+        if (st == SLEW_OK) {
+            info = LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, 'B', 'V', 'V', 'E', n,
+                                       a, n, wr, wi, vl, n, vr, n, &ilo, &ihi,
+                                       scale, &abnrm, rconde, rcondv, &wq, -1,
+                                       NULL);
+            lapack_int lwork = info == 0 ? (lapack_int)wq : 0;
+            if (lwork < n * (n + 6))
+                lwork = n * (n + 6);
+            work = malloc((size_t)lwork * sizeof *work);
+            if (!work)
+                st = SLEW_ERR_NOMEM;
+            else {
+                info = LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, 'B', 'V', 'V',
+                                           'E', n, a, n, wr, wi, vl, n, vr, n,
+                                           &ilo, &ihi, scale, &abnrm, rconde,
+                                           rcondv, work, lwork, NULL);
+                if (info != 0)
+                    st = info > 0 ? SLEW_ERR_NOCONV : SLEW_ERR_LAPACK;
+            }
         }
-        /* A real part below what dgeev resolves (its backward error is a
-         * few eps ||A||) is an undamped mode: report it as exactly 0 so that
-         * undamped open-loop modes read as marginal, not as unstable. */
-        double tiny = 32.0 * DBL_EPSILON * fro;
+        /* A real part inside the eigenvalue's own error bound is an
+         * undamped mode as far as double precision can tell: report it as
+         * exactly 0 (marginal), not as a spurious growth or decay. */
         for (size_t i = 0; st == SLEW_OK && i < nk; i++) {
-            double re = fabs(wr[i]) <= tiny ? 0.0 : wr[i];
+            double bound = 4.0 * DBL_EPSILON * abnrm /
+                           (rconde[i] > 0 ? rconde[i] : DBL_MIN);
+            double re = fabs(wr[i]) <= bound ? 0.0 : wr[i];
             if (wi[i] > 0) {
                 poles[out++] = make_pole(re, wi[i]);
                 i++; /* dgeev stores the conjugate next */
@@ -115,6 +127,8 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
                 poles[out++] = make_pole(re, 0.0);
             }
         }
+        free(work);
+        free(vl);
     }
     free(a);
     free(keep);

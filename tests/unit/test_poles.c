@@ -133,6 +133,38 @@ static void closed_loops_are_stable(void **state)
     }
 }
 
+/* Many modes put w_N^2 / w_1^2 ~ 1e10 into A: the light damping of the
+ * first modes must survive (no snapping of real parts to 0 by a bound that
+ * scales with ||A|| instead of each eigenvalue's own error bound), and agree
+ * with a small converged model. */
+static void light_damping_survives_many_modes(void **state)
+{
+    (void)state;
+    slew_system s;
+    slew_system_default(&s);
+    slew_model *a = NULL, *b = NULL;
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 12, &a, NULL),
+                     SLEW_OK);
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 300, &b, NULL),
+                     SLEW_OK);
+    slew_pole *pa = malloc(a->nstates * sizeof *pa);
+    slew_pole *pb = malloc(b->nstates * sizeof *pb);
+    size_t na, nb;
+    assert_int_equal(slew_model_poles(a, pa, &na), SLEW_OK);
+    assert_int_equal(slew_model_poles(b, pb, &nb), SLEW_OK);
+    assert_int_equal(nb, 301);
+    for (size_t i = 0; i < 3; i++) {
+        assert_true(pb[i].re < 0);
+        /* 12 modes are converged to ~1e-8 (im) and ~1e-7 (re) */
+        assert_close(pb[i].re, pa[i].re, 1e-5, 0);
+        assert_close(pb[i].im, pa[i].im, 1e-7, 0);
+    }
+    free(pa);
+    free(pb);
+    slew_model_free(&a);
+    slew_model_free(&b);
+}
+
 /* Hz conversion */
 static void hz(void **state)
 {
@@ -146,6 +178,7 @@ int main(void)
         cmocka_unit_test(oscillator_and_real_poles),
         cmocka_unit_test(rigid_mode_is_exact),
         cmocka_unit_test(closed_loops_are_stable),
+        cmocka_unit_test(light_damping_survives_many_modes),
         cmocka_unit_test(hz),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
