@@ -46,7 +46,7 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     m->omega = b * b;
     if (b == 0.0) {
         /* Rigid rotation phi = a xi, int a^2 xi^2 + j a^2 = 1. */
-        double a = 1.0 / sqrt(1.0 / 3.0 + j);
+        double a = sqrt(3.0 / (1.0 + 3.0 * j));
         m->kind_ = KIND_RIGID;
         m->coef_[0] = a;
         m->slope0 = a;
@@ -81,21 +81,27 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     double E = s - c - q;
     double B = -A + 2.0 * q * E;
     double F = A - q * E;
-    double p2 = -A * c - B * s + F * q + E; /* phi''(0) / beta^2 */
-    double p1;                              /* phi'(0) / beta */
+    /* phi'(0) / beta and phi''(0) / beta^2.  Of the two, the one the hub
+     * condition phi''(0) = kappa_eff phi'(0) makes small is taken from the
+     * other through that condition, not from a difference of O(1) terms
+     * (which would also carry the rounding of beta times cosh-free but
+     * O(1) derivatives). */
+    double p1, p2;
     double norm2 = A * A;
     if (num->clamped) {
         p1 = 0.0;
+        p2 = -A * c - B * s + F * q + E;
     } else {
         double keff = kappa - j * lam;
-        /* A stiff hub makes phi'(0) small: take it from the moment
-         * condition phi'(0) = phi''(0) / kappa_eff instead of from the
-         * difference of O(1) terms. */
-        if (fabs(keff) > b)
+        if (fabs(keff) > b) {
+            p2 = -A * c - B * s + F * q + E;
             p1 = b * p2 / keff;
-        else
+        } else {
             p1 = A * s - B * c + F * q - E;
-        norm2 += 0.25 * (kappa * p1) * p1 / (b * b) + 0.75 * j * lam * p1 * p1 / (b * b);
+            p2 = keff * p1 / b;
+        }
+        norm2 += 0.25 * (kappa * p1) * p1 / (b * b) +
+                 0.75 * j * lam * p1 * p1 / (b * b);
     }
     double sc = 1.0 / sqrt(norm2); /* A > 0 here: phi(1) = 2 A > 0 */
     m->kind_ = KIND_EXP;
