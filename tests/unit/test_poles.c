@@ -143,7 +143,7 @@ static void light_damping_survives_many_modes(void **state)
     slew_system s;
     slew_system_default(&s);
     slew_model *a = NULL, *b = NULL;
-    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 12, &a, NULL),
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 40, &a, NULL),
                      SLEW_OK);
     assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 300, &b, NULL),
                      SLEW_OK);
@@ -155,9 +155,10 @@ static void light_damping_survives_many_modes(void **state)
     assert_int_equal(nb, 301);
     for (size_t i = 0; i < 3; i++) {
         assert_true(pb[i].re < 0);
-        /* 12 modes are converged to ~1e-8 (im) and ~1e-7 (re) */
-        assert_close(pb[i].re, pa[i].re, 1e-5, 0);
-        assert_close(pb[i].im, pa[i].im, 1e-7, 0);
+        /* 40 modes are converged to ~1e-11; the 300-mode values carry
+         * dgeevx errors ~eps w_300 / w_1 ~ 1e-10 relative (more on re) */
+        assert_close(pb[i].re, pa[i].re, 1e-7, 0);
+        assert_close(pb[i].im, pa[i].im, 1e-9, 0);
     }
     free(pa);
     free(pb);
