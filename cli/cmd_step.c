@@ -548,8 +548,14 @@ int cmd_step(int argc, char **argv)
     }
     j.nsamples = (size_t)ns;
     j.dt = dt;
-    /* Discretize. */
+    /* Discretize (the matrix exponentials and eigenvectors take a second
+     * or more for a few hundred states: show it on a terminal). */
+    size_t big = 0;
+    for (size_t i = 0; i < j.nm; i++)
+        big += j.m[i]->nstates;
     for (size_t i = 0; i < j.nm; i++) {
+        if (big > 150)
+            cli_progress("slew step: discretizing", (double)i / (double)j.nm);
         double *xi = x0;
         double *xe = NULL;
         if (prof.kind == SLEW_PROFILE_FREE && !x0) {
@@ -594,6 +600,8 @@ int cmd_step(int argc, char **argv)
                         j.name[i], info.nyquist_ratio * M_PI / dt);
         }
     }
+    if (big > 150)
+        cli_progress("slew step: discretizing", 1.0);
     j.buf_t = malloc(CHUNK * sizeof(double));
     j.buf_u = malloc(CHUNK * sizeof(double));
     j.buf_y = malloc(CHUNK * SLEW_OUT_COUNT * sizeof(double));
