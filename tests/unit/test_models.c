@@ -289,6 +289,40 @@ static void case2_tends_to_case1(void **state)
     assert_true(prev < 1e-3);
 }
 
+/* How case 2 fails: since w_i^2 I_i = k Gamma_i for spring-free modes
+ * (int xi phi = phi''(0)/beta^4 = kappa phi'(0)/beta^4), each basis mode
+ * with theta = 0 solves the case-2 equations at s = i w_i exactly. The
+ * damper acts on theta' only (Eq. 18), so every flexible pole of case 2 is
+ * undamped, at the spring-free frequency, whatever b_v. */
+static void case2_flexible_modes_are_undamped(void **state)
+{
+    (void)state;
+    slew_system s;
+    char msg[256];
+    assert_int_equal(slew_system_load("../examples/hub-inertia.ini", &s, msg,
+                                      sizeof msg), SLEW_OK);
+    slew_derived d;
+    assert_int_equal(slew_system_derive(&s, &d), SLEW_OK);
+    assert_true(d.b_v > 0.1);
+    slew_bc bc = {SLEW_BC_SPRING, d.ratio, 0.0};
+    slew_mode md[5];
+    assert_int_equal(slew_modes(&bc, 5, md), SLEW_OK);
+    slew_model *m = NULL;
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE2, 5, &m, NULL),
+                     SLEW_OK);
+    slew_pole p[12];
+    size_t np, undamped = 0;
+    assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
+    for (size_t i = 0; i < 5; i++) {
+        double w = md[i].beta * md[i].beta / d.tau0;
+        for (size_t k = 0; k < np; k++)
+            if (fabs(p[k].im - w) <= 1e-10 * w && fabs(p[k].re) <= 1e-10 * w)
+                undamped++;
+    }
+    assert_int_equal(undamped, 5);
+    slew_model_free(&m);
+}
+
 /* theta_ref = const: every closed-loop model of the paper settles with
  * q = 0 and theta = theta_ref (K q = B has that solution exactly). */
 static void static_gain_is_one(void **state)
@@ -501,6 +535,7 @@ int main(void)
         cmocka_unit_test(auto_is_the_paper_case),
         cmocka_unit_test(pinned_free_inertias_vanish),
         cmocka_unit_test(case2_tends_to_case1),
+        cmocka_unit_test(case2_flexible_modes_are_undamped),
         cmocka_unit_test(static_gain_is_one),
         cmocka_unit_test(servo_static_gain_converges),
         cmocka_unit_test(singular_mass_matrix_is_refused),
