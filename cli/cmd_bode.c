@@ -1,8 +1,535 @@
-/* Placeholder until the subcommand lands. */
+/* slew bode [SYSTEM]: frequency responses per unit theta_ref, exact and
+ * truncated, overlaid. The grid is log-spaced plus points clustered around
+ * every resonance and antiresonance in range, so that lightly damped peaks
+ * are never stepped over. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cli.h"
+
+static const char *help =
+    "usage: slew bode [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
+    "                 [--output hub|tip|tipdef|voltage|current|torque]\n"
+    "                 [--from W1 --to W2 --points P | --at W1,W2,...] [--hz]\n"
+    "                 [--format table|csv|json] [-o FILE] [--plot FILE]\n"
+    "\n"
+    "Frequency response per unit theta_ref: magnitude [dB] and phase [deg]\n"
+    "against w [rad/s] (Hz with --hz). Phases are unwrapped along the grid,\n"
+    "starting from the principal value at the first frequency.\n"
+    "\n"
+    "  --model LIST   exact and/or closed-loop models case1, case2, case3,\n"
+    "                 servo, auto (default exact)\n"
+    "  --modes N      basis modes of the truncated models (default 4)\n"
+    "  --output SIG   hub (sensor angle, rad/rad), tip (tip angle u(L)/L,\n"
+    "                 rad/rad), tipdef (u(L) - L u'(0), m/rad), voltage\n"
+    "                 (V/rad), current (A/rad), torque (N m/rad); default hub.\n"
+    "                 A value that is not a signal name is taken as the\n"
+    "                 output FILE (as -o).\n"
+    "  --signal SIG   the same, unambiguous\n"
+    "  --from W1 --to W2   band (default 0.05 x the first exact pole to 2 x\n"
+    "                 exact pole N+1)\n"
+    "  --points P     log-spaced points (default 400), plus about 13 points\n"
+    "                 around each pole and hub zero in the band\n"
+    "  --at LIST      exactly these frequencies (no refinement)\n"
+    "  --hz           frequencies in Hz, for input and output\n" CLI_FORMAT_HELP
+    "  -o FILE        write the data to FILE instead of standard output\n"
+    "  --plot FILE    Bode plot (.svg or .png)\n"
+    "  -h, --help     this text\n";
+
+#define MAXM 8
+
+typedef struct {
+    const char *name;
+    slew_output out;
+    const char *unit;
+} signal_def;
+
+static const signal_def signals[] = {
+    {"hub", SLEW_OUT_HUB_ANGLE, "rad/rad"},
+    {"tip", SLEW_OUT_TIP_ANGLE, "rad/rad"},
+    {"tipdef", SLEW_OUT_TIP_DEFLECTION, "m/rad"},
+    {"voltage", SLEW_OUT_VOLTAGE, "V/rad"},
+    {"current", SLEW_OUT_CURRENT, "A/rad"},
+    {"torque", SLEW_OUT_TORQUE, "N m/rad"},
+};
+
+static const signal_def *find_signal(const char *s)
+{
+    for (size_t i = 0; i < sizeof signals / sizeof signals[0]; i++)
+        if (strcmp(s, signals[i].name) == 0)
+            return &signals[i];
+    return NULL;
+}
+
+typedef struct {
+    int exact;
+    slew_model_kind kind;
+    char label[32];
+} series_def;
+
+static int parse_models(const char *text, series_def *m, size_t *n)
+{
+    char *copy = strdup(text);
+    if (!copy)
+        return cli_error("--model: out of memory"), -1;
+    *n = 0;
+    char *save = NULL;
+    int rc = 0;
+    for (char *t = strtok_r(copy, ",", &save); t && rc == 0;
+         t = strtok_r(NULL, ",", &save)) {
+        if (*n == MAXM) {
+            rc = (cli_error("--model: at most %d models", MAXM), -1);
+            break;
+        }
+        series_def *d = &m[*n];
+        memset(d, 0, sizeof *d);
+        if (strcmp(t, "exact") == 0) {
+            d->exact = 1;
+        } else if (slew_model_parse(t, &d->kind) != SLEW_OK) {
+            rc = (cli_error("--model: unknown model '%s' (expected exact, "
+                           "case1, case2, case3, servo or auto)", t), -1);
+            break;
+        } else if (d->kind == SLEW_MODEL_OPEN_CLAMPED ||
+                   d->kind == SLEW_MODEL_OPEN_PINNED) {
+            rc = (cli_error("--model: '%s' is an open-loop model (torque "
+                           "input); bode shows responses to theta_ref", t), -1);
+            break;
+        }
+        snprintf(d->label, sizeof d->label, "%s", t);
+        (*n)++;
+    }
+    if (rc == 0 && *n == 0)
+        rc = (cli_error("--model: empty list"), -1);
+    free(copy);
+    return rc;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Points around a resonance at frequency im with half-power width |re|
+ * (or around an undamped one / a zero on the axis: relative offsets). */
+static size_t cluster(double *w, size_t n, double im, double re, double lo,
+                      double hi)
+{
+    static const double off[] = {-8, -4, -2, -1, -0.5, -0.25, 0,
+                                 0.25, 0.5, 1, 2, 4, 8};
+    static const double rel[] = {-1e-1, -1e-2, -1e-3, -1e-4, -1e-5, -1e-6,
+                                 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1};
+    if (!(im > 0))
+        return n;
+    if (re < 0 && -re > 1e-6 * im) {
+        for (size_t k = 0; k < sizeof off / sizeof off[0]; k++) {
+            double x = im + off[k] * (-re);
+            if (x >= lo && x <= hi)
+                w[n++] = x;
+        }
+    } else {
+        for (size_t k = 0; k < sizeof rel / sizeof rel[0]; k++) {
+            double x = im * (1 + rel[k]);
+            if (x >= lo && x <= hi)
+                w[n++] = x;
+        }
+    }
+    return n;
+}
+
+/* Removes duplicates of a sorted array. */
+static size_t unique(double *w, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (k == 0 || w[i] > w[k - 1])
+            w[k++] = w[i];
+    return k;
+}
+
+typedef struct {
+    double *w; /* rad/s */
+    size_t n;
+    double *mag, *ph; /* nseries x n */
+} bode_data;
+
+static int write_out(const bode_data *b, const series_def *m, size_t nm,
+                     const signal_def *sig, int hz, cli_format fmt,
+                     const char *out)
+{
+    double f = hz ? SLEW_HZ(1.0) : 1.0;
+    const char *wu = hz ? "Hz" : "rad/s";
+    if (fmt == CLI_FMT_JSON) {
+        json_t *root = json_object(), *ws = json_array(), *ss = json_array();
+        int bad = !root || !ws || !ss;
+        for (size_t i = 0; i < b->n && !bad; i++)
+            bad = json_array_append_new(ws, cli_json_real(b->w[i] * f));
+        for (size_t j = 0; j < nm && !bad; j++) {
+            json_t *o = json_object();
+            json_t *mg = cli_json_array(b->mag + j * b->n, b->n, 1);
+            json_t *ph = cli_json_array(b->ph + j * b->n, b->n, 1);
+            bad = !o || !mg || !ph ||
+                  json_object_set_new(o, "model", json_string(m[j].label)) ||
+                  json_object_set_new(o, "mag_db", mg) ||
+                  json_object_set_new(o, "phase_deg", ph) ||
+                  json_array_append_new(ss, o);
+        }
+        bad = bad || json_object_set_new(root, "output", json_string(sig->name)) ||
+              json_object_set_new(root, "unit", json_string(sig->unit)) ||
+              json_object_set_new(root, "w_unit", json_string(wu)) ||
+              json_object_set_new(root, "phase_unwrapped", json_true()) ||
+              json_object_set_new(root, "w", ws) ||
+              json_object_set_new(root, "series", ss);
+        int rc = bad ? (cli_error("bode: cannot build the JSON output"), -1)
+                     : cli_json_write(root, out);
+        json_decref(root);
+        return rc;
+    }
+    cli_file fl;
+    if (cli_file_open(&fl, out) != 0)
+        return -1;
+    if (fmt == CLI_FMT_CSV) {
+        fprintf(fl.fp, "w_%s", hz ? "hz" : "rad_s");
+        for (size_t j = 0; j < nm; j++)
+            fprintf(fl.fp, ",%s_mag_db,%s_phase_deg", m[j].label, m[j].label);
+        fputc('\n', fl.fp);
+        for (size_t i = 0; i < b->n; i++) {
+            fprintf(fl.fp, "%.17g", b->w[i] * f);
+            for (size_t j = 0; j < nm; j++)
+                fprintf(fl.fp, ",%.17g,%.17g", b->mag[j * b->n + i],
+                        b->ph[j * b->n + i]);
+            fputc('\n', fl.fp);
+        }
+        return cli_file_close(&fl);
+    }
+    fprintf(fl.fp, "Frequency response of %s [%s] per unit theta_ref "
+                   "(phase unwrapped)\n\n%14s", sig->name, sig->unit, "");
+    for (size_t j = 0; j < nm; j++)
+        fprintf(fl.fp, " %25s", m[j].label);
+    fprintf(fl.fp, "\n%14s", hz ? "f [Hz]" : "w [rad/s]");
+    for (size_t j = 0; j < nm; j++)
+        fprintf(fl.fp, " %12s %12s", "mag [dB]", "phase [deg]");
+    fputc('\n', fl.fp);
+    for (size_t i = 0; i < b->n; i++) {
+        fprintf(fl.fp, "%14.7g", b->w[i] * f);
+        for (size_t j = 0; j < nm; j++)
+            fprintf(fl.fp, " %12.5g %12.5g", b->mag[j * b->n + i],
+                    b->ph[j * b->n + i]);
+        fputc('\n', fl.fp);
+    }
+    return cli_file_close(&fl);
+}
+
+static int plot_out(const bode_data *b, const series_def *m, size_t nm,
+                    const signal_def *sig, int hz, const char *path)
+{
+    cli_plot pl;
+    if (cli_plot_open(&pl, path) != 0)
+        return -1;
+    FILE *gp = pl.gp;
+    double f = hz ? SLEW_HZ(1.0) : 1.0;
+    fputs("$d << EOD\n", gp);
+    for (size_t i = 0; i < b->n; i++) {
+        fprintf(gp, "%.10g", b->w[i] * f);
+        for (size_t j = 0; j < nm; j++)
+            fprintf(gp, " %.8g %.8g", b->mag[j * b->n + i], b->ph[j * b->n + i]);
+        fputc('\n', gp);
+    }
+    fputs("EOD\n", gp);
+    char title[160];
+    snprintf(title, sizeof title, "Frequency response: %s [%s] per unit "
+             "theta_{ref}", sig->name, sig->unit);
+    fputs("set multiplot layout 2,1 title ", gp);
+    cli_plot_quote(gp, title);
+    fprintf(gp, "\nset logscale x\nset format x '10^{%%L}'\nset key outside "
+                "right\nset ylabel 'magnitude [dB]'\nunset xlabel\n"
+                "set lmargin 12\nset rmargin 22\nset autoscale xfix\n");
+    for (int panel = 0; panel < 2; panel++) {
+        if (panel == 1)
+            fprintf(gp, "set ylabel 'phase [deg] (unwrapped)'\nset xlabel "
+                        "'frequency [%s]'\n", hz ? "Hz" : "rad/s");
+        fputs("plot ", gp);
+        for (size_t j = 0; j < nm; j++) {
+            fprintf(gp, "%s$d using 1:%zu with lines lw %s dt %zu title ",
+                    j ? ", " : "", 2 + 2 * j + (size_t)panel,
+                    m[j].exact ? "3" : "2", m[j].exact ? (size_t)1 : j + 1);
+            cli_plot_quote(gp, m[j].label);
+        }
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+    return cli_plot_close(&pl);
+}
 
 int cmd_bode(int argc, char **argv)
 {
-    (void)argc;
-    return cli_error("%s: not implemented yet", argv[0]);
+    static const struct option longopts[] = {
+        {"model", required_argument, NULL, 'm'},
+        {"modes", required_argument, NULL, 'n'},
+        {"output", required_argument, NULL, 'O'},
+        {"signal", required_argument, NULL, 'S'},
+        {"from", required_argument, NULL, 'F'},
+        {"to", required_argument, NULL, 'T'},
+        {"points", required_argument, NULL, 'P'},
+        {"at", required_argument, NULL, 'A'},
+        {"hz", no_argument, NULL, 'z'},
+        {"format", required_argument, NULL, 'f'},
+        {"plot", required_argument, NULL, 'p'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL, *plotfile = NULL;
+    cli_format fmt = CLI_FMT_TABLE;
+    series_def models[MAXM];
+    size_t nm = 1, modes = 4, np = 400, nat = 0;
+    memset(models, 0, sizeof models);
+    models[0].exact = 1;
+    snprintf(models[0].label, sizeof models[0].label, "exact");
+    const signal_def *sig = &signals[0];
+    double from = NAN, to = NAN, *at = NULL;
+    int hz = 0, have_points = 0;
+    int c, rc = CLI_EXIT_USAGE;
+    while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
+        switch (c) {
+        case 'm':
+            if (parse_models(optarg, models, &nm))
+                goto fail;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
+                goto fail;
+            break;
+        case 'O':
+        case 'S':
+            if (find_signal(optarg))
+                sig = find_signal(optarg);
+            else if (c == 'O' && (strchr(optarg, '.') || strchr(optarg, '/') ||
+                                    strcmp(optarg, "-") == 0))
+                out = optarg; /* the common meaning: a file */
+            else {
+                cli_error("--%s: unknown signal '%s' (expected hub, tip, "
+                          "tipdef, voltage, current or torque)",
+                          c == 'O' ? "output" : "signal", optarg);
+                goto fail;
+            }
+            break;
+        case 'F':
+            if (cli_double("--from", optarg, 0, 1e15, CLI_LO_OPEN, &from))
+                goto fail;
+            break;
+        case 'T':
+            if (cli_double("--to", optarg, 0, 1e15, CLI_LO_OPEN, &to))
+                goto fail;
+            break;
+        case 'P':
+            if (cli_size("--points", optarg, 2, 1000000, &np))
+                goto fail;
+            have_points = 1;
+            break;
+        case 'A':
+            free(at);
+            at = NULL;
+            if (cli_double_list("--at", optarg, 0, 1e15, 0, &at, &nat))
+                goto fail;
+            if (nat > 1000000) {
+                cli_error("--at: at most 1000000 frequencies");
+                goto fail;
+            }
+            break;
+        case 'z':
+            hz = 1;
+            break;
+        case 'f':
+            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON,
+                                 &fmt) != 0)
+                goto fail;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'p':
+            plotfile = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            free(at);
+            return CLI_EXIT_OK;
+        default:
+            goto fail;
+        }
+    }
+    for (; optind < argc; optind++) {
+        if (path) {
+            cli_error("%s: more than one SYSTEM file ('%s', '%s')", argv[0],
+                      path, argv[optind]);
+            goto fail;
+        }
+        path = argv[optind];
+    }
+    if (at && (!isnan(from) || !isnan(to) || have_points)) {
+        cli_error("%s: --at excludes --from, --to and --points", argv[0]);
+        goto fail;
+    }
+    if (!isnan(from) && !isnan(to) && !(to > from)) {
+        cli_error("%s: --to (%g) must be above --from (%g)", argv[0], to, from);
+        goto fail;
+    }
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        goto fail;
+    slew_derived d;
+    slew_status st = slew_system_derive(&sys, &d);
+    if (st != SLEW_OK) {
+        rc = cli_fail(st, "%s: bad system", argv[0]);
+        goto fail;
+    }
+    if (!(d.ratio > 0)) {
+        cli_error("%s: kL/EI = 0 (Kp = 0 or Kt = 0): theta_ref does not act, "
+                  "there is no response to show", argv[0]);
+        goto fail;
+    }
+    double unit = hz ? 2 * M_PI : 1.0; /* user frequency -> rad/s */
+
+    /* exact poles for the default band and the refinement */
+    rc = CLI_EXIT_FAIL;
+    size_t nex = modes + 2;
+    slew_pole *ex = malloc(nex * sizeof *ex);
+    bode_data b = {0};
+    slew_model *mdl[MAXM] = {0};
+    double complex *H = NULL;
+    if (!ex) {
+        cli_error("%s: out of memory", argv[0]);
+        goto done;
+    }
+    st = slew_exact_poles(&sys, nex, ex, NULL);
+    if (st != SLEW_OK) {
+        cli_fail(st, "%s: cannot compute the exact poles", argv[0]);
+        goto done;
+    }
+    size_t mpoles_n = 0;
+    for (size_t j = 0; j < nm; j++) {
+        if (models[j].exact)
+            continue;
+        double rcnd = NAN;
+        st = slew_model_create(&sys, models[j].kind, modes, &mdl[j], &rcnd);
+        if (st == SLEW_ERR_ILLCOND) {
+            cli_error("%s: model %s: M is singular or badly conditioned "
+                      "(rcond %.2g); use case3 or servo", argv[0],
+                      models[j].label, rcnd);
+            goto done;
+        }
+        if (st != SLEW_OK) {
+            cli_fail(st, "%s: cannot build model %s", argv[0], models[j].label);
+            goto done;
+        }
+        if (models[j].kind == SLEW_MODEL_AUTO)
+            snprintf(models[j].label, sizeof models[j].label, "auto (%s)",
+                     slew_model_name(mdl[j]->kind));
+        mpoles_n += mdl[j]->nstates;
+    }
+    if (at) {
+        b.n = nat;
+        b.w = at;
+        at = NULL;
+        for (size_t i = 0; i < b.n; i++)
+            b.w[i] *= unit;
+    } else {
+        double lo = isnan(from) ? 0.05 * ex[0].wn : from * unit;
+        double hi = isnan(to) ? 2 * ex[modes].wn : to * unit;
+        if (isnan(from) && !isnan(to) && !(lo < hi))
+            lo = hi * 1e-3;
+        if (!isnan(from) && isnan(to) && !(hi > lo))
+            hi = lo * 1e3;
+        if (!(hi > lo) || !(lo > 0)) {
+            cli_error("%s: empty band", argv[0]);
+            rc = CLI_EXIT_USAGE;
+            goto done;
+        }
+        /* hub zeros (clamped-free frequencies) in the band: how many */
+        size_t nz = 0;
+        double *zw = NULL;
+        if (sig->out == SLEW_OUT_HUB_ANGLE) {
+            double bmax = sqrt(hi * d.tau0);
+            nz = (size_t)(bmax / M_PI) + 2;
+            zw = malloc(nz * sizeof *zw);
+            slew_bc cl = {SLEW_BC_CLAMPED, 0, 0};
+            if (!zw || slew_eigen_roots(&cl, nz, zw) != SLEW_OK)
+                nz = 0;
+        }
+        size_t cap = np + 13 * (nex + mpoles_n) + 12 * nz + 16;
+        b.w = malloc(cap * sizeof *b.w);
+        if (!b.w) {
+            free(zw);
+            cli_error("%s: out of memory", argv[0]);
+            goto done;
+        }
+        for (size_t i = 0; i < np; i++)
+            b.w[b.n++] = lo * pow(hi / lo, (double)i / (double)(np - 1));
+        for (size_t i = 0; i < nex; i++)
+            b.n = cluster(b.w, b.n, ex[i].im, ex[i].re, lo, hi);
+        for (size_t i = 0; i < nz; i++)
+            b.n = cluster(b.w, b.n, zw[i] * zw[i] / d.tau0, 0, lo, hi);
+        free(zw);
+        for (size_t j = 0; j < nm; j++) {
+            if (!mdl[j])
+                continue;
+            slew_pole *mp = malloc(mdl[j]->nstates * sizeof *mp);
+            size_t k = 0;
+            if (mp && slew_model_poles(mdl[j], mp, &k) == SLEW_OK)
+                for (size_t i = 0; i < k; i++)
+                    b.n = cluster(b.w, b.n, mp[i].im, mp[i].re, lo, hi);
+            free(mp);
+        }
+        qsort(b.w, b.n, sizeof *b.w, cmp_d);
+        b.n = unique(b.w, b.n);
+    }
+    b.mag = malloc(nm * b.n * sizeof *b.mag);
+    b.ph = malloc(nm * b.n * sizeof *b.ph);
+    H = malloc(b.n * sizeof *H);
+    if (!b.mag || !b.ph || !H) {
+        cli_error("%s: out of memory", argv[0]);
+        goto done;
+    }
+    for (size_t j = 0; j < nm; j++) {
+        st = models[j].exact ? slew_exact_freqresp(&sys, sig->out, b.w, b.n, H)
+                             : slew_model_freqresp(mdl[j], sig->out, b.w, b.n, H);
+        if (st != SLEW_OK) {
+            cli_fail(st, "%s: cannot evaluate the response of %s", argv[0],
+                     models[j].label);
+            goto done;
+        }
+        double prev = 0;
+        for (size_t i = 0; i < b.n; i++) {
+            double a = cabs(H[i]);
+            if (!isfinite(a)) {
+                cli_error("%s: %s: infinite response at %g rad/s (an "
+                          "undamped pole)", argv[0], models[j].label, b.w[i]);
+                goto done;
+            }
+            /* floor: an exact zero on the grid gives -6000 dB, not -inf */
+            b.mag[j * b.n + i] = 20 * log10(fmax(a, 1e-300));
+            double p = carg(H[i]) * (180 / M_PI);
+            if (i > 0)
+                p -= 360 * floor((p - prev + 180) / 360);
+            b.ph[j * b.n + i] = p;
+            prev = p;
+        }
+    }
+    rc = write_out(&b, models, nm, sig, hz, fmt, out) ? CLI_EXIT_FAIL : 0;
+    if (rc == 0 && plotfile)
+        rc = plot_out(&b, models, nm, sig, hz, plotfile) ? CLI_EXIT_FAIL : 0;
+done:
+    for (size_t j = 0; j < MAXM; j++)
+        slew_model_free(&mdl[j]);
+    free(ex);
+    free(b.w);
+    free(b.mag);
+    free(b.ph);
+    free(H);
+fail:
+    free(at);
+    return rc;
 }

@@ -247,8 +247,8 @@ static void try_complex(const nd *p, const series_tab *ct, rootset *rs,
         return; /* the system is passive: only numerical noise lands here */
     if (fabs(cimag(s)) <= 1e-9 * cabs(s))
         return;
-    if (creal(s) > 0)
-        s = I * cimag(s); /* undamped: exactly on the axis */
+    if (creal(s) > 0 || p->b == 0)
+        s = I * cimag(s); /* undamped: exactly on the axis (conservative) */
     add_root(rs, s);
 }
 

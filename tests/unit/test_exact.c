@@ -225,6 +225,29 @@ static void test_many_roots(void **state)
     }
 }
 
+/* j = b = 0: the exact closed-loop poles are i beta_i^2 with beta_i the
+ * spring-free eigenvalues (eigen module, its own bracketing solver), plus
+ * the rigid double root when kappa = 0. */
+static void test_undamped_equals_spring_free(void **state)
+{
+    (void)state;
+    const double kap[4] = {0.0, 0.3, 1.0, 40.0};
+    for (int c = 0; c < 4; c++) {
+        slew_exact_nd p = {kap[c], 0, 0};
+        double complex s[40];
+        size_t found;
+        assert_int_equal(slew_exact_roots_nd(&p, 30, 0, s, 40, &found, NULL),
+                         SLEW_OK);
+        slew_bc bc = {kap[c] == 0 ? SLEW_BC_PINNED : SLEW_BC_SPRING, kap[c], 0};
+        double beta[31];
+        assert_int_equal(slew_eigen_roots(&bc, 30, beta), SLEW_OK);
+        for (int i = 0; i < 30; i++) {
+            assert_true(creal(s[i]) == 0);
+            assert_close(cimag(s[i]), beta[i] * beta[i], 1e-13, 0);
+        }
+    }
+}
+
 /* Bad arguments are refused. */
 static void test_errors(void **state)
 {
@@ -260,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_dc_gain_and_range),
         cmocka_unit_test(test_si_outputs),
         cmocka_unit_test(test_many_roots),
+        cmocka_unit_test(test_undamped_equals_spring_free),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
