@@ -323,6 +323,38 @@ static void case2_flexible_modes_are_undamped(void **state)
     slew_model_free(&m);
 }
 
+/* Why case 2's M degenerates: the spring-free modes (j = 0) are complete,
+ * so Parseval gives sum_i I_i^2 = int rho x^2 = I_b, and the Schur
+ * complement of M, I_b + J - sum_{i<=N} I_i^2, tends to J for ANY kL/EI as
+ * modes are added (the paper blames small kL/EI only, Eq. 30). The tail
+ * sum_{i>N} I_i^2 ~ 2 kappa^2 rho L^3 / (5 pi^6 N^5) is ~1e-10 I_b at
+ * N = 20. Without motor or hub inertia M is then singular: refused. */
+static void case2_mass_matrix_parseval(void **state)
+{
+    (void)state;
+    slew_system s;
+    slew_system_default(&s);
+    slew_model *m = NULL;
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE2, 20, &m, NULL),
+                     SLEW_OK);
+    double schur = m->M[0];
+    for (size_t i = 1; i < m->ndof; i++)
+        schur -= m->M[i] * m->M[i];
+    assert_close(schur, m->derived.J, 0, 1e-8 * m->derived.I_b);
+    slew_model_free(&m);
+    /* J = 0: the condition of M falls with N even at kL/EI = 1 */
+    s.Im = 0;
+    double prev = 1.0, rc = 0;
+    for (size_t N = 1; N <= 20; N *= 2) {
+        slew_status st = slew_model_create(&s, SLEW_MODEL_CASE2, N, &m, &rc);
+        assert_true(st == SLEW_OK || st == SLEW_ERR_ILLCOND);
+        assert_true(rc < prev);
+        prev = rc;
+        slew_model_free(&m);
+    }
+    assert_true(prev < 1e-9);
+}
+
 /* theta_ref = const: every closed-loop model of the paper settles with
  * q = 0 and theta = theta_ref (K q = B has that solution exactly). */
 static void static_gain_is_one(void **state)
@@ -536,6 +568,7 @@ int main(void)
         cmocka_unit_test(pinned_free_inertias_vanish),
         cmocka_unit_test(case2_tends_to_case1),
         cmocka_unit_test(case2_flexible_modes_are_undamped),
+        cmocka_unit_test(case2_mass_matrix_parseval),
         cmocka_unit_test(static_gain_is_one),
         cmocka_unit_test(servo_static_gain_converges),
         cmocka_unit_test(singular_mass_matrix_is_refused),
