@@ -65,8 +65,7 @@ static const key_spec keys[K_COUNT] = {
 typedef struct {
     FILE *fp;
     const char *path;
-    char *buf; /* getline buffer */
-    size_t cap;
+    char buf[2 * LINE_MAX_ + 2]; /* raw line: room for a long comment */
     int line;     /* number of the line inih is working on */
     int section;  /* current section, -1 before the first */
     int section_line[SEC_COUNT];
@@ -144,26 +143,46 @@ static int section_header(parser *p, char *s)
     return -1;
 }
 
+/* One line into p->buf, bounded: a system file has short lines, and a
+ * wrong path (/dev/zero, a binary) must give an error, not eat memory.
+ * Returns the length, -1 at end of file, -2 on error (recorded). */
+static long read_line(parser *p)
+{
+    size_t n = 0;
+    int c, nul = 0;
+    errno = 0;
+    while ((c = getc(p->fp)) != EOF) {
+        if (n + 1 >= sizeof p->buf) {
+            fail(p, p->line + 1, "line too long (more than %d characters)",
+                 (int)sizeof p->buf - 2);
+            return -2;
+        }
+        nul |= c == '\0';
+        p->buf[n++] = (char)c;
+        if (c == '\n')
+            break;
+    }
+    if (c == EOF && ferror(p->fp)) {
+        fail(p, p->line + 1, "read error: %s", strerror(errno));
+        return -2;
+    }
+    if (n == 0)
+        return -1;
+    p->buf[n] = '\0';
+    p->line++;
+    if (nul) {
+        fail(p, p->line, "NUL byte in the line (not a text file?)");
+        return -2;
+    }
+    return (long)n;
+}
+
 static char *reader(char *str, int num, void *stream)
 {
     parser *p = stream;
-    if (p->failed)
+    if (p->failed || read_line(p) < 0)
         return NULL;
-    errno = 0;
-    ssize_t n = getline(&p->buf, &p->cap, p->fp);
-    if (n < 0) {
-        if (errno == ENOMEM)
-            fail(p, p->line + 1, "out of memory");
-        else if (ferror(p->fp))
-            fail(p, p->line + 1, "read error: %s", strerror(errno));
-        return NULL;
-    }
-    p->line++;
     char *s = p->buf;
-    if ((size_t)n != strlen(s)) {
-        fail(p, p->line, "NUL byte in the line (not a text file?)");
-        return NULL;
-    }
     if (p->line == 1 && (unsigned char)s[0] == 0xEF &&
         (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF)
         s += 3; /* UTF-8 byte order mark */
@@ -355,7 +374,6 @@ slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
     int rc = ini_parse_stream(reader, &p, handler, &p);
     int read_error = ferror(p.fp);
     fclose(p.fp);
-    free(p.buf);
     if (p.failed)
         return read_error ? SLEW_ERR_IO : SLEW_ERR_PARSE;
     if (rc > 0) {
