@@ -111,7 +111,7 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     m->coef_[3] = E * sc;
     m->slope0 = b * p1 * sc;
     m->tip = 2.0 * A * sc;
-    m->inertia = p2 * sc / (b * b);
+    m->inertia = p2 * sc / (b * b) + 0.0; /* no -0 for pinned */
 }
 
 slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes)
