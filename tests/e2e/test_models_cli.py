@@ -158,6 +158,8 @@ for fname, e in sorted(expected.items()):
         check(e["where"] in err and e["needle"] in err, f"{cmd} {fname}: {err!r}")
 for cmd in ("info", "model", "poles"):
     bad([cmd, "no-such-system.ini"], "cannot open")
+    bad([cmd, "/dev/zero"], "line too long")
+    bad([cmd, "ref"], "read error")
     bad([cmd, "--bogus"], "unknown option")
     bad([cmd, "--format"], "needs a value")
     bad([cmd, "--format", "xml"], "unknown format")
