@@ -94,6 +94,7 @@ typedef struct {
     char *maneuver_fig_err; /* why the maneuver figure is missing */
     const char *step_models[2];
     const char *step_first_why; /* why step_models[0] was chosen */
+    const char *step_second_why;
     size_t nstep_models;
     double step_T, step_tend, step_dt;
     int compare_fig;
@@ -934,6 +935,47 @@ static int best_model(const report *r)
     return best;
 }
 
+/* |H_model| / |H_exact| - 1 at the lowest frequency of bode response k
+ * (0 hub, 1 tip), where the hub must follow the command: a truncated
+ * model's static error, which the response error (relative to the
+ * resonance peak) does not show. NaN when unknown. */
+static double low_gain_error(const report *r, int k, const char *model)
+{
+    const json_t *ss = r->bode[k] ? json_object_get(r->bode[k], "series")
+                                  : NULL;
+    double me = NAN, mm = NAN;
+    for (size_t i = 0; i < json_array_size(ss); i++) {
+        const json_t *e = json_array_get(ss, i);
+        const char *m = jstr(e, "model");
+        double v = jat(json_object_get(e, "mag_db"), 0);
+        if (m && strcmp(m, "exact") == 0)
+            me = v;
+        if (m && strcmp(m, model) == 0)
+            mm = v;
+    }
+    return pow(10.0, (mm - me) / 20) - 1;
+}
+
+/* The best model whose static hub and tip gains are right within 1%
+ * (the maneuver's end state depends on them), or -1. */
+static int best_static_model(const report *r)
+{
+    int best = -1;
+    double best_s = INFINITY;
+    for (int m = 0; m < NMODELS; m++) {
+        double sc = compare_score(compare_entry(r, model_names[m]));
+        double g0 = low_gain_error(r, 0, model_names[m]);
+        double g1 = low_gain_error(r, 1, model_names[m]);
+        if (!(fabs(g0) <= 0.01) || !(fabs(g1) <= 0.01))
+            continue;
+        if (r->have_poles[m] && isfinite(sc) && sc < best_s) {
+            best_s = sc;
+            best = m;
+        }
+    }
+    return best;
+}
+
 /* 1, 2 or 5 times a power of ten, at least x/1.5: round maneuver times. */
 static double nice_time(double x)
 {
@@ -962,6 +1004,13 @@ static void gather_step(report *r)
     r->step_first_why = best >= 0 ? "the model the comparison in Section 7 "
                                     "rates closest to the exact solution"
                                   : NULL;
+    if (best >= 0 && r->bode[0] && r->bode[1] &&
+        best_static_model(r) != best) {
+        best = best_static_model(r);
+        r->step_first_why = "the model closest to the exact solution among "
+                            "those whose static gains are right within 1% "
+                            "(Section 5)";
+    }
     if (best < 0 && paper >= 0 && paper < 3 && r->have_poles[paper]) {
         best = paper;
         r->step_first_why = "the paper's model for this kL/EI";
@@ -969,8 +1018,15 @@ static void gather_step(report *r)
     r->nstep_models = 0;
     if (best >= 0)
         r->step_models[r->nstep_models++] = model_names[best];
-    if (best != 0 && r->have_poles[0])
+    r->step_second_why = NULL;
+    if (best != 0 && r->have_poles[0]) {
         r->step_models[r->nstep_models++] = model_names[0];
+        r->step_second_why = "the clamped-free textbook model, shown for "
+                             "what that assumption costs";
+    } else if (best == 0 && paper > 0 && paper < 3 && r->have_poles[paper]) {
+        r->step_models[r->nstep_models++] = model_names[paper];
+        r->step_second_why = "the paper's model for this kL/EI";
+    }
     if (r->nstep_models == 0)
         r->step_models[r->nstep_models++] = model_names[0];
     /* Time scale: the period of the lowest oscillating pole (exact, else a
@@ -1776,9 +1832,39 @@ static void write_bode(report *r)
         if (bode_peak(r->bode[k], "exact", &f, &db) == 0)
             md(r, "*The exact response peaks at %s Hz with %s dB.* ", N4(f),
                N4(db));
+        const char *wu = jstr(r->bode[k], "w_unit");
         md(r, "*Exact solution and every model, %zu modes. Data: "
-              "[bode-%s.json](bode-%s.json) (frequencies in Hz).*\n\n",
-           r->modes, outs[k], outs[k]);
+              "[bode-%s.json](bode-%s.json) (frequencies in %s).*\n\n",
+           r->modes, outs[k], outs[k], wu ? wu : "Hz");
+        json_t *w = json_object_get(r->bode[k], "w");
+        int any = 0;
+        for (int m = 0; m < NMODELS; m++) {
+            double g = low_gain_error(r, k, model_names[m]);
+            if (!isfinite(g))
+                continue;
+            if (!any)
+                md(r, "Gain error at the lowest frequency shown (%s %s), "
+                      "where the %s follows the command almost statically:",
+                   N4(jat(w, 0)), wu ? wu : "Hz", k == 0 ? "hub" : "tip");
+            if (fabs(g) < 1e-6)
+                md(r, "%s `%s` below 0.0001%%", any ? "," : "",
+                   model_names[m]);
+            else
+                md(r, "%s `%s` %s%%", any ? "," : "", model_names[m],
+                   num((char[NUMBUF]){0}, NUMBUF, 100 * g, 2));
+            any = 1;
+        }
+        if (any) {
+            md(r, ".");
+            for (int m = 0; m < NMODELS; m++)
+                if (fabs(low_gain_error(r, k, model_names[m])) > 0.01)
+                    md(r, " **`%s` misses the static response by more than "
+                          "1%%**: its truncated modes do not add up to the "
+                          "beam's steady deflection, so it settles at the "
+                          "wrong %s angle.",
+                       model_names[m], k == 0 ? "hub" : "tip");
+            md(r, "\n\n");
+        }
     }
 }
 
@@ -1846,10 +1932,10 @@ static void write_step(report *r)
     md(r, "\nThe models are linear: every number scales with the slew angle, "
           "and nothing here saturates. Compare the peak voltage with what the "
           "amplifier can deliver before trusting a faster maneuver.");
-    if (ns > 1 && r->step_first_why)
-        md(r, " `%s` is %s; `%s` is the clamped-free textbook model, shown "
-              "for what that assumption costs.",
-           s[0].model, r->step_first_why, s[1].model);
+    if (r->step_first_why)
+        md(r, " `%s` is %s.", s[0].model, r->step_first_why);
+    if (ns > 1 && r->step_second_why)
+        md(r, " `%s` is %s.", s[1].model, r->step_second_why);
     md(r, "\n\n");
 }
 
@@ -1882,6 +1968,49 @@ static void write_map_ranges(report *r, const json_t *ratio, const json_t *w)
     }
     if (!any)
         md(r, "nowhere on the grid");
+}
+
+/* The error of the first two poles of each model for 1..N modes, from
+ * compare.json: how fast the low poles converge. */
+static void write_convergence(report *r)
+{
+    json_t *ms = json_object_get(r->compare, "models");
+    md(r, "Worst relative error of the first two poles, by number of "
+          "modes:\n\n| model |");
+    for (size_t n = 1; n <= r->modes; n++)
+        md(r, " N = %zu |", n);
+    md(r, "\n|---|");
+    for (size_t n = 1; n <= r->modes; n++)
+        md(r, "---:|");
+    md(r, "\n");
+    const char *done[16];
+    size_t ndone = 0;
+    for (size_t i = 0; i < json_array_size(ms) && ndone < 16; i++) {
+        const char *name = jstr(json_array_get(ms, i), "model");
+        int seen = !name;
+        for (size_t k = 0; k < ndone && !seen; k++)
+            seen = strcmp(done[k], name) == 0;
+        if (seen)
+            continue;
+        done[ndone++] = name;
+        md(r, "| %s |", name);
+        for (size_t n = 1; n <= r->modes; n++) {
+            double e = NAN;
+            for (size_t k = 0; k < json_array_size(ms); k++) {
+                json_t *x = json_array_get(ms, k);
+                const char *m = jstr(x, "model");
+                if (!m || strcmp(m, name) != 0 || jnum(x, "modes") != (double)n)
+                    continue;
+                json_t *pe = json_object_get(x, "pole_rel_errors");
+                e = jat(pe, 0);
+                if (json_array_size(pe) > 1 && !(jat(pe, 1) <= e))
+                    e = jat(pe, 1);
+            }
+            md(r, " %s |", N4(e));
+        }
+        md(r, "\n");
+    }
+    md(r, "\n");
 }
 
 static void write_compare(report *r)
@@ -1922,13 +2051,16 @@ static void write_compare(report *r)
                   "its hub and tip response errors): **`%s`**.",
                r->modes, model_names[best]);
         md(r, "\n\n");
+        write_convergence(r);
         if (r->compare_fig) {
             md(r, "![Pole error against modes](compare%s)\n\n", r->fig_ext);
-            md(r, "*How each model converges as modes are added: the worst "
-                  "relative pole error with 1 to %zu modes (below the dashed "
-                  "line: within 1%%). Data: [compare.json](compare.json).*"
-                  "\n\n",
-               r->modes);
+            md(r, "*Worst relative error over the first N exact poles of "
+                  "each model with N modes (below the dashed line: within "
+                  "1%%). It can grow with N although every given pole "
+                  "converges, because a truncated model's highest poles are "
+                  "its least accurate and each added mode brings a new one "
+                  "into the comparison. Data: [compare.json](compare.json)."
+                  "*\n\n");
         } else {
             md(r, "> **Convergence figure unavailable:** `slew compare` "
                   "wrote no figure.\n\n");
@@ -2002,6 +2134,13 @@ static void write_summary(report *r)
         const char *v = jstr(compare_entry(r, model_names[best]), "verdict");
         md(r, "- Most accurate model with %zu modes: **`%s`**%s%s\n",
            r->modes, model_names[best], v ? " — " : ".", v ? v : "");
+        double g = low_gain_error(r, 0, model_names[best]);
+        if (fabs(g) > 0.01)
+            md(r, "- Caveat: `%s`'s static hub gain is %s%% %s (Section 5); "
+                  "the response error above is relative to the resonance "
+                  "peak and hides this, but a maneuver would end at the "
+                  "wrong angle.\n",
+               model_names[best], N4(100 * fabs(g)), g < 0 ? "low" : "high");
         int paper = info_case(r) - 1;
         if (paper >= 0 && paper != best && paper != 0) {
             v = jstr(compare_entry(r, model_names[paper]), "verdict");
