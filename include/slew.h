@@ -200,7 +200,8 @@ typedef struct {
     double Im;          /**< rotor inertia [kg m^2], >= 0 */
     double cv;          /**< bearing friction [N m s/rad], >= 0 */
     double gear_ratio;  /**< N_g, > 0 */
-    double hub_inertia; /**< inertia added at the slewing axis [kg m^2] */
+    double hub_inertia; /**< inertia added at the slewing axis [kg m^2],
+                             >= 0 */
     double Kp;          /**< position gain [V/rad], >= 0 */
     double Kv;          /**< velocity gain [V s/rad], >= 0 */
 } slew_system;
@@ -251,7 +252,8 @@ int slew_paper_case(double ratio);
  *  Eq. 12). Closed loop (input theta_ref [rad]): M[0][0] = I_b + J,
  *  M[0][i] = I_i, D[0][0] = b_v, K[0][0] = k, K[0][i] = K[i][0] = k Gamma_i,
  *  K[i][i] = w_i^2, B = k [1, Gamma_1 ..] (Eqs. 19, 26-28; case 3 drops q_1
- *  and the I_i, Eq. 31). The basis modes of case 2/3 are spring-free with
+ *  and the I_i, Eq. 31); the damper b_v acts on theta' only, as in the
+ *  paper's Eq. 18 (so case 2's flexible poles are undamped). The basis modes of case 2/3 are spring-free with
  *  j = 0 (the paper's eigenanalysis neglects J); servo uses kappa and j
  *  (M = I, D = b_v Gamma Gamma^T, K = diag(w_i^2), B = k Gamma). */
 typedef enum {
@@ -356,9 +358,13 @@ typedef struct {
 } slew_pole;
 
 /**
- * Eigenvalues of m->A (LAPACK dgeev), one entry per conjugate pair and per
- * real pole, sorted by wn, into poles (room for m->nstates entries);
- * *count receives the number written.
+ * Eigenvalues of m->A (LAPACK dgeevx, balanced), one entry per conjugate
+ * pair and per real pole, sorted by wn (then zeta), into poles (room for
+ * m->nstates entries); *count receives the number written. A zero column
+ * of A (the rigid mode of an open loop, or of a loop with Kp = 0) is
+ * deflated exactly as a pole at 0. A real part within the eigenvalue's own
+ * error bound (4 eps ||A_bal|| / rconde) is returned as exactly 0, so that
+ * an undamped mode reads as marginal (re == 0), never as a spurious growth.
  */
 slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
                              size_t *count);
