@@ -1591,8 +1591,15 @@ static void write_eigen(report *r)
         }
         md(r, "\nΓ and φ(1) are those of the %s modes, mass-normalized "
               "(nondimensional). Where an eigenvalue set could not be "
-              "computed its column shows —.\n\n",
+              "computed its column shows —.",
            shown[EIG_SPRING_J] ? "spring + hub inertia" : "spring-free");
+        if (shown[EIG_SPRING_J])
+            md(r, " The spring + hub inertia modes are the closed loop's "
+                  "own undamped modes: with a light damper their frequencies "
+                  "nearly coincide with the exact poles of Section 4, which "
+                  "is what the `servo` model is built on.");
+        md(r, " A large hub slope Γ_i means the mode bends the root against "
+              "the servo, so the servo both feels and excites it.\n\n");
         for (int e = 0; e < NEIG; e++)
             if (r->r_eig[e] && r->r_eig[e]->rc != 0)
                 unavailable(r, r->r_eig[e]);
