@@ -41,6 +41,13 @@ static const char *help =
 
 #define MAXM 8
 
+static int plot_ext_ok(const char *p)
+{
+    size_t n = strlen(p);
+    return n > 4 && (strcmp(p + n - 4, ".svg") == 0 ||
+                     strcmp(p + n - 4, ".png") == 0);
+}
+
 typedef struct {
     const char *name;
     slew_output out;
@@ -377,6 +384,10 @@ int cmd_bode(int argc, char **argv)
         cli_error("%s: --to (%g) must be above --from (%g)", argv[0], to, from);
         goto fail;
     }
+    if (plotfile && !plot_ext_ok(plotfile)) {
+        cli_error("--plot: '%s' must end in .svg or .png", plotfile);
+        goto fail;
+    }
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         goto fail;
@@ -518,9 +529,10 @@ int cmd_bode(int argc, char **argv)
             prev = p;
         }
     }
-    rc = write_out(&b, models, nm, sig, hz, fmt, out) ? CLI_EXIT_FAIL : 0;
-    if (rc == 0 && plotfile)
-        rc = plot_out(&b, models, nm, sig, hz, plotfile) ? CLI_EXIT_FAIL : 0;
+    /* plot first: if gnuplot fails, nothing has reached stdout */
+    rc = plotfile && plot_out(&b, models, nm, sig, hz, plotfile) ? CLI_EXIT_FAIL : 0;
+    if (rc == 0)
+        rc = write_out(&b, models, nm, sig, hz, fmt, out) ? CLI_EXIT_FAIL : 0;
 done:
     for (size_t j = 0; j < MAXM; j++)
         slew_model_free(&mdl[j]);

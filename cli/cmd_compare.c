@@ -39,6 +39,13 @@ static const char *help =
 
 #define MAXK 8
 
+static int plot_ext_ok(const char *p)
+{
+    size_t n = strlen(p);
+    return n > 4 && (strcmp(p + n - 4, ".svg") == 0 ||
+                     strcmp(p + n - 4, ".png") == 0);
+}
+
 static int parse_models(const char *text, slew_model_kind *k, size_t *n)
 {
     char *copy = strdup(text);
@@ -391,10 +398,10 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
         }
         cli_progress("compare --map", (double)(i + 1) / (double)np);
     }
-    if (rc == 0)
-        rc = write_map(&m, k, &d, modes, fmt, out) ? CLI_EXIT_FAIL : 0;
     if (rc == 0 && plotfile)
         rc = plot_map(&m, k, modes, &d, plotfile) ? CLI_EXIT_FAIL : 0;
+    if (rc == 0)
+        rc = write_map(&m, k, &d, modes, fmt, out) ? CLI_EXIT_FAIL : 0;
     free(m.ratio);
     free(m.err);
     return rc;
@@ -483,6 +490,8 @@ int cmd_compare(int argc, char **argv)
     if (map && !(to > from))
         return cli_error("%s: --to (%g) must be above --from (%g)", argv[0],
                          to, from);
+    if (plotfile && !plot_ext_ok(plotfile))
+        return cli_error("--plot: '%s' must end in .svg or .png", plotfile);
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
@@ -501,9 +510,10 @@ int cmd_compare(int argc, char **argv)
     slew_status st = slew_compare_run(&sys, kinds, nk, lo, hi, &cmp);
     if (st != SLEW_OK)
         return cli_fail(st, "%s: comparison failed", argv[0]);
-    int rc = write_compare(cmp, fmt, out);
-    if (rc == 0 && plotfile)
-        rc = plot_compare(cmp, plotfile);
+    /* plot first: if gnuplot fails, nothing has reached stdout */
+    int rc = plotfile ? plot_compare(cmp, plotfile) : 0;
+    if (rc == 0)
+        rc = write_compare(cmp, fmt, out);
     slew_compare_free(&cmp);
     return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

@@ -141,6 +141,64 @@ def cplx(z):
     return [mp.nstr(mp.re(z), 25), mp.nstr(mp.im(z), 25)]
 
 
+SI_INI = """# A geared rig with velocity feedback and a hub mass (test system of
+# tests/e2e/test_exact_cli.py; reference from tests/ref/gen_exact.py)
+[beam]
+length = 0.8
+EI = 12.0
+rho = 0.6
+[motor]
+Kt = 0.05
+Kb = 0.05
+Ra = 1.5
+Im = 2e-5
+cv = 3e-5
+[gear]
+ratio = 20
+[hub]
+inertia = 0.002
+[servo]
+Kp = 40
+Kv = 0.8
+"""
+SI_W = ["0.5", "5", "31", "200", "1500", "2e4"]
+
+
+def si_case():
+    """Physics notes §1 and §4, in SI, from the INI values above."""
+    v = {}
+    for line in SI_INI.splitlines():
+        line = line.split("#")[0].strip()
+        if "=" in line:
+            k, x = line.split("=")
+            v[k.strip()] = mp.mpf(x.strip())
+    L, EI, rho = v["length"], v["EI"], v["rho"]
+    Ng, Kt, Kb, Ra = v["ratio"], v["Kt"], v["Kb"], v["Ra"]
+    Kp, Kv = v["Kp"], v["Kv"]
+    k = Ng * Kt * Kp / Ra
+    bv = (v["cv"] + Kb * Kt / Ra) * Ng ** 2 + Ng * Kt * Kv / Ra
+    J = v["Im"] * Ng ** 2 + v["inertia"]
+    tau0 = L ** 2 * mp.sqrt(rho / EI)
+    kap, j, b = k * L / EI, J / (rho * L ** 3), bv * L / (EI * tau0)
+    rs = roots(kap, j, b, 8)[:9]
+    R = (abs(rs[7]) + abs(rs[8])) / 2
+    assert winding(kap, j, b, R) == sum(mult(s, b) for s in rs[:8])
+    resp = []
+    for w in SI_W:
+        wsi = mp.mpf(w)
+        h = responses(kap, j, b, wsi * tau0)
+        sH = 1j * wsi * h[0]
+        ea = Kp * h[3] - Kv * sH
+        ia = (ea - Kb * Ng * sH) / Ra
+        resp.append({"w": w, "hub": cplx(h[0]), "tip": cplx(h[1]),
+                     "tipdef": cplx(L * h[2]), "voltage": cplx(ea),
+                     "current": cplx(ia), "torque": cplx(Ng * Kt * ia)})
+    return {"ini": SI_INI, "kappa": float(kap), "j": float(j), "b": float(b),
+            "tau0": float(tau0),
+            "poles_rad_s": [cplx(s / tau0) for s in rs[:8]],
+            "responses": resp}
+
+
 def main():
     out = {"generator": "tests/ref/gen_exact.py (mpmath, 40 digits)",
            "nondimensional": "s = s_SI tau0, w = w_SI tau0", "cases": []}
@@ -163,6 +221,7 @@ def main():
                                       "one_minus_hub": cplx(h[3])})
         out["cases"].append(case)
         print(what, ":", len(rs), "roots, zeros in R:", nz, flush=True)
+    out["si_system"] = si_case()
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)),
                         "exact.json")
     with open(path, "w") as f:
