@@ -1,8 +1,127 @@
-/* Placeholder until the subcommand lands. */
+/* slew bench eigen: the first N spring-free roots for M ratios
+ * 10^(-3 + 6 i/(M-1)), timed; the same work as
+ * /work/shared/peers/peer_eigen_scipy.py (same checksum). */
+#include <math.h>
+#include <stdlib.h>
+#include <time.h>
+
 #include "cli.h"
+
+#define BENCH_MAX_RATIOS ((size_t)1000000)
+#define BENCH_MAX_MODES ((size_t)100000)
+/* At ~1.5e7 roots/s, 2e8 roots take ~15 s. */
+#define BENCH_MAX_ROOTS 2e8
+
+static const char *help =
+    "usage: slew bench eigen [--ratios M] [--modes N] [--format table|csv|json]\n"
+    "                        [-o FILE]\n"
+    "\n"
+    "Times the first N pinned/spring-free eigenvalues for M compliance ratios\n"
+    "kL/EI = 10^(-3 + 6 i/(M-1)), i = 0..M-1 (M = 1: 1e-3), on one core, and\n"
+    "prints one line\n"
+    "  roots=... seconds=... roots_per_s=... checksum=...\n"
+    "where checksum is the sum of all roots (%.12f), to compare with\n"
+    "peer_eigen_scipy.py M N. csv and json give the same four fields.\n"
+    "\n"
+    "  --ratios M        1..1000000 (default 1000)\n"
+    "  --modes N         1..100000 (default 1000); M N <= 2e8\n" CLI_FORMAT_HELP
+    "  -o, --output FILE write to FILE instead of standard output\n"
+    "  -h, --help        this text\n";
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 int cmd_bench_eigen(int argc, char **argv)
 {
-    (void)argc;
-    return cli_error("%s: not implemented yet", argv[0]);
+    static const struct option longopts[] = {
+        {"ratios", required_argument, NULL, 'm'},
+        {"modes", required_argument, NULL, 'n'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    size_t M = 1000, N = 1000;
+    const char *out = NULL;
+    cli_format fmt = CLI_FMT_TABLE;
+    int c;
+    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
+        switch (c) {
+        case 'm':
+            if (cli_size("--ratios", optarg, 1, BENCH_MAX_RATIOS, &M) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, BENCH_MAX_MODES, &N) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'f':
+            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
+                                             CLI_FMT_JSON,
+                                 &fmt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (optind < argc)
+        return cli_error("bench eigen: unexpected argument '%s'", argv[optind]);
+    double roots = (double)M * (double)N;
+    if (roots > BENCH_MAX_ROOTS)
+        return cli_error("bench eigen: --ratios x --modes = %.0f exceeds %.0f",
+                         roots, BENCH_MAX_ROOTS);
+    double *beta = malloc(N * sizeof *beta);
+    if (!beta)
+        return cli_fail(SLEW_ERR_NOMEM, "bench eigen");
+    double sum = 0.0;
+    double t0 = now();
+    for (size_t i = 0; i < M; i++) {
+        double e = M > 1 ? -3.0 + 6.0 * (double)i / (double)(M - 1) : -3.0;
+        slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e), 0.0};
+        slew_status st = slew_eigen_roots(&bc, N, beta);
+        if (st != SLEW_OK) {
+            free(beta);
+            return cli_fail(st, "bench eigen: kL/EI = %g", bc.ratio);
+        }
+        for (size_t k = 0; k < N; k++)
+            sum += beta[k];
+    }
+    double dt = now() - t0;
+    free(beta);
+    if (!(dt > 0))
+        dt = 1e-9; /* clock resolution */
+    if (fmt == CLI_FMT_JSON) {
+        json_t *root = json_object();
+        int bad = !root ||
+                  json_object_set_new(root, "roots", json_integer((json_int_t)roots)) ||
+                  json_object_set_new(root, "seconds", json_real(dt)) ||
+                  json_object_set_new(root, "roots_per_s", json_real(roots / dt)) ||
+                  json_object_set_new(root, "checksum", cli_json_real(sum));
+        int rc = bad ? (cli_error("bench eigen: cannot build the JSON output"),
+                        -1)
+                     : cli_json_write(root, out);
+        json_decref(root);
+        return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+    }
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    if (fmt == CLI_FMT_CSV)
+        fprintf(f.fp, "roots,seconds,roots_per_s,checksum\n%.0f,%.6f,%.0f,%.12f\n",
+                roots, dt, roots / dt, sum);
+    else
+        fprintf(f.fp, "roots=%.0f seconds=%.6f roots_per_s=%.0f checksum=%.12f\n",
+                roots, dt, roots / dt, sum);
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

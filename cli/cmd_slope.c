@@ -1,8 +1,177 @@
-/* Placeholder until the subcommand lands. */
+/* slew slope: the hub slope of the first mode against kL/EI (paper
+ * Fig. 6), mass-normalized and normalized to unit tip deflection. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cli.h"
+
+#define SLOPE_MAX_POINTS ((size_t)100000)
+
+static const char *help =
+    "usage: slew slope [--from A] [--to B] [--points P] [--plot FILE]\n"
+    "                  [--format table|csv|json] [-o FILE]\n"
+    "\n"
+    "Hub slope phi_1'(0) of the first pinned/spring-free mode (the paper's\n"
+    "Gamma_1, Fig. 6) at P compliance ratios kL/EI log-spaced over [A, B]:\n"
+    "mass-normalized (int phi^2 = 1; tends to sqrt(3) as kL/EI -> 0 and to 0\n"
+    "as kL/EI -> inf) and normalized to unit tip deflection (phi_1'(0) /\n"
+    "phi_1(1); tends to 1). Nondimensional.\n"
+    "\n"
+    "  --from A          smallest kL/EI, 1e-300..1e300 (default 1e-3)\n"
+    "  --to B            largest kL/EI, > A, up to 1e300 (default 1e3)\n"
+    "  --points P        number of ratios, 2..100000 (default 61)\n"
+    "  --plot FILE       plot (.svg or .png), log kL/EI axis\n" CLI_FORMAT_HELP
+    "  -o, --output FILE write the data to FILE instead of standard output\n"
+    "  -h, --help        this text\n"
+    "JSON: {\"ratio\": [...], \"slope0\": [...], \"tip\": [...],\n"
+    "\"slope0_unit_tip\": [...]}.\n";
 
 int cmd_slope(int argc, char **argv)
 {
-    (void)argc;
-    return cli_error("%s: not implemented yet", argv[0]);
+    static const struct option longopts[] = {
+        {"from", required_argument, NULL, 'a'},
+        {"to", required_argument, NULL, 'b'},
+        {"points", required_argument, NULL, 'p'},
+        {"plot", required_argument, NULL, 'P'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    double from = 1e-3, to = 1e3;
+    size_t np = 61;
+    const char *out = NULL, *plot = NULL;
+    cli_format fmt = CLI_FMT_TABLE;
+    int c;
+    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
+        switch (c) {
+        case 'a':
+            if (cli_double("--from", optarg, 1e-300, 1e300, 0, &from) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'b':
+            if (cli_double("--to", optarg, 1e-300, 1e300, 0, &to) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'p':
+            if (cli_size("--points", optarg, 2, SLOPE_MAX_POINTS, &np) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'P':
+            plot = optarg;
+            break;
+        case 'f':
+            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
+                                             CLI_FMT_JSON,
+                                 &fmt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (optind < argc)
+        return cli_error("slope: unexpected argument '%s' (see 'slew slope "
+                         "--help')",
+                         argv[optind]);
+    if (!(to > from))
+        return cli_error("slope: --to (%g) must be larger than --from (%g)", to,
+                         from);
+
+    double *v = malloc(4 * np * sizeof *v);
+    if (!v)
+        return cli_fail(SLEW_ERR_NOMEM, "slope");
+    double *ratio = v, *slope = v + np, *tip = v + 2 * np, *unit = v + 3 * np;
+    double la = log10(from), lb = log10(to);
+    int rc = CLI_EXIT_OK;
+    for (size_t k = 0; k < np; k++) {
+        ratio[k] = k == 0        ? from
+                   : k == np - 1 ? to
+                                 : pow(10.0, la + (lb - la) * (double)k /
+                                                      (double)(np - 1));
+        slew_bc bc = {SLEW_BC_SPRING, ratio[k], 0.0};
+        slew_mode m;
+        slew_status st = slew_modes(&bc, 1, &m);
+        if (st != SLEW_OK) {
+            rc = cli_fail(st, "slope: first mode for kL/EI = %g", ratio[k]);
+            goto done;
+        }
+        slope[k] = m.slope0;
+        tip[k] = m.tip;
+        unit[k] = m.slope0 / m.tip;
+    }
+    if (plot) {
+        cli_plot p;
+        if (cli_plot_open(&p, plot) != 0) {
+            rc = CLI_EXIT_FAIL;
+            goto done;
+        }
+        fputs("$d << EOD\n", p.gp);
+        for (size_t k = 0; k < np; k++)
+            fprintf(p.gp, "%.10g %.10g %.10g\n", ratio[k], slope[k], unit[k]);
+        fputs("EOD\n"
+              "set title 'Hub slope of the first pinned/spring-free mode "
+              "against the compliance ratio (paper Fig. 6)'\n"
+              "set logscale x\nset format x '10^{%L}'\n"
+              "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
+              "set ylabel 'hub slope {/Symbol f}_1''(0) (nondimensional)'\n"
+              "set key top right\nset yrange [0:*]\n"
+              "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
+              "({/Symbol \\362} {/Symbol f}_1^2 = 1)', "
+              "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
+              "({/Symbol f}_1(L) = 1)', "
+              "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
+              "sqrt(3)'\n",
+              p.gp);
+        if (cli_plot_close(&p) != 0) {
+            rc = CLI_EXIT_FAIL;
+            goto done;
+        }
+    }
+    if (fmt == CLI_FMT_JSON) {
+        json_t *root = json_object();
+        const char *keys[] = {"ratio", "slope0", "tip", "slope0_unit_tip"};
+        int bad = !root;
+        for (int q = 0; q < 4 && !bad; q++) {
+            json_t *a = cli_json_array(v + (size_t)q * np, np, 1);
+            bad = !a || json_object_set_new(root, keys[q], a) != 0;
+        }
+        int wrc = bad ? (cli_error("slope: cannot build the JSON output"), -1)
+                      : cli_json_write(root, out);
+        json_decref(root);
+        rc = wrc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+        goto done;
+    }
+    cli_file f;
+    if (cli_file_open(&f, out) != 0) {
+        rc = CLI_EXIT_FAIL;
+        goto done;
+    }
+    if (fmt == CLI_FMT_CSV) {
+        fputs("ratio,slope0,tip,slope0_unit_tip\n", f.fp);
+        for (size_t k = 0; k < np; k++)
+            fprintf(f.fp, "%.17g,%.17g,%.17g,%.17g\n", ratio[k], slope[k],
+                    tip[k], unit[k]);
+    } else {
+        fputs("Hub slope of mode 1 against kL/EI (nondimensional): "
+              "mass-normalized phi'(0),\ntip phi(1), and phi'(0)/phi(1) "
+              "(unit tip deflection)\n\n",
+              f.fp);
+        fprintf(f.fp, "%14s %20s %20s %20s\n", "kL/EI", "phi'(0)", "phi(1)",
+                "phi'(0)/phi(1)");
+        for (size_t k = 0; k < np; k++)
+            fprintf(f.fp, "%14.6g %20.15g %20.15g %20.15g\n", ratio[k],
+                    slope[k], tip[k], unit[k]);
+    }
+    rc = cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+done:
+    free(v);
+    return rc;
 }

@@ -180,7 +180,8 @@ void slew_mode_eval(const slew_mode *m, double xi, double d[4])
     double ce = cos(b * eta), se = sin(b * eta);
     double e1 = exp(-b * eta), e0 = exp(-b * xi);
     double A = k[0], B = k[1], F = k[2], E = k[3];
-    d[0] = A * ce + B * se + F * e1 + E * e0;
+    /* phi(0) = 0 holds exactly; the sum would leave ~1e-16. */
+    d[0] = xi == 0.0 ? 0.0 : A * ce + B * se + F * e1 + E * e0;
     d[1] = b * (A * se - B * ce + F * e1 - E * e0);
     d[2] = b * b * (-A * ce - B * se + F * e1 + E * e0);
     d[3] = b * b * b * (-A * se + B * ce + F * e1 - E * e0);
@@ -208,7 +209,7 @@ void slew_mode_eval_many(const slew_mode *m, const double *xi, size_t np,
             v += F * exp(-be);
         if (b * xi[i] < 40.0)
             v += E * exp(-b * xi[i]);
-        phi[i] = v;
+        phi[i] = xi[i] == 0.0 ? 0.0 : v;
     }
 }
 
