@@ -588,16 +588,17 @@ int cmd_step(int argc, char **argv)
             cli_fail(st, "step: cannot discretize model %s", j.name[i]);
             goto done;
         }
-        if (dt_given) {
-            slew_sim_info info;
-            slew_sim_get_info(j.s[i], &info);
-            if (info.nyquist_ratio > 1)
-                fprintf(stderr,
-                        "slew: warning: --dt %g is above pi/w = %.3g s for "
-                        "the fastest mode of %s (%.4g rad/s): the samples "
-                        "are exact but alias it\n",
-                        dt, M_PI / (info.nyquist_ratio * M_PI / dt),
-                        j.name[i], info.nyquist_ratio * M_PI / dt);
+        slew_sim_info info;
+        slew_sim_get_info(j.s[i], &info);
+        if (info.nyquist_ratio > 1) {
+            const double w = info.nyquist_ratio * M_PI / dt;
+            fprintf(stderr,
+                    "slew: warning: %s %g s%s is above pi/w = %.3g s for the "
+                    "fastest mode of %s (w = %.4g rad/s): the samples are "
+                    "exact but alias it\n",
+                    dt_given ? "--dt" : "the default step", dt,
+                    dt_given ? "" : " (for at most 200000 samples)", M_PI / w,
+                    j.name[i], w);
         }
     }
     if (big > 150)
