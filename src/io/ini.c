@@ -242,7 +242,7 @@ static int parse_number(const char *s, double *out)
     double v = strtod(s, NULL);
     if (!isfinite(v))
         return -2;
-    *out = v;
+    *out = v + 0.0; /* "-0" is 0 */
     return 0;
 }
 
