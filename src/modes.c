@@ -200,9 +200,20 @@ void slew_mode_eval_many(const slew_mode *m, const double *xi, size_t np,
         return;
     }
     double b = m->beta, A = k[0], B = k[1], F = k[2], E = k[3];
+    if (b < 80.0) {
+        /* Both exponentials matter somewhere: e^(-beta xi) = e^(-beta) /
+         * e^(-beta eta) saves an exp per point (no underflow below 80). */
+        double q = exp(-b);
+        for (size_t i = 0; i < np; i++) {
+            double be = b * (1.0 - xi[i]);
+            double e1 = exp(-be);
+            double v = A * cos(be) + B * sin(be) + F * e1 + E * (q / e1);
+            phi[i] = xi[i] == 0.0 ? 0.0 : v;
+        }
+        return;
+    }
     for (size_t i = 0; i < np; i++) {
-        double eta = 1.0 - xi[i];
-        double be = b * eta;
+        double be = b * (1.0 - xi[i]);
         double v = A * cos(be) + B * sin(be);
         /* e^-40 * |coef| < 1e-17: below the rounding of v. */
         if (be < 40.0)
