@@ -1379,6 +1379,8 @@ static double hz_of_beta(const report *r, double beta)
     return SLEW_HZ(beta * beta / tau0);
 }
 
+static json_t *eig_mode(const report *r, int e, size_t i);
+
 static void write_case_words(report *r)
 {
     double kappa = info_num(r, "ratio");
@@ -1393,42 +1395,55 @@ static void write_case_words(report *r)
     case 1:
         md(r, "*In plain words:* the servo is about %s times stiffer than the "
               "beam. When the beam vibrates, the hub hardly turns, so the root "
-              "behaves almost like a clamp and the classical clamped-free "
-              "(cantilever) modes describe the vibration well. The paper's "
-              "Eq. 19 with clamped-free modes (model `case1`) is the "
-              "recommended model; the models built on spring-free modes agree "
-              "with it here.\n\n",
+              "behaves almost like a clamp, and the classical clamped-free "
+              "(cantilever) modes should describe the vibration well. The "
+              "paper recommends its Eq. 19 with clamped-free modes (model "
+              "`case1`).\n\n",
            N4(kappa));
         break;
     case 2:
         md(r, "*In plain words:* the servo and the beam are comparably stiff. "
               "When the beam vibrates it turns the hub noticeably against the "
-              "servo, so the root is neither clamped nor free to rotate. A "
-              "clamped-free (cantilever) model gets the vibration frequencies "
-              "wrong (Section 4 shows by how much) and, because its modes have "
-              "zero slope at the hub, lets the vibration reach the servo only "
-              "through the hub's inertia, never by bending the root against "
-              "the servo spring. The paper's model is "
-              "`case2`: modes of a beam pinned on a rotational spring of "
-              "stiffness k (spring-free modes), coupled to the servo through "
-              "their slope at the hub.\n\n");
+              "servo, so the root is neither clamped nor free to rotate. "
+              "Clamped-free (cantilever) modes have zero slope at the hub, so "
+              "they cannot bend the root against the servo spring; the paper "
+              "therefore recommends `case2`: modes of a beam pinned on a "
+              "rotational spring of stiffness k (spring-free modes), coupled "
+              "to the servo through their slope at the hub.\n\n");
         break;
     case 3:
         md(r, "*In plain words:* the servo is soft compared with the beam. The "
               "beam swings on the servo almost like a rigid body on a weak "
               "spring: its first spring-free mode is nearly a straight line, "
               "the same motion as the hub angle itself, and keeping both makes "
-              "the mass matrix nearly singular. The paper's model is `case3`: "
+              "the mass matrix nearly singular. The paper recommends `case3`: "
               "it drops that first mode and couples the remaining (nearly "
-              "pinned-free) modes to the servo through stiffness only. A "
-              "clamped-free model is badly wrong here.\n\n");
+              "pinned-free) modes to the servo through stiffness only.\n\n");
         break;
     default:
         break;
     }
+    /* What the boundary condition does to the first frequency, in numbers:
+     * the bare cantilever against the servo-held beam. */
+    int sp = r->eig[EIG_SPRING_J] ? EIG_SPRING_J : EIG_SPRING;
+    double bc = jnum(eig_mode(r, EIG_CLAMPED, 0), "beta");
+    double bs = jnum(eig_mode(r, sp, 0), "beta");
+    double bp = jnum(eig_mode(r, EIG_PINNED, 1), "beta");
+    if (isfinite(bc) && isfinite(bs) && bs > 0) {
+        md(r, "In numbers: a bare cantilever analysis (clamped root) puts "
+              "this beam's first vibration at %s Hz; held by this servo its "
+              "first mode is at %s Hz",
+           N4(hz_of_beta(r, bc)), N4(hz_of_beta(r, bs)));
+        if (isfinite(bp))
+            md(r, ", and a freely pinned beam would have its first bending "
+                  "mode at %s Hz",
+               N4(hz_of_beta(r, bp)));
+        md(r, " (Section 3). The paper's models differ in which modes they "
+              "build on; how far each is from the exact solution for this "
+              "system is measured in Sections 4 and 7.\n\n");
+    }
     md(r, "The boundaries 1 and 10 are the paper's rule of thumb, not sharp "
-          "limits; Section 7 measures how far each model actually is from the "
-          "exact solution for this system.\n\n");
+          "limits.\n\n");
     if (isfinite(j))
         md(r, "The motor's rotor, seen through the gear, adds a hub inertia "
               "j = J/(ρL³) = %s (the rigid beam itself is 1/3 in these units, "
@@ -2210,7 +2225,8 @@ static void write_background(report *r)
        "factors Γ_i = φ_i'(0) vanish); pinned-free modes have zero modal "
        "inertia, so the hub's acceleration would never excite them (the "
        "paper's Eq. 12).\n"
-       "- **The paper's three cases.** Case 1 (kL/EI > 10): clamped-free "
+       "- **The paper's three cases** (its claims; Section 7 tests them "
+       "for this system). Case 1 (kL/EI > 10): clamped-free "
        "modes are adequate. Case 2 (1 to 10): use spring-free modes, which "
        "couple to the servo through their slope at the hub Γ_i. Case 3 "
        "(below 1): the first spring-free mode is almost a rigid rotation "
