@@ -25,8 +25,10 @@ static const char *help =
     "tip_angle [rad], voltage [V], current [A], torque [N m], and theta_ref.\n"
     "\n"
     "  --model LIST    comma-separated models (default auto): open-clamped,\n"
-    "                  open-pinned, case1, case2, case3, servo, auto. For the\n"
-    "                  open loops the input is the motor torque [N m]\n"
+    "                  open-pinned, case1, case2, case3, servo, auto, all on\n"
+    "                  one time grid. For the open loops the input is the\n"
+    "                  motor torque [N m] (column torque_in, --angle gives\n"
+    "                  it); open and closed loops cannot share a run\n"
     "  --modes N       basis modes (default 5)\n"
     "  --profile P     step (default), ramp (ramp and hold), cycloidal,\n"
     "                  quintic (minimum jerk), sine (period = duration, for\n"
@@ -61,9 +63,13 @@ static const char *help =
 /* Columns after t, in output order: theta_ref, then the model outputs. */
 #define NCOL (1 + SLEW_OUT_COUNT)
 
-static const char *col_name(int c)
+/* The input column is theta_ref [rad] for closed loops, the motor torque
+ * [N m] for the open loops (a run holds one kind only). */
+static const char *col_name(int c, int closed)
 {
-    return c == 0 ? "theta_ref" : slew_output_name((slew_output)(c - 1));
+    if (c == 0)
+        return closed ? "theta_ref" : "torque_in";
+    return slew_output_name((slew_output)(c - 1));
 }
 
 typedef struct {
@@ -220,7 +226,8 @@ static int write_json(job *j, FILE *fp, progress *pr,
             return -1;
         fputs("],\n \"series\": {", fp);
         for (int col = 0; col < NCOL; col++) {
-            fprintf(fp, "%s\n  \"%s\": [", col ? "," : "", col_name(col));
+            fprintf(fp, "%s\n  \"%s\": [", col ? "," : "",
+                    col_name(col, j->m[i]->closed_loop));
             c.col = col;
             if (pass(j, i, json_rows, &c, pr) != 0)
                 return -1;
@@ -510,6 +517,13 @@ int cmd_step(int argc, char **argv)
             goto done;
         }
         j.name[i] = slew_model_name(j.m[i]->kind);
+        if (j.m[i]->closed_loop != j.m[0]->closed_loop) {
+            rc = CLI_EXIT_USAGE;
+            cli_error("--model: %s and %s have different inputs (torque, "
+                      "theta_ref): run them separately",
+                      j.name[0], j.name[i]);
+            goto done;
+        }
     }
     if (x0 && nx0 != j.m[0]->nstates) {
         rc = CLI_EXIT_USAGE;
@@ -634,7 +648,7 @@ int cmd_step(int argc, char **argv)
         if (csv) {
             fprintf(f.fp, "%st", several ? "model," : "");
             for (int col = 0; col < NCOL; col++)
-                fprintf(f.fp, ",%s", col_name(col));
+                fprintf(f.fp, ",%s", col_name(col, closed));
             fputc('\n', f.fp);
         } else {
             fprintf(f.fp,

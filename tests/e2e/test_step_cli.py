@@ -157,6 +157,13 @@ bad(["step", "--profile", "free", "--x0", "1,2", "--model", "case1"], "states")
 bad(["step", "--profile", "free", "--x0", "1,nan", "--model", "case1"], "--x0")
 bad(["step", "--profile", "free", "--model", "case1,case2", "--x0", "1"], "one model")
 bad(["step", "--profile", "free", "--model", "open-pinned"], "--x0")
+bad(["step", "--model", "case1,open-clamped"], "different inputs")
+d = run_json("step", "--model", "open-clamped", "--modes", 2, "--time", 0.01,
+             "--dt", 0.001, "--angle", 0.1)
+if d:
+    check("torque_in" in d["series"] and "theta_ref" not in d["series"],
+          "open loop: the input column is the torque")
+    check(all(v == 0.1 for v in d["series"]["torque_in"]), "torque step of 0.1 N m")
 check(sorted(os.listdir(tmp)) == ["s.json", "s.png"], "errors left no files")
 
 # --- help and bench ----------------------------------------------------------
