@@ -29,7 +29,7 @@ static const char *help =
     "                  one time grid. For the open loops the input is the\n"
     "                  motor torque [N m] (column torque_in, --angle gives\n"
     "                  it); open and closed loops cannot share a run\n"
-    "  --modes N       basis modes (default 5)\n"
+    "  --modes N       basis modes 1..200 (default 5; case3 keeps 2..N)\n"
     "  --profile P     step (default), ramp (ramp and hold), cycloidal,\n"
     "                  quintic (minimum jerk), sine (period = duration, for\n"
     "                  frequency checks), free (zero input from --x0, or from\n"
