@@ -147,6 +147,7 @@ def check_numbers(md, system, what):
     sysarg = [system] if system else []
     tables = md_tables(md)
     rtol = 1e-5
+    info = None
     if "info" not in STUBS:
         info = json_of("info", *sysarg)
         rows = tables.get("Derived quantities", [[]])[0]
@@ -158,6 +159,32 @@ def check_numbers(md, system, what):
                 close(number(r[1]), info[keys[r[0]]], rtol, 1e-300, f"{what}: derived {r[0]}")
                 seen += 1
         check(seen == len(keys), f"{what}: derived-quantities table has {seen} of {len(keys)} rows")
+    if "eigen" not in STUBS and "info" not in STUBS and info is not None:
+        t = tables.get("3. Beam eigenvalues and mode shapes")
+        if check(t, f"{what}: no eigenvalue table"):
+            head, rows = t[0][0], t[0][1:]
+            kappa, j = info["ratio"], info["hub_inertia_nd"]
+            cols = {"pinned-free β (f)": ["--bc", "pinned"],
+                    "spring-free β (f)": ["--bc", "spring", "--ratio", repr(kappa)],
+                    "spring + hub inertia β (f)": ["--bc", "spring", "--ratio", repr(kappa),
+                                                   "--hub-inertia", repr(j)],
+                    "clamped-free β (f)": ["--bc", "clamped"]}
+            for name, args in cols.items():
+                if name not in head:
+                    check(name.startswith("spring + hub") and j == 0, f"{what}: no column {name}")
+                    continue
+                col = head.index(name)
+                ref = json_of("eigen", *args, "--modes", len(rows))
+                if not check(ref is not None, f"{what}: slew eigen {args} failed"):
+                    continue
+                for r, m in zip(rows, ref["modes"]):
+                    cell = r[col]
+                    beta = number(cell.split()[0])
+                    close(beta, m["beta"], rtol, 1e-300, f"{what}: {name} mode {r[0]}")
+                    hz = re.search(r"\(([-+0-9.e]+) Hz\)", cell)
+                    if m["beta"] > 0 and check(hz, f"{what}: {name} cell {cell!r} lacks Hz"):
+                        close(float(hz.group(1)), m["beta"] ** 2 / info["tau0"] / (2 * math.pi), 1e-3, 0,
+                              f"{what}: {name} mode {r[0]} in Hz")
     if "poles" in STUBS:
         return
     t = tables.get("4. Closed-loop poles")
