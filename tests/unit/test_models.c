@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <lapacke.h>
 #include <matio.h>
 
 #include "slew.h"
@@ -526,6 +527,61 @@ static void state_names(void **state)
     slew_model_free(&m);
 }
 
+/* The second-order solve (inline LU up to 32 unknowns, zgesv above) equals
+ * the state-space formula C (i w I - A)^-1 Bu + Du solved here with zgesv
+ * on the 2n system, for every model, output and size. */
+static void freqresp_matches_state_space(void **state)
+{
+    (void)state;
+    slew_system s;
+    char msg[256];
+    assert_int_equal(slew_system_load("../examples/hub-inertia.ini", &s, msg,
+                                      sizeof msg), SLEW_OK);
+    const size_t sizes[] = {3, 31, 40};
+    const double w[] = {0.5, 7.0, 80.0, 1000.0, 3e4};
+    for (int kind = 0; kind < SLEW_MODEL_AUTO; kind++)
+        for (size_t si = 0; si < 3; si++) {
+            slew_model *m = NULL;
+            assert_int_equal(slew_model_create(&s, (slew_model_kind)kind,
+                                               sizes[si], &m, NULL),
+                             SLEW_OK);
+            size_t ns = m->nstates;
+            lapack_complex_double *Z = malloc(ns * ns * sizeof *Z);
+            lapack_complex_double *x = malloc(ns * sizeof *x);
+            lapack_int *ipiv = malloc(ns * sizeof *ipiv);
+            assert_true(Z && x && ipiv);
+            for (size_t k = 0; k < 5; k++) {
+                for (size_t j = 0; j < ns * ns; j++)
+                    Z[j] = -m->A[j];
+                for (size_t i = 0; i < ns; i++) {
+                    Z[i + i * ns] += I * w[k];
+                    x[i] = m->Bu[i];
+                }
+                assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR,
+                                               (lapack_int)ns, 1, Z,
+                                               (lapack_int)ns, ipiv, x,
+                                               (lapack_int)ns),
+                                 0);
+                for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+                    double complex want = m->Du[o], got;
+                    for (size_t i = 0; i < ns; i++)
+                        want += m->C[o + i * SLEW_OUT_COUNT] * x[i];
+                    assert_int_equal(slew_model_freqresp(m, (slew_output)o,
+                                                         &w[k], 1, &got),
+                                     SLEW_OK);
+                    /* both are backward stable; A carries cond(M) */
+                    double tol = 1e-9 * cabs(want) + 1e-15 * fabs(m->Du[o]);
+                    assert_close(creal(got), creal(want), 0, tol);
+                    assert_close(cimag(got), cimag(want), 0, tol);
+                }
+            }
+            free(Z);
+            free(x);
+            free(ipiv);
+            slew_model_free(&m);
+        }
+}
+
 /* The MAT file reads back (libmatio) with the same numbers. */
 static void mat_round_trip(void **state)
 {
@@ -574,6 +630,7 @@ int main(void)
         cmocka_unit_test(singular_mass_matrix_is_refused),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(state_names),
+        cmocka_unit_test(freqresp_matches_state_space),
         cmocka_unit_test(mat_round_trip),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
