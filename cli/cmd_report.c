@@ -97,6 +97,7 @@ typedef struct {
     const char *step_second_why;
     size_t nstep_models;
     double step_T, step_tend, step_dt;
+    int step_aliased; /* dt too coarse for the fastest mode */
     int compare_fig;
     double pole_floor; /* ζ floor line of the pole map, 0 if none */
     char *self_cmd; /* this report's own command line */
@@ -1060,7 +1061,8 @@ static void gather_step(report *r)
     if (wmax > 0 && 0.9 * M_PI / wmax < dt)
         dt = 0.9 * M_PI / wmax;
     dt = nice_down(dt);
-    if (3 * T / dt > REPORT_MAX_SAMPLES)
+    r->step_aliased = 3 * T / dt > REPORT_MAX_SAMPLES;
+    if (r->step_aliased)
         dt = 3 * T / REPORT_MAX_SAMPLES;
     r->step_dt = dt;
     r->step_tend = round(3 * T / dt) * dt;
@@ -1911,6 +1913,10 @@ static void write_step(report *r)
           "exponential) at an output step of %s s, so no integration error "
           "builds up",
        N4(r->angle), N4(r->step_T), N4(r->step_dt));
+    if (r->step_aliased)
+        md(r, " (to keep the files small the step is coarser than half a "
+              "period of the fastest modes, which the samples then alias; "
+              "they are still exact values)");
     double hold = r->step ? jnum(json_array_get(json_object_get(r->step,
                                                                 "models"),
                                                 0),
