@@ -260,9 +260,14 @@ static int plot_out(const bode_data *b, const series_def *m, size_t nm,
                         "'frequency [%s]'\n", hz ? "Hz" : "rad/s");
         fputs("plot ", gp);
         for (size_t j = 0; j < nm; j++) {
-            fprintf(gp, "%s$d using 1:%zu with lines lw %s dt %zu title ",
-                    j ? ", " : "", 2 + 2 * j + (size_t)panel,
-                    m[j].exact ? "3" : "2", m[j].exact ? (size_t)1 : j + 1);
+            static const char *col[] = {"#66a61e", "#e6ab02", "#1b9e77",
+                                        "#d95f02", "#7570b3", "#e7298a",
+                                        "#a6761d"};
+            const char *cl = m[j].exact ? "black"
+                                        : col[(size_t)m[j].kind % 7];
+            fprintf(gp, "%s$d using 1:%zu with lines lw %s dt %zu lc rgb '%s' "
+                        "title ", j ? ", " : "", 2 + 2 * j + (size_t)panel,
+                    m[j].exact ? "3" : "2", m[j].exact ? (size_t)1 : j + 1, cl);
             cli_plot_quote(gp, m[j].label);
         }
         fputc('\n', gp);

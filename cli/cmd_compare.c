@@ -39,6 +39,14 @@ static const char *help =
 
 #define MAXK 8
 
+/* One colour per model kind, the same in every plot. */
+static const char *colour(slew_model_kind k)
+{
+    static const char *c[] = {"#66a61e", "#e6ab02", "#1b9e77", "#d95f02",
+                              "#7570b3", "#e7298a", "#a6761d"};
+    return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
+}
+
 static int plot_ext_ok(const char *p)
 {
     size_t n = strlen(p);
@@ -223,6 +231,7 @@ static int plot_compare(const slew_compare *c, const char *path)
     /* one data block per model */
     size_t nblock = 0;
     const char *names[16];
+    slew_model_kind kinds[16];
     for (size_t i = 0; i < c->nrows; i++) {
         const char *nm = slew_model_name(c->rows[i].kind);
         if (i == 0 || strcmp(nm, slew_model_name(c->rows[i - 1].kind)) != 0) {
@@ -231,6 +240,7 @@ static int plot_compare(const slew_compare *c, const char *path)
             if (nblock == 16)
                 break;
             names[nblock] = nm;
+            kinds[nblock] = c->rows[i].kind;
             fprintf(gp, "$m%zu << EOD\n", nblock++);
         }
         const slew_compare_row *r = &c->rows[i];
@@ -244,7 +254,8 @@ static int plot_compare(const slew_compare *c, const char *path)
         fputs("EOD\n", gp);
     fputs("plot 0.01 with lines dt 2 lc rgb 'gray' title '1%'", gp);
     for (size_t b = 0; b < nblock; b++) {
-        fprintf(gp, ", $m%zu using 1:2 with linespoints lw 2 title ", b);
+        fprintf(gp, ", $m%zu using 1:2 with linespoints lw 2 lc rgb '%s' "
+                    "title ", b, colour(kinds[b]));
         cli_plot_quote(gp, names[b]);
     }
     fputc('\n', gp);
@@ -336,8 +347,10 @@ static int plot_map(const map_data *m, const slew_model_kind *k, size_t modes,
     fputs("\nset xlabel 'kL/EI'\nset ylabel 'worst relative error of poles 1 "
           "and 2'\nset logscale xy\nset format x '10^{%L}'\nset format y "
           "'10^{%L}'\nset key outside right\nset yrange [1e-12:10]\n"
-          "set arrow from 1, graph 0 to 1, graph 1 nohead dt 3 lc rgb 'gray'\n"
-          "set arrow from 10, graph 0 to 10, graph 1 nohead dt 3 lc rgb 'gray'\n"
+          "set arrow from first 1, graph 0 to first 1, graph 1 nohead dt 2 "
+          "lw 1.5 lc rgb 'gray40' front\n"
+          "set arrow from first 10, graph 0 to first 10, graph 1 nohead dt 2 "
+          "lw 1.5 lc rgb 'gray40' front\n"
           "set label 'case 3' at graph 0.02, graph 0.95\n"
           "set label 'case 2' at 1.3, graph 0.95\nset label 'case 1' at 13, "
           "graph 0.95\n",
@@ -355,8 +368,8 @@ static int plot_map(const map_data *m, const slew_model_kind *k, size_t modes,
     }
     fputs("plot 0.01 with lines dt 2 lc rgb 'black' title '1%'", gp);
     for (size_t j = 0; j < m->nk; j++) {
-        fprintf(gp, ", $m%zu using 1:2 with linespoints pt %zu lw 2 title ", j,
-                j + 4);
+        fprintf(gp, ", $m%zu using 1:2 with linespoints pt %zu lw 2 lc rgb "
+                    "'%s' title ", j, j + 4, colour(k[j]));
         cli_plot_quote(gp, slew_model_name(k[j]));
     }
     fputc('\n', gp);

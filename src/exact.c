@@ -682,7 +682,6 @@ static void response(const nd *p, const series_tab *ct, double w,
         return;
     }
     double beta = sqrt(w);
-    double complex ks = p->kappa - p->j * w * w + I * p->b * w; /* w <= 1 */
     double Nn, Pp, Tt, TN;
     if (beta < SERIES_BETA) {
         double z = w * w;
@@ -702,23 +701,26 @@ static void response(const nd *p, const series_tab *ct, double w,
     /* Above w = 1 everything is divided by w^2, so that kappa(i w) ~ -j w^2
      * cannot overflow however large w is. */
     double sc = 1.0;
-    double complex kss = ks;
+    /* dks = kappa(i w) - kappa, formed directly: subtracting kappa from
+     * kappa(i w) would cancel at low w (h[3] = 1 - H_hub) */
+    double complex dks = -p->j * w * w + I * p->b * w;
     if (w > 1 && p->j > 0) {
         sc = (1.0 / w) * (1.0 / w);
-        kss = p->kappa * sc - p->j + I * p->b / w;
+        dks = -p->j + I * p->b / w;
     } else if (w > 1 && p->b > 0) {
         sc = 1.0 / w;
-        kss = p->kappa * sc + I * p->b;
+        dks = I * p->b;
     } else if (w > 1) {
         sc = 1.0 / beta; /* P ~ beta dominates */
-        kss = p->kappa * sc;
+        dks = 0;
     }
     double ksc = p->kappa * sc;
+    double complex kss = ksc + dks;
     double complex F = kss * Nn - Pp * sc;
     h[0] = ksc * Nn / F;
     h[1] = ksc * Tt / F;
     h[2] = ksc * TN / F;
-    h[3] = ((kss - ksc) * Nn - Pp * sc) / F;
+    h[3] = (dks * Nn - Pp * sc) / F;
     if (neg)
         for (int i = 0; i < 4; i++)
             h[i] = conj(h[i]);
