@@ -164,6 +164,7 @@ static const char *num(char *buf, size_t len, double x, int prec)
 #define NUMBUF 40
 #define N4(x) num((char[NUMBUF]){0}, NUMBUF, (x), 4)
 #define N6(x) num((char[NUMBUF]){0}, NUMBUF, (x), 6)
+#define PL(n) ((n) == 1 ? "" : "s")
 
 static char *path_in(const report *r, const char *name)
 {
@@ -1699,10 +1700,10 @@ static void write_poles(report *r)
     md(r, "A *pole* is one way the controlled system moves freely: it "
           "oscillates at the natural frequency f_n and decays with damping "
           "ratio ζ (fraction of critical damping; ζ = 1 means a pure decay "
-          "without oscillation). Every model uses %zu modes; the exact poles "
+          "without oscillation). Every model uses %zu mode%s; the exact poles "
           "come from the distributed beam with the servo boundary condition, "
           "without truncation.\n\n",
-       r->modes);
+       r->modes, PL(r->modes));
     int nm = 0;
     for (int m = 0; m < NMODELS; m++)
         nm += r->have_poles[m];
@@ -1857,9 +1858,9 @@ static void write_bode(report *r)
             md(r, "*The exact response peaks at %s Hz with %s dB.* ", N4(f),
                N4(db));
         const char *wu = jstr(r->bode[k], "w_unit");
-        md(r, "*Exact solution and every model, %zu modes. Data: "
+        md(r, "*Exact solution and every model, %zu mode%s. Data: "
               "[bode-%s.json](bode-%s.json) (frequencies in %s).*\n\n",
-           r->modes, outs[k], outs[k], wu ? wu : "Hz");
+           r->modes, PL(r->modes), outs[k], outs[k], wu ? wu : "Hz");
         json_t *w = json_object_get(r->bode[k], "w");
         int any = 0;
         for (int m = 0; m < NMODELS; m++) {
@@ -2075,9 +2076,9 @@ static void write_compare(report *r)
         }
         int best = best_model(r);
         if (best >= 0)
-            md(r, "\nClosest to the exact solution with %zu modes (worst of "
+            md(r, "\nClosest to the exact solution with %zu mode%s (worst of "
                   "its hub and tip response errors): **`%s`**.",
-               r->modes, model_names[best]);
+               r->modes, PL(r->modes), model_names[best]);
         md(r, "\n\n");
         write_convergence(r);
         if (r->compare_fig) {
@@ -2101,12 +2102,13 @@ static void write_compare(report *r)
     }
     md(r, "The same system swept over the compliance ratio (by changing the "
           "position gain K_p, at this system's hub inertia j = %s and damping "
-          "b = %s), each model with %s modes: where the worst relative error "
+          "b = %s), each model with %s mode%s: where the worst relative error "
           "of its first two poles stays below 1%%. This is the measured "
           "version of the paper's three cases; this system sits at "
           "kL/EI = %s.\n\n",
        N4(jnum(r->map, "hub_inertia_nd")), N4(jnum(r->map, "damping_nd")),
-       N4(jnum(r->map, "modes")), N4(info_num(r, "ratio")));
+       N4(jnum(r->map, "modes")), PL(jnum(r->map, "modes")),
+       N4(info_num(r, "ratio")));
     json_t *ratio = json_object_get(r->map, "ratio");
     json_t *ms = json_object_get(r->map, "models");
     md(r, "| model | within 1%% for kL/EI |\n|---|---|\n");
@@ -2124,8 +2126,8 @@ static void write_compare(report *r)
        N4(jat(ratio, json_array_size(ratio) - 1)), json_array_size(ratio));
     md(r, "![Accuracy map over kL/EI](compare-map%s)\n\n", r->fig_ext);
     md(r, "*Worst relative error of the first two poles against kL/EI, "
-          "%s modes. Data: [compare-map.json](compare-map.json).*\n\n",
-       N4(jnum(r->map, "modes")));
+          "%s mode%s. Data: [compare-map.json](compare-map.json).*\n\n",
+       N4(jnum(r->map, "modes")), PL(jnum(r->map, "modes")));
 }
 
 static void write_summary(report *r)
@@ -2160,8 +2162,9 @@ static void write_summary(report *r)
     int best = best_model(r);
     if (best >= 0) {
         const char *v = jstr(compare_entry(r, model_names[best]), "verdict");
-        md(r, "- Most accurate model with %zu modes: **`%s`**%s%s\n",
-           r->modes, model_names[best], v ? " — " : ".", v ? v : "");
+        md(r, "- Most accurate model with %zu mode%s: **`%s`**%s%s\n",
+           r->modes, PL(r->modes), model_names[best], v ? " — " : ".",
+           v ? v : "");
         double g = low_gain_error(r, 0, model_names[best]);
         if (fabs(g) > 0.01)
             md(r, "- Caveat: `%s`'s static hub gain is %s%% %s (Section 5); "
@@ -2270,9 +2273,9 @@ static int write_markdown(report *r)
         return -1;
     r->md = f.fp;
     md(r, "# Slewing flexible beam: model report\n\n");
-    md(r, "System: **%s**. %zu modes per truncated model. Made by slew %s "
+    md(r, "System: **%s**. %zu mode%s per truncated model. Made by slew %s "
           "with `%s`.\n\n",
-       system_label(r), r->modes, SLEW_VERSION,
+       system_label(r), r->modes, PL(r->modes), SLEW_VERSION,
        r->self_cmd ? r->self_cmd : "slew report");
     write_summary(r);
     write_background(r);
