@@ -266,6 +266,12 @@ int cmd_modes(int argc, char **argv)
             if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
                            &bc.ratio) != 0)
                 return CLI_EXIT_USAGE;
+            /* Only the word inf means a clamp, not an overflow (1e999). */
+            if (isinf(bc.ratio) && strncmp(optarg, "inf", 3) != 0 &&
+                strncmp(optarg, "Inf", 3) != 0)
+                return cli_error("--ratio: '%s' is out of range (use 'inf' "
+                                 "for a clamp)",
+                                 optarg);
             have_ratio = 1;
             break;
         case 'j':

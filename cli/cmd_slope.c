@@ -113,7 +113,7 @@ int cmd_slope(int argc, char **argv)
             rc = CLI_EXIT_FAIL;
             goto done;
         }
-        fputs("$d << EOD\n", p.gp);
+        fputs("set encoding utf8\n$d << EOD\n", p.gp);
         for (size_t k = 0; k < np; k++)
             fprintf(p.gp, "%.10g %.10g %.10g\n", ratio[k], slope[k], unit[k]);
         fputs("EOD\n"
@@ -121,12 +121,12 @@ int cmd_slope(int argc, char **argv)
               "against the compliance ratio (paper Fig. 6)'\n"
               "set logscale x\nset format x '10^{%L}'\n"
               "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
-              "set ylabel 'hub slope {/Symbol f}_1''(0) (nondimensional)'\n"
+              "set ylabel 'hub slope φ_1''(0) (nondimensional)'\n"
               "set key top right\nset yrange [0:*]\n"
               "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
-              "({/Symbol \\362} {/Symbol f}_1^2 = 1)', "
+              "(∫ φ_1^2 dx/L = 1)', "
               "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
-              "({/Symbol f}_1(L) = 1)', "
+              "(φ_1(L) = 1)', "
               "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
               "sqrt(3)'\n",
               p.gp);
