@@ -20,7 +20,8 @@ static const char *help =
     "exact poles. Response errors are relative H-infinity errors,\n"
     "max|H - H_exact| / max|H_exact|, of the hub and tip angles per unit\n"
     "theta_ref, up to the geometric mean of the last resolved and the first\n"
-    "unresolved exact pole. Open-loop models (torque input) are compared on\n"
+    "unresolved exact pole; hub_dc_error = |H_hub(0) - 1|, the static error\n"
+    "that H-infinity hides. Open-loop models (torque input) are compared on\n"
     "poles only, with the exact system at kL/EI = 0 and their own damping.\n"
     "\n"
     "  --model LIST   comma-separated models (default case1,case2,case3,servo,\n"
@@ -145,6 +146,7 @@ static int write_compare(const slew_compare *c, cli_format fmt,
                   json_object_set_new(o, "pole_rel_errors", pe) ||
                   json_object_set_new(o, "hub_response_error", jnum(r->hub_error)) ||
                   json_object_set_new(o, "tip_response_error", jnum(r->tip_error)) ||
+                  json_object_set_new(o, "hub_dc_error", jnum(r->hub_dc_error)) ||
                   json_object_set_new(o, "band_rad_s", jnum(r->band)) ||
                   json_object_set_new(o, "undamped_resonance_rad_s",
                                       r->undamped_at > 0 ? json_real(r->undamped_at)
@@ -166,16 +168,17 @@ static int write_compare(const slew_compare *c, cli_format fmt,
         return -1;
     if (fmt == CLI_FMT_CSV) {
         fputs("model,modes,status,pole,exact_wn,pole_rel_error,"
-              "hub_response_error,tip_response_error\n", f.fp);
+              "hub_response_error,tip_response_error,hub_dc_error\n", f.fp);
         for (size_t i = 0; i < c->nrows; i++) {
             const slew_compare_row *r = &c->rows[i];
             for (size_t k = 0; k < r->npoles; k++)
-                fprintf(f.fp, "%s,%zu,%s,%zu,%.17g,%.17g,%.17g,%.17g\n",
+                fprintf(f.fp, "%s,%zu,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                         slew_model_name(r->kind), r->modes,
                         slew_status_str(r->status), k + 1, c->exact[k].wn,
-                        r->pole_rel_errors[k], r->hub_error, r->tip_error);
+                        r->pole_rel_errors[k], r->hub_error, r->tip_error,
+                        r->hub_dc_error);
             if (r->npoles == 0)
-                fprintf(f.fp, "%s,%zu,%s,,,,,\n", slew_model_name(r->kind),
+                fprintf(f.fp, "%s,%zu,%s,,,,,,\n", slew_model_name(r->kind),
                         r->modes, slew_status_str(r->status));
         }
         return cli_file_close(&f);

@@ -327,6 +327,13 @@ typedef struct {
 /** Largest number of basis modes a model accepts (A is 2N+2 square). */
 #define SLEW_MODEL_MAX_MODES ((size_t)400)
 
+/** Largest kL/EI for case1/case2/case3 (SLEW_ERR_RANGE above): their theta
+ *  pole sqrt(k/(I_b + J)) then lies so far above the beam's that double
+ *  precision erodes the flexible poles (measured: 1e-11 relative at 1e12,
+ *  1e-6 at 1e29, lost at 1e150). servo, the open loops and the exact
+ *  solution have no such limit. */
+#define SLEW_MODEL_RATIO_MAX 1e12
+
 /**
  * Builds model `kind` with `modes` basis modes (1..SLEW_MODEL_MAX_MODES, else
  * SLEW_ERR_ARG / SLEW_ERR_RANGE) for sys. *rcond (if not NULL) receives M's
@@ -495,6 +502,10 @@ typedef struct {
     double hub_error;   /**< max |H_model - H_exact| / max |H_exact| of the
                              hub angle over the band (NAN: not compared) */
     double tip_error;   /**< the same for the tip angle */
+    double hub_dc_error; /**< |H_model - H_exact| of the hub angle at
+                              w -> 0 (the exact one is 1): the static error
+                              the H-infinity measure hides behind the
+                              resonance peaks (NAN: not compared) */
     double band;        /**< top of the band [rad/s] */
     double undamped_at; /**< > 0: an undamped model resonance [rad/s] in
                              the band where the exact one is damped, which

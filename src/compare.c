@@ -114,7 +114,7 @@ static void verdict(slew_compare_row *r, const slew_pole *ex)
         if (i < 2)
             first2 = fmax(first2, r->pole_rel_errors[i]);
     }
-    char resp[128] = "";
+    char resp[160] = "";
     if (r->undamped_at > 0)
         snprintf(resp, sizeof resp, "; undamped resonance at %.4g rad/s "
                  "(exact one damped): response error unbounded",
@@ -124,11 +124,17 @@ static void verdict(slew_compare_row *r, const slew_pole *ex)
                  100 * r->hub_error, 100 * r->tip_error);
     else
         snprintf(resp, sizeof resp, " (open loop: poles only, vs kL/EI = 0)");
+    if (r->hub_dc_error > 0.01) {
+        size_t l = strlen(resp);
+        snprintf(resp + l, sizeof resp - l, "; static hub gain off by %.2g%%",
+                 100 * r->hub_dc_error);
+    }
     int resp_ok = isnan(r->hub_error) ||
-                  (r->hub_error < 0.1 && r->tip_error < 0.1);
+                  (r->hub_error < 0.1 && r->tip_error < 0.1 &&
+                   !(r->hub_dc_error > 0.01));
     if (worst < 0.01 && !resp_ok)
         snprintf(r->verdict, sizeof r->verdict,
-                 "poles right (within %.2g%%), responses wrong%s",
+                 "poles within %.2g%% but responses not trustworthy%s",
                  100 * worst, resp);
     else if (worst < 0.01)
         snprintf(r->verdict, sizeof r->verdict,
@@ -155,7 +161,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
     memset(r, 0, sizeof *r);
     r->modes = modes;
     r->kind = kind;
-    r->hub_error = r->tip_error = NAN;
+    r->hub_error = r->tip_error = r->hub_dc_error = NAN;
     slew_model *m = NULL;
     double rc = NAN;
     r->status = slew_model_create(sys, kind, modes, &m, &rc);
@@ -238,6 +244,16 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
                     break;
                 }
     r->undamped_at = und;
+    if (m->closed_loop && ex[0].wn > 0) {
+        double w0 = 1e-9 * ex[0].wn;
+        double complex h0m, h0e;
+        st = slew_model_freqresp(m, SLEW_OUT_HUB_ANGLE, &w0, 1, &h0m);
+        if (st == SLEW_OK)
+            st = slew_exact_freqresp(sys, SLEW_OUT_HUB_ANGLE, &w0, 1, &h0e);
+        if (st != SLEW_OK)
+            goto done;
+        r->hub_dc_error = cabs(h0m - h0e);
+    }
     if (m->closed_loop && und > 0) {
         r->hub_error = r->tip_error = INFINITY;
     } else if (m->closed_loop && ex[0].wn > 0) {
