@@ -215,6 +215,14 @@ static void test_compare_run(void **state)
             assert_true(r->pole_rel_errors[j] >= 0 &&
                         r->pole_rel_errors[j] < 1);
     }
+    /* static hub gain: case 1 carries theta itself, so it is exact at any
+     * N; the servo modes must synthesize the rigid rotation, so their
+     * static error only falls as modes are added */
+    for (size_t i = 0; i < 4; i++)
+        assert_true(c->rows[i].hub_dc_error < 1e-10);
+    for (size_t i = 5; i < 8; i++)
+        assert_true(c->rows[i].hub_dc_error < c->rows[i - 1].hub_dc_error);
+    assert_true(isnan(c->rows[8].hub_dc_error));
     /* servo response error falls as modes are added */
     assert_true(c->rows[7].hub_error < c->rows[4].hub_error);
     /* open-clamped against the exact kappa = 0 system converges too */
