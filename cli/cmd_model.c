@@ -45,6 +45,15 @@ static slew_model *build(const char *cmd, const slew_system *sys,
                       cmd);
         return NULL;
     }
+    slew_derived d;
+    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
+        d.ratio > SLEW_MODEL_RATIO_MAX) {
+        cli_error("%s: kL/EI = %.3g is above %.0e, where the paper's case "
+                  "models lose their flexible poles to rounding; use servo "
+                  "or exact",
+                  cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
+        return NULL;
+    }
     if (st != SLEW_OK) {
         cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
                  slew_model_name(kind), modes);

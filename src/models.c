@@ -280,6 +280,11 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                : d.paper_case == 2 ? SLEW_MODEL_CASE2
                                    : SLEW_MODEL_CASE3;
 
+    if ((kind == SLEW_MODEL_CASE1 || kind == SLEW_MODEL_CASE2 ||
+         kind == SLEW_MODEL_CASE3) &&
+        d.ratio > SLEW_MODEL_RATIO_MAX)
+        return SLEW_ERR_RANGE;
+
     slew_bc bc;
     size_t ncompute, skip;
     basis_of(kind, &d, modes, &bc, &ncompute, &skip);

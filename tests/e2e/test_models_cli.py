@@ -195,6 +195,16 @@ for cmd in ("model", "poles"):
     check("use case3 or servo" in err, f"{cmd} singular hint: {err!r}")
     rc, out, err = run(cmd, sing, "--model", "case3", "--format", "json")
     check(rc == 0, f"{cmd} case3 on the singular system works: {err!r}")
+# Absurdly stiff servo: the case models refuse, servo works.
+stiff = os.path.join(d, "stiff.ini")
+with open(stiff, "w") as f:
+    f.write("[beam]\nlength = 1\nEI = 7.875\nrho = 0.405\n[motor]\nKt = 0.1\nKb = 0.1\n"
+            "Ra = 2\nIm = 1e-4\n[servo]\nKp = 1e150\n")
+for cmd in ("model", "poles"):
+    for model in ("case1", "case2", "case3", "auto"):
+        bad([cmd, stiff, "--model", model], "use servo or exact")
+    rc, out, err = run(cmd, stiff, "--model", "servo", "--format", "json")
+    check(rc == 0, f"{cmd} servo on a very stiff servo: {err!r}")
 check(not [x for x in os.listdir(d) if ".tmp-" in x], "no temporary left after errors")
 
 finish()

@@ -466,6 +466,13 @@ static void bad_arguments(void **state)
                      SLEW_ERR_ARG);
     assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE2, 3, NULL, NULL),
                      SLEW_ERR_ARG);
+    s.Kp = 157.5 * 2 * SLEW_MODEL_RATIO_MAX; /* kL/EI = 2e12 */
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE1, 3, &m, NULL),
+                     SLEW_ERR_RANGE);
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_SERVO, 3, &m, NULL),
+                     SLEW_OK);
+    slew_model_free(&m);
+    s.Kp = 157.5;
     s.Ra = -1;
     assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE2, 3, &m, NULL),
                      SLEW_ERR_ARG);
