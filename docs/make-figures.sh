@@ -33,6 +33,8 @@ done
     -o "$F/compare-geared.json" --plot "$F/convergence-geared.svg"
 "$SLEW" compare examples/hub-inertia.ini --modes 1..10 --format json \
     -o "$F/compare-hub-inertia.json" --plot "$F/convergence-hub-inertia.svg"
+"$SLEW" compare "$TMP/damped.ini" --modes 1..10 --format json \
+    -o "$F/compare-damped.json" --plot "$F/convergence-damped.svg"
 "$SLEW" compare "$TMP/soft.ini" --modes 1..10 --format json \
     -o "$F/compare-soft.json" --plot "$F/convergence-soft.svg"
 # 3. Bode plots, exact against the paper's models with 4 modes

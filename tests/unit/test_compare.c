@@ -83,7 +83,7 @@ static void test_ritz_models_converge(void **state)
                 prev = e;
             }
             /* 12 modes: first three poles within 1e-4 (case 1 converges as
-             * N^-3 on the first modes, servo faster) */
+             * about N^-7 on the first modes, servo faster) */
             assert_true(prev < 1e-4);
         }
     }
