@@ -17,6 +17,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
+#include <signal.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -368,6 +369,25 @@ static void progress(report *r)
     cli_progress("report", f < 0.99 ? f : 0.99);
 }
 
+/* A message with the temporary directory's name replaced by the final
+ * one (the reader never sees the temporary). Takes msg. */
+static char *untmp(const report *r, char *msg)
+{
+    if (!msg || !r->tmp)
+        return msg;
+    char *hit = strstr(msg, r->tmp);
+    if (!hit)
+        return msg;
+    *hit = '\0';
+    char *s = xasprintf("%s%s%s", msg, r->dir, hit + strlen(r->tmp));
+    if (!s) {
+        *hit = r->tmp[0];
+        return msg;
+    }
+    free(msg);
+    return s;
+}
+
 /* Runs one subcommand and records it; takes and frees the arguments. */
 static run_rec *run(report *r, const char *name, int (*fn)(int, char **),
                     arglist *a)
@@ -384,6 +404,7 @@ static run_rec *run(report *r, const char *name, int (*fn)(int, char **),
         rec->err = strdup("out of memory");
     } else {
         rec->rc = call_captured(fn, a, &rec->err);
+        rec->err = untmp(r, rec->err);
         if (rec->rc == 0 && rec->err) {
             /* Succeeded but said something: pass it on. */
             warn(r, "report: %s: %s", name, rec->err);
@@ -1347,7 +1368,7 @@ static void own_figure(report *r, int (*draw)(report *), const char *what,
     capture c;
     capture_begin(&c);
     int rc = draw(r);
-    char *err = capture_end(&c);
+    char *err = untmp(r, capture_end(&c));
     if (rc != 0 && !*why)
         *why = err ? err : strdup("it could not be drawn");
     else
@@ -2439,6 +2460,12 @@ int cmd_report(int argc, char **argv)
             self.argv[i] = argv[i];
         r->self_cmd = shell_line(r, &self);
     }
+    /* A plot whose gnuplot cannot start (not installed) must cost its
+     * figure, not kill the whole report with SIGPIPE on the first write
+     * to the dead pipe; restored before returning. */
+    struct sigaction ign = {.sa_handler = SIG_IGN}, old_pipe;
+    sigemptyset(&ign.sa_mask);
+    sigaction(SIGPIPE, &ign, &old_pipe);
     /* Decide whether stderr is a terminal now, before the subcommands run
      * with stderr captured (cli_progress remembers the first answer). */
     cli_progress("report", 0);
@@ -2469,8 +2496,10 @@ int cmd_report(int argc, char **argv)
         /* The error line is out; the temporary directory goes. */
         rm_tree(r->tmp);
         report_free(r);
+        sigaction(SIGPIPE, &old_pipe, NULL);
         return CLI_EXIT_FAIL;
     }
+    sigaction(SIGPIPE, &old_pipe, NULL);
     cli_progress("report", 1);
     for (size_t i = 0; i < r->nwarn; i++)
         fprintf(stderr, "slew: %s\n", r->warn[i]);

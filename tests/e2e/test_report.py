@@ -331,6 +331,25 @@ def main():
     check("report:" in tty_err and "done" in tty_err, f"no progress on a terminal: {tty_err[:200]!r}")
     check(p.stdout.decode() == os.path.join(base, "tty", "report.md") + "\n",
           f"stdout with a terminal on stderr: {p.stdout[:200]!r}")
+    # Without gnuplot the figures go missing but the report is still made
+    # (no SIGPIPE death, no half directory), every gap saying why.
+    if not STUBS:
+        ng = os.path.join(base, "nognuplot")
+        p = subprocess.run([SLEW, "report", "--modes", "2", "-o", ng], capture_output=True, text=True,
+                           stdin=subprocess.DEVNULL, timeout=900, env={"PATH": "/nonexistent"})
+        check(p.returncode == 0, f"report without gnuplot: exit {p.returncode}: {p.stderr[:300]!r}")
+        if os.path.isfile(os.path.join(ng, "report.md")):
+            md = open(os.path.join(ng, "report.md")).read()
+            for f in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md):
+                check(os.path.isfile(os.path.join(ng, f)), f"report without gnuplot references missing {f}")
+            gaps = re.findall(r"\*\*[^*]*unavailable:\*\*(.*)", md, flags=re.I)
+            check(len(gaps) > 0, "report without gnuplot: no section says a figure is missing")
+            for g in gaps:
+                check("gnuplot" in g or "figure" in g, f"report without gnuplot: unexpected gap {g.strip()!r}")
+        lines = p.stderr.splitlines()
+        check(lines and all(l.startswith("slew: report: ") for l in lines),
+              f"report without gnuplot: stderr {p.stderr[:300]!r}")
+        check(leftovers(base, "nognuplot") == [], "report without gnuplot: temporary directories left")
     # --help: stdout, exit 0.
     rc, out, err = run("report", "--help")
     check(rc == 0 and "usage: slew report" in out and err == "", f"report --help: {rc} {err!r}")
