@@ -762,6 +762,46 @@ static void advance_split(slew_sim *s)
     to_working(s, s->xp, s->x);
 }
 
+/* The common case in one tight loop: modal form, constant input, no state
+ * output. Each 2x2 block is read once per step: its contribution to the
+ * outputs at this sample, then its update to the next. */
+static void run_modal_const(slew_sim *s, size_t nrows, double *t, double *u,
+                            double *y)
+{
+    const size_t nb = s->n / 2;
+    const double dt = s->dt, c = s->shifted ? 0.0 : s->u_const;
+    double *restrict z = s->x;
+    const double *restrict P = s->P;
+    const double *restrict Cw = s->Cw;
+    const double *restrict Ec = s->Ec;
+    double y0[NOUT];
+    for (size_t o = 0; o < NOUT; o++)
+        y0[o] = s->shifted ? s->ys[o] : s->Du[o] * s->u_const;
+    for (size_t r = 0; r < nrows; r++) {
+        const size_t k = s->k + r;
+        if (t)
+            t[r] = (double)k * dt;
+        if (u)
+            u[r] = s->u_const;
+        double acc[NOUT];
+        for (size_t o = 0; o < NOUT; o++)
+            acc[o] = y0[o];
+        for (size_t b = 0; b < nb; b++) {
+            const double z0 = z[2 * b], z1 = z[2 * b + 1];
+            const double *restrict c0 = Cw + NOUT * 2 * b;
+            for (size_t o = 0; o < NOUT; o++)
+                acc[o] += c0[o] * z0 + c0[NOUT + o] * z1;
+            const double *restrict pb = P + 4 * b;
+            z[2 * b] = pb[0] * z0 + pb[2] * z1 + Ec[2 * b] * c;
+            z[2 * b + 1] = pb[1] * z0 + pb[3] * z1 + Ec[2 * b + 1] * c;
+        }
+        if (y)
+            for (size_t o = 0; o < NOUT; o++)
+                y[r * NOUT + o] = acc[o];
+    }
+    s->k += nrows;
+}
+
 slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
                          double *y, double *x)
 {
@@ -771,6 +811,14 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
     const double dt = s->dt;
     const slew_profile *p = &s->prof;
     for (size_t r = 0; r < nrows; r++) {
+        /* Once in the constant phase (and shifted, when there is an
+         * equilibrium), the rest of the rows go through the fast loop. */
+        if (s->modal && !x && s->k >= s->k_const && s->k > 0 &&
+            (s->shifted || !s->has_eq)) {
+            run_modal_const(s, nrows - r, t ? t + r : NULL, u ? u + r : NULL,
+                            y ? y + r * NOUT : NULL);
+            break;
+        }
         const size_t k = s->k;
         const double tk = (double)k * dt;
         /* From sample 1 on, so that sample 0 is exactly C x0 + Du u0. */
