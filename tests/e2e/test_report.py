@@ -11,6 +11,7 @@ import csv
 import glob
 import pty
 import subprocess
+import xml.etree.ElementTree as ET
 import json
 import math
 import os
@@ -81,6 +82,12 @@ def check_files(d, md, fig_ext, what):
                 head = fp.read(4096)
             if fig_ext == ".svg":
                 check(b"<svg" in head, f"{what}: {f} is not SVG")
+                try:
+                    root = ET.parse(p).getroot()
+                    check(root.tag.endswith("svg") and len(list(root.iter())) > 20,
+                          f"{what}: {f} is an empty SVG")
+                except ET.ParseError as e:
+                    check(False, f"{what}: {f} is not well-formed XML: {e}")
             else:
                 check(head.startswith(b"\x89PNG"), f"{what}: {f} is not PNG")
     # Every linked data file exists; every data file in the directory parses.
