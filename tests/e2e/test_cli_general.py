@@ -11,7 +11,7 @@ import re
 
 from slewtest import bad, check, finish, run, tmpdir
 
-ALLOW_STUBS = True
+ALLOW_STUBS = False  # every subcommand has landed: a stub is now a regression
 
 # Each subcommand with the smallest valid invocation (besides -o/--format).
 SUBCOMMANDS = {
