@@ -135,11 +135,13 @@ double slew_krylov_sum_(double x, int k, int nterms)
     return acc;
 }
 
-/* sum_{n>=0} x^n / (4n + k)!, x = -4 beta^4 with |x| <= 64: the series of
- * 1 + cos cosh and of sin cosh - cos sinh.  18 terms reach 1e-30 there. */
+/* sum_{n>=0} x^n / (4n + k)!, x = -4 beta^4 with |x| <= 64 (beta <= 2):
+ * the series of 1 + cos cosh and of sin cosh - cos sinh.  The first
+ * omitted term is below 64^10 / 40! ~ 1.4e-30 for 10 terms, and below
+ * 4^7 / 28! ~ 5e-26 for 7 terms when beta <= 1. */
 static double krylov_sum(double x, int k)
 {
-    return slew_krylov_sum_(x, k, 18);
+    return slew_krylov_sum_(x, k, x >= -4.0 ? 7 : 10);
 }
 
 /* The characteristic function, scaled to be O(1), and its derivative, with
@@ -157,8 +159,8 @@ static void charfun(double b, double kappa, double j, double *g, double *dg)
     double kw = (kappa - j * lam) / big; /* kappa_eff * w */
     if (b <= 2.0) {
         double x = -4.0 * lam;
-        double p = 4.0 * lam * krylov_sum(x, 3);      /* beta (sC - cS) */
         double sc = 4.0 * b * b * b * krylov_sum(x, 3); /* sC - cS */
+        double p = b * sc;                              /* beta (sC - cS) */
         double n = 1.0 + krylov_sum(x, 0);            /* 1 + cC */
         /* d/db [b (sC - cS)] = (sC - cS) + 2 b s S, with 2 s S from its
          * own series: 2 sin sinh = 4 sum (-4)^m b^(4m+2) / (4m+2)!. */
@@ -315,10 +317,15 @@ static slew_status spring_root(size_t i, double kappa, double j,
             *root = 0.0; /* rigid mode */
             return SLEW_OK;
         }
-        /* kappa = (j + 1/3) beta^4 (1 + O(beta^4)) for a soft spring. */
-        x0 = pow(kappa / (j + 1.0 / 3.0), 0.25);
-        if (!(x0 < b))
-            x0 = b * (1.0 - 0.2 / (1.0 + kappa));
+        /* The hub stiffness of the first interval, R(beta) = beta (sC - cS)
+         * / (1 + cC), is within 2% of (lam / 3) / (1 - lam / c_1^4), lam =
+         * beta^4, over (0, c_1): the root of kappa = R + j lam from this
+         * model is a quadratic in lam, taken in its cancellation-free
+         * form. */
+        double c4 = b * b * b * b;
+        double qa = j / c4, qb = kappa / c4 + j + 1.0 / 3.0;
+        double lam = 2.0 * kappa / (qb + sqrt(qb * qb - 4.0 * qa * kappa));
+        x0 = sqrt(sqrt(lam));
     } else {
         /* The asymptotic phase condition, exact up to sech beta. */
         double m = (double)(i - 1) * SLEW_PI_HI_;
