@@ -32,9 +32,13 @@ def is_stub(cmd):
     return rc != 0 and "not implemented yet" in err
 
 
+# Every subcommand the report uses has landed: from now on a stub is a
+# regression, and no section of the report may be unavailable.
+ALLOW_STUBS = False
 STUBS = {c for c in USED if is_stub(c)}
 if STUBS:
     print("subcommands still stubs (their sections may be unavailable):", sorted(STUBS))
+    check(ALLOW_STUBS, f"subcommands the report uses are stubs: {sorted(STUBS)}")
 
 
 def leftovers(parent, name):
