@@ -1825,8 +1825,9 @@ static void write_poles(report *r)
             md(r, " Poles with ζ below %s (undamped or unstable ones "
                   "included) are drawn on the bottom line.",
                N4(r->pole_floor));
-        md(r, " Data: [poles.csv](poles.csv) (all poles, rad/s and Hz), "
-              "and the raw outputs poles-*.json.*\n\n");
+        md(r, " Data: [poles.csv](poles.csv) (every pole in rad/s and Hz; "
+              "modes = 0 for the exact solution), and the raw outputs "
+              "poles-*.json.*\n\n");
     }
 }
 
