@@ -1,6 +1,7 @@
 /* Benchmark: mode-shape evaluation, slew_mode_eval_many on P equally
  * spaced points for modes 1..N of a spring hub (kL/EI = 1).
- * Usage: bench_modes [N [P [REPEAT]]].  Target: >= 2e7 points/s. */
+ * Usage: bench_modes [N [P [REPEAT]]].  Target: >= 2e7 points/s.  Also
+ * times slew_mode_eval_grid on the same grid. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -42,8 +43,20 @@ int main(int argc, char **argv)
         }
     double dt = now() - t0;
     double pts = (double)N * (double)P * (double)R;
-    printf("points=%.0f seconds=%.4f points_per_s=%.0f checksum=%.12f\n", pts,
-           dt, pts / dt, sum);
+    printf("eval_many: points=%.0f seconds=%.4f points_per_s=%.0f "
+           "checksum=%.12f\n",
+           pts, dt, pts / dt, sum);
+    sum = 0.0;
+    t0 = now();
+    for (long r = 0; r < R; r++)
+        for (long i = 0; i < N; i++) {
+            slew_mode_eval_grid(&m[i], (size_t)P, phi);
+            sum += phi[P / 3];
+        }
+    dt = now() - t0;
+    printf("eval_grid: points=%.0f seconds=%.4f points_per_s=%.0f "
+           "checksum=%.12f\n",
+           pts, dt, pts / dt, sum);
     free(m);
     free(xi);
     free(phi);

@@ -160,13 +160,21 @@ slew_status slew_mode_from_root(const slew_bc *bc, double beta,
 
 /** phi(xi) and its first three derivatives with respect to xi into
  *  d[0..3], for 0 <= xi <= 1. Accurate for every mode number (no
- *  cancelling cosh/sinh: absolute error ~1e-16 beta^k |phi^(k)|max). */
+ *  cancelling cosh/sinh): absolute error of phi^(k) ~1e-16 beta^k plus the
+ *  effect of the rounding of beta itself, ~5e-16 i beta^k at mode i (about
+ *  4e-13 for phi at mode 1000). */
 void slew_mode_eval(const slew_mode *mode, double xi, double d[4]);
 
 /** phi at np points xi[0..np-1] (each in [0, 1]) into phi[0..np-1] (fast
- *  path, no derivatives, no allocation). */
+ *  path, no derivatives, no allocation; same accuracy as slew_mode_eval). */
 void slew_mode_eval_many(const slew_mode *mode, const double *xi, size_t np,
                          double *phi);
+
+/** phi on the grid xi_k = k / (np - 1), k = 0..np-1, into phi[0..np-1]
+ *  (np = 1: xi_0 = 0). Fastest path: angle-addition and exponential
+ *  recurrences restarted every 16 points, within ~1e-14 of
+ *  slew_mode_eval_many. No allocation. */
+void slew_mode_eval_grid(const slew_mode *mode, size_t np, double *phi);
 
 /** A mode's quantities in SI units (physics notes section 3, "Dimensional
  *  values": phi_dim(x) = phi(x/L) / sqrt(rho L), so that the modal

@@ -224,6 +224,50 @@ void slew_mode_eval_many(const slew_mode *m, const double *xi, size_t np,
     }
 }
 
+/* Points per block of the grid recurrence: the rotation and the two
+ * exponential factors gain ~2 ulp per step, so 16 steps keep phi within
+ * ~1e-14 of the direct evaluation; each block restarts from sincos/exp. */
+#define GRID_BLOCK 16
+
+void slew_mode_eval_grid(const slew_mode *m, size_t np, double *phi)
+{
+    if (np == 0)
+        return;
+    if (np == 1) {
+        phi[0] = 0.0; /* xi_0 = 0 */
+        return;
+    }
+    double h = 1.0 / (double)(np - 1);
+    double b = m->beta, d = b * h;
+    if (m->kind_ != KIND_EXP || d > 1.0) {
+        /* Coarse grid or low mode: the direct path per point. */
+        for (size_t k = 0; k < np; k++) {
+            double x = k == np - 1 ? 1.0 : (double)k * h;
+            slew_mode_eval_many(m, &x, 1, &phi[k]);
+        }
+        return;
+    }
+    const double *c = m->coef_;
+    double A = c[0], B = c[1], F = c[2], E = c[3];
+    double cd = cos(d), sd = sin(d), ed = exp(d), emd = exp(-d);
+    for (size_t k0 = 0; k0 < np; k0 += GRID_BLOCK) {
+        size_t k1 = k0 + GRID_BLOCK < np ? k0 + GRID_BLOCK : np;
+        double x = (double)k0 / (double)(np - 1);
+        double be = b * (1.0 - x);
+        double ce = cos(be), se = sin(be), e1 = exp(-be), e0 = exp(-b * x);
+        for (size_t k = k0; k < k1; k++) {
+            phi[k] = A * ce + B * se + F * e1 + E * e0;
+            /* beta eta decreases by d per step. */
+            double cn = ce * cd + se * sd;
+            se = se * cd - ce * sd;
+            ce = cn;
+            e1 *= ed;
+            e0 *= emd;
+        }
+    }
+    phi[0] = 0.0; /* phi(0) = 0 exactly */
+}
+
 slew_status slew_mode_si(const slew_mode *m, double length, double EI,
                          double rho, slew_mode_dim *out)
 {

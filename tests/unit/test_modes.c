@@ -314,6 +314,50 @@ static void test_errors(void **state)
     assert_true(one.tip == md[1].tip && one.slope0 == md[1].slope0);
 }
 
+/* The grid recurrence against the direct evaluation, all paths (series,
+ * rigid, coarse and fine grids, low and high modes). */
+static void test_eval_grid(void **state)
+{
+    (void)state;
+    enum { N = 2000, PMAX = 10001 };
+    slew_mode *md = malloc(N * sizeof *md);
+    double *xi = malloc(PMAX * sizeof *xi), *a = malloc(PMAX * sizeof *a),
+           *g = malloc(PMAX * sizeof *g);
+    assert_non_null(md);
+    assert_non_null(xi);
+    assert_non_null(a);
+    assert_non_null(g);
+    slew_bc bcs[] = {{SLEW_BC_PINNED, 0, 0}, {SLEW_BC_SPRING, 1e-3, 0},
+                     {SLEW_BC_SPRING, 3.0, 0.5}, {SLEW_BC_CLAMPED, 0, 0}};
+    static const size_t nps[] = {1, 2, 3, 17, 1001, 10001};
+    double worst = 0;
+    for (size_t b = 0; b < 4; b++) {
+        assert_int_equal(slew_modes(&bcs[b], N, md), SLEW_OK);
+        for (size_t q = 0; q < 6; q++) {
+            size_t np = nps[q];
+            for (size_t k = 0; k < np; k++)
+                xi[k] = np > 1 ? (double)k / (double)(np - 1) : 0.0;
+            for (size_t i = 0; i < N; i += (i < 20 ? 1 : 97)) {
+                slew_mode_eval_many(&md[i], xi, np, a);
+                slew_mode_eval_grid(&md[i], np, g);
+                for (size_t k = 0; k < np; k++) {
+                    double e = fabs(a[k] - g[k]);
+                    if (e > worst)
+                        worst = e;
+                    /* Both round the angle beta (1 - xi): ~ulp(beta). */
+                    assert_close(g[k], a[k], 0, 2e-14 + 1e-15 * md[i].beta);
+                }
+                assert_true(g[0] == 0.0);
+            }
+        }
+    }
+    print_message("eval_grid vs eval_many: worst %.3g\n", worst);
+    free(md);
+    free(xi);
+    free(a);
+    free(g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -321,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_orthonormal),
         cmocka_unit_test(test_boundary_conditions),
         cmocka_unit_test(test_pinned_and_rigid),
+        cmocka_unit_test(test_eval_grid),
         cmocka_unit_test(test_si),
         cmocka_unit_test(test_errors),
     };
