@@ -172,8 +172,9 @@ void slew_mode_eval_many(const slew_mode *mode, const double *xi, size_t np,
 
 /** phi on the grid xi_k = k / (np - 1), k = 0..np-1, into phi[0..np-1]
  *  (np = 1: xi_0 = 0). Fastest path: angle-addition and exponential
- *  recurrences restarted every 16 points, within ~1e-14 of
- *  slew_mode_eval_many. No allocation. */
+ *  recurrences restarted every 16 points, within 2e-14 + 1e-15 beta of
+ *  slew_mode_eval_many (both round the angle beta (1 - xi)). No
+ *  allocation. */
 void slew_mode_eval_grid(const slew_mode *mode, size_t np, double *phi);
 
 /** A mode's quantities in SI units (physics notes section 3, "Dimensional
