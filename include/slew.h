@@ -264,14 +264,17 @@ int slew_paper_case(double ratio);
  *  and the I_i, Eq. 31); the damper b_v acts on theta' only, as in the
  *  paper's Eq. 18 (so case 2's flexible poles are undamped). The basis modes of case 2/3 are spring-free with
  *  j = 0 (the paper's eigenanalysis neglects J); servo uses kappa and j
- *  (M = I, D = b_v Gamma Gamma^T, K = diag(w_i^2), B = k Gamma). */
+ *  (M = I, D = b_v Gamma Gamma^T, K = diag(w_i^2), B = k Gamma), plus a
+ *  static residual (mode-acceleration) feedthrough in Du so that its static
+ *  outputs are exact: hub and tip angle 1, tip deflection 0, no voltage. */
 typedef enum {
     SLEW_MODEL_OPEN_CLAMPED, /**< Eq. 11, clamped-free modes, torque input */
     SLEW_MODEL_OPEN_PINNED,  /**< Eq. 11, pinned-free modes, torque input */
     SLEW_MODEL_CASE1,        /**< Eq. 19, clamped-free modes */
     SLEW_MODEL_CASE2,        /**< Eqs. 19, 26-28, spring-free modes */
     SLEW_MODEL_CASE3,        /**< Eq. 31, spring-free modes 2..N */
-    SLEW_MODEL_SERVO,        /**< closed-loop eigenfunctions (notes §6) */
+    SLEW_MODEL_SERVO,        /**< closed-loop eigenfunctions (notes §6)
+                                  with a static residual correction */
     SLEW_MODEL_AUTO,         /**< the paper's case for this kL/EI */
     SLEW_MODEL_COUNT_
 } slew_model_kind;

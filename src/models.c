@@ -259,6 +259,38 @@ static void outputs(slew_model *m, const double *hp, const double *tipdef,
     }
 }
 
+/* Mode-acceleration (static residual) correction of the servo model. Its
+ * modes carry the spring in their boundary condition, so the static rigid
+ * rotation u = x theta_ref is only a slowly converging series of them: the
+ * truncated hub gain sum k Gamma_i^2 / w_i^2 stays below 1 with an error
+ * of order 1/N (0.957 at 4 modes on the default system), and the tip
+ * deflection settles at a spurious offset. Feeding the missing static part
+ * of each output straight through makes every static output exact (hub
+ * and tip angle 1, tip deflection 0, no voltage at rest) and leaves the
+ * poles alone. The rate terms of voltage and current get no correction:
+ * theta_ref' is not an input of the model. */
+static void servo_static_correction(slew_model *m, const double *w2,
+                                    const double *hp, const double *tipdef,
+                                    const double *tipang)
+{
+    const slew_system *s = &m->system;
+    double gh = 0.0, gd = 0.0, ga = 0.0;
+    for (size_t i = 0; i < m->ndof; i++) {
+        double qs = m->B[i] / w2[i]; /* static modal coordinate per rad */
+        gh += hp[i] * qs;
+        gd += tipdef[i] * qs;
+        ga += tipang[i] * qs;
+    }
+    m->Du[SLEW_OUT_HUB_ANGLE] = 1.0 - gh;
+    m->Du[SLEW_OUT_TIP_DEFLECTION] = 0.0 - gd;
+    m->Du[SLEW_OUT_TIP_ANGLE] = 1.0 - ga;
+    /* e_a = Kp (theta_ref - hub): its feedthrough is Kp (1 - Du_hub). */
+    double ev = s->Kp * gh;
+    m->Du[SLEW_OUT_VOLTAGE] = ev;
+    m->Du[SLEW_OUT_CURRENT] = ev / s->Ra;
+    m->Du[SLEW_OUT_TORQUE] = s->gear_ratio * s->Kt * ev / s->Ra;
+}
+
 slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                               size_t modes, slew_model **out, double *rcond)
 {
@@ -397,6 +429,8 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
         }
     }
     outputs(m, hp, tipdef, tipang);
+    if (kind == SLEW_MODEL_SERVO)
+        servo_static_correction(m, w2, hp, tipdef, tipang);
     st = state_space(m, work);
     if (rcond)
         *rcond = m->rcond_M;

@@ -268,6 +268,17 @@ def build(f, d, kind, N):
         Du[3], Du[4], Du[5] = Kp, Kp / Ra, ng * Kt * Kp / Ra
     else:
         Du[3], Du[4], Du[5] = Ra / (ng * Kt), 1 / (ng * Kt), mp.mpf(1)
+    if kind == "servo":
+        # Static residual (mode-acceleration) correction: the exact static
+        # solution of the closed loop is the rigid rotation u = x theta_ref,
+        # so hub and tip angle 1, tip deflection 0, no voltage or current.
+        # Feed through whatever the truncated model misses of it, found here
+        # from the model's own static response -C A^-1 Bu.
+        xs = -(mp.inverse(A) * Bu)
+        exact = [mp.mpf(1), mp.mpf(0), mp.mpf(1), mp.mpf(0), mp.mpf(0), mp.mpf(0)]
+        for o in range(6):
+            y = sum(C[o, jj] * xs[jj] for jj in range(ns)) + Du[o]
+            Du[o] += exact[o] - y
     return dict(M=M, D=D, K=K, B=B, A=A, Bu=Bu, C=C, Du=Du, ndof=n,
                 closed=closed, w=w, G=G, Ii=Ii)
 

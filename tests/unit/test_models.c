@@ -373,8 +373,8 @@ static void static_gain_is_one(void **state)
         else
             slew_system_default(&s);
         const slew_model_kind kinds[] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
-                                         SLEW_MODEL_CASE3};
-        for (size_t k = 0; k < 3; k++)
+                                         SLEW_MODEL_CASE3, SLEW_MODEL_SERVO};
+        for (size_t k = 0; k < 4; k++)
             for (size_t N = 1; N <= 12; N += 11) {
                 slew_model *m = NULL;
                 assert_int_equal(slew_model_create(&s, kinds[k], N, &m, NULL),
@@ -400,27 +400,34 @@ static void static_gain_is_one(void **state)
     }
 }
 
-/* The servo model's static gain is sum k Gamma_i^2 / w_i^2, the truncated
- * series of the hub compliance 1/k: below 1, tending to 1 with the modes.
- * (The reference values at w = 0 are in models.json, checked above.) */
-static void servo_static_gain_converges(void **state)
+/* The servo model's modes alone give the static hub gain
+ * sum k Gamma_i^2 / w_i^2, the truncated series of the rigid rotation:
+ * below 1 and tending to 1 with the modes. The static residual it feeds
+ * through (Du of the hub row) is what is missing, so it must shrink
+ * monotonically towards 0 while the total gain stays exactly 1. */
+static void servo_static_residual_shrinks(void **state)
 {
     (void)state;
     slew_system s;
     slew_system_default(&s);
-    double prev = 0, w0 = 0;
+    double prev = 1.0, w0 = 0;
     for (size_t N = 1; N <= 256; N *= 4) {
         slew_model *m = NULL;
         assert_int_equal(slew_model_create(&s, SLEW_MODEL_SERVO, N, &m, NULL),
                          SLEW_OK);
+        double residual = m->Du[SLEW_OUT_HUB_ANGLE];
+        assert_true(residual > 0.0 && residual < prev);
+        prev = residual;
         double complex h;
         assert_int_equal(
             slew_model_freqresp(m, SLEW_OUT_HUB_ANGLE, &w0, 1, &h), SLEW_OK);
-        assert_true(creal(h) < 1.0 && creal(h) > prev);
-        prev = creal(h);
+        assert_close(creal(h), 1.0, 1e-12, 0);
+        assert_int_equal(
+            slew_model_freqresp(m, SLEW_OUT_VOLTAGE, &w0, 1, &h), SLEW_OK);
+        assert_close(creal(h), 0.0, 0, 1e-12 * s.Kp);
         slew_model_free(&m);
     }
-    assert_close(prev, 1.0, 2e-3, 0);
+    assert_true(prev < 2e-3);
 }
 
 /* Eq. 30: with no position feedback and no motor or hub inertia, case 2's
@@ -633,7 +640,7 @@ int main(void)
         cmocka_unit_test(case2_flexible_modes_are_undamped),
         cmocka_unit_test(case2_mass_matrix_parseval),
         cmocka_unit_test(static_gain_is_one),
-        cmocka_unit_test(servo_static_gain_converges),
+        cmocka_unit_test(servo_static_residual_shrinks),
         cmocka_unit_test(singular_mass_matrix_is_refused),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(state_names),
