@@ -242,6 +242,11 @@ static char *make_temp(const char *path, const char *suffix, FILE **fp)
         free(tmp);
         return NULL;
     }
+    /* mkstemps creates 0600; an output file should get the usual
+     * permissions, as if it had been created with fopen(). */
+    mode_t mask = umask(0);
+    umask(mask);
+    (void)fchmod(fd, 0666 & ~mask);
     if (fp) {
         *fp = fdopen(fd, "w");
         if (!*fp) {
