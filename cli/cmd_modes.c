@@ -30,8 +30,8 @@ static const char *help =
     "  --points P           grid points, 2..1000000 (default 101); N P <= 1e7\n"
     "  --plot FILE          plot (.svg or .png). Without --bc/--ratio/\n"
     "                       --hub-inertia it is the paper's Fig. 4: modes 1-3\n"
-    "                       for kL/EI = 1e3, 10, 1, 1e-2; otherwise the N\n"
-    "                       modes listed\n" CLI_FORMAT_HELP
+    "                       for kL/EI = 1e3, 10, 1, 1e-2; otherwise the\n"
+    "                       first min(N, 10) modes listed\n" CLI_FORMAT_HELP
     "  -o, --output FILE    write the data to FILE instead of standard output\n"
     "  -h, --help           this text\n"
     "JSON: {\"bc\", \"ratio\", \"hub_inertia\", \"xi\": [...], \"modes\": [{\"index\",\n"
@@ -137,11 +137,14 @@ static int plot_modes(const char *path, const slew_bc *bc, const slew_mode *m,
             "set ylabel 'phi_i(x/L) (nondimensional)'\n"
             "set xrange [0:1]\nset key outside right top\n",
             what);
+    /* More curves than this are unreadable; the data keeps all modes. */
+    if (n > 10)
+        n = 10;
     fputs("plot ", p.gp);
     for (size_t i = 0; i < n; i++)
-        fprintf(p.gp, "%s$d using 1:%zu with lines lw 2 title 'mode %zu, a L = "
-                      "%.4f'",
-                i ? ", " : "", i + 2, i + 1, m[i].beta);
+        fprintf(p.gp, "%s$d using 1:%zu with lines lw 2 title 'mode %zu, "
+                      "a_{%zu}L = %.4f'",
+                i ? ", " : "", i + 2, i + 1, i + 1, m[i].beta);
     fputc('\n', p.gp);
     return cli_plot_close(&p);
 }
