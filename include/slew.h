@@ -123,6 +123,8 @@ slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
  * Wittrick-Williams count: clamped-free roots below beta plus 1 if the hub's
  * dynamic stiffness kappa - j beta^4 - beta (sC - cS)/(1 + cC) is negative.
  * Independent of slew_eigen_roots' solver (use it to check a root list).
+ * SLEW_ERR_ARG for NULL count, NaN, negative or infinite beta;
+ * SLEW_ERR_RANGE for beta > 1e15.
  */
 slew_status slew_eigen_count(const slew_bc *bc, double beta, size_t *count);
 

@@ -403,6 +403,8 @@ slew_status slew_eigen_count(const slew_bc *bc, double b, size_t *count)
         return st;
     if (!count || isnan(b) || b < 0.0 || isinf(b))
         return SLEW_ERR_ARG;
+    if (b > 1e15) /* the count would not fit the clamped-root formula */
+        return SLEW_ERR_RANGE;
     /* Nc(b): clamped-free roots below b. */
     size_t k;
     if (b <= clamped_roots[NTABLE - 1]) {

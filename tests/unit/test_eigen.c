@@ -243,6 +243,10 @@ static void test_errors(void **state)
     assert_int_equal(slew_eigen_count(&ok, -1.0, &cnt), SLEW_ERR_ARG);
     assert_int_equal(slew_eigen_count(&ok, NAN, &cnt), SLEW_ERR_ARG);
     assert_int_equal(slew_eigen_count(&ok, 1.0, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_eigen_count(&ok, INFINITY, &cnt), SLEW_ERR_ARG);
+    assert_int_equal(slew_eigen_count(&ok, 1e300, &cnt), SLEW_ERR_RANGE);
+    assert_int_equal(slew_eigen_count(&ok, 1e12, &cnt), SLEW_OK);
+    assert_true(cnt == (size_t)(1e12 / 3.14159265358979323846 + 0.25));
     /* Valid edge values. */
     slew_bc edge[] = {{SLEW_BC_SPRING, 0.0, 0.0},
                       {SLEW_BC_SPRING, INFINITY, 0.0},
