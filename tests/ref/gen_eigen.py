@@ -15,7 +15,8 @@ Independent of the C code on purpose:
   integrals of products of sin, cos, sinh, cosh (not the eigenfunction
   identities the C code uses), cross-checked against mpmath.quad for the
   low modes.
-Writes eigen_roots.json and eigen_modes.json beside this script.
+Writes eigen_roots.json and eigen_modes.json beside this script (about
+15 minutes; --modes-only rewrites eigen_modes.json alone in ~3 minutes).
 Run with /usr/bin/python3 (Debian's python3-mpmath)."""
 import json
 import os
@@ -184,6 +185,7 @@ def case_name(kappa, j):
 
 def main():
     quick = "--quick" in sys.argv
+    modes_only = "--modes-only" in sys.argv  # rewrite eigen_modes.json only
     # (kind, kappa, j, number of roots scanned)
     big = 200 if quick else 10000
     cases = [
@@ -213,7 +215,7 @@ def main():
     keep_idx = sorted(set(list(range(1, 41)) + [50, 99, 100, 101, 250, 299, 300, 500, 999, 1000,
                                                  2000, 4999, 5000, 9999, 10000]))
     out_roots = {"generator": "tests/ref/gen_eigen.py", "digits": DIGITS, "cases": []}
-    for kind, kappa, j, n in cases:
+    for kind, kappa, j, n in ([] if modes_only else cases):
         kap = inf if kappa == inf else mpf(kappa)
         rs = roots(kap, mpf(j), n)
         entry = {"bc": kind, "ratio": "inf" if kappa == inf else str(kappa), "hub_inertia": str(j),
@@ -221,9 +223,10 @@ def main():
                  "roots": [[i, s(rs[i - 1])] for i in keep_idx if i <= n]}
         out_roots["cases"].append(entry)
         print(kind, kappa, j, n, "done", file=sys.stderr)
-    with open(os.path.join(HERE, "eigen_roots.json"), "w") as f:
-        json.dump(out_roots, f, indent=1)
-        f.write("\n")
+    if not modes_only:
+        with open(os.path.join(HERE, "eigen_roots.json"), "w") as f:
+            json.dump(out_roots, f, indent=1)
+            f.write("\n")
 
     # Mode shapes: modes 1, 2, 10, 100, 1000 for a few conditions.
     xis = ["0", "0.001", "0.1", "0.25", "0.5", "0.77", "0.999", "1"]
@@ -239,7 +242,9 @@ def main():
         for i in [1, 2, 3, 10, 100, 1000]:
             if i > nmax:
                 continue
-            m = mode_ref(kap, mpf(j), rs[i - 1], xis)
+            # "Anywhere on [0, 1]" for the high modes: a dense grid too.
+            pts = xis if i < 100 else xis + [str(mpf(k) / 64) for k in range(1, 64)] + ["0.0001", "0.9999"]
+            m = mode_ref(kap, mpf(j), rs[i - 1], pts)
             m["index"] = i
             modes.append(m)
         out_modes["cases"].append({"bc": kind, "ratio": "inf" if kappa == inf else str(kappa),
