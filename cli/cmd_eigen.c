@@ -250,7 +250,9 @@ int cmd_eigen(int argc, char **argv)
                          "none");
     slew_status st = slew_bc_check(&bc);
     if (st == SLEW_ERR_RANGE)
-        return cli_error("eigen: --ratio must be 0 or at least %g", SLEW_RATIO_MIN);
+        return cli_error("eigen: --ratio must be 0 or at least %g (1e-300 "
+                         "(1 + hub inertia))",
+                         SLEW_RATIO_MIN * (1.0 + bc.hub_inertia));
     if (st != SLEW_OK)
         return cli_fail(st, "eigen: bad hub condition");
 

@@ -322,8 +322,9 @@ int cmd_modes(int argc, char **argv)
                          MODES_MAX_VALUES);
     slew_status st = slew_bc_check(&bc);
     if (st == SLEW_ERR_RANGE)
-        return cli_error("modes: --ratio must be 0 or at least %g",
-                         SLEW_RATIO_MIN);
+        return cli_error("modes: --ratio must be 0 or at least %g (1e-300 "
+                         "(1 + hub inertia))",
+                         SLEW_RATIO_MIN * (1.0 + bc.hub_inertia));
     if (st != SLEW_OK)
         return cli_fail(st, "modes: bad hub condition");
 

@@ -92,14 +92,15 @@ typedef struct {
 /** Largest hub inertia j accepted (SLEW_ERR_RANGE above). */
 #define SLEW_HUB_INERTIA_MAX 1e12
 
-/** Smallest positive ratio kappa accepted (0 itself is fine; in between
- *  beta_1^4 would be subnormal): SLEW_ERR_RANGE. */
+/** Smallest positive ratio kappa accepted is SLEW_RATIO_MIN (1 + j) (0
+ *  itself is fine; in between beta_1^4 ~ kappa / (j + 1/3) would be
+ *  subnormal): SLEW_ERR_RANGE. */
 #define SLEW_RATIO_MIN 1e-300
 
 /**
  * SLEW_OK when bc is a valid condition; SLEW_ERR_ARG for NULL, an unknown
  * kind, NaN or negative ratio, NaN, negative or infinite hub inertia;
- * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN or hub inertia above
+ * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN (1 + j) or hub inertia above
  * SLEW_HUB_INERTIA_MAX. ratio and hub_inertia are ignored for CLAMPED and
  * PINNED.
  */

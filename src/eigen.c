@@ -96,7 +96,9 @@ slew_status slew_bc_reduce_(const slew_bc *bc, slew_bc_num_ *out)
     double k = bc->ratio, j = bc->hub_inertia;
     if (isnan(k) || k < 0.0 || isnan(j) || j < 0.0 || isinf(j))
         return SLEW_ERR_ARG;
-    if ((k > 0.0 && k < SLEW_RATIO_MIN) || j > SLEW_HUB_INERTIA_MAX)
+    /* beta_1^4 ~ kappa / (j + 1/3) must stay a normal double. */
+    if (j > SLEW_HUB_INERTIA_MAX ||
+        (k > 0.0 && k < SLEW_RATIO_MIN * (1.0 + j)))
         return SLEW_ERR_RANGE;
     out->kappa = k;
     out->j = isinf(k) ? 0.0 : j;

@@ -56,7 +56,12 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     }
     double lam = b * b * b * b;
     if (b < SERIES_BELOW && !num->clamped) {
-        double keff = kappa - j * lam;
+        /* At the root kappa_eff = R(beta) = beta (sC - cS) / (1 + cC); its
+         * series has positive terms only, whereas kappa - j lam cancels
+         * when a heavy hub (large j) meets a soft spring. */
+        double r = 4.0 * slew_krylov_sum_(-4.0 * lam, 3, SERIES_TERMS) /
+                   (1.0 + slew_krylov_sum_(-4.0 * lam, 0, SERIES_TERMS));
+        double keff = r * lam; /* r = kappa_eff / lam ~ 1/3 */
         double u0 = slew_krylov_sum_(lam, 0, SERIES_TERMS);
         double u1 = slew_krylov_sum_(lam, 1, SERIES_TERMS);
         double u2 = slew_krylov_sum_(lam, 2, SERIES_TERMS);
@@ -64,7 +69,8 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
         /* phi'(0) = 1, phi''(0) = kappa_eff, phi'''(0) from phi''(1) = 0. */
         double p3 = -(lam * u3 + keff * u0) / u1;
         double tip = u1 + keff * u2 + p3 * u3;
-        double norm2 = 0.25 * tip * tip + 0.25 * kappa / lam + 0.75 * j;
+        /* kappa / (4 lam) + 3 j / 4 = r / 4 + j */
+        double norm2 = 0.25 * tip * tip + 0.25 * r + j;
         double sc = (tip > 0 ? 1.0 : -1.0) / sqrt(norm2);
         m->kind_ = KIND_SERIES;
         m->coef_[0] = sc;
@@ -73,7 +79,7 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
         m->coef_[3] = lam;
         m->slope0 = sc;
         m->tip = tip * sc;
-        m->inertia = (kappa / lam - j) * sc;
+        m->inertia = r * sc; /* phi''(0) / beta^4 */
         return;
     }
     double s = sin(b), c = cos(b), q = exp(-b);
@@ -81,25 +87,27 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     double E = s - c - q;
     double B = -A + 2.0 * q * E;
     double F = A - q * E;
-    /* phi'(0) / beta and phi''(0) / beta^2.  Of the two, the one the hub
-     * condition phi''(0) = kappa_eff phi'(0) makes small is taken from the
-     * other through that condition, not from a difference of O(1) terms
-     * (which would also carry the rounding of beta times cosh-free but
-     * O(1) derivatives). */
-    double p1, p2;
+    /* phi'(0) / beta and phi''(0) / beta^2, directly from the
+     * coefficients (absolute error e ~ 4e-16 beta, mostly from the
+     * rounding of beta) or one from the other through the hub condition
+     * phi''(0) = kappa_eff phi'(0), whichever is more accurate: that is
+     * the way to a small phi'(0) for a stiff hub and to a small phi''(0)
+     * for a soft one.  kappa_eff = kappa - j lam itself carries an error
+     * ~1.1e-16 (kappa + j lam), which rules the hub condition out where a
+     * heavy hub cancels a stiff spring. */
+    double p1 = A * s - B * c + F * q - E;
+    double p2 = -A * c - B * s + F * q + E;
     double norm2 = A * A;
     if (num->clamped) {
         p1 = 0.0;
-        p2 = -A * c - B * s + F * q + E;
     } else {
         double keff = kappa - j * lam;
-        if (fabs(keff) > b) {
-            p2 = -A * c - B * s + F * q + E;
+        double ek = 0.3 * (kappa + j * lam) / b; /* err(keff) / e */
+        double ak = fabs(keff);
+        if (b + ek * fabs(p1) < ak)
             p1 = b * p2 / keff;
-        } else {
-            p1 = A * s - B * c + F * q - E;
+        else if (ak + ek * fabs(p1) < b)
             p2 = keff * p1 / b;
-        }
         norm2 += 0.25 * (kappa * p1) * p1 / (b * b) +
                  0.75 * j * lam * p1 * p1 / (b * b);
     }

@@ -234,8 +234,9 @@ static void test_errors(void **state)
         assert_int_equal(slew_eigen_count(&bad[i], 1.0, &cnt), SLEW_ERR_ARG);
     }
     slew_bc range[] = {{SLEW_BC_SPRING, 1e-310, 0.0},
-                       {SLEW_BC_SPRING, 1.0, 2 * SLEW_HUB_INERTIA_MAX}};
-    for (size_t i = 0; i < 2; i++) {
+                       {SLEW_BC_SPRING, 1.0, 2 * SLEW_HUB_INERTIA_MAX},
+                       {SLEW_BC_SPRING, 1e-299, 1e3}};
+    for (size_t i = 0; i < 3; i++) {
         assert_int_equal(slew_bc_check(&range[i]), SLEW_ERR_RANGE);
         assert_int_equal(slew_eigen_roots(&range[i], 4, b), SLEW_ERR_RANGE);
     }
@@ -251,6 +252,7 @@ static void test_errors(void **state)
     slew_bc edge[] = {{SLEW_BC_SPRING, 0.0, 0.0},
                       {SLEW_BC_SPRING, INFINITY, 0.0},
                       {SLEW_BC_SPRING, SLEW_RATIO_MIN, 0.0},
+                      {SLEW_BC_SPRING, 2e-288, SLEW_HUB_INERTIA_MAX},
                       {SLEW_BC_SPRING, DBL_MAX, SLEW_HUB_INERTIA_MAX},
                       {SLEW_BC_SPRING, 0.0, SLEW_HUB_INERTIA_MAX},
                       {SLEW_BC_CLAMPED, NAN, NAN}};

@@ -143,7 +143,12 @@ static void test_orthonormal(void **state)
                      {SLEW_BC_SPRING, 1e3, 0},       {SLEW_BC_SPRING, 1e12, 0},
                      {SLEW_BC_SPRING, 1.0, 0.01},    {SLEW_BC_SPRING, 1.0, 1.0},
                      {SLEW_BC_SPRING, 10.0, 10.0},   {SLEW_BC_SPRING, 0.0, 1.0},
-                     {SLEW_BC_SPRING, 1e-3, 10.0}};
+                     {SLEW_BC_SPRING, 1e-3, 10.0},
+                     /* heavy hub on a soft spring: kappa - j beta^4
+                      * cancels for mode 1 */
+                     {SLEW_BC_SPRING, 1e-6, 1e6},
+                     /* kappa_eff changes sign near mode 17 (beta ~ 50) */
+                     {SLEW_BC_SPRING, 6.309573444801943e9, 1e3}};
     slew_mode md[NM];
     for (size_t b = 0; b < sizeof bcs / sizeof bcs[0]; b++) {
         double j = bcs[b].kind == SLEW_BC_SPRING ? bcs[b].hub_inertia : 0.0;
