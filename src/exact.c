@@ -138,6 +138,7 @@ double complex slew_exact_charfn_nd(const slew_exact_nd *p, double complex s,
 static int newton(const nd *p, const series_tab *ct, double complex beta,
                   double complex *s)
 {
+    double prev = INFINITY;
     for (int it = 0; it < 60; it++) {
         double complex dG;
         double complex G = charfn_beta(p, ct, beta, &dG, NULL);
@@ -156,7 +157,14 @@ static int newton(const nd *p, const series_tab *ct, double complex beta,
         beta -= d;
         if (creal(beta) <= 0 || cimag(beta) < -0.5 * creal(beta))
             return 0;
-        if (cabs(d) <= 4.0 * DBL_EPSILON * cabs(beta)) {
+        /* converged: at the rounding floor, or no longer shrinking once
+         * tiny (at large beta the phase of e^{2 i beta} carries an error of
+         * a few beta * eps, which is the floor there) */
+        double ad = cabs(d);
+        int floor_hit = ad <= 4.0 * DBL_EPSILON * cabs(beta) ||
+                        (ad <= 1e-11 * cabs(beta) && ad >= 0.5 * prev);
+        prev = ad;
+        if (floor_hit) {
             /* one more step: the quadratic convergence makes it final */
             G = charfn_beta(p, ct, beta, &dG, NULL);
             if (cabs(dG) > 0)
@@ -214,15 +222,15 @@ typedef struct {
     int overflow;
 } rootset;
 
-/* Adds a root unless already there. Complex roots are kept with Im > 0;
- * real ones only come from the real-axis search. */
+/* Adds a root (Im >= 0). Repeats, from different starting points, are
+ * removed after sorting (dedupe), so that this stays O(1). */
 static void add_root(rootset *rs, double complex s)
 {
     if (cimag(s) < 0)
         s = conj(s);
-    for (size_t i = 0; i < rs->n; i++)
-        if (cabs(rs->r[i] - s) <= 1e-9 * (cabs(s) + 1e-300))
-            return;
+    /* the common repeat: the same family found twice in a row */
+    if (rs->n > 0 && cabs(rs->r[rs->n - 1] - s) <= 1e-9 * (cabs(s) + 1e-300))
+        return;
     if (rs->n == rs->cap) {
         rs->overflow = 1;
         return;
@@ -291,7 +299,9 @@ static void try_families(const nd *p, const series_tab *ct, rootset *rs,
             double complex g = asym_guess(p, m, sh);
             int dup = 0;
             for (int k = 0; k < nrec && k < 4; k++)
-                if (cabs(recent[k] - g) <= 1e-3 * cabs(g))
+                /* families are pi apart in beta: the tolerance must stay
+                 * far below that at any beta */
+                if (cabs(recent[k] - g) <= fmin(1e-6 * cabs(g), 0.1))
                     dup = 1;
             if (dup)
                 continue;
@@ -445,6 +455,30 @@ static int cmp_abs(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Sorts by |s| and removes repeats (within 1e-9 relative): a repeat has
+ * nearly the same modulus, so only neighbours need comparing. */
+static void dedupe(rootset *rs)
+{
+    qsort(rs->r, rs->n, sizeof *rs->r, cmp_abs);
+    size_t k = 0;
+    for (size_t i = 0; i < rs->n; i++) {
+        double complex s = rs->r[i];
+        double tol = 1e-9 * (cabs(s) + 1e-300);
+        int dup = 0;
+        for (size_t j = k; j-- > 0;) {
+            if (cabs(s) - cabs(rs->r[j]) > tol)
+                break;
+            if (cabs(rs->r[j] - s) <= tol) {
+                dup = 1;
+                break;
+            }
+        }
+        if (!dup)
+            rs->r[k++] = s;
+    }
+    rs->n = k;
+}
+
 /* Multiplicity a root entry stands for in the count. */
 static long mult(const nd *p, double complex s)
 {
@@ -530,19 +564,38 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
     } else {
         smax = bound;
     }
-    size_t want = (size_t)(sqrt(smax) / M_PI) + 40 + (n > 0 ? n : 0);
-    double complex stackbuf[512];
+    /* Room for every family twice (both guesses may land apart before
+     * dedupe) and the low-frequency and real roots: on the stack up to
+     * about 480 families, so the common call allocates nothing. Only the
+     * fallback pass (its polar grid) and very long lists use the heap. */
+    size_t fam = (size_t)(sqrt(smax) / M_PI) + 8;
+    size_t want = 2 * fam + 64;
+    double complex stackbuf[1024];
     double complex *buf = stackbuf;
-    if (want > 512) {
+    if (want > 1024) {
         buf = malloc(want * sizeof *buf);
         if (!buf)
             return SLEW_ERR_NOMEM;
     }
     slew_status st = SLEW_ERR_COUNT;
     for (int thorough = 0; thorough < 2; thorough++) {
+        if (thorough) {
+            size_t big = want + 9 * (size_t)(16 * (sqrt(smax) + 2) / M_PI + 2);
+            double complex *nb = malloc(big * sizeof *nb);
+            if (!nb) {
+                st = SLEW_ERR_NOMEM;
+                break;
+            }
+            if (buf != stackbuf)
+                free(buf);
+            buf = nb;
+            want = big;
+        }
         rootset rs = {buf, 0, want, 0};
         search(&p, &ct, &rs, smax, thorough);
-        qsort(rs.r, rs.n, sizeof *rs.r, cmp_abs);
+        if (rs.overflow)
+            continue;
+        dedupe(&rs);
         double R;
         size_t take;
         if (n > 0) {
@@ -558,8 +611,6 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
             take = 0;
             while (take < rs.n && cabs(rs.r[take]) < R)
                 take++;
-            if (take == rs.n && rs.n == rs.cap)
-                continue;
         }
         long expect = 0;
         for (size_t i = 0; i < take; i++)

@@ -210,14 +210,20 @@ static void test_si_outputs(void **state)
 static void test_many_roots(void **state)
 {
     (void)state;
-    slew_exact_nd cases[4] = {{1, 0, 0.3}, {0, 0, 0}, {3, 0.4, 1.0}, {0.01, 0, 50}};
-    static double complex s[600];
-    for (int c = 0; c < 4; c++) {
-        size_t found = 0;
+    slew_exact_nd cases[5] = {{1, 0, 0.3}, {0, 0, 0}, {3, 0.4, 1.0},
+                              {0.01, 0, 50}, {1, 2.5e-4, 2.9e-3}};
+    static double complex s[5000];
+    for (int c = 0; c < 5; c++) {
+        size_t found = 0, n = c == 4 ? 5000 : 500;
         slew_exact_count cnt;
-        assert_int_equal(slew_exact_roots_nd(&cases[c], 500, 0, s, 600, &found,
+        assert_int_equal(slew_exact_roots_nd(&cases[c], n, 0, s, 5000, &found,
                                              &cnt), SLEW_OK);
-        assert_int_equal(found, 500);
+        assert_int_equal(found, n);
+        size_t zeros = 0;
+        for (size_t i = 0; i < found; i++)
+            zeros += s[i] == 0 ? (cases[c].damping == 0 ? 2 : 1)
+                               : cimag(s[i]) == 0 ? 1 : 2;
+        assert_int_equal(cnt.zeros, zeros);
         for (size_t i = 1; i < found; i++) {
             assert_true(cabs(s[i]) > cabs(s[i - 1]));
             assert_true(creal(s[i]) <= 0);
