@@ -25,7 +25,7 @@ static const char *help =
     "poles only, with the exact system at kL/EI = 0 and their own damping.\n"
     "\n"
     "  --model LIST   comma-separated models (default case1,case2,case3,servo,\n"
-    "                 open-clamped,open-pinned)\n"
+    "                 open-clamped,open-pinned; with --map the first four)\n"
     "  --modes N|A..B basis modes, one count or a range (default 1..6; with\n"
     "                 --map one count, default 4)\n"
     "  --map          sweep kL/EI (log grid) at the system's j and b, by\n"
@@ -445,7 +445,7 @@ int cmd_compare(int argc, char **argv)
                                    SLEW_MODEL_OPEN_CLAMPED,
                                    SLEW_MODEL_OPEN_PINNED};
     size_t nk = 6, lo = 0, hi = 0, np = 57;
-    int map = 0, have_range = 0, have_points = 0;
+    int map = 0, have_range = 0, have_points = 0, have_models = 0;
     double from = 1e-3, to = 1e4;
     int c;
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
@@ -453,6 +453,7 @@ int cmd_compare(int argc, char **argv)
         case 'm':
             if (parse_models(optarg, kinds, &nk))
                 return CLI_EXIT_USAGE;
+            have_models = 1;
             break;
         case 'n':
             if (parse_modes(optarg, &lo, &hi))
@@ -512,6 +513,14 @@ int cmd_compare(int argc, char **argv)
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
     if (map) {
+        if (!have_models)
+            nk = 4; /* the closed-loop models: case1, case2, case3, servo */
+        for (size_t i = 0; i < nk; i++)
+            if (kinds[i] == SLEW_MODEL_OPEN_CLAMPED ||
+                kinds[i] == SLEW_MODEL_OPEN_PINNED)
+                return cli_error("%s: --map sweeps the servo stiffness; '%s' "
+                                 "is an open-loop model", argv[0],
+                                 slew_model_name(kinds[i]));
         if (lo != hi)
             return cli_error("%s: --map takes one mode count (--modes N)",
                              argv[0]);

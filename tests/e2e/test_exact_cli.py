@@ -138,6 +138,9 @@ check(rc == 0 and out.splitlines()[0].startswith("model,modes,status,pole"),
       "compare CSV header")
 rc, out, err = run("compare", "--modes", "3")
 check(rc == 0 and "verdict" in out and "case1" in out, "compare table")
+rc, out, err = run("compare", "--map", "--points", "3", "--format", "csv")
+check(rc == 0 and out.splitlines()[0] == "ratio,case1,case2,case3,servo"
+      and len(out.splitlines()) == 4, "compare --map CSV, default models")
 
 # ---- compare --map ------------------------------------------------------------
 d = run_json("compare", "--map", "--from", "0.01", "--to", "100", "--points",
@@ -220,6 +223,7 @@ bad(["compare", "--map", "--modes", "2..3"], "one mode count")
 bad(["compare", "--map", "--from", "10", "--to", "1"], "must be above")
 bad(["compare", "--map", "--from", "0"], "--from")
 bad(["compare", "--map", "--points", "0"], "--points")
+bad(["compare", "--map", "--model", "case1,open-pinned"], "open-loop")
 bad(["compare", "--format", "xml"], "format")
 bad(["compare", "-o", "/nonexistent-dir/c.json"], "nonexistent")
 bad(["compare", "--plot", os.path.join(TMP, "c.gif")], ".svg or .png")
