@@ -93,12 +93,14 @@ int cli_double(const char *opt, const char *text, double lo, double hi,
         cli_error("%s: NaN is not allowed", opt);
         return -1;
     }
-    if (isinf(v) && !(flags & CLI_ALLOW_INF && v > 0)) {
-        cli_error("%s: '%s' must be finite", opt, text);
+    /* Overflow (1e999) is refused even where inf is allowed: only the word
+     * "inf" means infinity. Underflow to a tiny value is accepted. */
+    if (errno == ERANGE && fabs(v) > 1.0) {
+        cli_error("%s: '%s' is out of range", opt, text);
         return -1;
     }
-    if (errno == ERANGE && !isinf(v) && fabs(v) > 1.0) {
-        cli_error("%s: '%s' is out of range", opt, text);
+    if (isinf(v) && !(flags & CLI_ALLOW_INF && v > 0)) {
+        cli_error("%s: '%s' must be finite", opt, text);
         return -1;
     }
     int low_bad = (flags & CLI_LO_OPEN) ? !(v > lo) : !(v >= lo);
