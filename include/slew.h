@@ -442,9 +442,12 @@ typedef struct {
  * *found receives the number written. The count is certified by the
  * argument principle on a circle enclosing exactly the roots returned plus
  * none other (SLEW_ERR_COUNT if the roots found do not add up); it is
- * described in *count (may be NULL). Relative accuracy about 1e-13. The
- * double root s = 0 (kappa = b = 0, the rigid mode) is returned once.
- * No allocation (cap limits the work).
+ * described in *count (may be NULL). Relative accuracy about 1e-13 in s
+ * (so damping ratios far below 1e-13 are not resolved). The double root
+ * s = 0 (kappa = b = 0, the rigid mode) is returned once; with b = 0 every
+ * root is exactly on the imaginary axis. Allocates nothing for lists up to
+ * about 480 roots unless the fast search fails its count and the fallback
+ * search (a grid of Newton starts) runs; n <= 100000 (0.5 s).
  */
 slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
                                 double bound, double complex *s, size_t cap,
