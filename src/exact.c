@@ -552,6 +552,10 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
      * fourth power of kappa(s) */
     if (n == 0 && bound > 1e30)
         return SLEW_ERR_RANGE;
+    /* every family m has a root with beta < (m + 1) pi: more than cap roots
+     * lie below the bound, so refuse before searching (and allocating) */
+    if (n == 0 && sqrt(bound) / M_PI - 1.0 > (double)cap)
+        return SLEW_ERR_RANGE;
     series_tab ct;
     series_init(&ct);
 
