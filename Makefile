@@ -8,9 +8,10 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 SLEW       := $(BUILD)/slew
 
-# What building and testing need. octave: MAT-file interoperability test;
-# libslicot-dev: MB05OD matrix exponential for the exact zero-order hold.
-DEBIAN_PACKAGES := build-essential cmake pkg-config python3 \
+# What building and testing need. octave and python3-scipy: MAT-file
+# interoperability tests; libslicot-dev: MB05OD matrix exponential for the
+# exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
+DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
 	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
 	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave
 

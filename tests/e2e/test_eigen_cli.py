@@ -178,7 +178,9 @@ if rc == 0:
     check(kv["roots"] == "10000", "bench eigen roots=10000")
     close(float(kv["checksum"]), PEER_100_100, 1e-9, 0, "bench eigen checksum vs scipy peer")
     check(len(kv["checksum"].split(".")[1]) == 12, "bench eigen checksum has 12 decimals")
-peer = "/work/shared/peers/peer_eigen_scipy.py"
+# shared/ sits beside the repository (on a developer's machine and in CI).
+peer = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                    "shared", "peers", "peer_eigen_scipy.py")
 if os.path.exists(peer) and os.path.exists("/usr/bin/python3"):
     import subprocess
     p = subprocess.run(["/usr/bin/python3", peer, "7", "30"], capture_output=True, text=True, timeout=120)
