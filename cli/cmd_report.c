@@ -2070,16 +2070,21 @@ static void write_compare(report *r)
     md(r, "Each model's closed-loop poles against the exact ones "
           "(relative error |p − p_exact| / |p_exact| of the model pole "
           "nearest to each exact pole) and the worst relative error of its "
-          "hub and tip frequency responses over the band it should resolve "
-          "(`open-*` are the open-loop models, compared on poles "
-          "only).\n\n");
+          "hub and tip frequency responses over the band it should resolve, "
+          "relative to the exact response's peak; the static hub error is "
+          "the relative error of the hub's steady response (ω → 0), which "
+          "a peak-relative error cannot show (`open-*` are the open-loop "
+          "models, compared on poles only).\n\n");
     if (!r->compare) {
         unavailable(r, r->r_compare);
     } else {
         json_t *ms = json_object_get(r->compare, "models");
+        int dc = json_object_get(json_array_get(ms, 0), "hub_dc_error") !=
+                 NULL;
         md(r, "| model | modes | pole 1 error | pole 2 error | worst pole "
-              "error | hub response error | tip response error | verdict "
-              "|\n|---|---:|---:|---:|---:|---:|---:|---|\n");
+              "error | hub response error | tip response error |%s verdict "
+              "|\n|---|---:|---:|---:|---:|---:|---:|%s---|\n",
+           dc ? " static hub error |" : "", dc ? "---:|" : "");
         for (size_t i = 0; i < json_array_size(ms); i++) {
             json_t *e = json_array_get(ms, i);
             if (jnum(e, "modes") != (double)r->modes)
@@ -2090,11 +2095,14 @@ static void write_compare(report *r)
                 if (!(jat(pe, k) <= worst))
                     worst = jat(pe, k);
             const char *v = jstr(e, "verdict");
-            md(r, "| %s | %zu | %s | %s | %s | %s | %s | %s |\n",
+            md(r, "| %s | %zu | %s | %s | %s | %s | %s |",
                jstr(e, "model") ? jstr(e, "model") : "?", r->modes,
                N4(jat(pe, 0)), N4(jat(pe, 1)), N4(worst),
                N4(jnum(e, "hub_response_error")),
-               N4(jnum(e, "tip_response_error")), v ? v : "");
+               N4(jnum(e, "tip_response_error")));
+            if (dc)
+                md(r, " %s |", N4(jnum(e, "hub_dc_error")));
+            md(r, " %s |\n", v ? v : "");
         }
         int best = best_model(r);
         if (best >= 0)
