@@ -60,7 +60,20 @@ typedef enum {
     CLI_FMT_JSON = 4,
     CLI_FMT_MAT = 8
 } cli_format;
+/* The formats of every data-printing subcommand. */
+#define CLI_FMTS_TEXT (CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON)
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
+
+/* The options every subcommand shares, for the default branch of its
+ * option switch: --format F ('f', one of `formats`), -o/--output FILE
+ * ('o'), -h/--help ('h'). Returns CLI_OPT_TAKEN (parsing goes on),
+ * CLI_OPT_HELP (help printed: exit 0) or CLI_OPT_BAD (an unknown option,
+ * already reported, or a bad format: exit 2). */
+enum { CLI_OPT_TAKEN = 0, CLI_OPT_HELP = 1, CLI_OPT_BAD = 2 };
+int cli_shared_option(int c, const char *help, unsigned formats,
+                      cli_format *fmt, const char **out);
+/* Exit code for a cli_shared_option result other than CLI_OPT_TAKEN. */
+#define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
 
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */

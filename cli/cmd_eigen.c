@@ -222,20 +222,12 @@ int cmd_eigen(int argc, char **argv)
             have_phys[q] = 1;
             break;
         }
-        case 'f':
-            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
-                                             CLI_FMT_JSON,
-                                 &fmt) != 0)
-                return CLI_EXIT_USAGE;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
             break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
+        }
         }
     }
     if (optind < argc)

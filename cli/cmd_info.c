@@ -35,20 +35,12 @@ int cmd_info(int argc, char **argv)
     int c;
     while ((c = cli_getopt(argc, argv, "f:o:h", longopts)) != -1) {
         switch (c) {
-        case 'f':
-            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
-                                             CLI_FMT_JSON,
-                                 &fmt) != 0)
-                return CLI_EXIT_USAGE;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
             break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
+        }
         }
     }
     for (; optind < argc; optind++) {

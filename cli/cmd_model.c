@@ -235,21 +235,13 @@ int cmd_model(int argc, char **argv)
             if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
                 return CLI_EXIT_USAGE;
             break;
-        case 'f':
-            if (cli_format_parse(optarg,
-                                 CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON |
-                                     CLI_FMT_MAT,
-                                 &fmt) != 0)
-                return CLI_EXIT_USAGE;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT | CLI_FMT_MAT,
+                                      &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
             break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
+        }
         }
     }
     for (; optind < argc; optind++) {

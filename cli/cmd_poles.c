@@ -192,23 +192,15 @@ int cmd_poles(int argc, char **argv)
             if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
                 return CLI_EXIT_USAGE;
             break;
-        case 'f':
-            if (cli_format_parse(optarg, CLI_FMT_TABLE | CLI_FMT_CSV |
-                                             CLI_FMT_JSON,
-                                 &fmt) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'o':
-            out = optarg;
-            break;
         case 'p':
             plotfile = optarg;
             break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
+            break;
+        }
         }
     }
     for (; optind < argc; optind++) {

@@ -209,6 +209,24 @@ int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
     return -1;
 }
 
+int cli_shared_option(int c, const char *help, unsigned formats,
+                      cli_format *fmt, const char **out)
+{
+    switch (c) {
+    case 'f':
+        return cli_format_parse(optarg, formats, fmt) == 0 ? CLI_OPT_TAKEN
+                                                           : CLI_OPT_BAD;
+    case 'o':
+        *out = optarg;
+        return CLI_OPT_TAKEN;
+    case 'h':
+        fputs(help, stdout);
+        return CLI_OPT_HELP;
+    default: /* cli_getopt has reported it */
+        return CLI_OPT_BAD;
+    }
+}
+
 int cli_load_system(const char *path, slew_system *sys)
 {
     if (!path) {
