@@ -75,6 +75,10 @@ int cli_shared_option(int c, const char *help, unsigned formats,
 /* Exit code for a cli_shared_option result other than CLI_OPT_TAKEN. */
 #define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
 
+/* --bc clamped|pinned|spring of the beam subcommands. Prints the error
+ * (prefixed by cmd) and returns -1 on an unknown name. */
+int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind);
+
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);

@@ -177,27 +177,13 @@ int cmd_eigen(int argc, char **argv)
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
         case 'b':
-            if (strcmp(optarg, "clamped") == 0)
-                bc.kind = SLEW_BC_CLAMPED;
-            else if (strcmp(optarg, "pinned") == 0)
-                bc.kind = SLEW_BC_PINNED;
-            else if (strcmp(optarg, "spring") == 0)
-                bc.kind = SLEW_BC_SPRING;
-            else
-                return cli_error("eigen: --bc: unknown condition '%s' "
-                                 "(expected clamped|pinned|spring)",
-                                 optarg);
+            if (cli_bc_kind(argv[0], optarg, &bc.kind) != 0)
+                return CLI_EXIT_USAGE;
             break;
         case 'k':
             if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
                            &bc.ratio) != 0)
-                return CLI_EXIT_USAGE;
-            /* Only the word inf means a clamp, not an overflow (1e999). */
-            if (isinf(bc.ratio) && strncmp(optarg, "inf", 3) != 0 &&
-                strncmp(optarg, "Inf", 3) != 0)
-                return cli_error("--ratio: '%s' is out of range (use 'inf' "
-                                 "for a clamp)",
-                                 optarg);
+                return CLI_EXIT_USAGE; /* 1e999 is refused: only inf */
             have_ratio = 1;
             break;
         case 'j':

@@ -254,27 +254,13 @@ int cmd_modes(int argc, char **argv)
         switch (c) {
         case 'b':
             have_bc = 1;
-            if (strcmp(optarg, "clamped") == 0)
-                bc.kind = SLEW_BC_CLAMPED;
-            else if (strcmp(optarg, "pinned") == 0)
-                bc.kind = SLEW_BC_PINNED;
-            else if (strcmp(optarg, "spring") == 0)
-                bc.kind = SLEW_BC_SPRING;
-            else
-                return cli_error("modes: --bc: unknown condition '%s' "
-                                 "(expected clamped|pinned|spring)",
-                                 optarg);
+            if (cli_bc_kind(argv[0], optarg, &bc.kind) != 0)
+                return CLI_EXIT_USAGE;
             break;
         case 'k':
             if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
                            &bc.ratio) != 0)
-                return CLI_EXIT_USAGE;
-            /* Only the word inf means a clamp, not an overflow (1e999). */
-            if (isinf(bc.ratio) && strncmp(optarg, "inf", 3) != 0 &&
-                strncmp(optarg, "Inf", 3) != 0)
-                return cli_error("--ratio: '%s' is out of range (use 'inf' "
-                                 "for a clamp)",
-                                 optarg);
+                return CLI_EXIT_USAGE; /* 1e999 is refused: only inf */
             have_ratio = 1;
             break;
         case 'j':

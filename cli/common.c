@@ -227,6 +227,26 @@ int cli_shared_option(int c, const char *help, unsigned formats,
     }
 }
 
+int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind)
+{
+    static const struct {
+        const char *name;
+        slew_bc_kind kind;
+    } names[] = {{"clamped", SLEW_BC_CLAMPED},
+                 {"pinned", SLEW_BC_PINNED},
+                 {"spring", SLEW_BC_SPRING}};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (strcmp(text, names[i].name) == 0) {
+            *kind = names[i].kind;
+            return 0;
+        }
+    }
+    cli_error("%s: --bc: unknown condition '%s' (expected "
+              "clamped|pinned|spring)",
+              cmd, text);
+    return -1;
+}
+
 int cli_load_system(const char *path, slew_system *sys)
 {
     if (!path) {
