@@ -188,7 +188,6 @@ static void charfun(double b, double kappa, double j, double *g, double *dg)
  * -sa just left of b.  The endpoint signs are known from the counting
  * argument and never evaluated, so a root closer to an endpoint than the
  * rounding of g converges to that endpoint instead of being lost. */
-long slew_dbg_iters;
 static slew_status solve_bracket(double a, double b, int sa, double x,
                                  double kappa, double j, double *root)
 {
