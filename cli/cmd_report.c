@@ -93,9 +93,9 @@ typedef struct {
     int have_poles[NMODELS], have_exact;
     char *pole_fig_err;     /* why the pole map is missing, NULL if not */
     char *maneuver_fig_err; /* why the maneuver figure is missing */
-    const char *step_models[2];
+    const char *step_models[3];
     const char *step_first_why; /* why step_models[0] was chosen */
-    const char *step_second_why;
+    const char *step_why[3]; /* why each maneuver model is shown */
     size_t nstep_models;
     double step_T, step_tend, step_dt;
     int step_aliased; /* dt too coarse for the fastest mode */
@@ -1038,20 +1038,27 @@ static void gather_step(report *r)
         best = paper;
         r->step_first_why = "the paper's model for this kL/EI";
     }
+    /* Shown: the best model, the clamped-free textbook one (what that
+     * assumption costs) and the paper's choice for this kL/EI, each once. */
     r->nstep_models = 0;
-    if (best >= 0)
+    if (best >= 0) {
+        r->step_why[r->nstep_models] = r->step_first_why;
         r->step_models[r->nstep_models++] = model_names[best];
-    r->step_second_why = NULL;
-    if (best != 0 && r->have_poles[0]) {
-        r->step_models[r->nstep_models++] = model_names[0];
-        r->step_second_why = "the clamped-free textbook model, shown for "
-                             "what that assumption costs";
-    } else if (best == 0 && paper > 0 && paper < 3 && r->have_poles[paper]) {
-        r->step_models[r->nstep_models++] = model_names[paper];
-        r->step_second_why = "the paper's model for this kL/EI";
     }
-    if (r->nstep_models == 0)
+    if (best != 0 && r->have_poles[0]) {
+        r->step_why[r->nstep_models] = "the clamped-free textbook model, "
+                                       "shown for what that assumption costs";
         r->step_models[r->nstep_models++] = model_names[0];
+    }
+    if (best >= 0 && paper > 0 && paper < 3 && paper != best &&
+        r->have_poles[paper]) {
+        r->step_why[r->nstep_models] = "the paper's model for this kL/EI";
+        r->step_models[r->nstep_models++] = model_names[paper];
+    }
+    if (r->nstep_models == 0) {
+        r->step_why[0] = NULL;
+        r->step_models[r->nstep_models++] = model_names[0];
+    }
     /* Time scale: the period of the lowest oscillating pole (exact, else a
      * model's), so the maneuver is fast enough to excite the beam. */
     const pole_set *ps = r->have_exact ? &r->exact : NULL;
@@ -1270,8 +1277,8 @@ static size_t step_read(const report *r, step_series *out, size_t cap)
  * three-panel figure drawn from it. */
 static int maneuver_figure(report *r)
 {
-    step_series s[2];
-    size_t ns = step_read(r, s, 2);
+    step_series s[3];
+    size_t ns = step_read(r, s, 3);
     if (ns == 0) {
         r->maneuver_fig_err = strdup("step.json has no usable series");
         return -1;
@@ -1324,7 +1331,10 @@ static int maneuver_figure(report *r)
             "set multiplot layout 3,1 title 'Cycloidal slew of %.3g rad in "
             "%.3g s'\n",
             r->angle, r->step_T);
-    static const char *const col[] = {"#1f77b4", "#d62728"};
+    /* The first model thick and solid, the others dashed on top of it:
+     * where they agree, both stay visible. */
+    static const char *const col[] = {"#1f77b4", "#d62728", "#2ca02c"};
+    static const char *const dash[] = {"lw 4", "lw 2 dt 2", "lw 2 dt 4"};
     for (int panel = 0; panel < 3; panel++) {
         static const char *const ylab[] = {"hub angle [rad]",
                                            "tip deflection [mm]",
@@ -1341,10 +1351,10 @@ static int maneuver_figure(report *r)
             fprintf(gp, "%s", k ? ", " : "");
             cli_plot_quote(gp, csv);
             fprintf(gp,
-                    " skip 1 using 1:($%d%s) with lines lw 2 lc rgb '%s' "
+                    " skip 1 using 1:($%d%s) with lines %s lc rgb '%s' "
                     "title '%s'",
                     c0 + 3 * (int)k + panel, panel == 1 ? "*1000" : "",
-                    col[k], s[k].model);
+                    dash[k], col[k], s[k].model);
         }
         if (panel == 0 && ref) {
             fputs(", ", gp);
@@ -1956,8 +1966,8 @@ static void write_step(report *r)
         unavailable(r, r->r_step);
         return;
     }
-    step_series s[2];
-    size_t ns = step_read(r, s, 2);
+    step_series s[3];
+    size_t ns = step_read(r, s, 3);
     if (r->maneuver_fig_err) {
         md(r, "> **Maneuver figure unavailable:** %s.\n\n",
            r->maneuver_fig_err);
@@ -1983,10 +1993,9 @@ static void write_step(report *r)
     md(r, "\nThe models are linear: every number scales with the slew angle, "
           "and nothing here saturates. Compare the peak voltage with what the "
           "amplifier can deliver before trusting a faster maneuver.");
-    if (r->step_first_why)
-        md(r, " `%s` is %s.", s[0].model, r->step_first_why);
-    if (ns > 1 && r->step_second_why)
-        md(r, " `%s` is %s.", s[1].model, r->step_second_why);
+    for (size_t k = 0; k < ns && k < r->nstep_models; k++)
+        if (r->step_why[k])
+            md(r, " `%s` is %s.", s[k].model, r->step_why[k]);
     md(r, "\n\n");
 }
 
@@ -2214,8 +2223,8 @@ static void write_summary(report *r)
                v ? v : "see Section 7.");
         }
     }
-    step_series s[2];
-    size_t ns = step_read(r, s, 2);
+    step_series s[3];
+    size_t ns = step_read(r, s, 3);
     if (ns > 0)
         md(r, "- A cycloidal slew of %s rad in %s s (`%s`): peak tip "
               "deflection %s mm, peak armature voltage %s V.\n",
