@@ -874,7 +874,6 @@ static void gather_compare(report *r)
         !json_is_array(json_object_get(r->compare, "models"))) {
         run_bad(r, r->r_compare, "its JSON has no 'models'");
         json_decref(r->compare);
-    json_decref(r->map);
         r->compare = NULL;
     }
     char fig[32];
