@@ -79,6 +79,12 @@ int cli_shared_option(int c, const char *help, unsigned formats,
  * (prefixed by cmd) and returns -1 on an unknown name. */
 int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind);
 
+/* slew_model_create with the CLI's messages: a singular or badly
+ * conditioned M (with its condition number and a hint), a kL/EI beyond the
+ * case models' range, any other failure. NULL after printing one line. */
+slew_model *cli_model_create(const char *cmd, const slew_system *sys,
+                             slew_model_kind kind, size_t modes);
+
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);

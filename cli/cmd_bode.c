@@ -429,18 +429,9 @@ int cmd_bode(int argc, char **argv)
     for (size_t j = 0; j < nm; j++) {
         if (models[j].exact)
             continue;
-        double rcnd = NAN;
-        st = slew_model_create(&sys, models[j].kind, modes, &mdl[j], &rcnd);
-        if (st == SLEW_ERR_ILLCOND) {
-            cli_error("%s: model %s: M is singular or badly conditioned "
-                      "(rcond %.2g); use case3 or servo", argv[0],
-                      models[j].label, rcnd);
+        mdl[j] = cli_model_create(argv[0], &sys, models[j].kind, modes);
+        if (!mdl[j])
             goto done;
-        }
-        if (st != SLEW_OK) {
-            cli_fail(st, "%s: cannot build model %s", argv[0], models[j].label);
-            goto done;
-        }
         if (models[j].kind == SLEW_MODEL_AUTO)
             snprintf(models[j].label, sizeof models[j].label, "auto (%s)",
                      slew_model_name(mdl[j]->kind));

@@ -28,40 +28,6 @@ static const char *help =
 
 /* Builds the model or prints why not (the singular-M case says what to
  * use instead). */
-static slew_model *build(const char *cmd, const slew_system *sys,
-                         slew_model_kind kind, size_t modes)
-{
-    slew_model *m = NULL;
-    double rc = NAN;
-    slew_status st = slew_model_create(sys, kind, modes, &m, &rc);
-    if (st == SLEW_ERR_ILLCOND) {
-        if (rc > 0)
-            cli_error("%s: M is singular or badly conditioned (condition "
-                      "number %.2g); use case3 or servo",
-                      cmd, 1.0 / rc);
-        else
-            cli_error("%s: M is singular or badly conditioned (not positive "
-                      "definite); use case3 or servo",
-                      cmd);
-        return NULL;
-    }
-    slew_derived d;
-    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
-        d.ratio > SLEW_MODEL_RATIO_MAX) {
-        cli_error("%s: kL/EI = %.3g is above %.0e, where the paper's case "
-                  "models lose their flexible poles to rounding; use servo "
-                  "or exact",
-                  cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
-        return NULL;
-    }
-    if (st != SLEW_OK) {
-        cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
-                 slew_model_name(kind), modes);
-        return NULL;
-    }
-    return m;
-}
-
 static json_t *rows_json(const double *X, size_t rows, size_t cols)
 {
     json_t *a = json_array();
@@ -256,7 +222,7 @@ int cmd_model(int argc, char **argv)
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
-    slew_model *m = build(argv[0], &sys, kind, modes);
+    slew_model *m = cli_model_create(argv[0], &sys, kind, modes);
     if (!m)
         return CLI_EXIT_FAIL;
     int rc;

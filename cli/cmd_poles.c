@@ -30,40 +30,6 @@ static const char *stability(const slew_pole *p)
     return p->re < 0 ? "stable" : p->re == 0 ? "marginal" : "unstable";
 }
 
-static slew_model *build(const char *cmd, const slew_system *sys,
-                         slew_model_kind kind, size_t modes)
-{
-    slew_model *m = NULL;
-    double rc = NAN;
-    slew_status st = slew_model_create(sys, kind, modes, &m, &rc);
-    if (st == SLEW_ERR_ILLCOND) {
-        if (rc > 0)
-            cli_error("%s: M is singular or badly conditioned (condition "
-                      "number %.2g); use case3 or servo",
-                      cmd, 1.0 / rc);
-        else
-            cli_error("%s: M is singular or badly conditioned (not positive "
-                      "definite); use case3 or servo",
-                      cmd);
-        return NULL;
-    }
-    slew_derived d;
-    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
-        d.ratio > SLEW_MODEL_RATIO_MAX) {
-        cli_error("%s: kL/EI = %.3g is above %.0e, where the paper's case "
-                  "models lose their flexible poles to rounding; use servo "
-                  "or exact",
-                  cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
-        return NULL;
-    }
-    if (st != SLEW_OK) {
-        cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
-                 slew_model_name(kind), modes);
-        return NULL;
-    }
-    return m;
-}
-
 static int write_json(const char *model, size_t modes, const slew_pole *p,
                       size_t np, const size_t *counted, const char *out)
 {
@@ -236,7 +202,7 @@ int cmd_poles(int argc, char **argv)
         }
         np = modes;
     } else {
-        slew_model *m = build(argv[0], &sys, kind, modes);
+        slew_model *m = cli_model_create(argv[0], &sys, kind, modes);
         if (!m)
             return CLI_EXIT_FAIL;
         name = slew_model_name(m->kind); /* auto resolved */

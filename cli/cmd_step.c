@@ -502,20 +502,9 @@ int cmd_step(int argc, char **argv)
         goto done;
     rc = CLI_EXIT_FAIL;
     for (size_t i = 0; i < j.nm; i++) {
-        double rcm = NAN;
-        slew_status st =
-            slew_model_create(&sys, j.kind[i], modes, &j.m[i], &rcm);
-        if (st == SLEW_ERR_ILLCOND) {
-            cli_error("step: model %s: M is singular or badly conditioned "
-                      "(condition number %.2g); use case3 or servo",
-                      j.name[i], rcm > 0 ? 1.0 / rcm : INFINITY);
+        j.m[i] = cli_model_create(argv[0], &sys, j.kind[i], modes);
+        if (!j.m[i])
             goto done;
-        }
-        if (st != SLEW_OK) {
-            cli_fail(st, "step: cannot build model %s with %zu modes",
-                     j.name[i], modes);
-            goto done;
-        }
         j.name[i] = slew_model_name(j.m[i]->kind);
         if (j.m[i]->closed_loop != j.m[0]->closed_loop) {
             rc = CLI_EXIT_USAGE;

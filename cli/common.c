@@ -247,6 +247,40 @@ int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind)
     return -1;
 }
 
+slew_model *cli_model_create(const char *cmd, const slew_system *sys,
+                             slew_model_kind kind, size_t modes)
+{
+    slew_model *m = NULL;
+    double rc = NAN;
+    slew_status st = slew_model_create(sys, kind, modes, &m, &rc);
+    if (st == SLEW_ERR_ILLCOND) {
+        if (rc > 0)
+            cli_error("%s: M is singular or badly conditioned (condition "
+                      "number %.2g); use case3 or servo",
+                      cmd, 1.0 / rc);
+        else
+            cli_error("%s: M is singular or badly conditioned (not positive "
+                      "definite); use case3 or servo",
+                      cmd);
+        return NULL;
+    }
+    slew_derived d;
+    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
+        d.ratio > SLEW_MODEL_RATIO_MAX) {
+        cli_error("%s: kL/EI = %.3g is above %.0e, where the paper's case "
+                  "models lose their flexible poles to rounding; use servo "
+                  "or exact",
+                  cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
+        return NULL;
+    }
+    if (st != SLEW_OK) {
+        cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
+                 slew_model_name(kind), modes);
+        return NULL;
+    }
+    return m;
+}
+
 int cli_load_system(const char *path, slew_system *sys)
 {
     if (!path) {
