@@ -75,9 +75,12 @@ int cli_shared_option(int c, const char *help, unsigned formats,
 /* Exit code for a cli_shared_option result other than CLI_OPT_TAKEN. */
 #define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
 
-/* --bc clamped|pinned|spring of the beam subcommands. Prints the error
- * (prefixed by cmd) and returns -1 on an unknown name. */
-int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind);
+/* The hub-condition options of the beam subcommands: --bc ('b', clamped|
+ * pinned|spring), --ratio ('k', kL/EI, 0..inf: only the word inf means a
+ * clamp) and --hub-inertia ('j'). Returns CLI_OPT_TAKEN after one of them,
+ * setting have[0], have[1] or have[2]; CLI_OPT_BAD on a bad value (message
+ * printed); -1 when c is none of them. */
+int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3]);
 
 /* slew_model_create with the CLI's messages: a singular or badly
  * conditioned M (with its condition number and a hint), a kL/EI beyond the

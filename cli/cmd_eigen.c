@@ -167,7 +167,8 @@ int cmd_eigen(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
-    int have_ratio = 0, have_j = 0, nphys = 0;
+    int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
+    int nphys = 0;
     double phys[3] = {0, 0, 0};
     int have_phys[3] = {0, 0, 0};
     size_t n = 4;
@@ -176,22 +177,6 @@ int cmd_eigen(int argc, char **argv)
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
-        case 'b':
-            if (cli_bc_kind(argv[0], optarg, &bc.kind) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'k':
-            if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
-                           &bc.ratio) != 0)
-                return CLI_EXIT_USAGE; /* 1e999 is refused: only inf */
-            have_ratio = 1;
-            break;
-        case 'j':
-            if (cli_double("--hub-inertia", optarg, 0.0, SLEW_HUB_INERTIA_MAX,
-                           0, &bc.hub_inertia) != 0)
-                return CLI_EXIT_USAGE;
-            have_j = 1;
-            break;
         case 'n':
             if (cli_size("--modes", optarg, 1, EIGEN_MAX_MODES, &n) != 0)
                 return CLI_EXIT_USAGE;
@@ -209,7 +194,9 @@ int cmd_eigen(int argc, char **argv)
             break;
         }
         default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            int r = cli_bc_option(c, argv[0], &bc, have);
+            if (r < 0)
+                r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
             if (r != CLI_OPT_TAKEN)
                 return CLI_OPT_EXIT(r);
             break;
@@ -220,9 +207,9 @@ int cmd_eigen(int argc, char **argv)
         return cli_error("eigen: unexpected argument '%s' (see 'slew eigen "
                          "--help')",
                          argv[optind]);
-    if (bc.kind != SLEW_BC_SPRING && (have_ratio || have_j))
+    if (bc.kind != SLEW_BC_SPRING && (have[1] || have[2]))
         return cli_error("eigen: --%s applies to --bc spring only",
-                         have_ratio ? "ratio" : "hub-inertia");
+                         have[1] ? "ratio" : "hub-inertia");
     if (nphys != 0 && nphys != 3)
         return cli_error("eigen: give all of --length, --EI and --rho, or "
                          "none");

@@ -245,30 +245,13 @@ int cmd_modes(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
-    int have_bc = 0, have_ratio = 0, have_j = 0;
+    int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
     size_t n = 3, np = 101;
     const char *out = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_TABLE;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
-        case 'b':
-            have_bc = 1;
-            if (cli_bc_kind(argv[0], optarg, &bc.kind) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'k':
-            if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
-                           &bc.ratio) != 0)
-                return CLI_EXIT_USAGE; /* 1e999 is refused: only inf */
-            have_ratio = 1;
-            break;
-        case 'j':
-            if (cli_double("--hub-inertia", optarg, 0.0, SLEW_HUB_INERTIA_MAX,
-                           0, &bc.hub_inertia) != 0)
-                return CLI_EXIT_USAGE;
-            have_j = 1;
-            break;
         case 'n':
             if (cli_size("--modes", optarg, 1, MODES_MAX_MODES, &n) != 0)
                 return CLI_EXIT_USAGE;
@@ -281,7 +264,9 @@ int cmd_modes(int argc, char **argv)
             plot = optarg;
             break;
         default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            int r = cli_bc_option(c, argv[0], &bc, have);
+            if (r < 0)
+                r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
             if (r != CLI_OPT_TAKEN)
                 return CLI_OPT_EXIT(r);
             break;
@@ -292,9 +277,9 @@ int cmd_modes(int argc, char **argv)
         return cli_error("modes: unexpected argument '%s' (see 'slew modes "
                          "--help')",
                          argv[optind]);
-    if (bc.kind != SLEW_BC_SPRING && (have_ratio || have_j))
+    if (bc.kind != SLEW_BC_SPRING && (have[1] || have[2]))
         return cli_error("modes: --%s applies to --bc spring only",
-                         have_ratio ? "ratio" : "hub-inertia");
+                         have[1] ? "ratio" : "hub-inertia");
     if (n * np > MODES_MAX_VALUES)
         return cli_error("modes: --modes x --points = %zu exceeds %zu", n * np,
                          MODES_MAX_VALUES);
@@ -323,7 +308,7 @@ int cmd_modes(int argc, char **argv)
     }
     shapes(m, n, xi, np, phi);
     if (plot) {
-        int prc = (have_bc || have_ratio || have_j)
+        int prc = (have[0] || have[1] || have[2])
                       ? plot_modes(plot, &bc, m, n, xi, np, phi)
                       : plot_fig4(plot, xi, np);
         if (prc != 0) {

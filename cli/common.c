@@ -1,5 +1,6 @@
 /* Plumbing shared by the subcommands. See cli.h. */
 #include <errno.h>
+#include <float.h>
 #include <libgen.h>
 #include <math.h>
 #include <stdarg.h>
@@ -227,7 +228,7 @@ int cli_shared_option(int c, const char *help, unsigned formats,
     }
 }
 
-int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind)
+int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3])
 {
     static const struct {
         const char *name;
@@ -235,16 +236,34 @@ int cli_bc_kind(const char *cmd, const char *text, slew_bc_kind *kind)
     } names[] = {{"clamped", SLEW_BC_CLAMPED},
                  {"pinned", SLEW_BC_PINNED},
                  {"spring", SLEW_BC_SPRING}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (strcmp(text, names[i].name) == 0) {
-            *kind = names[i].kind;
-            return 0;
+    switch (c) {
+    case 'b':
+        for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+            if (strcmp(optarg, names[i].name) == 0) {
+                bc->kind = names[i].kind;
+                have[0] = 1;
+                return CLI_OPT_TAKEN;
+            }
         }
+        cli_error("%s: --bc: unknown condition '%s' (expected "
+                  "clamped|pinned|spring)",
+                  cmd, optarg);
+        return CLI_OPT_BAD;
+    case 'k': /* 1e999 is refused by cli_double: only the word inf */
+        if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
+                       &bc->ratio) != 0)
+            return CLI_OPT_BAD;
+        have[1] = 1;
+        return CLI_OPT_TAKEN;
+    case 'j':
+        if (cli_double("--hub-inertia", optarg, 0.0, SLEW_HUB_INERTIA_MAX, 0,
+                       &bc->hub_inertia) != 0)
+            return CLI_OPT_BAD;
+        have[2] = 1;
+        return CLI_OPT_TAKEN;
+    default:
+        return -1;
     }
-    cli_error("%s: --bc: unknown condition '%s' (expected "
-              "clamped|pinned|spring)",
-              cmd, text);
-    return -1;
 }
 
 slew_model *cli_model_create(const char *cmd, const slew_system *sys,
