@@ -9,7 +9,8 @@
 
 #define BENCH_MAX_RATIOS ((size_t)1000000)
 #define BENCH_MAX_MODES ((size_t)100000)
-/* At ~1.5e7 roots/s, 2e8 roots take ~15 s. */
+/* At ~1.5e7 roots/s, 2e8 roots take ~15 s (a pass that long is timed
+ * once, without repetition). */
 #define BENCH_MAX_ROOTS 2e8
 
 static const char *help =
@@ -21,7 +22,9 @@ static const char *help =
     "prints one line\n"
     "  roots=... seconds=... roots_per_s=... checksum=...\n"
     "where checksum is the sum of all roots (%.12f), to compare with\n"
-    "peer_eigen_scipy.py M N. csv and json give the same four fields.\n"
+    "peer_eigen_scipy.py M N. seconds is the time of one pass over the M\n"
+    "ratios: after an untimed warm-up pass, a pass shorter than 0.2 s is\n"
+    "repeated and the mean reported. csv and json give the same fields.\n"
     "\n"
     "  --ratios M        1..1000000 (default 1000)\n"
     "  --modes N         1..100000 (default 1000); M N <= 2e8\n" CLI_FORMAT_HELP
@@ -76,20 +79,42 @@ int cmd_bench_eigen(int argc, char **argv)
     double *beta = malloc(N * sizeof *beta);
     if (!beta)
         return cli_fail(SLEW_ERR_NOMEM, "bench eigen");
-    double sum = 0.0;
-    double t0 = now();
-    for (size_t i = 0; i < M; i++) {
-        double e = M > 1 ? -3.0 + 6.0 * (double)i / (double)(M - 1) : -3.0;
-        slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e), 0.0};
-        slew_status st = slew_eigen_roots(&bc, N, beta);
-        if (st != SLEW_OK) {
-            free(beta);
-            return cli_fail(st, "bench eigen: kL/EI = %g", bc.ratio);
+    /* One pass over the M ratios; the first pass also warms caches and
+     * branch predictors. A pass shorter than MIN_SECONDS is repeated and
+     * the mean time per pass reported, so a sub-millisecond workload is not
+     * timed on a cold machine or at the clock's resolution. */
+    const double MIN_SECONDS = 0.2;
+    double sum = 0.0, dt = 0.0;
+    size_t passes = 0;
+    double t_start = now();
+    for (int timed = 0;; timed = 1) {
+        double t0 = now(), pass_sum = 0.0;
+        for (size_t i = 0; i < M; i++) {
+            double e = M > 1 ? -3.0 + 6.0 * (double)i / (double)(M - 1) : -3.0;
+            slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e), 0.0};
+            slew_status st = slew_eigen_roots(&bc, N, beta);
+            if (st != SLEW_OK) {
+                free(beta);
+                return cli_fail(st, "bench eigen: kL/EI = %g", bc.ratio);
+            }
+            for (size_t k = 0; k < N; k++)
+                pass_sum += beta[k];
         }
-        for (size_t k = 0; k < N; k++)
-            sum += beta[k];
+        double t1 = now();
+        sum = pass_sum;
+        if (!timed && t1 - t0 >= MIN_SECONDS) {
+            dt = t1 - t0; /* long enough to time as it is */
+            break;
+        }
+        if (timed) {
+            passes++;
+            dt += t1 - t0;
+            if (dt >= MIN_SECONDS || t1 - t_start >= 10.0)
+                break;
+        }
     }
-    double dt = now() - t0;
+    if (passes > 0)
+        dt /= (double)passes;
     free(beta);
     if (!(dt > 0))
         dt = 1e-9; /* clock resolution */
