@@ -391,6 +391,10 @@ typedef struct {
 slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
                              size_t *count);
 
+/** The pole re + i im [rad/s] with its wn and zeta (zeta = +0 for re = 0,
+ *  1 for the pole at 0). */
+slew_pole slew_pole_make(double re, double im);
+
 /** Hz = rad/s / (2 pi). */
 #define SLEW_HZ(w) ((w) / 6.283185307179586476925286766559)
 

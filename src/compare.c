@@ -207,10 +207,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
         st = slew_exact_roots_nd(&p, modes + 2, 0, s, modes + 2, &found, NULL);
         for (size_t i = 0; st == SLEW_OK && i < found; i++) {
             double t0 = m->derived.tau0;
-            exbuf[i].re = creal(s[i]) / t0;
-            exbuf[i].im = cimag(s[i]) / t0;
-            exbuf[i].wn = cabs(s[i]) / t0;
-            exbuf[i].zeta = exbuf[i].wn > 0 ? -exbuf[i].re / exbuf[i].wn : 1;
+            exbuf[i] = slew_pole_make(creal(s[i]) / t0, cimag(s[i]) / t0);
         }
         free(s);
         if (st != SLEW_OK)

@@ -670,10 +670,7 @@ slew_status slew_exact_params(const slew_system *sys, slew_exact_nd *p)
 
 static void to_pole(double complex s, double tau0, slew_pole *pl)
 {
-    pl->re = creal(s) / tau0;
-    pl->im = fabs(cimag(s)) / tau0;
-    pl->wn = cabs(s) / tau0;
-    pl->zeta = pl->wn > 0 ? -pl->re / pl->wn : 1.0;
+    *pl = slew_pole_make(creal(s) / tau0, fabs(cimag(s)) / tau0);
 }
 
 static slew_status poles_common(const slew_system *sys, size_t n,

@@ -18,7 +18,7 @@ static int pole_cmp(const void *a, const void *b)
     return (p->im > q->im) - (p->im < q->im);
 }
 
-static slew_pole make_pole(double re, double im)
+slew_pole slew_pole_make(double re, double im)
 {
     slew_pole p;
     p.re = re;
@@ -65,7 +65,7 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
             for (size_t ii = 0; ii < nk && zero; ii++)
                 zero = m->A[keep[ii] + j * ns] == 0.0;
             if (zero) {
-                poles[out++] = make_pole(0.0, 0.0);
+                poles[out++] = slew_pole_make(0.0, 0.0);
                 memmove(keep + jj, keep + jj + 1,
                         (nk - jj - 1) * sizeof *keep);
                 nk--;
@@ -121,10 +121,10 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
                            (rconde[i] > 0 ? rconde[i] : DBL_MIN);
             double re = fabs(wr[i]) <= bound ? 0.0 : wr[i];
             if (wi[i] > 0) {
-                poles[out++] = make_pole(re, wi[i]);
+                poles[out++] = slew_pole_make(re, wi[i]);
                 i++; /* dgeev stores the conjugate next */
             } else if (wi[i] == 0) {
-                poles[out++] = make_pole(re, 0.0);
+                poles[out++] = slew_pole_make(re, 0.0);
             }
         }
         free(work);
