@@ -446,7 +446,8 @@ int cli_mkdirs(const char *dir)
 
 json_t *cli_json_real(double x)
 {
-    return isfinite(x) ? json_real(x) : NULL;
+    /* -0.0 prints as "-0.0": a zero is a zero (k Gamma_i with k = 0). */
+    return isfinite(x) ? json_real(x == 0.0 ? 0.0 : x) : NULL;
 }
 
 json_t *cli_json_array(const double *x, size_t n, size_t stride)

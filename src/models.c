@@ -397,8 +397,9 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
             B[0] = d.k;
             for (size_t i = 0; i < nf; i++) {
                 size_t r = 1 + i;
-                K[r] = K[r * n] = d.k * gam[i];
-                B[r] = d.k * gam[i];
+                /* 0.0 + x: k = 0 (no position feedback) gives +0, not -0 */
+                K[r] = K[r * n] = 0.0 + d.k * gam[i];
+                B[r] = 0.0 + d.k * gam[i];
             }
         } else {
             /* Eq. 11: the torque drives theta only. */
