@@ -81,6 +81,13 @@ int cli_shared_option(int c, const char *help, unsigned formats,
  * setting have[0], have[1] or have[2]; CLI_OPT_BAD on a bad value (message
  * printed); -1 when c is none of them. */
 int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3]);
+/* After parsing: refuses --ratio or --hub-inertia without --bc spring, and
+ * a condition slew_bc_check refuses. 0, or the exit code after one line. */
+int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3]);
+
+/* The optional SYSTEM operand left after option parsing into *path (NULL
+ * when there is none). More than one: one error line and -1. */
+int cli_system_operand(int argc, char **argv, const char **path);
 
 /* slew_model_create with the CLI's messages: a singular or badly
  * conditioned M (with its condition number and a hint), a kL/EI beyond the

@@ -373,14 +373,8 @@ int cmd_bode(int argc, char **argv)
             goto fail;
         }
     }
-    for (; optind < argc; optind++) {
-        if (path) {
-            cli_error("%s: more than one SYSTEM file ('%s', '%s')", argv[0],
-                      path, argv[optind]);
-            goto fail;
-        }
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        goto fail;
     if (at && (!isnan(from) || !isnan(to) || have_points)) {
         cli_error("%s: --at excludes --from, --to and --points", argv[0]);
         goto fail;

@@ -488,12 +488,8 @@ int cmd_compare(int argc, char **argv)
         }
         }
     }
-    for (; optind < argc; optind++) {
-        if (path)
-            return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
-                             argv[0], path, argv[optind]);
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
     if (!map && (have_range || have_points))
         return cli_error("%s: --from, --to and --points belong to --map",
                          argv[0]);

@@ -207,19 +207,12 @@ int cmd_eigen(int argc, char **argv)
         return cli_error("eigen: unexpected argument '%s' (see 'slew eigen "
                          "--help')",
                          argv[optind]);
-    if (bc.kind != SLEW_BC_SPRING && (have[1] || have[2]))
-        return cli_error("eigen: --%s applies to --bc spring only",
-                         have[1] ? "ratio" : "hub-inertia");
+    int bad = cli_bc_finish(argv[0], &bc, have);
+    if (bad)
+        return bad;
     if (nphys != 0 && nphys != 3)
         return cli_error("eigen: give all of --length, --EI and --rho, or "
                          "none");
-    slew_status st = slew_bc_check(&bc);
-    if (st == SLEW_ERR_RANGE)
-        return cli_error("eigen: --ratio must be 0 or at least %g (1e-300 "
-                         "(1 + hub inertia))",
-                         SLEW_RATIO_MIN * (1.0 + bc.hub_inertia));
-    if (st != SLEW_OK)
-        return cli_fail(st, "eigen: bad hub condition");
 
     slew_mode *m = malloc(n * sizeof *m);
     slew_mode_dim *si = nphys == 3 ? malloc(n * sizeof *si) : NULL;
@@ -229,7 +222,7 @@ int cmd_eigen(int argc, char **argv)
         return cli_fail(SLEW_ERR_NOMEM, "eigen");
     }
     int rc = CLI_EXIT_OK;
-    st = slew_modes(&bc, n, m);
+    slew_status st = slew_modes(&bc, n, m);
     for (size_t i = 0; st == SLEW_OK && si && i < n; i++)
         st = slew_mode_si(&m[i], phys[0], phys[1], phys[2], &si[i]);
     if (st != SLEW_OK)

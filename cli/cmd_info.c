@@ -43,12 +43,8 @@ int cmd_info(int argc, char **argv)
         }
         }
     }
-    for (; optind < argc; optind++) {
-        if (path)
-            return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
-                             argv[0], path, argv[optind]);
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;

@@ -210,12 +210,8 @@ int cmd_model(int argc, char **argv)
         }
         }
     }
-    for (; optind < argc; optind++) {
-        if (path)
-            return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
-                             argv[0], path, argv[optind]);
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
     if (fmt == CLI_FMT_MAT && (!out || strcmp(out, "-") == 0))
         return cli_error("%s: --format mat writes a file: give -o FILE",
                          argv[0]);

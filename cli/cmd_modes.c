@@ -277,19 +277,12 @@ int cmd_modes(int argc, char **argv)
         return cli_error("modes: unexpected argument '%s' (see 'slew modes "
                          "--help')",
                          argv[optind]);
-    if (bc.kind != SLEW_BC_SPRING && (have[1] || have[2]))
-        return cli_error("modes: --%s applies to --bc spring only",
-                         have[1] ? "ratio" : "hub-inertia");
+    int bad = cli_bc_finish(argv[0], &bc, have);
+    if (bad)
+        return bad;
     if (n * np > MODES_MAX_VALUES)
         return cli_error("modes: --modes x --points = %zu exceeds %zu", n * np,
                          MODES_MAX_VALUES);
-    slew_status st = slew_bc_check(&bc);
-    if (st == SLEW_ERR_RANGE)
-        return cli_error("modes: --ratio must be 0 or at least %g (1e-300 "
-                         "(1 + hub inertia))",
-                         SLEW_RATIO_MIN * (1.0 + bc.hub_inertia));
-    if (st != SLEW_OK)
-        return cli_fail(st, "modes: bad hub condition");
 
     slew_mode *m = malloc(n * sizeof *m);
     double *xi = malloc(np * sizeof *xi);
@@ -301,7 +294,7 @@ int cmd_modes(int argc, char **argv)
     }
     for (size_t k = 0; k < np; k++)
         xi[k] = (double)k / (double)(np - 1);
-    st = slew_modes(&bc, n, m);
+    slew_status st = slew_modes(&bc, n, m);
     if (st != SLEW_OK) {
         rc = cli_fail(st, "modes: cannot compute the modes");
         goto done;

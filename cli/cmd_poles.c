@@ -169,12 +169,8 @@ int cmd_poles(int argc, char **argv)
         }
         }
     }
-    for (; optind < argc; optind++) {
-        if (path)
-            return cli_error("%s: more than one SYSTEM file ('%s', '%s')",
-                             argv[0], path, argv[optind]);
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
     if (plotfile) {
         /* refuse before any output is written */
         size_t len = strlen(plotfile);

@@ -478,14 +478,8 @@ int cmd_step(int argc, char **argv)
             goto done;
         }
     }
-    for (; optind < argc; optind++) {
-        if (path) {
-            cli_error("%s: more than one SYSTEM file ('%s', '%s')", argv[0],
-                      path, argv[optind]);
-            goto done;
-        }
-        path = argv[optind];
-    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        goto done;
     if (split_models(models, &j) != 0)
         goto done;
     if (x0 && prof.kind != SLEW_PROFILE_FREE) {

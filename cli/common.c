@@ -266,6 +266,35 @@ int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3])
     }
 }
 
+int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3])
+{
+    if (bc->kind != SLEW_BC_SPRING && (have[1] || have[2]))
+        return cli_error("%s: --%s applies to --bc spring only", cmd,
+                         have[1] ? "ratio" : "hub-inertia");
+    slew_status st = slew_bc_check(bc);
+    if (st == SLEW_ERR_RANGE)
+        return cli_error("%s: --ratio must be 0 or at least %g (1e-300 "
+                         "(1 + hub inertia))",
+                         cmd, SLEW_RATIO_MIN * (1.0 + bc->hub_inertia));
+    if (st != SLEW_OK)
+        return cli_fail(st, "%s: bad hub condition", cmd);
+    return 0;
+}
+
+int cli_system_operand(int argc, char **argv, const char **path)
+{
+    *path = NULL;
+    for (; optind < argc; optind++) {
+        if (*path) {
+            cli_error("%s: more than one SYSTEM file ('%s', '%s')", argv[0],
+                      *path, argv[optind]);
+            return -1;
+        }
+        *path = argv[optind];
+    }
+    return 0;
+}
+
 slew_model *cli_model_create(const char *cmd, const slew_system *sys,
                              slew_model_kind kind, size_t modes)
 {
