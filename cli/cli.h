@@ -124,6 +124,10 @@ json_t *cli_json_array(const double *x, size_t n, size_t stride);
 /* Writes root with %.17g reals (round-trip) to path or stdout ("-"/NULL),
  * atomically. Does not take ownership. 0 or -1 (message printed). */
 int cli_json_write(json_t *root, const char *path);
+/* Writes root as cli_json_write does unless bad (set when building it
+ * failed: a non-finite number), then releases root. 0 or -1 (message,
+ * naming cmd, printed). */
+int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 
 /* Plot through a gnuplot pipe into FILE (.svg or .png by extension), via a
  * temporary file. Write gnuplot commands (and $data << EOD blocks) to

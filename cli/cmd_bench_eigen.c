@@ -125,10 +125,7 @@ int cmd_bench_eigen(int argc, char **argv)
                   json_object_set_new(root, "seconds", json_real(dt)) ||
                   json_object_set_new(root, "roots_per_s", json_real(roots / dt)) ||
                   json_object_set_new(root, "checksum", cli_json_real(sum));
-        int rc = bad ? (cli_error("bench eigen: cannot build the JSON output"),
-                        -1)
-                     : cli_json_write(root, out);
-        json_decref(root);
+        int rc = cli_json_emit(root, bad, "bench eigen", out);
         return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     }
     cli_file f;

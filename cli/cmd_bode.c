@@ -190,10 +190,7 @@ static int write_out(const bode_data *b, const series_def *m, size_t nm,
               json_object_set_new(root, "phase_unwrapped", json_true()) ||
               json_object_set_new(root, "w", ws) ||
               json_object_set_new(root, "series", ss);
-        int rc = bad ? (cli_error("bode: cannot build the JSON output"), -1)
-                     : cli_json_write(root, out);
-        json_decref(root);
-        return rc;
+        return cli_json_emit(root, bad, "bode", out);
     }
     cli_file fl;
     if (cli_file_open(&fl, out) != 0)

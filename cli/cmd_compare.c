@@ -158,10 +158,7 @@ static int write_compare(const slew_compare *c, cli_format fmt,
               json_object_set_new(root, "counted",
                                   json_integer((json_int_t)c->counted)) ||
               json_object_set_new(root, "models", ms);
-        int rc = bad ? (cli_error("compare: cannot build the JSON output"), -1)
-                     : cli_json_write(root, out);
-        json_decref(root);
-        return rc;
+        return cli_json_emit(root, bad, "compare", out);
     }
     cli_file f;
     if (cli_file_open(&f, out) != 0)
@@ -300,10 +297,7 @@ static int write_map(const map_data *m, const slew_model_kind *k,
               json_object_set_new(root, "damping_nd", jnum(d->damping_nd)) ||
               json_object_set_new(root, "modes", json_integer((json_int_t)modes)) ||
               json_object_set_new(root, "models", ms);
-        int rc = bad ? (cli_error("compare: cannot build the JSON output"), -1)
-                     : cli_json_write(root, out);
-        json_decref(root);
-        return rc;
+        return cli_json_emit(root, bad, "compare", out);
     }
     cli_file f;
     if (cli_file_open(&f, out) != 0)

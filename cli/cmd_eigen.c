@@ -90,12 +90,8 @@ static int emit_json(const char *out, const slew_bc *bc, const slew_mode *m,
         }
     }
     bad = bad || json_object_set(root, "modes", arr) != 0;
-    int rc = bad ? (cli_error("eigen: cannot build the JSON output (non-finite "
-                              "value?)"),
-                    -1)
-                 : cli_json_write(root, out);
+    int rc = cli_json_emit(root, bad, "eigen", out);
     json_decref(arr);
-    json_decref(root);
     return rc;
 }
 

@@ -93,11 +93,8 @@ int cmd_info(int argc, char **argv)
             bad = json_object_set_new(js, inputs[i].key,
                                       cli_json_real(inputs[i].value)) != 0;
         bad = bad || json_object_set(root, "system", js) != 0;
-        int rc = bad ? (cli_error("%s: cannot build the JSON output", argv[0]),
-                        -1)
-                     : cli_json_write(root, out);
+        int rc = cli_json_emit(root, bad, argv[0], out);
         json_decref(js);
-        json_decref(root);
         return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     }
 

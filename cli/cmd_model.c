@@ -81,13 +81,9 @@ static int write_json(const slew_model *m, const char *out)
     }
     bad = bad || json_object_set(root, "outputs", outs) ||
           json_object_set(root, "states", states);
-    int rc = bad ? (cli_error("model: cannot build the JSON output (a "
-                              "non-finite number?)"),
-                    -1)
-                 : cli_json_write(root, out);
+    int rc = cli_json_emit(root, bad, "model", out);
     json_decref(outs);
     json_decref(states);
-    json_decref(root);
     return rc;
 }
 

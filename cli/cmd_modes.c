@@ -179,11 +179,9 @@ static int emit_json(const char *out, const slew_bc *bc, const slew_mode *m,
             break;
     }
     bad = bad || json_object_set(root, "modes", arr) != 0;
-    int rc = bad ? (cli_error("modes: cannot build the JSON output"), -1)
-                 : cli_json_write(root, out);
+    int rc = cli_json_emit(root, bad, "modes", out);
     json_decref(jx);
     json_decref(arr);
-    json_decref(root);
     return rc;
 }
 

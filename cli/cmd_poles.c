@@ -51,12 +51,8 @@ static int write_json(const char *model, size_t modes, const slew_pole *p,
               json_array_append_new(arr, o);
     }
     bad = bad || json_object_set(root, "poles", arr);
-    int rc = bad ? (cli_error("poles: cannot build the JSON output (a "
-                              "non-finite pole?)"),
-                    -1)
-                 : cli_json_write(root, out);
+    int rc = cli_json_emit(root, bad, "poles", out);
     json_decref(arr);
-    json_decref(root);
     return rc;
 }
 

@@ -135,9 +135,7 @@ int cmd_slope(int argc, char **argv)
             json_t *a = cli_json_array(v + (size_t)q * np, np, 1);
             bad = !a || json_object_set_new(root, keys[q], a) != 0;
         }
-        int wrc = bad ? (cli_error("slope: cannot build the JSON output"), -1)
-                      : cli_json_write(root, out);
-        json_decref(root);
+        int wrc = cli_json_emit(root, bad, "slope", out);
         rc = wrc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
         goto done;
     }

@@ -111,10 +111,8 @@ int cmd_table2(int argc, char **argv)
             bad = bad || json_array_append_new(rows, o);
         }
         bad = bad || json_object_set(root, "rows", rows) != 0;
-        int rc = bad ? (cli_error("table2: cannot build the JSON output"), -1)
-                     : cli_json_write(root, out);
+        int rc = cli_json_emit(root, bad, "table2", out);
         json_decref(rows);
-        json_decref(root);
         return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     }
 

@@ -511,6 +511,17 @@ int cli_json_write(json_t *root, const char *path)
     return cli_file_close(&f);
 }
 
+int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
+{
+    int rc = bad ? (cli_error("%s: cannot build the JSON output (a "
+                              "non-finite number?)",
+                              cmd),
+                    -1)
+                 : cli_json_write(root, path);
+    json_decref(root);
+    return rc;
+}
+
 static const char *extension(const char *path)
 {
     const char *slash = strrchr(path, '/');
