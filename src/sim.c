@@ -419,36 +419,31 @@ slew_status slew_model_equilibrium(const slew_model *m, double u, double *x)
     return st;
 }
 
-static void to_working(slew_sim *s, const double *xphys, double *xw)
+/* y = X x for an n x n column-major X, or y = x when X is NULL (dense
+ * form: the working state is the physical one). */
+static void change_basis(const double *X, size_t n, const double *x, double *y)
 {
-    const size_t n = s->n;
-    if (!s->modal) {
-        memcpy(xw, xphys, n * sizeof *xw);
+    if (!X) {
+        memcpy(y, x, n * sizeof *y);
         return;
     }
     for (size_t i = 0; i < n; i++)
-        xw[i] = 0;
+        y[i] = 0;
     for (size_t j = 0; j < n; j++) {
-        const double v = xphys[j], *c = s->Tinv + j * n;
+        const double v = x[j], *c = X + j * n;
         for (size_t i = 0; i < n; i++)
-            xw[i] += c[i] * v;
+            y[i] += c[i] * v;
     }
+}
+
+static void to_working(slew_sim *s, const double *xphys, double *xw)
+{
+    change_basis(s->modal ? s->Tinv : NULL, s->n, xphys, xw);
 }
 
 static void to_physical(const slew_sim *s, const double *xw, double *xphys)
 {
-    const size_t n = s->n;
-    if (!s->modal) {
-        memcpy(xphys, xw, n * sizeof *xphys);
-        return;
-    }
-    for (size_t i = 0; i < n; i++)
-        xphys[i] = 0;
-    for (size_t j = 0; j < n; j++) {
-        const double v = xw[j], *c = s->T + j * n;
-        for (size_t i = 0; i < n; i++)
-            xphys[i] += c[i] * v;
-    }
+    change_basis(s->modal ? s->T : NULL, s->n, xw, xphys);
 }
 
 slew_status slew_sim_reset(slew_sim *s, const double *x0)
