@@ -13,21 +13,6 @@
  * ~1 ulp = 2.2e-16 relative; the issue asks for <= 1e-15. */
 #define ROOT_RTOL 1e-15
 
-static slew_bc bc_from_ref(const json_t *c)
-{
-    slew_bc bc = {SLEW_BC_SPRING, 0.0, 0.0};
-    const char *kind = json_string_value(json_object_get(c, "bc"));
-    if (strcmp(kind, "clamped") == 0)
-        bc.kind = SLEW_BC_CLAMPED;
-    else if (strcmp(kind, "pinned") == 0)
-        bc.kind = SLEW_BC_PINNED;
-    bc.ratio = ref_num(json_object_get(c, "ratio"));
-    bc.hub_inertia = ref_num(json_object_get(c, "hub_inertia"));
-    if (bc.kind != SLEW_BC_SPRING)
-        bc.ratio = bc.hub_inertia = 0.0;
-    return bc;
-}
-
 /* Every reference root, to 1e-15 relative, and the count around each
  * computed root. */
 static void test_roots_vs_mpmath(void **state)

@@ -10,21 +10,6 @@
 
 #include "slew.h"
 
-static slew_bc bc_from_ref(const json_t *c)
-{
-    slew_bc bc = {SLEW_BC_SPRING, 0.0, 0.0};
-    const char *kind = json_string_value(json_object_get(c, "bc"));
-    if (strcmp(kind, "clamped") == 0)
-        bc.kind = SLEW_BC_CLAMPED;
-    else if (strcmp(kind, "pinned") == 0)
-        bc.kind = SLEW_BC_PINNED;
-    bc.ratio = ref_num(json_object_get(c, "ratio"));
-    bc.hub_inertia = ref_num(json_object_get(c, "hub_inertia"));
-    if (bc.kind != SLEW_BC_SPRING)
-        bc.ratio = bc.hub_inertia = 0.0;
-    return bc;
-}
-
 /* Shapes and derivatives at mode i: the double beta is ~1 ulp (up to
  * 2.2e-16 beta ~ 7e-16 i) from the exact root, and the shape built on it
  * moves by up to ~3 beta^k per unit of beta (e.g. phi''(0) / beta^2 ~

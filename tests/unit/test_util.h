@@ -10,8 +10,11 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include <cmocka.h>
+
+#include "slew.h"
 
 /* |a - b| <= atol + rtol |b|; b is the reference. Reports both values and
  * the relative error on failure. */
@@ -61,6 +64,22 @@ static inline double ref_num(const json_t *v)
     print_error("reference value is not a number\n");
     fail();
     return NAN;
+}
+
+/* The hub condition of a reference case {"bc", "ratio", "hub_inertia"}. */
+static inline slew_bc bc_from_ref(const json_t *c)
+{
+    slew_bc bc = {SLEW_BC_SPRING, 0.0, 0.0};
+    const char *kind = json_string_value(json_object_get(c, "bc"));
+    if (strcmp(kind, "clamped") == 0)
+        bc.kind = SLEW_BC_CLAMPED;
+    else if (strcmp(kind, "pinned") == 0)
+        bc.kind = SLEW_BC_PINNED;
+    bc.ratio = ref_num(json_object_get(c, "ratio"));
+    bc.hub_inertia = ref_num(json_object_get(c, "hub_inertia"));
+    if (bc.kind != SLEW_BC_SPRING)
+        bc.ratio = bc.hub_inertia = 0.0;
+    return bc;
 }
 
 #endif
