@@ -138,6 +138,9 @@ typedef struct {
     char *tmp;
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);
+/* The check cli_plot_open makes first (.svg or .png), for commands that
+ * must refuse a bad --plot before writing any other output. 0 or -1. */
+int cli_plot_check(const char *path);
 int cli_plot_close(cli_plot *p);
 /* gnuplot string literal escaping of s into a static-free buffer. */
 void cli_plot_quote(FILE *gp, const char *s);

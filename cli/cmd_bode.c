@@ -41,13 +41,6 @@ static const char *help =
 
 #define MAXM 8
 
-static int plot_ext_ok(const char *p)
-{
-    size_t n = strlen(p);
-    return n > 4 && (strcmp(p + n - 4, ".svg") == 0 ||
-                     strcmp(p + n - 4, ".png") == 0);
-}
-
 typedef struct {
     const char *name;
     slew_output out;
@@ -380,10 +373,8 @@ int cmd_bode(int argc, char **argv)
         cli_error("%s: --to (%g) must be above --from (%g)", argv[0], to, from);
         goto fail;
     }
-    if (plotfile && !plot_ext_ok(plotfile)) {
-        cli_error("--plot: '%s' must end in .svg or .png", plotfile);
+    if (plotfile && cli_plot_check(plotfile) != 0)
         goto fail;
-    }
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         goto fail;

@@ -48,13 +48,6 @@ static const char *colour(slew_model_kind k)
     return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
 }
 
-static int plot_ext_ok(const char *p)
-{
-    size_t n = strlen(p);
-    return n > 4 && (strcmp(p + n - 4, ".svg") == 0 ||
-                     strcmp(p + n - 4, ".png") == 0);
-}
-
 static int parse_models(const char *text, slew_model_kind *k, size_t *n)
 {
     char *copy = strdup(text);
@@ -490,8 +483,8 @@ int cmd_compare(int argc, char **argv)
     if (map && !(to > from))
         return cli_error("%s: --to (%g) must be above --from (%g)", argv[0],
                          to, from);
-    if (plotfile && !plot_ext_ok(plotfile))
-        return cli_error("--plot: '%s' must end in .svg or .png", plotfile);
+    if (plotfile && cli_plot_check(plotfile) != 0)
+        return CLI_EXIT_USAGE;
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;

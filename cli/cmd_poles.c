@@ -167,14 +167,9 @@ int cmd_poles(int argc, char **argv)
     }
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
-    if (plotfile) {
-        /* refuse before any output is written */
-        size_t len = strlen(plotfile);
-        if (len < 5 || (strcmp(plotfile + len - 4, ".svg") != 0 &&
-                        strcmp(plotfile + len - 4, ".png") != 0))
-            return cli_error("--plot: '%s' must end in .svg or .png",
-                             plotfile);
-    }
+    /* refuse before any output is written */
+    if (plotfile && cli_plot_check(plotfile) != 0)
+        return CLI_EXIT_USAGE;
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;

@@ -529,6 +529,15 @@ static const char *extension(const char *path)
     return (dot && (!slash || dot > slash)) ? dot : "";
 }
 
+int cli_plot_check(const char *path)
+{
+    const char *ext = extension(path);
+    if (strcmp(ext, ".svg") == 0 || strcmp(ext, ".png") == 0)
+        return 0;
+    cli_error("--plot: '%s' must end in .svg or .png", path);
+    return -1;
+}
+
 void cli_plot_quote(FILE *gp, const char *s)
 {
     fputc('"', gp);
@@ -543,18 +552,15 @@ void cli_plot_quote(FILE *gp, const char *s)
 int cli_plot_open(cli_plot *p, const char *path)
 {
     memset(p, 0, sizeof *p);
-    const char *ext = extension(path);
-    const char *term;
-    if (strcmp(ext, ".svg") == 0)
-        term = "svg size 900,600 dynamic enhanced font 'Helvetica,13' "
-               "background rgb 'white'";
-    else if (strcmp(ext, ".png") == 0)
-        term = "pngcairo size 1200,800 enhanced font 'Helvetica,13' "
-               "background rgb 'white'";
-    else {
-        cli_error("--plot: '%s' must end in .svg or .png", path);
+    if (cli_plot_check(path) != 0)
         return -1;
-    }
+    const char *ext = extension(path);
+    const char *term =
+        strcmp(ext, ".svg") == 0
+            ? "svg size 900,600 dynamic enhanced font 'Helvetica,13' "
+              "background rgb 'white'"
+            : "pngcairo size 1200,800 enhanced font 'Helvetica,13' "
+              "background rgb 'white'";
     p->path = strdup(path);
     p->tmp = p->path ? make_temp(path, ext, NULL) : NULL;
     if (!p->tmp) {
