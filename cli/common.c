@@ -1,7 +1,6 @@
 /* Plumbing shared by the subcommands. See cli.h. */
 #include <errno.h>
 #include <float.h>
-#include <libgen.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -159,7 +158,6 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
         return -1;
     }
     size_t k = 0;
-    char *save = NULL;
     char *tok = copy;
     /* strtok would merge empty fields; walk by hand so "1,,2" is an error. */
     for (;;) {
@@ -176,7 +174,6 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
             break;
         tok = comma + 1;
     }
-    (void)save;
     free(copy);
     *out = v;
     *n = k;
@@ -502,9 +499,8 @@ int cli_json_write(json_t *root, const char *path)
     if (json_dumpf(root, f.fp, JSON_REAL_PRECISION(17) | JSON_INDENT(1)) !=
             0 ||
         fputc('\n', f.fp) == EOF) {
-        int rc = cli_error("cannot write JSON to '%s'",
-                           f.path ? f.path : "standard output");
-        (void)rc;
+        cli_error("cannot write JSON to '%s'",
+                  f.path ? f.path : "standard output");
         cli_file_discard(&f);
         return -1;
     }
