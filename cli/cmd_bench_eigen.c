@@ -1,6 +1,6 @@
 /* slew bench eigen: the first N spring-free roots for M ratios
  * 10^(-3 + 6 i/(M-1)), timed; the same work as
- * /work/shared/peers/peer_eigen_scipy.py (same checksum). */
+ * ../shared/peers/peer_eigen_scipy.py (same checksum). */
 #include <math.h>
 #include <stdlib.h>
 #include <time.h>
