@@ -1,6 +1,6 @@
 /* Benchmark: spring-free eigenvalues, the first N roots for M ratios
- * log-spaced over [1e-3, 1e3] (the same work as `slew bench eigen` and
- * ../shared/peers/peer_eigen_scipy.py).  Usage: bench_eigen [M [N]].
+ * log-spaced over [1e-3, 1e3] (the same work as `slew bench eigen` and a
+ * scipy brentq peer).  Usage: bench_eigen [M [N]].
  * Prints roots, seconds, roots per second and the checksum (sum of roots),
  * which must match the scipy peer's to ~1e-9 relative.  Target: >= 1e7
  * roots/s on one core. */

@@ -1,4 +1,4 @@
-/* Speed of the exact solution (issue 4 §5): the first 100 exact poles in
+/* Speed of the exact solution: the first 100 exact poles in
  * under 1 ms and a 10,000-point exact frequency response in under 2 ms, one
  * core. Prints the median of repeated runs for the default system and for
  * a strongly damped, heavy-hub one. Usage: bench_exact [REPEATS] */

@@ -1,4 +1,4 @@
-/* Speed of the time simulation (issue 5 §4): a 22-state model (case 1,
+/* Speed of the time simulation: a 22-state model (case 1,
  * 10 modes, default system) must take at least 5e6 steps per second on one
  * core, all six outputs computed at every step. Prints steps/s for the
  * modal and dense forms at a few sizes, best of REPEATS runs.

@@ -142,7 +142,6 @@ int cli_plot_open(cli_plot *p, const char *path);
  * must refuse a bad --plot before writing any other output. 0 or -1. */
 int cli_plot_check(const char *path);
 int cli_plot_close(cli_plot *p);
-/* gnuplot string literal escaping of s into a static-free buffer. */
 void cli_plot_quote(FILE *gp, const char *s);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];

@@ -1,6 +1,6 @@
 /* slew bench eigen: the first N spring-free roots for M ratios
- * 10^(-3 + 6 i/(M-1)), timed; the same work as
- * ../shared/peers/peer_eigen_scipy.py (same checksum). */
+ * 10^(-3 + 6 i/(M-1)), timed; the same work as a scipy brentq peer
+ * (same checksum, recorded in tests/e2e/test_eigen_cli.py). */
 #include <math.h>
 #include <stdlib.h>
 #include <time.h>

@@ -1,4 +1,4 @@
-/* slew bench step: speed of the time simulation (issue 5 §4). A case-1
+/* slew bench step: speed of the time simulation. A case-1
  * model of the default system with N modes (2N + 2 states), a step input,
  * all six outputs computed at every step into a buffer, as lsim does. */
 #include <stdlib.h>

@@ -180,7 +180,7 @@ void slew_mode_eval_many(const slew_mode *mode, const double *xi, size_t np,
  *  allocation. */
 void slew_mode_eval_grid(const slew_mode *mode, size_t np, double *phi);
 
-/** A mode's quantities in SI units (physics notes section 3, "Dimensional
+/** A mode's quantities in SI units (docs/physics.md §7, "SI
  *  values": phi_dim(x) = phi(x/L) / sqrt(rho L), so that the modal
  *  coordinate q is in sqrt(kg) m). */
 typedef struct {
@@ -231,7 +231,7 @@ void slew_system_default(slew_system *sys);
  *  one but a derived quantity overflows or vanishes. */
 slew_status slew_system_check(const slew_system *sys, const char **bad_field);
 
-/** Quantities derived from a system (physics notes §1). */
+/** Quantities derived from a system (docs/physics.md §2). */
 typedef struct {
     double k;              /**< servo stiffness N_g Kt Kp / Ra [N m/rad] */
     double b_v;            /**< hub damper [N m s/rad] */
@@ -276,7 +276,7 @@ typedef enum {
     SLEW_MODEL_CASE1,        /**< Eq. 19, clamped-free modes */
     SLEW_MODEL_CASE2,        /**< Eqs. 19, 26-28, spring-free modes */
     SLEW_MODEL_CASE3,        /**< Eq. 31, spring-free modes 2..N */
-    SLEW_MODEL_SERVO,        /**< closed-loop eigenfunctions (notes §6)
+    SLEW_MODEL_SERVO,        /**< closed-loop eigenfunctions (docs/physics.md §9)
                                   with a static residual correction */
     SLEW_MODEL_AUTO,         /**< the paper's case for this kL/EI */
     SLEW_MODEL_COUNT_
@@ -414,10 +414,10 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
                                 const double *w, size_t n, double complex *H);
 
 /* ------------------------------------------------------------------------ */
-/** @name The exact closed loop (physics notes §5)                           */
+/** @name The exact closed loop (docs/physics.md §11-§12)                   */
 /* ------------------------------------------------------------------------ */
 
-/** Nondimensional parameters of the exact closed loop (physics notes §1). */
+/** Nondimensional parameters of the exact closed loop (docs/physics.md §1). */
 typedef struct {
     double ratio;       /**< kappa = kL/EI, >= 0, finite */
     double hub_inertia; /**< j = J / (rho L^3), >= 0, finite */
@@ -459,7 +459,7 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
 
 /**
  * The first n exact closed-loop poles of the distributed system sys (roots
- * of F(s) = kappa(s) N - P, physics notes §5), one entry per conjugate pair
+ * of F(s) = kappa(s) N - P, docs/physics.md §11), one entry per conjugate pair
  * and per real pole, sorted by wn [rad/s], into poles[0..n-1]. The roots
  * are counted with a guaranteed count (argument principle) over the region
  * searched; *counted (if not NULL) receives the number of pole entries in

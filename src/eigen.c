@@ -1,6 +1,6 @@
 /* Eigenvalues of the free-tip beam with a clamped, pinned or elastic hub
  * (paper Table 1, generalized with a hub inertia: paper Eq. 20b without the
- * damper; physics notes section 2).
+ * damper; docs/physics.md §4, §5).
  *
  * Counting.  Write K(beta) = kappa_eff - R(beta) for the dynamic rotational
  * stiffness seen at the hub, where kappa_eff = kappa - j beta^4 and

@@ -1,4 +1,4 @@
-/* The exact closed loop of the distributed beam (physics notes §5):
+/* The exact closed loop of the distributed beam (docs/physics.md §11-§12):
  * characteristic function F(s) = kappa(s) N - P with beta^4 = -s^2,
  * its roots (certified by the argument principle), and exact frequency
  * responses.

@@ -1,5 +1,5 @@
 /* The truncated models of the paper, M q'' + D q' + K q = B u, their state
- * space and outputs (physics notes §3, §4, §6).
+ * space and outputs (docs/physics.md §7-§10).
  *
  *  - open-clamped / open-pinned: Eq. 11 (torque input), clamped-free or
  *    pinned-free modes. The rigid coordinate theta carries the hub, so
@@ -8,10 +8,10 @@
  *  - case1: Eq. 19 with clamped-free modes (Gamma_i = 0).
  *  - case2: Eq. 19 with Eqs. 26-28, spring-free modes (kappa, j = 0).
  *  - case3: Eq. 31, spring-free modes 2..N, I_i dropped.
- *  - servo: physics notes §6, the undamped closed-loop modes (spring kappa
+ *  - servo: docs/physics.md §9, the undamped closed-loop modes (spring kappa
  *    and hub inertia j), damper coupled through Gamma Gamma^T.
  *
- * Nondimensional modal quantities become SI per physics notes §3:
+ * Nondimensional modal quantities become SI per docs/physics.md §7:
  * phi(x) = phi(xi)/sqrt(rho L), Gamma = phi'(0)/(L sqrt(rho L)),
  * I_i = sqrt(rho L^3) int xi phi, w_i = beta_i^2 / tau0. */
 #include <float.h>
@@ -210,7 +210,7 @@ static slew_status state_space(slew_model *m, double *work)
     return SLEW_OK;
 }
 
-/* Rows of C and Du (physics notes §4 "Outputs"). hp = coefficients of the
+/* Rows of C and Du (docs/physics.md §10, "Outputs"). hp = coefficients of the
  * sensor's hub angle theta + sum Gamma_i q_i on q; the hub rate has the
  * same coefficients on q'. */
 static void outputs(slew_model *m, const double *hp, const double *tipdef,

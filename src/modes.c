@@ -1,5 +1,5 @@
 /* Mode shapes of the free-tip beam, stable for every mode number, and the
- * modal quantities from closed forms (physics notes section 3).
+ * modal quantities from closed forms (docs/physics.md §6, §7).
  *
  * Shapes.  The textbook form A sin + B cos + C sinh + D cosh cancels once
  * cosh(beta xi) dwarfs the mode.  Here

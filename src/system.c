@@ -1,5 +1,5 @@
-/* The physical system: defaults, validation, derived quantities (physics
- * notes §1; paper Eqs. 13-18 with the armature inductance neglected). */
+/* The physical system: defaults, validation, derived quantities
+ * (docs/physics.md §2; paper Eqs. 13-18, armature inductance neglected). */
 #include <math.h>
 #include <stddef.h>
 

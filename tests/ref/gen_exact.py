@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Reference data for the exact closed loop (physics notes §5), computed
+"""Reference data for the exact closed loop (docs/physics.md §11-§12), computed
 independently of the C code with mpmath at 40 digits.
 
 F(s) = kappa(s) N - P, kappa(s) = kappa + b s + j s^2, beta^4 = -s^2,
@@ -165,7 +165,7 @@ SI_W = ["0.5", "5", "31", "200", "1500", "2e4"]
 
 
 def si_case():
-    """Physics notes §1 and §4, in SI, from the INI values above."""
+    """docs/physics.md §2 and §8, in SI, from the INI values above."""
     v = {}
     for line in SI_INI.splitlines():
         line = line.split("#")[0].strip()

@@ -12,7 +12,7 @@ port of the C code:
     (int phi^2 + j phi'(0)^2 = 1), sign phi(1) > 0;
   - modal inertia int xi phi by quadrature, Gamma = phi'(0);
   - M, D, K, B from the paper's equations (11, 19, 26-28, 31) and the servo
-    model of the physics notes §6, in SI (physics notes §3);
+    model of docs/physics.md §9, in SI (docs/physics.md §7);
   - A = [0 I; -M^-1 K, -M^-1 D] by mpmath's LU, poles by mpmath.eig,
     frequency responses C (i w I - A)^-1 Bu + Du by mpmath's complex LU.
 The systems: the embedded default, the examples (parsed here with

@@ -104,7 +104,7 @@ static void test_count_sweep(void **state)
 }
 
 /* The characteristic equation itself holds at every root, to rounding, in
- * its cosh-divided form (physics notes section 2), for high modes too. */
+ * its cosh-divided form (docs/physics.md §4.3), for high modes too. */
 static void test_residual(void **state)
 {
     (void)state;

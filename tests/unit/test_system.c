@@ -1,5 +1,5 @@
 /* The physical system: the embedded default, validation of every field,
- * the derived quantities of physics notes §1 and the paper's case. */
+ * the derived quantities of docs/physics.md §2 and the paper's case. */
 #include <math.h>
 #include <string.h>
 
@@ -38,7 +38,7 @@ static void geared_with_rate_feedback(void **state)
     s.length = 2;
     slew_derived d;
     assert_int_equal(slew_system_derive(&s, &d), SLEW_OK);
-    /* physics notes §1, each term by hand */
+    /* docs/physics.md §2, each term by hand */
     assert_close(d.k, 50 * 0.1 * 157.5 / 2, 1e-15, 0);
     assert_close(d.b_v, (1e-4 + 0.1 * 0.1 / 2) * 2500 + 50 * 0.1 * 2 / 2.0,
                  1e-15, 0);
