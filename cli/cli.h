@@ -9,6 +9,7 @@
 #include <stdio.h>
 
 #include "slew.h"
+#include "slew_io.h"
 
 /* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
 enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };

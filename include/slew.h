@@ -24,6 +24,10 @@
  *    caller and released with the matching `_free(&obj)`, which nulls the
  *    pointer.
  *  - Hot paths (root solves, mode evaluation, time steps) never allocate.
+ *
+ * Everything declared here is in libslew (pkg-config `slew`, CMake
+ * `slew::slew`), which links LAPACK, SLICOT and libm only. Reading system
+ * files and writing MAT files are in libslew_io, declared in slew_io.h.
  */
 #ifndef SLEW_H
 #define SLEW_H
@@ -703,28 +707,6 @@ slew_status slew_sim_reset(slew_sim *s, const double *x0);
 /** Back to sample 0 with the current initial state (the one given to
  *  slew_sim_create or the last slew_sim_reset): replays the same run. */
 void slew_sim_rewind(slew_sim *s);
-
-/* ------------------------------------------------------------------------ */
-/** @name Input and output                                                   */
-/* ------------------------------------------------------------------------ */
-
-/**
- * Reads a system INI file (sections [beam] [motor] [gear] [hub] [servo],
- * SI units, `#` and `;` comments; see the README). Required: [beam] length,
- * EI (or E and I), rho (or density and area); [motor] Kt, Kb, Ra, Im;
- * [servo] Kp. Optional keys default to absent: [motor] cv = 0, [gear]
- * ratio = 1, [hub] inertia = 0, [servo] Kv = 0. Unknown sections or keys,
- * duplicates, non-numeric or non-physical values are errors. On failure
- * returns SLEW_ERR_PARSE / SLEW_ERR_IO / SLEW_ERR_ARG, leaves *sys untouched
- * and writes one line "FILE:LINE: [section] key: problem" into msg (LINE is
- * the section header's for a missing key, absent if there is none).
- */
-slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
-                             size_t msglen);
-
-/** Writes M, D, K, B, A, Bu, C, Du (same names) to a MATLAB v5 file with
- *  libmatio, through a temporary file renamed into place. */
-slew_status slew_model_write_mat(const slew_model *m, const char *path);
 
 #ifdef __cplusplus
 }

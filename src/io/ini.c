@@ -18,7 +18,7 @@
 
 #include <ini.h>
 
-#include "slew.h"
+#include "slew_io.h"
 
 enum { SEC_BEAM, SEC_MOTOR, SEC_GEAR, SEC_HUB, SEC_SERVO, SEC_COUNT };
 static const char *const section_names[SEC_COUNT] = {"beam", "motor", "gear",

@@ -12,7 +12,7 @@
 
 #include <matio.h>
 
-#include "slew.h"
+#include "slew_io.h"
 
 static int put(mat_t *mat, matvar_t *v)
 {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "slew.h"
+#include "slew_io.h"
 #include "test_util.h"
 
 static void examples_load_and_match_reference(void **state)

@@ -13,6 +13,7 @@
 #include <matio.h>
 
 #include "slew.h"
+#include "slew_io.h"
 #include "test_util.h"
 
 /* Entry-wise agreement of matrices: the reference is exact to 40 digits;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "slew.h"
+#include "slew_io.h"
 #include "test_util.h"
 
 /* A model shell around a given A: slew_model_poles reads only nstates, A. */

@@ -1,0 +1,43 @@
+/**
+ * @file slew_io.h
+ * @brief libslew_io: the file formats of slew (system INI files read with
+ *        libinih, MATLAB v5 files written with libmatio).
+ *
+ * A separate library (pkg-config `slew_io`, CMake `slew::slew_io`) so that
+ * a program that only needs the numerics of slew.h links neither inih nor
+ * matio. It links libslew; the conventions of slew.h hold here too.
+ */
+#ifndef SLEW_IO_H
+#define SLEW_IO_H
+
+#include <stddef.h>
+
+#include "slew.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * Reads a system INI file (sections [beam] [motor] [gear] [hub] [servo],
+ * SI units, `#` and `;` comments; see the README). Required: [beam] length,
+ * EI (or E and I), rho (or density and area); [motor] Kt, Kb, Ra, Im;
+ * [servo] Kp. Optional keys default to absent: [motor] cv = 0, [gear]
+ * ratio = 1, [hub] inertia = 0, [servo] Kv = 0. Unknown sections or keys,
+ * duplicates, non-numeric or non-physical values are errors. On failure
+ * returns SLEW_ERR_PARSE / SLEW_ERR_IO / SLEW_ERR_ARG, leaves *sys untouched
+ * and writes one line "FILE:LINE: [section] key: problem" into msg (LINE is
+ * the section header's for a missing key, absent if there is none).
+ */
+slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
+                             size_t msglen);
+
+/** Writes M, D, K, B, A, Bu, C, Du (same names) to a MATLAB v5 file with
+ *  libmatio, through a temporary file renamed into place. */
+slew_status slew_model_write_mat(const slew_model *m, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLEW_IO_H */
