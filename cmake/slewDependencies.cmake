@@ -1,0 +1,48 @@
+# What the slew libraries link, found the same way by the build
+# (CMakeLists.txt) and by an installed package (slewConfig.cmake, whose
+# static targets name these imported targets):
+#   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, LAPACK, BLAS (pkg-config)
+#   slew_deps::slicot          libslew:    SLICOT (MB05OD; no pkg-config file)
+#   PkgConfig::SLEW_IO_DEPS    libslew_io: inih, matio (pkg-config)
+# The module lists also fill Requires.private of slew.pc and slew_io.pc.
+# libm is linked by name.
+
+set(SLEW_CORE_PKG_MODULES lapacke lapack blas)
+set(SLEW_IO_PKG_MODULES inih matio)
+
+find_package(PkgConfig QUIET)
+
+# Defines the imported targets above; sets <found_var> to TRUE, or to FALSE
+# and <missing_var> to what could not be found.
+function(slew_find_dependencies found_var missing_var)
+  set(missing "")
+  if(NOT PKG_CONFIG_FOUND)
+    list(APPEND missing pkg-config)
+  else()
+    foreach(component CORE IO)
+      if(NOT TARGET PkgConfig::SLEW_${component}_DEPS)
+        pkg_check_modules(SLEW_${component}_DEPS QUIET IMPORTED_TARGET
+                          ${SLEW_${component}_PKG_MODULES})
+        if(NOT SLEW_${component}_DEPS_FOUND)
+          list(APPEND missing ${SLEW_${component}_PKG_MODULES})
+        endif()
+      endif()
+    endforeach()
+  endif()
+  if(NOT TARGET slew_deps::slicot)
+    find_library(SLEW_SLICOT_LIBRARY slicot)
+    if(SLEW_SLICOT_LIBRARY)
+      add_library(slew_deps::slicot UNKNOWN IMPORTED)
+      set_target_properties(slew_deps::slicot PROPERTIES
+                            IMPORTED_LOCATION "${SLEW_SLICOT_LIBRARY}")
+    else()
+      list(APPEND missing slicot)
+    endif()
+  endif()
+  if(missing)
+    set(${found_var} FALSE PARENT_SCOPE)
+  else()
+    set(${found_var} TRUE PARENT_SCOPE)
+  endif()
+  set(${missing_var} "${missing}" PARENT_SCOPE)
+endfunction()
