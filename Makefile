@@ -1,6 +1,8 @@
 # slew: the README's two commands.
 #   make run   - install what is missing, build, run the main job into out/
-#   make test  - install what is missing, build twice (release, ASan+UBSan), run every test
+#   make test  - install what is missing, build twice (release, ASan+UBSan), run every test;
+#                the release suite includes install.examples: the build installed into
+#                build/stage and examples/c built against it (pkg-config, find_package)
 # Debian packages are installed with apt-get (as root, or through sudo).
 
 BUILD      ?= build
