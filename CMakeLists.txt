@@ -33,10 +33,10 @@ find_library(SLICOT_LIBRARY slicot REQUIRED)
 
 # The library: numerics in src/, file formats in src/io/. New modules are
 # picked up by the glob so that parallel work does not fight over this file.
-file(GLOB SLEW_SOURCES CONFIGURE_DEPENDS src/*.c src/io/*.c)
+file(GLOB SLEW_SOURCES CONFIGURE_DEPENDS src/*.c src/io/*.c src/analysis/*.c)
 add_library(slew STATIC ${SLEW_SOURCES})
-target_include_directories(slew PUBLIC include PRIVATE src)
-target_link_libraries(slew PUBLIC PkgConfig::LAPACKE PkgConfig::INIH PkgConfig::MATIO ${SLICOT_LIBRARY} m)
+target_include_directories(slew PUBLIC include PRIVATE src src/analysis src/io)
+target_link_libraries(slew PUBLIC PkgConfig::LAPACKE PkgConfig::INIH PkgConfig::MATIO PkgConfig::JANSSON ${SLICOT_LIBRARY} m)
 
 # The command-line program: a thin client of include/slew.h.
 file(GLOB SLEW_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c)

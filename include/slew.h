@@ -521,6 +521,9 @@ typedef struct {
                                  pole_rel_errors) */
     double *pole_rel_errors; /**< |p - p_i| / |p_i|, p its pole nearest to
                                   exact pole p_i (for p_i = 0: |p| tau0) */
+    double *exact_wn;   /**< npoles: wn of the exact pole p_i behind each
+                             error [rad/s] (open loops: of the kL/EI = 0
+                             system) */
     double hub_error;   /**< max |H_model - H_exact| / max |H_exact| of the
                              hub angle over the band (NAN: not compared) */
     double tip_error;   /**< the same for the tip angle */
@@ -532,7 +535,9 @@ typedef struct {
     double undamped_at; /**< > 0: an undamped model resonance [rad/s] in
                              the band where the exact one is damped, which
                              makes the response errors INFINITY */
-    char verdict[240];  /**< one line */
+    char verdict[240];  /**< one line: slew_verdict_text() (to be removed
+                             when the CLI uses slew_compare_verdict and the
+                             writers of slew_analysis.h) */
 } slew_compare_row;
 
 /** The whole comparison (owned; slew_compare_free). */

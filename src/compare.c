@@ -18,59 +18,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "slew.h"
+#include "slew_analysis.h"
 
 static double nearest_rel(const slew_pole *mp, size_t nm, const slew_pole *e,
                           double tau0)
 {
-    double best = INFINITY;
-    double complex pe = e->re + I * e->im;
-    for (size_t k = 0; k < nm; k++) {
-        double d = cabs(mp[k].re + I * mp[k].im - pe);
-        if (d < best)
-            best = d;
-    }
-    return e->wn > 0 ? best / e->wn : best * tau0;
-}
-
-/* Log grid [lo, hi] plus clusters around resonances, sorted; returns the
- * count (<= cap). */
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static size_t add_cluster(double *w, size_t n, size_t cap, const slew_pole *p,
-                          double lo, double hi)
-{
-    static const double off[] = {-8, -4, -2, -1, -0.5, -0.25, 0,
-                                 0.25, 0.5, 1, 2, 4, 8};
-    if (p->im <= 0)
-        return n;
-    double width = fmax(-p->re, 1e-7 * p->im);
-    for (size_t k = 0; k < sizeof off / sizeof off[0] && n < cap; k++) {
-        double x = p->im + off[k] * width;
-        if (off[k] == 0 && p->re == 0)
-            continue; /* exactly on an undamped pole */
-        if (x >= lo && x <= hi)
-            w[n++] = x;
-    }
-    return n;
-}
-
-static size_t band_grid(double lo, double hi, const slew_pole *ex, size_t ne,
-                        const slew_pole *mp, size_t nm, double *w, size_t cap)
-{
-    size_t n = 0, nlog = 300;
-    for (size_t i = 0; i < nlog && n < cap; i++)
-        w[n++] = lo * pow(hi / lo, (double)i / (double)(nlog - 1));
-    for (size_t i = 0; i < ne; i++)
-        n = add_cluster(w, n, cap, &ex[i], lo, hi);
-    for (size_t i = 0; i < nm; i++)
-        n = add_cluster(w, n, cap, &mp[i], lo, hi);
-    qsort(w, n, sizeof *w, cmp_d);
-    return n;
+    double rel;
+    slew_pole_nearest(mp, nm, e, tau0, &rel);
+    return rel;
 }
 
 static slew_status response_error(const slew_model *m, const slew_system *sys,
@@ -92,71 +47,12 @@ static slew_status response_error(const slew_model *m, const slew_system *sys,
     return isfinite(*err) ? SLEW_OK : SLEW_ERR_RANGE;
 }
 
-static void verdict(slew_compare_row *r, const slew_pole *ex)
-{
-    if (r->status != SLEW_OK) {
-        if (r->status == SLEW_ERR_ILLCOND)
-            snprintf(r->verdict, sizeof r->verdict,
-                     "cannot be built: M is singular or badly conditioned "
-                     "(rcond %.2g)", r->rcond);
-        else
-            snprintf(r->verdict, sizeof r->verdict, "cannot be built: %s",
-                     slew_status_str(r->status));
-        return;
-    }
-    double worst = 0, first2 = 0;
-    size_t iw = 0;
-    for (size_t i = 0; i < r->npoles; i++) {
-        if (r->pole_rel_errors[i] > worst) {
-            worst = r->pole_rel_errors[i];
-            iw = i;
-        }
-        if (i < 2)
-            first2 = fmax(first2, r->pole_rel_errors[i]);
-    }
-    char resp[160] = "";
-    if (r->undamped_at > 0)
-        snprintf(resp, sizeof resp, "; undamped resonance at %.4g rad/s "
-                 "(exact one damped): response error unbounded",
-                 r->undamped_at);
-    else if (isfinite(r->hub_error))
-        snprintf(resp, sizeof resp, "; hub/tip responses off by %.2g%%/%.2g%%",
-                 100 * r->hub_error, 100 * r->tip_error);
-    else
-        snprintf(resp, sizeof resp, " (open loop: poles only, vs kL/EI = 0)");
-    if (r->hub_dc_error > 0.01) {
-        size_t l = strlen(resp);
-        snprintf(resp + l, sizeof resp - l, "; static hub gain off by %.2g%%",
-                 100 * r->hub_dc_error);
-    }
-    int resp_ok = isnan(r->hub_error) ||
-                  (r->hub_error < 0.1 && r->tip_error < 0.1 &&
-                   !(r->hub_dc_error > 0.01));
-    if (worst < 0.01 && !resp_ok)
-        snprintf(r->verdict, sizeof r->verdict,
-                 "poles within %.2g%% but responses not trustworthy%s",
-                 100 * worst, resp);
-    else if (worst < 0.01)
-        snprintf(r->verdict, sizeof r->verdict,
-                 "good: %s %zu pole%s within %.2g%%%s",
-                 r->npoles > 1 ? "all" : "its", r->npoles,
-                 r->npoles > 1 ? "s" : "", 100 * worst, resp);
-    else if (first2 < 0.01)
-        snprintf(r->verdict, sizeof r->verdict,
-                 "first two poles within %.2g%%, pole %zu (%.4g rad/s) off "
-                 "by %.3g%%%s",
-                 100 * first2, iw + 1, ex[iw].wn, 100 * worst, resp);
-    else
-        snprintf(r->verdict, sizeof r->verdict,
-                 "poor: pole %zu (%.4g rad/s) off by %.3g%%%s", iw + 1,
-                 ex[iw].wn, 100 * worst, resp);
-}
-
 /* One row; ex are exact poles of the system the model is compared with
  * (ne >= modes + 1). */
 static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
                             slew_model_kind kind, size_t modes,
-                            const slew_pole *ex_closed, size_t ne_closed)
+                            const slew_pole *ex_closed, size_t ne_closed,
+                            const slew_analysis_settings *set)
 {
     memset(r, 0, sizeof *r);
     r->modes = modes;
@@ -171,7 +67,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
         if (kind == SLEW_MODEL_AUTO && slew_system_derive(sys, &d) == SLEW_OK)
             r->kind = (slew_model_kind)(SLEW_MODEL_CASE1 - 1 +
                                         slew_paper_case(d.ratio));
-        verdict(r, ex_closed);
+        slew_verdict_text(r, set, r->verdict, sizeof r->verdict);
         return SLEW_OK;
     }
     r->kind = m->kind;
@@ -219,12 +115,15 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
     if (r->npoles > ne - 1)
         r->npoles = ne - 1;
     r->pole_rel_errors = malloc((r->npoles ? r->npoles : 1) * sizeof(double));
-    if (!r->pole_rel_errors) {
+    r->exact_wn = malloc((r->npoles ? r->npoles : 1) * sizeof(double));
+    if (!r->pole_rel_errors || !r->exact_wn) {
         st = SLEW_ERR_NOMEM;
         goto done;
     }
-    for (size_t i = 0; i < r->npoles; i++)
+    for (size_t i = 0; i < r->npoles; i++) {
         r->pole_rel_errors[i] = nearest_rel(mp, nm, &ex[i], m->derived.tau0);
+        r->exact_wn[i] = ex[i].wn;
+    }
     double top = ex[r->npoles - 1].wn, next = ex[r->npoles].wn;
     r->band = sqrt(top * next);
     /* An undamped model resonance inside the band where the exact poles
@@ -242,7 +141,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
                 }
     r->undamped_at = und;
     if (m->closed_loop && ex[0].wn > 0) {
-        double w0 = 1e-9 * ex[0].wn;
+        double w0 = set->static_probe * ex[0].wn;
         double complex h0m, h0e;
         st = slew_model_freqresp(m, SLEW_OUT_HUB_ANGLE, &w0, 1, &h0m);
         if (st == SLEW_OK)
@@ -254,15 +153,27 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
     if (m->closed_loop && und > 0) {
         r->hub_error = r->tip_error = INFINITY;
     } else if (m->closed_loop && ex[0].wn > 0) {
-        size_t cap = 300 + 13 * (ne + nm);
-        double *w = malloc(cap * sizeof *w);
-        double complex *hm = malloc(cap * sizeof *hm);
-        double complex *he = malloc(cap * sizeof *he);
-        if (!w || !hm || !he) {
-            st = SLEW_ERR_NOMEM;
+        double *w = NULL;
+        double complex *hm = NULL, *he = NULL;
+        size_t n = 0;
+        slew_pole *all = malloc((ne + nm) * sizeof *all);
+        if (all) {
+            memcpy(all, ex, ne * sizeof *all);
+            memcpy(all + ne, mp, nm * sizeof *all);
+            st = slew_freq_grid(set->compare_lo * ex[0].wn, r->band,
+                                set->compare_points, all, ne + nm, NULL, 0,
+                                &w, &n);
+            free(all);
         } else {
-            size_t n = band_grid(1e-3 * ex[0].wn, r->band, ex, ne, mp, nm, w,
-                                 cap);
+            st = SLEW_ERR_NOMEM;
+        }
+        if (st == SLEW_OK) {
+            hm = malloc(n * sizeof *hm);
+            he = malloc(n * sizeof *he);
+        }
+        if (st == SLEW_OK && (!hm || !he)) {
+            st = SLEW_ERR_NOMEM;
+        } else if (st == SLEW_OK) {
             st = response_error(m, sys, SLEW_OUT_HUB_ANGLE, w, n, hm, he,
                                 &r->hub_error);
             if (st == SLEW_OK)
@@ -274,7 +185,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
         free(he);
     }
     if (st == SLEW_OK)
-        verdict(r, ex);
+        slew_verdict_text(r, set, r->verdict, sizeof r->verdict);
 done:
     free(mp);
     free(exbuf);
@@ -286,8 +197,10 @@ void slew_compare_free(slew_compare **c)
 {
     if (!c || !*c)
         return;
-    for (size_t i = 0; i < (*c)->nrows; i++)
+    for (size_t i = 0; i < (*c)->nrows; i++) {
         free((*c)->rows[i].pole_rel_errors);
+        free((*c)->rows[i].exact_wn);
+    }
     free((*c)->rows);
     free((*c)->exact);
     free(*c);
@@ -299,6 +212,21 @@ slew_status slew_compare_run(const slew_system *sys,
                              size_t modes_lo, size_t modes_hi,
                              slew_compare **out)
 {
+    return slew_analysis_compare(sys, kinds, nkinds, modes_lo, modes_hi, NULL,
+                                 out);
+}
+
+slew_status slew_analysis_compare(const slew_system *sys,
+                                  const slew_model_kind *kinds, size_t nkinds,
+                                  size_t modes_lo, size_t modes_hi,
+                                  const slew_analysis_settings *set_in,
+                                  slew_compare **out)
+{
+    slew_analysis_settings set;
+    if (set_in)
+        set = *set_in;
+    else
+        slew_analysis_defaults(&set);
     if (!out || !kinds || nkinds == 0 || modes_lo < 1 || modes_hi < modes_lo ||
         modes_hi > SLEW_MODEL_MAX_MODES)
         return SLEW_ERR_ARG;
@@ -317,7 +245,7 @@ slew_status slew_compare_run(const slew_system *sys,
     for (size_t k = 0; st == SLEW_OK && k < nkinds; k++)
         for (size_t n = modes_lo; st == SLEW_OK && n <= modes_hi; n++) {
             st = fill_row(&c->rows[c->nrows], sys, kinds[k], n, c->exact,
-                          c->nexact);
+                          c->nexact, &set);
             c->nrows++;
         }
     if (st != SLEW_OK) {

@@ -1,0 +1,491 @@
+/**
+ * @file slew_analysis.h
+ * @brief The analysis layer of libslew: every number a subcommand or the
+ *        report prints, computed once, and one writer per result.
+ *
+ * This header is the manual of the layer above slew.h. The pattern is the
+ * same for every answer:
+ *
+ *   settings (slew_analysis_defaults, then change what you need)
+ *     -> compute: slew_analysis_<what>(system, model choice, settings, &res)
+ *     -> write:   slew_write_<what>(FILE *, res, format [, options])
+ *     -> free:    slew_<what>_free(&res)
+ *
+ * so that a program printing poles, frequency responses, comparisons or
+ * time series shows the same numbers as any other that asks the same
+ * question: each number (threshold, band, grid, time step, error measure)
+ * has exactly one definition, here or in the settings.
+ *
+ * Conventions (those of slew.h, plus):
+ *  - Computes return a ::slew_status; on failure *out is NULL and, when the
+ *    caller passes a ::slew_detail, its `text` says in one line what was
+ *    wrong (which model, which frequency, which bound), without the
+ *    "slew: " prefix a program adds. No global state; nothing printed.
+ *  - Results are owned by the caller and released with their `_free(&res)`,
+ *    which nulls the pointer (NULL is fine).
+ *  - Verdicts are enums plus the numbers behind them; the English sentences
+ *    live in the writers (src/io/write_*.c).
+ *  - Writers take a caller's FILE * (they neither open, rename nor close
+ *    it) and return SLEW_ERR_IO on a write error, SLEW_ERR_RANGE when a
+ *    JSON number would be non-finite. Reals are printed with %.17g (JSON:
+ *    17 significant digits), so that the text round-trips to the doubles.
+ */
+#ifndef SLEW_ANALYSIS_H
+#define SLEW_ANALYSIS_H
+
+#include <stdio.h>
+
+#include "slew.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/** @name Settings                                                           */
+/* ------------------------------------------------------------------------ */
+
+/**
+ * Every tunable number of the analyses. Get the defaults from
+ * slew_analysis_defaults() and change fields; never zero-initialize.
+ */
+typedef struct {
+    /* Verdicts */
+    double verdict_tol;  /**< 0.01: a relative pole error, a static hub
+                              error and the compare map's "within" below
+                              this count as right (the "1 %") */
+    double response_tol; /**< 0.1: relative H-infinity response error below
+                              which a model's responses are trustworthy */
+    double static_probe; /**< 1e-9: the static hub error |H_model - H_exact|
+                              is taken at w = static_probe * w_1 (w_1 the
+                              first exact pole), i.e. at w -> 0 without
+                              meeting the open loops' rigid pole */
+
+    /* Frequency grids (slew_freq_grid) */
+    double band_lo;       /**< 0.05: default band of a frequency response
+                               starts at band_lo * w_1 */
+    double band_hi;       /**< 2: and ends at band_hi * w_{N+1}, N the basis
+                               modes (the first unresolved exact pole) */
+    size_t freq_points;   /**< 400: log-spaced points of a frequency response
+                               (plus the clusters of slew_freq_grid) */
+    double compare_lo;    /**< 1e-3: the compare band starts at
+                               compare_lo * w_1 */
+    size_t compare_points; /**< 300: log-spaced points of the compare band */
+
+    /* The compare map (slew_analysis_map) */
+    double map_from, map_to; /**< 1e-3, 1e4: the kL/EI range */
+    size_t map_points;       /**< 57: log-spaced kL/EI values */
+
+    /* Time windows (slew_time_window) */
+    double maneuver_periods; /**< 2: default maneuver duration, in periods
+                                  of the slowest oscillating pole */
+    double tail_periods;     /**< 3: shown after a maneuver with a
+                                  duration, in the same periods */
+    double rest_periods;     /**< 5: the window of a step or free response,
+                                  in the same periods */
+    double settle_tol;       /**< 0.02: the window also lasts until the
+                                  slowest decaying pole has fallen to this
+                                  fraction, exp(-sigma t) = settle_tol */
+    double settle_max_periods; /**< 50: but never longer than this many
+                                    slowest periods (a lightly damped beam
+                                    mode would take minutes) */
+    size_t period_samples;   /**< 20: samples per period of the fastest
+                                  pole for the default dt */
+    size_t maneuver_samples; /**< 400: and at least this many per maneuver */
+    size_t default_samples;  /**< 200000: the default dt is coarsened so
+                                  that a window has at most this many */
+    size_t max_samples;      /**< 10000000: more samples per model are
+                                  refused (SLEW_ERR_RANGE) */
+    slew_model_kind step_model; /**< SLEW_MODEL_SERVO: the model a time
+                                     response uses when none is chosen (the
+                                     most accurate one) */
+} slew_analysis_settings;
+
+/** The defaults above into *s. */
+void slew_analysis_defaults(slew_analysis_settings *s);
+
+/** SLEW_OK when every field is finite and in range (tolerances in (0, 1),
+ *  counts >= 2, bands ordered); SLEW_ERR_ARG otherwise, naming the field in
+ *  detail. */
+typedef struct {
+    char text[256]; /**< one line, empty on success */
+} slew_detail;
+
+slew_status slew_analysis_check(const slew_analysis_settings *s,
+                                slew_detail *detail);
+
+/* ------------------------------------------------------------------------ */
+/** @name Model choice                                                       */
+/* ------------------------------------------------------------------------ */
+
+/** A truncated model (kind, AUTO resolved at compute time) or the exact
+ *  distributed closed loop. */
+typedef struct {
+    int exact;            /**< 1: the exact solution (kind ignored) */
+    slew_model_kind kind; /**< the truncated model when exact == 0 */
+} slew_model_choice;
+
+/** Parses "exact" or a slew_model_name(); SLEW_ERR_ARG if neither. */
+slew_status slew_model_choice_parse(const char *name, slew_model_choice *c);
+
+/**
+ * slew_model_create with a detail that says why a model cannot be built:
+ * "M is singular or badly conditioned (condition number 3.2e+13); use
+ * case3 or servo", "kL/EI = 1e+13 is above 1e+12, where ...", or the
+ * status text. The detail starts with nothing (the caller prefixes its
+ * command name and ": ").
+ */
+slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
+                                size_t modes, slew_model **out,
+                                slew_detail *detail);
+
+/* ------------------------------------------------------------------------ */
+/** @name Output formats                                                     */
+/* ------------------------------------------------------------------------ */
+
+typedef enum {
+    SLEW_FORMAT_TABLE, /**< aligned text for a terminal */
+    SLEW_FORMAT_CSV,   /**< one header line, %.17g numbers */
+    SLEW_FORMAT_JSON   /**< one object, 1-space indent, 17 digits */
+} slew_format;
+
+/* ------------------------------------------------------------------------ */
+/** @name Poles                                                              */
+/* ------------------------------------------------------------------------ */
+
+/** The poles of one model choice. */
+typedef struct {
+    char model[32];  /**< "exact" or the resolved model name */
+    int exact;       /**< 1 for the exact closed loop */
+    size_t modes;    /**< basis modes (exact: the poles requested) */
+    size_t counted;  /**< exact only: roots certified by the argument
+                          principle in the region searched */
+    size_t n;        /**< entries of p */
+    slew_pole *p;    /**< sorted by wn; one per pair and per real pole */
+} slew_poles;
+
+/** The poles of choice with `modes` basis modes (exact: the first `modes`
+ *  exact poles). s may be NULL (defaults; no setting applies today). */
+slew_status slew_analysis_poles(const slew_system *sys,
+                                slew_model_choice choice, size_t modes,
+                                const slew_analysis_settings *s,
+                                slew_poles **out, slew_detail *detail);
+void slew_poles_free(slew_poles **p);
+
+/** Index of the pole of p[0..n-1] nearest to target (n > 0), and the
+ *  relative distance |p - target| / |target| (for target = 0: |p| tau0)
+ *  into *rel if not NULL. This is THE pairing of model and exact poles:
+ *  each exact pole independently takes its nearest model pole, so a
+ *  spurious model pole can never shift the others (an alignment would
+ *  need a cost for unpaired poles, a second tolerance) and the error of
+ *  a pole is the distance to the model's best approximation of it. */
+size_t slew_pole_nearest(const slew_pole *p, size_t n, const slew_pole *target,
+                         double tau0, double *rel);
+
+/** Table ("Poles of case2 (5 basis modes)", one row per pole with its
+ *  stability, and a line on the right half plane), CSV (re,im,wn,hz,zeta,
+ *  stable) or JSON {model, modes, [counted,] poles: [{re, im, wn, zeta,
+ *  hz, stable}]}. */
+slew_status slew_write_poles(FILE *fp, const slew_poles *p, slew_format fmt);
+
+/* ------------------------------------------------------------------------ */
+/** @name Frequency grids and responses                                     */
+/* ------------------------------------------------------------------------ */
+
+/**
+ * THE frequency grid of every response and response error: `points`
+ * log-spaced frequencies from lo to hi (0 < lo < hi, points >= 2), plus
+ * points clustered around every pole in poles[0..npoles-1] (a resonance at
+ * im with half-power width -re: im + {0, +-1/4, +-1/2, +-1, +-2, +-4, +-8}
+ * (-re); a lightly damped or undamped one, -re <= 1e-6 im: relative
+ * offsets +-1e-6 .. +-1e-1, never exactly on it) and around every
+ * antiresonance zeros[0..nzeros-1] [rad/s] (relative offsets), inside
+ * [lo, hi], sorted, each once. *w is allocated (free()).
+ */
+slew_status slew_freq_grid(double lo, double hi, size_t points,
+                           const slew_pole *poles, size_t npoles,
+                           const double *zeros, size_t nzeros, double **w,
+                           size_t *n);
+
+/**
+ * The antiresonances of the hub angle below wmax [rad/s] into *zeros
+ * (allocated, free()), *n of them: a zero of the hub angle holds the hub
+ * still, so the beam vibrates as clamped at the hub whatever the servo
+ * and hub inertia: the clamped-free frequencies beta_i^2 / tau0.
+ */
+slew_status slew_hub_zeros(const slew_system *sys, double wmax, double **zeros,
+                           size_t *n);
+
+/** Largest number of series of a frequency response. */
+#define SLEW_FREQRESP_MAX_SERIES 8
+
+/** One model choice's response. */
+typedef struct {
+    slew_model_choice choice; /**< as asked (AUTO not resolved) */
+    slew_model_kind kind;     /**< resolved kind (truncated models) */
+    char label[32];           /**< "exact", "case2", "auto (case2)" */
+    double complex *H;        /**< n values, output unit per rad */
+    double *mag_db;           /**< 20 log10 |H| (floored at -6000 dB) */
+    double *phase_deg;        /**< unwrapped along w, principal at w[0] */
+} slew_freqresp_series;
+
+/** Frequency responses of several model choices on one grid. */
+typedef struct {
+    slew_output out;    /**< the output per unit theta_ref */
+    size_t modes;       /**< basis modes of the truncated models */
+    size_t n;           /**< frequencies */
+    double *w;          /**< [rad/s] */
+    size_t nseries;
+    slew_freqresp_series series[SLEW_FREQRESP_MAX_SERIES];
+} slew_freqresp;
+
+/** Where a response is evaluated: either `at` (nat frequencies [rad/s],
+ *  > 0, used as they are) or a band from..to [rad/s] (NAN: the default
+ *  band of the settings; only one given: the other end is 1e3 times
+ *  away if the default would be on the wrong side) with `points`
+ *  log-spaced points (0: settings' freq_points) refined by
+ *  slew_freq_grid around the exact and model poles and, for the hub
+ *  angle, the hub zeros. */
+typedef struct {
+    const double *at;
+    size_t nat;
+    double from, to;
+    size_t points;
+} slew_freq_spec;
+
+/**
+ * Responses of output `out` per unit theta_ref for choices[0..nc-1]
+ * (1..SLEW_FREQRESP_MAX_SERIES; closed loops and exact only: an open-loop
+ * model is SLEW_ERR_ARG) with `modes` basis modes. SLEW_ERR_ARG for
+ * kL/EI = 0 (theta_ref does nothing) or an empty band; SLEW_ERR_RANGE when
+ * a response is infinite on the grid (an undamped pole), with the model
+ * and frequency in detail.
+ */
+slew_status slew_analysis_freqresp(const slew_system *sys,
+                                   const slew_model_choice *choices, size_t nc,
+                                   size_t modes, slew_output out,
+                                   const slew_freq_spec *where,
+                                   const slew_analysis_settings *s,
+                                   slew_freqresp **res, slew_detail *detail);
+void slew_freqresp_free(slew_freqresp **r);
+
+/** The unit of an output per unit theta_ref: "rad/rad", "m/rad", "V/rad",
+ *  "A/rad", "N m/rad". */
+const char *slew_output_unit(slew_output out);
+
+/** The short name of an output in the frequency-response tables: "hub",
+ *  "tip", "tipdef", "voltage", "current", "torque". */
+const char *slew_output_short_name(slew_output out);
+
+/** Table, CSV (w_rad_s, <label>_mag_db, <label>_phase_deg ...) or JSON
+ *  {output, unit, w_unit, phase_unwrapped, w, series: [{model, mag_db,
+ *  phase_deg}]}; hz != 0 prints frequencies in Hz. */
+slew_status slew_write_freqresp(FILE *fp, const slew_freqresp *r,
+                                slew_format fmt, int hz);
+
+/* ------------------------------------------------------------------------ */
+/** @name Comparison with the exact solution                                */
+/* ------------------------------------------------------------------------ */
+
+/** What a compare row says, from its numbers and the settings. */
+typedef enum {
+    SLEW_VERDICT_UNBUILT,     /**< the model cannot be built (row status) */
+    SLEW_VERDICT_GOOD,        /**< every pole it should resolve within
+                                   verdict_tol, responses trustworthy */
+    SLEW_VERDICT_POLES_ONLY,  /**< poles within verdict_tol, responses not
+                                   (response_tol or static error) */
+    SLEW_VERDICT_FIRST_TWO,   /**< the first two poles within verdict_tol,
+                                   a higher one not */
+    SLEW_VERDICT_POOR         /**< one of the first two poles off */
+} slew_verdict_kind;
+
+/** How the responses of a row were judged. */
+typedef enum {
+    SLEW_RESPONSE_COMPARED,  /**< hub_error, tip_error are finite */
+    SLEW_RESPONSE_UNDAMPED,  /**< an undamped model resonance in the band:
+                                  errors unbounded (undamped_at) */
+    SLEW_RESPONSE_OPEN_LOOP  /**< open loop: poles only, vs kL/EI = 0 */
+} slew_response_kind;
+
+/** A verdict and the numbers behind it. */
+typedef struct {
+    slew_verdict_kind kind;
+    slew_response_kind response;
+    double worst;      /**< largest pole_rel_errors */
+    size_t worst_pole; /**< its index (0-based) */
+    double worst_wn;   /**< the exact pole's wn there [rad/s] */
+    double first_two;  /**< largest error of the first two poles */
+    int static_off;    /**< hub_dc_error above verdict_tol */
+} slew_verdict;
+
+/** The verdict of one row (s NULL: defaults). */
+void slew_compare_verdict(const slew_compare_row *row,
+                          const slew_analysis_settings *s, slew_verdict *v);
+
+/** slew_compare_run with settings (the band, grids, static probe); rows'
+ *  legacy `verdict` text is filled by the writer's wording. */
+slew_status slew_analysis_compare(const slew_system *sys,
+                                  const slew_model_kind *kinds, size_t nkinds,
+                                  size_t modes_lo, size_t modes_hi,
+                                  const slew_analysis_settings *s,
+                                  slew_compare **out);
+
+/** The verdict of row in words, one line, into buf (the sentence of the
+ *  table's and JSON's "verdict"). */
+void slew_verdict_text(const slew_compare_row *row,
+                       const slew_analysis_settings *s, char *buf,
+                       size_t len);
+
+/** Table (exact poles, then one row per model and mode count with its
+ *  verdict), CSV (one line per pole error) or JSON {exact_poles, counted,
+ *  models: [...]}. s gives the verdict thresholds (NULL: defaults). */
+slew_status slew_write_compare(FILE *fp, const slew_compare *c,
+                               const slew_analysis_settings *s,
+                               slew_format fmt);
+
+/** The kL/EI map: first-two-pole error of each model over a ratio grid. */
+typedef struct {
+    size_t nk;              /**< models */
+    slew_model_kind kinds[SLEW_FREQRESP_MAX_SERIES];
+    size_t modes;
+    size_t np;              /**< ratios */
+    double *ratio;          /**< np kL/EI values, log-spaced */
+    double *err;            /**< nk x np (err[k * np + i]); NAN where the
+                                 model cannot be built */
+    double tol;             /**< verdict_tol it is judged against */
+    double hub_inertia_nd;  /**< j of the system (kept along the sweep) */
+    double damping_nd;      /**< b of the system */
+} slew_map;
+
+/** The map of kinds[0..nk-1] (closed loops, 1..8) with `modes` modes over
+ *  the settings' map_from..map_to, map_points (the sweep changes Kp: needs
+ *  Kt > 0). A failure of the exact solution fails it (model and ratio in
+ *  detail); a model that cannot be built is NAN there. */
+slew_status slew_analysis_map(const slew_system *sys,
+                              const slew_model_kind *kinds, size_t nk,
+                              size_t modes, const slew_analysis_settings *s,
+                              slew_map **out, slew_detail *detail);
+void slew_map_free(slew_map **m);
+
+/** Table (errors in %, '*' within tol, '-' cannot be built), CSV (ratio,
+ *  one column per model, empty where unbuilt) or JSON {ratio,
+ *  hub_inertia_nd, damping_nd, modes, models: [{model,
+ *  first_two_rel_error, within_1pct}]}. */
+slew_status slew_write_map(FILE *fp, const slew_map *m, slew_format fmt);
+
+/* ------------------------------------------------------------------------ */
+/** @name Time responses                                                     */
+/* ------------------------------------------------------------------------ */
+
+/** A time window. */
+typedef struct {
+    double duration; /**< maneuver duration [s] (profile's) */
+    double tend;     /**< last sample time [s] */
+    double dt;       /**< output step [s] */
+    size_t samples;  /**< floor(tend / dt) + 1 */
+    double w_slow;   /**< slowest oscillating pole [rad/s] the window is
+                          scaled by */
+    double sigma_slow; /**< slowest decay rate -re of the poles with
+                            wn <= w_slow [1/s] (0: none decays) */
+} slew_time_window;
+
+/**
+ * THE default time window for a profile kind over the poles of the models
+ * simulated (p[0..n-1], all models together). Given values (finite
+ * duration, tend, dt; NAN otherwise) are kept. Policy:
+ *  - T = 2 pi / w_slow, w_slow the slowest oscillating pole (no
+ *    oscillating pole: the slowest nonzero one);
+ *  - duration = maneuver_periods T for profiles with a duration, else 1 s;
+ *  - tend = duration + tail_periods T for profiles with a duration,
+ *    rest_periods T for step and free, extended until the slow poles
+ *    (real ones and the slowest oscillating one, wn <= w_slow: the hub's
+ *    motion) have decayed, (duration +) ln(1/settle_tol) / sigma_slow, but
+ *    by at most settle_max_periods T (a poorly damped pole does not make
+ *    the window endless);
+ *  - dt = (fastest pole period) / period_samples, at most duration /
+ *    maneuver_samples, rounded down to 1, 2 or 5 x 10^k, coarsened (x2)
+ *    until the window has at most default_samples.
+ * SLEW_ERR_RANGE if the window would exceed max_samples (detail says so).
+ */
+slew_status slew_analysis_time_window(const slew_pole *p, size_t n,
+                                      slew_profile_kind kind, double duration,
+                                      double tend, double dt,
+                                      const slew_analysis_settings *s,
+                                      slew_time_window *win,
+                                      slew_detail *detail);
+
+/** Figures of merit of one simulated series (NAN until computed). */
+typedef struct {
+    double final_hub;      /**< hub angle at the last sample [rad] */
+    double peak_tip_defl;  /**< max |tip deflection| [m] */
+    double overshoot;      /**< placeholder: (max hub - target) / target */
+    double settling_time;  /**< placeholder: [s] */
+} slew_time_metrics;
+
+/** One model's simulated samples. */
+typedef struct {
+    slew_model_kind kind; /**< resolved */
+    char name[32];
+    size_t modes, nstates;
+    int closed_loop;
+    slew_sim_info info;   /**< discretization facts (modal, hold error,
+                               nyquist_ratio: > 1 aliases the fastest
+                               mode) */
+    double *u;            /**< samples values of the input */
+    double *y;            /**< samples x SLEW_OUT_COUNT (row-major) */
+    slew_time_metrics metrics;
+} slew_time_series;
+
+/** Largest number of models of a time response. */
+#define SLEW_TIME_MAX_MODELS 8
+
+/** Time responses of several models on one grid t_k = k dt. */
+typedef struct {
+    slew_profile profile; /**< with the duration used */
+    slew_time_window window;
+    int dt_default;       /**< 1 when dt came from the policy */
+    size_t modes;         /**< basis modes asked */
+    size_t samples;
+    double *t;            /**< samples times k dt */
+    size_t nseries;
+    slew_time_series series[SLEW_TIME_MAX_MODELS];
+} slew_time_response;
+
+/** What to simulate. */
+typedef struct {
+    const slew_model_kind *kinds; /**< NULL: settings' step_model */
+    size_t nkinds;                /**< 1..SLEW_TIME_MAX_MODELS */
+    size_t modes;                 /**< basis modes */
+    slew_profile profile;         /**< duration NAN: the default */
+    double tend, dt;              /**< NAN: the defaults */
+    const double *x0;             /**< FREE only, one model: nstates
+                                       values; NULL = rest at the
+                                       equilibrium of theta_ref = angle */
+    size_t nx0;                   /**< values in x0 */
+} slew_time_spec;
+
+/**
+ * Simulates every model of spec from t = 0 to tend on one grid (open and
+ * closed loops cannot share a run: SLEW_ERR_ARG). The samples are held in
+ * memory (samples x (2 + SLEW_OUT_COUNT) doubles per model). Fails with
+ * SLEW_ERR_RANGE and the sample in detail if a response overflows, so that
+ * no result ever holds a non-finite number.
+ */
+slew_status slew_analysis_time(const slew_system *sys,
+                               const slew_time_spec *spec,
+                               const slew_analysis_settings *s,
+                               slew_time_response **out, slew_detail *detail);
+void slew_time_response_free(slew_time_response **r);
+
+/** Table (header lines "# slew step: ...", one row per sample, a model
+ *  column when several), CSV (t, theta_ref or torque_in, the outputs) or
+ *  JSON (one object per model: model, modes, nstates, profile, angle,
+ *  [duration,] dt, samples, modal, hold_error, t, series). */
+slew_status slew_write_time(FILE *fp, const slew_time_response *r,
+                            slew_format fmt);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLEW_ANALYSIS_H */

@@ -1,0 +1,341 @@
+/* The frequency grid with pole/zero clustering (the one every response
+ * and response error uses), the hub angle's antiresonances, and frequency
+ * responses of several model choices on one grid. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "analysis_internal.h"
+
+/* Offsets around a resonance in units of its half-power width -re. */
+static const double width_off[] = {-8, -4, -2, -1, -0.5, -0.25, 0,
+                                   0.25, 0.5, 1, 2, 4, 8};
+/* Relative offsets around an undamped (or very lightly damped) resonance
+ * or a zero on the axis: never exactly on it. */
+static const double rel_off[] = {-1e-1, -1e-2, -1e-3, -1e-4, -1e-5, -1e-6,
+                                 1e-6,  1e-5,  1e-4,  1e-3,  1e-2,  1e-1};
+#define CLUSTER_MAX 13
+
+static size_t cluster(double *w, size_t n, double im, double re, double lo,
+                      double hi)
+{
+    if (!(im > 0))
+        return n;
+    if (re < 0 && -re > 1e-6 * im) {
+        for (size_t k = 0; k < sizeof width_off / sizeof width_off[0]; k++) {
+            double x = im + width_off[k] * (-re);
+            if (x >= lo && x <= hi)
+                w[n++] = x;
+        }
+    } else {
+        for (size_t k = 0; k < sizeof rel_off / sizeof rel_off[0]; k++) {
+            double x = im * (1 + rel_off[k]);
+            if (x >= lo && x <= hi)
+                w[n++] = x;
+        }
+    }
+    return n;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+slew_status slew_freq_grid(double lo, double hi, size_t points,
+                           const slew_pole *poles, size_t npoles,
+                           const double *zeros, size_t nzeros, double **w,
+                           size_t *n)
+{
+    if (!w || !n || !(lo > 0) || !(hi > lo) || !isfinite(hi) || points < 2 ||
+        (npoles && !poles) || (nzeros && !zeros))
+        return SLEW_ERR_ARG;
+    *w = NULL;
+    *n = 0;
+    size_t cap = points + CLUSTER_MAX * (npoles + nzeros);
+    double *g = malloc(cap * sizeof *g);
+    if (!g)
+        return SLEW_ERR_NOMEM;
+    size_t k = 0;
+    for (size_t i = 0; i < points; i++)
+        g[k++] = lo * pow(hi / lo, (double)i / (double)(points - 1));
+    for (size_t i = 0; i < npoles; i++)
+        k = cluster(g, k, poles[i].im, poles[i].re, lo, hi);
+    for (size_t i = 0; i < nzeros; i++)
+        k = cluster(g, k, zeros[i], 0, lo, hi);
+    qsort(g, k, sizeof *g, cmp_double);
+    size_t u = 0; /* each frequency once */
+    for (size_t i = 0; i < k; i++)
+        if (u == 0 || g[i] > g[u - 1])
+            g[u++] = g[i];
+    *w = g;
+    *n = u;
+    return SLEW_OK;
+}
+
+slew_status slew_hub_zeros(const slew_system *sys, double wmax, double **zeros,
+                           size_t *n)
+{
+    if (!zeros || !n || !(wmax >= 0) || !isfinite(wmax))
+        return SLEW_ERR_ARG;
+    *zeros = NULL;
+    *n = 0;
+    slew_derived d;
+    slew_status st = slew_system_derive(sys, &d);
+    if (st != SLEW_OK)
+        return st;
+    /* clamped-free beta_i lie in ((i - 1/2) pi, i pi): this many suffice */
+    double bmax = sqrt(wmax * d.tau0);
+    if (!(bmax / M_PI < 1e5))
+        return SLEW_ERR_RANGE;
+    size_t nz = (size_t)(bmax / M_PI) + 2;
+    double *z = malloc(nz * sizeof *z);
+    if (!z)
+        return SLEW_ERR_NOMEM;
+    slew_bc clamped = {SLEW_BC_CLAMPED, 0, 0};
+    st = slew_eigen_roots(&clamped, nz, z);
+    if (st != SLEW_OK) {
+        free(z);
+        return st;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < nz; i++) {
+        double wz = z[i] * z[i] / d.tau0;
+        if (wz < wmax)
+            z[k++] = wz;
+    }
+    *zeros = z;
+    *n = k;
+    return SLEW_OK;
+}
+
+const char *slew_output_unit(slew_output out)
+{
+    switch (out) {
+    case SLEW_OUT_HUB_ANGLE:
+    case SLEW_OUT_TIP_ANGLE:
+        return "rad/rad";
+    case SLEW_OUT_TIP_DEFLECTION:
+        return "m/rad";
+    case SLEW_OUT_VOLTAGE:
+        return "V/rad";
+    case SLEW_OUT_CURRENT:
+        return "A/rad";
+    case SLEW_OUT_TORQUE:
+        return "N m/rad";
+    case SLEW_OUT_COUNT:
+        break;
+    }
+    return "?";
+}
+
+const char *slew_output_short_name(slew_output out)
+{
+    static const char *const names[SLEW_OUT_COUNT] = {
+        [SLEW_OUT_HUB_ANGLE] = "hub",         [SLEW_OUT_TIP_ANGLE] = "tip",
+        [SLEW_OUT_TIP_DEFLECTION] = "tipdef", [SLEW_OUT_VOLTAGE] = "voltage",
+        [SLEW_OUT_CURRENT] = "current",       [SLEW_OUT_TORQUE] = "torque"};
+    return (unsigned)out < SLEW_OUT_COUNT ? names[out] : "?";
+}
+
+void slew_freqresp_free(slew_freqresp **r)
+{
+    if (!r || !*r)
+        return;
+    for (size_t j = 0; j < (*r)->nseries; j++) {
+        free((*r)->series[j].H);
+        free((*r)->series[j].mag_db);
+        free((*r)->series[j].phase_deg);
+    }
+    free((*r)->w);
+    free(*r);
+    *r = NULL;
+}
+
+/* The grid of a response: the band of `where` (or the settings' default)
+ * refined around exact poles ex, the models' poles and, for the hub angle,
+ * the hub zeros. */
+static slew_status band_grid(const slew_system *sys, slew_model *const *mdl,
+                             size_t nc, const slew_pole *ex, size_t nex,
+                             size_t modes, slew_output out,
+                             const slew_freq_spec *where,
+                             const slew_analysis_settings *s, slew_freqresp *r,
+                             slew_detail *detail)
+{
+    double from = where ? where->from : NAN, to = where ? where->to : NAN;
+    double lo = isnan(from) ? s->band_lo * ex[0].wn : from;
+    double hi = isnan(to) ? s->band_hi * ex[modes].wn : to;
+    if (isnan(from) && !isnan(to) && !(lo < hi))
+        lo = hi * 1e-3;
+    if (!isnan(from) && isnan(to) && !(hi > lo))
+        hi = lo * 1e3;
+    if (!(hi > lo) || !(lo > 0) || !isfinite(hi))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "empty band");
+    size_t points = where && where->points ? where->points : s->freq_points;
+    double *zeros = NULL;
+    size_t nz = 0;
+    slew_status st = SLEW_OK;
+    if (out == SLEW_OUT_HUB_ANGLE &&
+        slew_hub_zeros(sys, hi, &zeros, &nz) != SLEW_OK)
+        nz = 0; /* a refinement only: the log grid stands without it */
+    size_t npol = nex;
+    for (size_t j = 0; j < nc; j++)
+        npol += mdl[j] ? mdl[j]->nstates : 0;
+    slew_pole *all = malloc(npol * sizeof *all);
+    if (!all) {
+        free(zeros);
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < nex; i++)
+        all[k++] = ex[i];
+    for (size_t j = 0; j < nc; j++) {
+        size_t cnt = 0;
+        if (mdl[j] && slew_model_poles(mdl[j], all + k, &cnt) == SLEW_OK)
+            k += cnt;
+    }
+    st = slew_freq_grid(lo, hi, points, all, k, zeros, nz, &r->w, &r->n);
+    free(all);
+    free(zeros);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "cannot build the frequency "
+                                "grid: %s", slew_status_str(st));
+    return SLEW_OK;
+}
+
+/* Magnitude [dB] and unwrapped phase [deg] of series j. */
+static slew_status polar(slew_freqresp *r, size_t j, slew_detail *detail)
+{
+    slew_freqresp_series *sr = &r->series[j];
+    double prev = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        double a = cabs(sr->H[i]);
+        if (!isfinite(a))
+            return slew_detail_set_(detail, SLEW_ERR_RANGE, "%s: infinite "
+                                    "response at %g rad/s (an undamped "
+                                    "pole)", sr->label, r->w[i]);
+        /* floor: an exact zero on the grid gives -6000 dB, not -inf */
+        sr->mag_db[i] = 20 * log10(fmax(a, 1e-300));
+        double p = carg(sr->H[i]) * (180 / M_PI);
+        if (i > 0)
+            p -= 360 * floor((p - prev + 180) / 360);
+        sr->phase_deg[i] = p;
+        prev = p;
+    }
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_freqresp(const slew_system *sys,
+                                   const slew_model_choice *choices, size_t nc,
+                                   size_t modes, slew_output out,
+                                   const slew_freq_spec *where,
+                                   const slew_analysis_settings *s_in,
+                                   slew_freqresp **res, slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!res || !sys || !choices || nc == 0 || nc > SLEW_FREQRESP_MAX_SERIES ||
+        (unsigned)out >= SLEW_OUT_COUNT || modes < 1 ||
+        modes > SLEW_MODEL_MAX_MODES)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *res = NULL;
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    slew_derived d;
+    slew_status st = slew_system_derive(sys, &d);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "bad system");
+    if (!(d.ratio > 0))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "kL/EI = 0 (Kp = 0 or "
+                                "Kt = 0): theta_ref does not act, there is "
+                                "no response to show");
+    for (size_t j = 0; j < nc; j++)
+        if (!choices[j].exact &&
+            (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||
+             choices[j].kind == SLEW_MODEL_OPEN_PINNED))
+            return slew_detail_set_(detail, SLEW_ERR_ARG, "'%s' is an "
+                                    "open-loop model (torque input); "
+                                    "responses are to theta_ref",
+                                    slew_model_name(choices[j].kind));
+    slew_freqresp *r = calloc(1, sizeof *r);
+    size_t nex = modes + 2;
+    slew_pole *ex = malloc(nex * sizeof *ex);
+    slew_model *mdl[SLEW_FREQRESP_MAX_SERIES] = {0};
+    if (!r || !ex) {
+        st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    r->out = out;
+    r->modes = modes;
+    r->nseries = nc;
+    st = slew_exact_poles(sys, nex, ex, NULL);
+    if (st != SLEW_OK) {
+        slew_detail_set_(detail, st, "cannot compute the exact poles: %s",
+                         slew_status_str(st));
+        goto done;
+    }
+    for (size_t j = 0; j < nc; j++) {
+        slew_freqresp_series *sr = &r->series[j];
+        sr->choice = choices[j];
+        if (choices[j].exact) {
+            snprintf(sr->label, sizeof sr->label, "exact");
+            continue;
+        }
+        st = slew_analysis_model(sys, choices[j].kind, modes, &mdl[j], detail);
+        if (st != SLEW_OK)
+            goto done;
+        sr->kind = mdl[j]->kind;
+        if (choices[j].kind == SLEW_MODEL_AUTO)
+            snprintf(sr->label, sizeof sr->label, "auto (%s)",
+                     slew_model_name(sr->kind));
+        else
+            snprintf(sr->label, sizeof sr->label, "%s",
+                     slew_model_name(sr->kind));
+    }
+    if (where && where->at) {
+        r->w = malloc((where->nat ? where->nat : 1) * sizeof *r->w);
+        if (!r->w) {
+            st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+            goto done;
+        }
+        for (size_t i = 0; i < where->nat; i++)
+            r->w[i] = where->at[i];
+        r->n = where->nat;
+    } else {
+        st = band_grid(sys, mdl, nc, ex, nex, modes, out, where, s, r, detail);
+        if (st != SLEW_OK)
+            goto done;
+    }
+    for (size_t j = 0; j < nc; j++) {
+        slew_freqresp_series *sr = &r->series[j];
+        size_t m = r->n ? r->n : 1;
+        sr->H = malloc(m * sizeof *sr->H);
+        sr->mag_db = malloc(m * sizeof *sr->mag_db);
+        sr->phase_deg = malloc(m * sizeof *sr->phase_deg);
+        if (!sr->H || !sr->mag_db || !sr->phase_deg) {
+            st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+            goto done;
+        }
+        st = choices[j].exact ? slew_exact_freqresp(sys, out, r->w, r->n, sr->H)
+                              : slew_model_freqresp(mdl[j], out, r->w, r->n,
+                                                    sr->H);
+        if (st != SLEW_OK) {
+            slew_detail_set_(detail, st, "cannot evaluate the response of "
+                             "%s: %s", sr->label, slew_status_str(st));
+            goto done;
+        }
+        st = polar(r, j, detail);
+        if (st != SLEW_OK)
+            goto done;
+    }
+done:
+    for (size_t j = 0; j < SLEW_FREQRESP_MAX_SERIES; j++)
+        slew_model_free(&mdl[j]);
+    free(ex);
+    if (st != SLEW_OK)
+        slew_freqresp_free(&r);
+    *res = r;
+    return st;
+}

@@ -1,0 +1,82 @@
+/* Poles of one model choice, and the one pairing of model with exact
+ * poles (nearest pole). */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "analysis_internal.h"
+
+size_t slew_pole_nearest(const slew_pole *p, size_t n, const slew_pole *target,
+                         double tau0, double *rel)
+{
+    double best = INFINITY;
+    size_t ib = 0;
+    double complex pe = target->re + I * target->im;
+    for (size_t k = 0; k < n; k++) {
+        double d = cabs(p[k].re + I * p[k].im - pe);
+        if (d < best) {
+            best = d;
+            ib = k;
+        }
+    }
+    if (rel)
+        *rel = target->wn > 0 ? best / target->wn : best * tau0;
+    return ib;
+}
+
+void slew_poles_free(slew_poles **p)
+{
+    if (!p || !*p)
+        return;
+    free((*p)->p);
+    free(*p);
+    *p = NULL;
+}
+
+slew_status slew_analysis_poles(const slew_system *sys,
+                                slew_model_choice choice, size_t modes,
+                                const slew_analysis_settings *s,
+                                slew_poles **out, slew_detail *detail)
+{
+    (void)s; /* no setting applies to poles (yet) */
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out || !sys)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "no system or result");
+    *out = NULL;
+    slew_poles *r = calloc(1, sizeof *r);
+    if (!r)
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    r->modes = modes;
+    r->exact = choice.exact;
+    slew_status st;
+    if (choice.exact) {
+        snprintf(r->model, sizeof r->model, "exact");
+        r->p = modes ? malloc(modes * sizeof *r->p) : NULL;
+        st = r->p ? slew_exact_poles(sys, modes, r->p, &r->counted)
+                  : SLEW_ERR_ARG;
+        if (st != SLEW_OK)
+            slew_detail_set_(detail, st, "cannot compute the exact poles: %s",
+                             slew_status_str(st));
+        r->n = modes;
+    } else {
+        slew_model *m = NULL;
+        st = slew_analysis_model(sys, choice.kind, modes, &m, detail);
+        if (st == SLEW_OK) {
+            snprintf(r->model, sizeof r->model, "%s", slew_model_name(m->kind));
+            r->p = malloc(m->nstates * sizeof *r->p);
+            st = r->p ? slew_model_poles(m, r->p, &r->n) : SLEW_ERR_NOMEM;
+            if (st != SLEW_OK)
+                slew_detail_set_(detail, st, "cannot compute the poles: %s",
+                                 slew_status_str(st));
+        }
+        slew_model_free(&m);
+    }
+    if (st != SLEW_OK) {
+        slew_poles_free(&r);
+        return st;
+    }
+    *out = r;
+    return SLEW_OK;
+}

@@ -1,0 +1,140 @@
+/* The analysis settings (one definition of every threshold, band, grid
+ * size and time-window rule) and the model-building helper with its
+ * explanations. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "analysis_internal.h"
+
+void slew_analysis_defaults(slew_analysis_settings *s)
+{
+    *s = (slew_analysis_settings){
+        .verdict_tol = 0.01,
+        .response_tol = 0.1,
+        .static_probe = 1e-9,
+        .band_lo = 0.05,
+        .band_hi = 2,
+        .freq_points = 400,
+        .compare_lo = 1e-3,
+        .compare_points = 300,
+        .map_from = 1e-3,
+        .map_to = 1e4,
+        .map_points = 57,
+        .maneuver_periods = 2,
+        .tail_periods = 3,
+        .rest_periods = 5,
+        .settle_tol = 0.02,
+        .settle_max_periods = 50,
+        .period_samples = 20,
+        .maneuver_samples = 400,
+        .default_samples = 200000,
+        .max_samples = 10000000,
+        .step_model = SLEW_MODEL_SERVO,
+    };
+}
+
+slew_status slew_detail_set_(slew_detail *detail, slew_status st,
+                             const char *fmt, ...)
+{
+    if (detail) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(detail->text, sizeof detail->text, fmt, ap);
+        va_end(ap);
+    }
+    return st;
+}
+
+const slew_analysis_settings *slew_settings_or_default_(
+    const slew_analysis_settings *s, slew_analysis_settings *tmp)
+{
+    if (s)
+        return s;
+    slew_analysis_defaults(tmp);
+    return tmp;
+}
+
+static int fraction(double x) { return x > 0 && x < 1; }
+static int positive(double x) { return x > 0 && isfinite(x); }
+
+slew_status slew_analysis_check(const slew_analysis_settings *s,
+                                slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!s)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "no settings");
+#define BAD_(cond, field)                                                    \
+    if (!(cond))                                                             \
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "settings: %s out of " \
+                                "range", field)
+    BAD_(fraction(s->verdict_tol), "verdict_tol");
+    BAD_(fraction(s->response_tol), "response_tol");
+    BAD_(fraction(s->static_probe), "static_probe");
+    BAD_(positive(s->band_lo), "band_lo");
+    BAD_(positive(s->band_hi), "band_hi");
+    BAD_(s->freq_points >= 2, "freq_points");
+    BAD_(fraction(s->compare_lo), "compare_lo");
+    BAD_(s->compare_points >= 2, "compare_points");
+    BAD_(positive(s->map_from) && positive(s->map_to) &&
+             s->map_to > s->map_from, "map_from/map_to");
+    BAD_(s->map_points >= 1, "map_points");
+    BAD_(positive(s->maneuver_periods), "maneuver_periods");
+    BAD_(positive(s->tail_periods), "tail_periods");
+    BAD_(positive(s->rest_periods), "rest_periods");
+    BAD_(fraction(s->settle_tol), "settle_tol");
+    BAD_(positive(s->settle_max_periods), "settle_max_periods");
+    BAD_(s->period_samples >= 2, "period_samples");
+    BAD_(s->maneuver_samples >= 2, "maneuver_samples");
+    BAD_(s->default_samples >= 2 && s->max_samples >= s->default_samples,
+         "default_samples/max_samples");
+    BAD_((unsigned)s->step_model < SLEW_MODEL_COUNT_, "step_model");
+#undef BAD_
+    return SLEW_OK;
+}
+
+slew_status slew_model_choice_parse(const char *name, slew_model_choice *c)
+{
+    if (!name || !c)
+        return SLEW_ERR_ARG;
+    if (strcmp(name, "exact") == 0) {
+        *c = (slew_model_choice){1, SLEW_MODEL_AUTO};
+        return SLEW_OK;
+    }
+    slew_model_kind k;
+    if (slew_model_parse(name, &k) != SLEW_OK)
+        return SLEW_ERR_ARG;
+    *c = (slew_model_choice){0, k};
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
+                                size_t modes, slew_model **out,
+                                slew_detail *detail)
+{
+    double rc = NAN;
+    slew_status st = slew_model_create(sys, kind, modes, out, &rc);
+    if (st == SLEW_OK)
+        return st;
+    if (st == SLEW_ERR_ILLCOND) {
+        if (rc > 0)
+            return slew_detail_set_(detail, st, "M is singular or badly "
+                                    "conditioned (condition number %.2g); "
+                                    "use case3 or servo", 1.0 / rc);
+        return slew_detail_set_(detail, st, "M is singular or badly "
+                                "conditioned (not positive definite); use "
+                                "case3 or servo");
+    }
+    slew_derived d;
+    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
+        d.ratio > SLEW_MODEL_RATIO_MAX)
+        return slew_detail_set_(detail, st, "kL/EI = %.3g is above %.0e, "
+                                "where the paper's case models lose their "
+                                "flexible poles to rounding; use servo or "
+                                "exact", d.ratio, SLEW_MODEL_RATIO_MAX);
+    return slew_detail_set_(detail, st, "cannot build model %s with %zu "
+                            "modes: %s", slew_model_name(kind), modes,
+                            slew_status_str(st));
+}

@@ -1,0 +1,285 @@
+/* Time responses: THE default time window (duration, end, step) and the
+ * simulation of several models on one grid t_k = k dt. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "analysis_internal.h"
+
+/* 1, 2 or 5 x 10^k at or below x. */
+static double nice_below(double x)
+{
+    double p = pow(10.0, floor(log10(x)));
+    double m = x / p;
+    return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
+}
+
+static int uses_duration(slew_profile_kind kind)
+{
+    return kind != SLEW_PROFILE_STEP && kind != SLEW_PROFILE_FREE;
+}
+
+slew_status slew_analysis_time_window(const slew_pole *p, size_t n,
+                                      slew_profile_kind kind, double duration,
+                                      double tend, double dt,
+                                      const slew_analysis_settings *s_in,
+                                      slew_time_window *win,
+                                      slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!win || (n && !p))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    double wosc = INFINITY, wmin = INFINITY, wmax = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (p[k].im > 0 && p[k].wn < wosc)
+            wosc = p[k].wn;
+        if (p[k].wn > 0 && p[k].wn < wmin)
+            wmin = p[k].wn;
+        if (p[k].wn > wmax)
+            wmax = p[k].wn;
+    }
+    double wslow = isfinite(wosc) ? wosc : isfinite(wmin) ? wmin : 1.0;
+    if (!(wmax > 0))
+        wmax = wslow;
+    double sigma = INFINITY;
+    for (size_t k = 0; k < n; k++)
+        if (p[k].re < 0 && p[k].wn <= wslow * (1 + 1e-12) && -p[k].re < sigma)
+            sigma = -p[k].re;
+    const double T = 2 * M_PI / wslow;
+    const int uses_T = uses_duration(kind);
+    if (!isfinite(duration))
+        duration = uses_T ? s->maneuver_periods * T : 1.0;
+    if (!isfinite(tend)) {
+        double start = uses_T ? duration : 0;
+        tend = start + (uses_T ? s->tail_periods : s->rest_periods) * T;
+        if (isfinite(sigma)) {
+            double settle = fmin(log(1 / s->settle_tol) / sigma,
+                                 s->settle_max_periods * T);
+            tend = fmax(tend, start + settle);
+        }
+    }
+    int dt_default = !isfinite(dt);
+    if (dt_default) {
+        double ns = (double)s->default_samples;
+        dt = 2 * M_PI / wmax / (double)s->period_samples;
+        if (uses_T)
+            dt = fmin(dt, duration / (double)s->maneuver_samples);
+        dt = fmax(dt, tend / ns);
+        dt = nice_below(dt);
+        if (tend / dt + 1 > ns)
+            dt *= 2;
+    }
+    if (!(dt > 0) || !(tend >= 0) || !(duration > 0))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad time window "
+                                "(duration %g, end %g, step %g)", duration,
+                                tend, dt);
+    const double ns = floor(tend / dt * (1 + 4 * 2.2e-16)) + 1;
+    if (!(ns <= (double)s->max_samples))
+        return slew_detail_set_(detail, SLEW_ERR_RANGE, "--time %g with --dt "
+                                "%g gives %.3g samples; the limit is %zu",
+                                tend, dt, ns, s->max_samples);
+    *win = (slew_time_window){duration, tend, dt, (size_t)ns, wslow,
+                              isfinite(sigma) ? sigma : 0};
+    return SLEW_OK;
+}
+
+void slew_time_response_free(slew_time_response **r)
+{
+    if (!r || !*r)
+        return;
+    for (size_t i = 0; i < (*r)->nseries; i++) {
+        free((*r)->series[i].u);
+        free((*r)->series[i].y);
+    }
+    free((*r)->t);
+    free(*r);
+    *r = NULL;
+}
+
+/* The poles of every model, together (for the window). */
+static slew_status all_poles(slew_model *const *m, size_t nm, slew_pole **p,
+                             size_t *n, slew_detail *detail)
+{
+    size_t cap = 0;
+    for (size_t i = 0; i < nm; i++)
+        cap += m[i]->nstates;
+    *n = 0;
+    *p = malloc(cap * sizeof **p);
+    if (!*p)
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < nm; i++) {
+        size_t cnt = 0;
+        slew_status st = slew_model_poles(m[i], *p + *n, &cnt);
+        if (st != SLEW_OK)
+            return slew_detail_set_(detail, st, "poles of %s: %s",
+                                    slew_model_name(m[i]->kind),
+                                    slew_status_str(st));
+        *n += cnt;
+    }
+    return SLEW_OK;
+}
+
+/* Discretizes and runs model m into series sr (r->samples rows). */
+static slew_status simulate(const slew_model *m, const slew_time_response *r,
+                            const double *x0, slew_time_series *sr,
+                            slew_detail *detail)
+{
+    const slew_profile *prof = &r->profile;
+    const double dt = r->window.dt;
+    double *xe = NULL;
+    slew_sim *sim = NULL;
+    slew_status st;
+    if (prof->kind == SLEW_PROFILE_FREE && !x0) {
+        xe = malloc(m->nstates * sizeof *xe);
+        if (!xe)
+            return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+        st = slew_model_equilibrium(m, prof->angle, xe);
+        if (st != SLEW_OK) {
+            free(xe);
+            return slew_detail_set_(detail, SLEW_ERR_ARG, "model %s has no "
+                                    "equilibrium (a rigid-body mode): give "
+                                    "the initial state", sr->name);
+        }
+        x0 = xe;
+    }
+    st = slew_sim_create(m, prof, dt, x0, SLEW_SIM_AUTO, &sim);
+    free(xe);
+    if (st == SLEW_ERR_RANGE)
+        return slew_detail_set_(detail, st, "model %s: exp(A dt) overflows at "
+                                "dt %g s (unstable model): use a smaller "
+                                "step", sr->name, dt);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "cannot discretize model %s: %s",
+                                sr->name, slew_status_str(st));
+    slew_sim_get_info(sim, &sr->info);
+    sr->u = malloc(r->samples * sizeof *sr->u);
+    sr->y = malloc(r->samples * SLEW_OUT_COUNT * sizeof *sr->y);
+    if (!sr->u || !sr->y) {
+        slew_sim_free(&sim);
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    }
+    /* t is the same k * dt for every model: the first one writes it */
+    st = slew_sim_run(sim, r->samples, sr == &r->series[0] ? r->t : NULL,
+                      sr->u, sr->y, NULL);
+    slew_sim_free(&sim);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "model %s: the response "
+                                "overflows", sr->name);
+    double peak = 0;
+    for (size_t k = 0; k < r->samples; k++) {
+        const double *y = sr->y + k * SLEW_OUT_COUNT;
+        int ok = isfinite(sr->u[k]);
+        for (int o = 0; o < SLEW_OUT_COUNT; o++)
+            ok &= isfinite(y[o]) != 0;
+        if (!ok)
+            return slew_detail_set_(detail, SLEW_ERR_RANGE, "model %s: the "
+                                    "response overflows at sample %zu",
+                                    sr->name, k);
+        peak = fmax(peak, fabs(y[SLEW_OUT_TIP_DEFLECTION]));
+    }
+    sr->metrics = (slew_time_metrics){
+        sr->y[(r->samples - 1) * SLEW_OUT_COUNT + SLEW_OUT_HUB_ANGLE], peak,
+        NAN, NAN};
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_time(const slew_system *sys,
+                               const slew_time_spec *spec,
+                               const slew_analysis_settings *s_in,
+                               slew_time_response **out, slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out || !sys || !spec)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *out = NULL;
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    const slew_model_kind *kinds = spec->kinds ? spec->kinds : &s->step_model;
+    size_t nk = spec->kinds ? spec->nkinds : 1;
+    if (nk == 0 || nk > SLEW_TIME_MAX_MODELS)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "1 to %d models",
+                                SLEW_TIME_MAX_MODELS);
+    if (spec->x0 && spec->profile.kind != SLEW_PROFILE_FREE)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "initial states are for "
+                                "the free profile");
+    if (spec->x0 && nk != 1)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "an initial state needs "
+                                "one model (state vectors differ between "
+                                "models)");
+    slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
+    slew_pole *poles = NULL;
+    slew_time_response *r = calloc(1, sizeof *r);
+    slew_status st = r ? SLEW_OK : SLEW_ERR_NOMEM;
+    if (st != SLEW_OK) {
+        slew_detail_set_(detail, st, "out of memory");
+        goto done;
+    }
+    r->modes = spec->modes;
+    r->profile = spec->profile;
+    for (size_t i = 0; i < nk; i++) {
+        st = slew_analysis_model(sys, kinds[i], spec->modes, &m[i], detail);
+        if (st != SLEW_OK)
+            goto done;
+        if (m[i]->closed_loop != m[0]->closed_loop) {
+            st = slew_detail_set_(detail, SLEW_ERR_ARG, "%s and %s have "
+                                  "different inputs (torque, theta_ref): run "
+                                  "them separately",
+                                  slew_model_name(m[0]->kind),
+                                  slew_model_name(m[i]->kind));
+            goto done;
+        }
+    }
+    if (spec->x0 && spec->nx0 != m[0]->nstates) {
+        st = slew_detail_set_(detail, SLEW_ERR_ARG, "%zu initial values "
+                              "given, model %s has %zu states", spec->nx0,
+                              slew_model_name(m[0]->kind), m[0]->nstates);
+        goto done;
+    }
+    size_t np = 0;
+    st = all_poles(m, nk, &poles, &np, detail);
+    if (st != SLEW_OK)
+        goto done;
+    st = slew_analysis_time_window(poles, np, spec->profile.kind,
+                                   spec->profile.duration, spec->tend,
+                                   spec->dt, s, &r->window, detail);
+    if (st != SLEW_OK)
+        goto done;
+    r->dt_default = !isfinite(spec->dt);
+    r->profile.duration = r->window.duration;
+    r->samples = r->window.samples;
+    st = slew_profile_check(&r->profile);
+    if (st != SLEW_OK) {
+        slew_detail_set_(detail, st, "bad profile");
+        goto done;
+    }
+    r->t = malloc(r->samples * sizeof *r->t);
+    if (!r->t) {
+        st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < nk; i++) {
+        slew_time_series *sr = &r->series[i];
+        r->nseries = i + 1;
+        sr->kind = m[i]->kind;
+        snprintf(sr->name, sizeof sr->name, "%s", slew_model_name(m[i]->kind));
+        sr->modes = m[i]->modes;
+        sr->nstates = m[i]->nstates;
+        sr->closed_loop = m[i]->closed_loop;
+        st = simulate(m[i], r, spec->x0, sr, detail);
+        if (st != SLEW_OK)
+            goto done;
+    }
+done:
+    for (size_t i = 0; i < SLEW_TIME_MAX_MODELS; i++)
+        slew_model_free(&m[i]);
+    free(poles);
+    if (st != SLEW_OK)
+        slew_time_response_free(&r);
+    *out = r;
+    return st;
+}

@@ -1,0 +1,24 @@
+/* Shared by the writers (src/io/write_*.c): JSON numbers and output. */
+#ifndef SLEW_WRITE_INTERNAL_H
+#define SLEW_WRITE_INTERNAL_H
+
+#include <jansson.h>
+#include <stdio.h>
+
+#include "slew_analysis.h"
+
+/* A JSON real, NULL for a non-finite x (so building fails); -0 prints as
+ * 0 (a zero is a zero). */
+json_t *slew_json_real_(double x);
+/* A JSON real, null for a non-finite x (where null means "not compared"). */
+json_t *slew_json_real_or_null_(double x);
+/* Array of n reals x[i * stride]; NULL if any is non-finite. */
+json_t *slew_json_array_(const double *x, size_t n, size_t stride);
+/* Dumps root (17 digits, indent 1) and a newline to fp unless bad, then
+ * releases root: SLEW_OK, SLEW_ERR_RANGE (bad: a non-finite number or no
+ * memory while building) or SLEW_ERR_IO. */
+slew_status slew_json_emit_(FILE *fp, json_t *root, int bad);
+/* SLEW_ERR_IO if fp has seen an error, else SLEW_OK. */
+slew_status slew_write_status_(FILE *fp);
+
+#endif

@@ -1,0 +1,129 @@
+/* Writer of slew_time_response: the tables of `slew step`. JSON is
+ * printed directly (one array per column, %.17g) rather than built with
+ * jansson: a window holds up to millions of samples. */
+#include <math.h>
+#include <stdio.h>
+
+#include "write_internal.h"
+
+/* Columns after t: the input, then the model outputs. */
+#define NCOL (1 + SLEW_OUT_COUNT)
+
+/* The input column is theta_ref [rad] for closed loops, the motor torque
+ * [N m] for the open loops (a run holds one kind only). */
+static const char *col_name(int c, int closed)
+{
+    if (c == 0)
+        return closed ? "theta_ref" : "torque_in";
+    return slew_output_name((slew_output)(c - 1));
+}
+
+static double col_value(const slew_time_series *sr, int col, size_t k)
+{
+    return col == 0 ? sr->u[k] : sr->y[k * SLEW_OUT_COUNT + (size_t)col - 1];
+}
+
+static int has_duration(const slew_profile *p)
+{
+    return p->kind != SLEW_PROFILE_STEP && p->kind != SLEW_PROFILE_FREE;
+}
+
+static slew_status write_json(FILE *fp, const slew_time_response *r)
+{
+    const int several = r->nseries > 1;
+    const slew_profile *p = &r->profile;
+    if (several)
+        fputs("{\"models\": [\n", fp);
+    for (size_t i = 0; i < r->nseries; i++) {
+        const slew_time_series *sr = &r->series[i];
+        fprintf(fp, "%s{\"model\": \"%s\", \"modes\": %zu, \"nstates\": %zu, "
+                    "\"profile\": \"%s\", \"angle\": %.17g, ",
+                i ? ",\n" : "", sr->name, sr->modes, sr->nstates,
+                slew_profile_name(p->kind), p->angle);
+        if (has_duration(p))
+            fprintf(fp, "\"duration\": %.17g, ", p->duration);
+        fprintf(fp,
+                "\"dt\": %.17g, \"samples\": %zu, \"modal\": %s, "
+                "\"hold_error\": %.17g,\n \"t\": [",
+                r->window.dt, r->samples, sr->info.modal ? "true" : "false",
+                sr->info.hold_error);
+        for (size_t k = 0; k < r->samples; k++)
+            fprintf(fp, "%s%.17g", k ? ", " : "", r->t[k]);
+        fputs("],\n \"series\": {", fp);
+        for (int col = 0; col < NCOL; col++) {
+            fprintf(fp, "%s\n  \"%s\": [", col ? "," : "",
+                    col_name(col, sr->closed_loop));
+            for (size_t k = 0; k < r->samples; k++)
+                fprintf(fp, "%s%.17g", k ? ", " : "", col_value(sr, col, k));
+            fputc(']', fp);
+        }
+        fputs("}}", fp);
+    }
+    fputs(several ? "\n]}\n" : "\n", fp);
+    return slew_write_status_(fp);
+}
+
+static void header(FILE *fp, const slew_time_response *r, int csv)
+{
+    const int several = r->nseries > 1, closed = r->series[0].closed_loop;
+    const slew_profile *p = &r->profile;
+    if (csv) {
+        fprintf(fp, "%st", several ? "model," : "");
+        for (int col = 0; col < NCOL; col++)
+            fprintf(fp, ",%s", col_name(col, closed));
+        fputc('\n', fp);
+        return;
+    }
+    fprintf(fp, "# slew step: %s profile, %s %g %s", slew_profile_name(p->kind),
+            closed ? "angle" : "torque", p->angle, closed ? "rad" : "N m");
+    if (has_duration(p))
+        fprintf(fp, ", duration %g s", p->duration);
+    fprintf(fp, "; dt %g s, %zu samples, %zu basis modes\n", r->window.dt,
+            r->samples, r->modes);
+    for (size_t i = 0; i < r->nseries; i++) {
+        const slew_time_series *sr = &r->series[i];
+        fprintf(fp, "# %s: %zu states, %s stepping, input hold error <= %.2g\n",
+                sr->name, sr->nstates, sr->info.modal ? "modal" : "dense",
+                sr->info.hold_error);
+    }
+    static const char *const heads[NCOL] = {
+        "theta_ref [rad]", "hub [rad]",   "tip defl [m]", "tip ang [rad]",
+        "voltage [V]",     "current [A]", "torque [N m]"};
+    if (several)
+        fprintf(fp, "%-13s", "model");
+    fprintf(fp, "%12s %14s", "t [s]", closed ? heads[0] : "torque_in [N m]");
+    for (int col = 1; col < NCOL; col++)
+        fprintf(fp, " %14s", heads[col]);
+    fputc('\n', fp);
+}
+
+slew_status slew_write_time(FILE *fp, const slew_time_response *r,
+                            slew_format fmt)
+{
+    if (!fp || !r || r->nseries == 0)
+        return SLEW_ERR_ARG;
+    if (fmt == SLEW_FORMAT_JSON)
+        return write_json(fp, r);
+    const int csv = fmt == SLEW_FORMAT_CSV, several = r->nseries > 1;
+    header(fp, r, csv);
+    for (size_t i = 0; i < r->nseries && !ferror(fp); i++) {
+        const slew_time_series *sr = &r->series[i];
+        for (size_t k = 0; k < r->samples; k++) {
+            if (csv) {
+                if (several)
+                    fprintf(fp, "%s,", sr->name);
+                fprintf(fp, "%.17g", r->t[k]);
+                for (int col = 0; col < NCOL; col++)
+                    fprintf(fp, ",%.17g", col_value(sr, col, k));
+            } else {
+                if (several)
+                    fprintf(fp, "%-13s", sr->name);
+                fprintf(fp, "%12.6g %14.7g", r->t[k], sr->u[k]);
+                for (int col = 1; col < NCOL; col++)
+                    fprintf(fp, " %14.7g", col_value(sr, col, k));
+            }
+            fputc('\n', fp);
+        }
+    }
+    return slew_write_status_(fp);
+}

@@ -1,0 +1,546 @@
+/* The analysis layer: computes against the mpmath references of
+ * tests/ref/, and every writer against the bytes the CLI printed for the
+ * same question (tests/ref/analysis/, captured from `slew` before the CLI
+ * was ported onto this layer). */
+#include "test_util.h"
+
+#include <complex.h>
+#include <stdlib.h>
+
+#include "slew_analysis.h"
+
+static const char *const ext[3] = {"table", "csv", "json"};
+
+/* Everything a writer printed, via an in-memory FILE. */
+typedef struct {
+    char *buf;
+    size_t len;
+    FILE *fp;
+} capture;
+
+static void capture_open(capture *c)
+{
+    c->buf = NULL;
+    c->len = 0;
+    c->fp = open_memstream(&c->buf, &c->len);
+    assert_non_null(c->fp);
+}
+
+static char *read_all(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        print_error("cannot open %s\n", path);
+        fail();
+    }
+    char *b = NULL;
+    size_t cap = 0, n = 0;
+    for (;;) {
+        if (n + 4096 > cap) {
+            cap = 2 * cap + 4096;
+            b = realloc(b, cap);
+            assert_non_null(b);
+        }
+        size_t got = fread(b + n, 1, 4096, f);
+        n += got;
+        if (got < 4096)
+            break;
+    }
+    fclose(f);
+    *len = n;
+    return b;
+}
+
+/* The writer's output equals tests/ref/analysis/NAME.EXT byte for byte
+ * (on a difference: the first differing line of each). */
+static void capture_check(capture *c, const char *name, slew_format fmt)
+{
+    assert_int_equal(fclose(c->fp), 0);
+    char path[256];
+    snprintf(path, sizeof path, "ref/analysis/%s.%s", name, ext[fmt]);
+    size_t n;
+    char *want = read_all(path, &n);
+    size_t i = 0;
+    while (i < n && i < c->len && want[i] == c->buf[i])
+        i++;
+    if (i != n || n != c->len) {
+        size_t ls = i;
+        while (ls > 0 && want[ls - 1] != '\n')
+            ls--;
+        print_error("%s differs at byte %zu (line starting at %zu):\n"
+                    " want: %.120s\n got:  %.120s\n", path, i, ls, want + ls,
+                    ls < c->len ? c->buf + ls : "(end)");
+        fail();
+    }
+    free(want);
+    free(c->buf);
+}
+
+static slew_format fmt_of(int f) { return (slew_format)f; }
+
+static void poles_case(slew_model_choice ch, size_t modes, const char *name)
+{
+    slew_system sys;
+    slew_system_default(&sys);
+    for (int f = 0; f < 3; f++) {
+        slew_poles *p = NULL;
+        slew_detail d;
+        assert_int_equal(slew_analysis_poles(&sys, ch, modes, NULL, &p, &d),
+                         SLEW_OK);
+        capture c;
+        capture_open(&c);
+        assert_int_equal(slew_write_poles(c.fp, p, fmt_of(f)), SLEW_OK);
+        capture_check(&c, name, fmt_of(f));
+        slew_poles_free(&p);
+        assert_null(p);
+    }
+}
+
+static void writers_poles(void **state)
+{
+    (void)state;
+    poles_case((slew_model_choice){0, SLEW_MODEL_CASE2}, 3, "poles_case2_3");
+    poles_case((slew_model_choice){1, SLEW_MODEL_AUTO}, 3, "poles_exact_3");
+}
+
+static void writers_freqresp(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const slew_model_choice three[3] = {{1, SLEW_MODEL_AUTO},
+                                        {0, SLEW_MODEL_CASE2},
+                                        {0, SLEW_MODEL_AUTO}};
+    const slew_model_choice two[2] = {{1, SLEW_MODEL_AUTO},
+                                      {0, SLEW_MODEL_SERVO}};
+    const double at[3] = {1 * 2 * M_PI, 10 * 2 * M_PI, 100 * 2 * M_PI};
+    for (int f = 0; f < 3; f++) {
+        slew_freqresp *r = NULL;
+        slew_freq_spec band = {NULL, 0, NAN, NAN, 12};
+        assert_int_equal(slew_analysis_freqresp(&sys, three, 3, 2,
+                                                SLEW_OUT_HUB_ANGLE, &band,
+                                                NULL, &r, NULL),
+                         SLEW_OK);
+        capture c;
+        capture_open(&c);
+        assert_int_equal(slew_write_freqresp(c.fp, r, fmt_of(f), 0), SLEW_OK);
+        capture_check(&c, "bode_hub_2", fmt_of(f));
+        slew_freqresp_free(&r);
+
+        slew_freq_spec list = {at, 3, NAN, NAN, 0};
+        assert_int_equal(slew_analysis_freqresp(&sys, two, 2, 2,
+                                                SLEW_OUT_TIP_ANGLE, &list,
+                                                NULL, &r, NULL),
+                         SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_freqresp(c.fp, r, fmt_of(f), 1), SLEW_OK);
+        capture_check(&c, "bode_tip_at", fmt_of(f));
+        slew_freqresp_free(&r);
+    }
+}
+
+static void writers_compare(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const slew_model_kind k[3] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO,
+                                  SLEW_MODEL_OPEN_PINNED};
+    slew_compare *c = NULL;
+    assert_int_equal(slew_analysis_compare(&sys, k, 3, 1, 2, NULL, &c),
+                     SLEW_OK);
+    for (int f = 0; f < 3; f++) {
+        capture cap;
+        capture_open(&cap);
+        assert_int_equal(slew_write_compare(cap.fp, c, NULL, fmt_of(f)),
+                         SLEW_OK);
+        capture_check(&cap, "compare_1_2", fmt_of(f));
+    }
+    slew_compare_free(&c);
+
+    const slew_model_kind closed[4] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
+                                       SLEW_MODEL_CASE3, SLEW_MODEL_SERVO};
+    slew_analysis_settings s;
+    slew_analysis_defaults(&s);
+    s.map_points = 4;
+    slew_map *m = NULL;
+    assert_int_equal(slew_analysis_map(&sys, closed, 4, 2, &s, &m, NULL),
+                     SLEW_OK);
+    for (int f = 0; f < 3; f++) {
+        capture cap;
+        capture_open(&cap);
+        assert_int_equal(slew_write_map(cap.fp, m, fmt_of(f)), SLEW_OK);
+        capture_check(&cap, "map_4", fmt_of(f));
+    }
+    slew_map_free(&m);
+    assert_null(m);
+}
+
+static void writers_time(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const slew_model_kind one[1] = {SLEW_MODEL_CASE1};
+    const slew_model_kind two[2] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
+    slew_time_spec a = {one, 1, 2, {SLEW_PROFILE_STEP, 1.0, NAN}, 0.05, 0.01,
+                        NULL, 0};
+    slew_time_spec b = {two, 2, 2, {SLEW_PROFILE_CYCLOIDAL, 1.0, 0.02}, 0.03,
+                        0.01, NULL, 0};
+    for (int f = 0; f < 3; f++) {
+        slew_time_response *r = NULL;
+        assert_int_equal(slew_analysis_time(&sys, &a, NULL, &r, NULL), SLEW_OK);
+        assert_int_equal(r->samples, 6);
+        assert_false(r->dt_default);
+        assert_true(r->series[0].info.nyquist_ratio > 1); /* aliased: said */
+        capture c;
+        capture_open(&c);
+        assert_int_equal(slew_write_time(c.fp, r, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "step_case1", fmt_of(f));
+        slew_time_response_free(&r);
+        assert_int_equal(slew_analysis_time(&sys, &b, NULL, &r, NULL), SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_time(c.fp, r, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "step_two", fmt_of(f));
+        slew_time_response_free(&r);
+    }
+}
+
+/* Computes against tests/ref/models.json (mpmath, gen_models.py): poles
+ * and frequency responses of every closed-loop model of every system. */
+static slew_system system_from_json(const json_t *o)
+{
+    slew_system s;
+#define F_(name) s.name = json_number_value(json_object_get(o, #name))
+    F_(length); F_(EI); F_(rho); F_(Kt); F_(Kb); F_(Ra); F_(Im); F_(cv);
+    F_(gear_ratio); F_(hub_inertia); F_(Kp); F_(Kv);
+#undef F_
+    return s;
+}
+
+static void computes_match_models_ref(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("models.json");
+    size_t is, im, checked = 0;
+    json_t *sj, *mj;
+    json_array_foreach(json_object_get(ref, "systems"), is, sj) {
+        slew_system sys = system_from_json(json_object_get(sj, "system"));
+        json_array_foreach(json_object_get(sj, "models"), im, mj) {
+            slew_model_choice ch;
+            const char *name = json_string_value(json_object_get(mj, "model"));
+            assert_int_equal(slew_model_choice_parse(name, &ch), SLEW_OK);
+            size_t modes = (size_t)json_integer_value(json_object_get(mj, "modes"));
+            slew_poles *p = NULL;
+            slew_detail d;
+            if (slew_analysis_poles(&sys, ch, modes, NULL, &p, &d) != SLEW_OK) {
+                /* the reference holds only buildable models */
+                print_error("%s: %s\n", name, d.text);
+                fail();
+            }
+            json_t *rp = json_object_get(mj, "poles");
+            assert_int_equal(p->n, json_array_size(rp));
+            for (size_t i = 0; i < p->n; i++) {
+                const json_t *e = json_array_get(rp, i);
+                double wn = ref_num(json_object_get(e, "wn"));
+                assert_close(p->p[i].re, ref_num(json_object_get(e, "re")), 0,
+                             1e-9 * (wn > 0 ? wn : 1));
+                assert_close(p->p[i].im, ref_num(json_object_get(e, "im")), 0,
+                             1e-9 * (wn > 0 ? wn : 1));
+            }
+            slew_poles_free(&p);
+            if (ch.kind == SLEW_MODEL_OPEN_CLAMPED ||
+                ch.kind == SLEW_MODEL_OPEN_PINNED)
+                continue; /* responses are per unit theta_ref */
+            json_t *wj = json_object_get(mj, "freq_w");
+            size_t nw = json_array_size(wj);
+            double w[16];
+            assert_true(nw <= 16);
+            for (size_t i = 0; i < nw; i++)
+                w[i] = ref_num(json_array_get(wj, i));
+            slew_freq_spec at = {w, nw, NAN, NAN, 0};
+            for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+                json_t *hj = json_object_get(json_object_get(mj, "freq"),
+                                             slew_output_name((slew_output)o));
+                if (!hj)
+                    continue;
+                slew_freqresp *r = NULL;
+                assert_int_equal(slew_analysis_freqresp(&sys, &ch, 1, modes,
+                                                        (slew_output)o, &at,
+                                                        NULL, &r, &d),
+                                 SLEW_OK);
+                for (size_t i = 0; i < nw; i++) {
+                    const json_t *h = json_array_get(hj, i);
+                    double complex want = ref_num(json_array_get(h, 0)) +
+                                          I * ref_num(json_array_get(h, 1));
+                    double complex got = r->series[0].H[i];
+                    assert_true(cabs(got - want) <= 1e-9 * cabs(want) + 1e-13);
+                    if (cabs(want) > 1e-12) /* not a rounding-level zero */
+                        assert_close(r->series[0].mag_db[i],
+                                     20 * log10(cabs(want)), 0, 1e-8);
+                }
+                slew_freqresp_free(&r);
+                checked++;
+            }
+        }
+    }
+    assert_true(checked > 10);
+    json_decref(ref);
+}
+
+/* The exact poles and responses of tests/ref/exact.json's SI system. */
+static void computes_match_exact_ref(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("exact.json");
+    json_t *si = json_object_get(ref, "si_system");
+    char path[] = "/tmp/slew-test-analysis-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(json_string_value(json_object_get(si, "ini")), f);
+    fclose(f);
+    slew_system sys;
+    char msg[256];
+    assert_int_equal(slew_system_load(path, &sys, msg, sizeof msg), SLEW_OK);
+    remove(path);
+    json_t *rp = json_object_get(si, "poles_rad_s");
+    slew_poles *p = NULL;
+    assert_int_equal(slew_analysis_poles(&sys, (slew_model_choice){1, 0},
+                                         json_array_size(rp), NULL, &p, NULL),
+                     SLEW_OK);
+    assert_string_equal(p->model, "exact");
+    assert_true(p->counted >= p->n);
+    for (size_t i = 0; i < p->n; i++) {
+        const json_t *e = json_array_get(rp, i);
+        double complex want = ref_num(json_array_get(e, 0)) +
+                              I * ref_num(json_array_get(e, 1));
+        assert_true(cabs(p->p[i].re + I * p->p[i].im - want) <=
+                    1e-12 * cabs(want));
+    }
+    slew_poles_free(&p);
+    json_t *rs = json_object_get(si, "responses");
+    size_t n = json_array_size(rs);
+    double w[32];
+    assert_true(n <= 32);
+    for (size_t i = 0; i < n; i++)
+        w[i] = ref_num(json_object_get(json_array_get(rs, i), "w"));
+    slew_freq_spec at = {w, n, NAN, NAN, 0};
+    const slew_model_choice ex = {1, SLEW_MODEL_AUTO};
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        slew_freqresp *r = NULL;
+        assert_int_equal(slew_analysis_freqresp(&sys, &ex, 1, 4, (slew_output)o,
+                                                &at, NULL, &r, NULL),
+                         SLEW_OK);
+        for (size_t i = 0; i < n; i++) {
+            const json_t *h = json_object_get(
+                json_array_get(rs, i), slew_output_short_name((slew_output)o));
+            double complex want = ref_num(json_array_get(h, 0)) +
+                                  I * ref_num(json_array_get(h, 1));
+            assert_true(cabs(r->series[0].H[i] - want) <= 1e-10 * cabs(want));
+        }
+        slew_freqresp_free(&r);
+    }
+    json_decref(ref);
+}
+
+/* The grid: log points, clusters at resonances and zeros, sorted, unique,
+ * never exactly on an undamped pole. */
+static void freq_grid_clusters(void **state)
+{
+    (void)state;
+    const slew_pole p[3] = {slew_pole_make(-0.5, 10), slew_pole_make(0, 30),
+                            slew_pole_make(-1, 1e6)};
+    const double z[1] = {20};
+    double *w = NULL;
+    size_t n = 0;
+    assert_int_equal(slew_freq_grid(1, 100, 5, p, 3, z, 1, &w, &n), SLEW_OK);
+    assert_int_equal(n, 5 + 13 + 12 + 12 - 1); /* 10 is a log point too */
+    for (size_t i = 1; i < n; i++)
+        assert_true(w[i] > w[i - 1]);
+    for (size_t i = 0; i < n; i++)
+        assert_true(w[i] != 30 && w[i] >= 1 && w[i] <= 100);
+    free(w);
+    assert_int_equal(slew_freq_grid(2, 1, 5, NULL, 0, NULL, 0, &w, &n),
+                     SLEW_ERR_ARG);
+    /* hub zeros are the clamped-free frequencies beta_i^2 / tau0 */
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_derived d;
+    assert_int_equal(slew_system_derive(&sys, &d), SLEW_OK);
+    double *zw = NULL;
+    assert_int_equal(slew_hub_zeros(&sys, 1e4, &zw, &n), SLEW_OK);
+    assert_true(n >= 3);
+    assert_close(zw[0] * d.tau0, 1.8751040687119611664 * 1.8751040687119611664,
+                 1e-14, 0);
+    assert_true(zw[n - 1] < 1e4);
+    free(zw);
+}
+
+/* Verdicts are the enum plus numbers; the threshold is the settings'. */
+static void verdict_from_numbers(void **state)
+{
+    (void)state;
+    double err[3] = {0.001, 0.005, 0.2}, wn[3] = {10, 50, 150};
+    slew_compare_row r = {.kind = SLEW_MODEL_CASE2, .modes = 3,
+                          .status = SLEW_OK, .npoles = 3,
+                          .pole_rel_errors = err, .exact_wn = wn,
+                          .hub_error = 0.01, .tip_error = 0.02,
+                          .hub_dc_error = 0.001};
+    slew_verdict v;
+    slew_compare_verdict(&r, NULL, &v);
+    assert_int_equal(v.kind, SLEW_VERDICT_FIRST_TWO);
+    assert_int_equal(v.worst_pole, 2);
+    assert_close(v.worst_wn, 150, 0, 0);
+    assert_close(v.first_two, 0.005, 0, 0);
+    char buf[240];
+    slew_verdict_text(&r, NULL, buf, sizeof buf);
+    assert_string_equal(buf, "first two poles within 0.5%, pole 3 (150 rad/s) "
+                             "off by 20%; hub/tip responses off by 1%/2%");
+    slew_analysis_settings s;
+    slew_analysis_defaults(&s);
+    s.verdict_tol = 0.3; /* one definition: moving it moves every verdict */
+    slew_compare_verdict(&r, &s, &v);
+    assert_int_equal(v.kind, SLEW_VERDICT_GOOD);
+    s.verdict_tol = 0.003;
+    slew_compare_verdict(&r, &s, &v);
+    assert_int_equal(v.kind, SLEW_VERDICT_POOR);
+    r.hub_dc_error = 0.05;
+    err[2] = 0.001;
+    slew_compare_verdict(&r, NULL, &v);
+    assert_int_equal(v.kind, SLEW_VERDICT_POLES_ONLY);
+    assert_true(v.static_off);
+    r.status = SLEW_ERR_ILLCOND;
+    slew_compare_verdict(&r, NULL, &v);
+    assert_int_equal(v.kind, SLEW_VERDICT_UNBUILT);
+}
+
+/* The default window: scaled by the slowest oscillating pole, long enough
+ * for the slow poles to settle, dt from the fastest pole. */
+static void time_window_policy(void **state)
+{
+    (void)state;
+    slew_analysis_settings s;
+    slew_analysis_defaults(&s);
+    slew_time_window w;
+    /* an oscillating pole at 10 rad/s (zeta 0.5: settles within 5 periods)
+     * and a fast one at 1000 */
+    slew_pole p[3] = {slew_pole_make(-5, 8.660254037844386),
+                      slew_pole_make(-1, 1000), slew_pole_make(-2000, 0)};
+    assert_int_equal(slew_analysis_time_window(p, 2, SLEW_PROFILE_STEP, NAN,
+                                               NAN, NAN, &s, &w, NULL),
+                     SLEW_OK);
+    const double T = 2 * M_PI / 10;
+    assert_close(w.tend, 5 * T, 1e-12, 0);
+    assert_close(w.dt, 0.0002, 1e-12, 0); /* 2 pi / 1000 / 20 -> 2e-4 */
+    assert_int_equal(w.samples, (size_t)floor(5 * T / 0.0002) + 1);
+    /* a slow real pole (an overdamped servo): the window waits for it */
+    p[2] = slew_pole_make(-0.5, 0);
+    assert_int_equal(slew_analysis_time_window(p, 3, SLEW_PROFILE_STEP, NAN,
+                                               NAN, NAN, &s, &w, NULL),
+                     SLEW_OK);
+    assert_close(w.sigma_slow, 0.5, 0, 0);
+    assert_close(w.tend, log(1 / s.settle_tol) / 0.5, 1e-12, 0);
+    assert_true(exp(-0.5 * w.tend) <= s.settle_tol * (1 + 1e-12));
+    assert_true(w.samples <= s.default_samples);
+    /* given values are kept */
+    assert_int_equal(slew_analysis_time_window(p, 3, SLEW_PROFILE_CYCLOIDAL,
+                                               0.3, 2.0, 0.01, &s, &w, NULL),
+                     SLEW_OK);
+    assert_close(w.duration, 0.3, 0, 0);
+    assert_int_equal(w.samples, 201);
+    slew_detail d;
+    assert_int_equal(slew_analysis_time_window(p, 3, SLEW_PROFILE_STEP, NAN,
+                                               1e6, 1e-6, &s, &w, &d),
+                     SLEW_ERR_RANGE);
+    assert_non_null(strstr(d.text, "limit"));
+}
+
+/* A slowly converging servo (small Kp, hub inertia): the default step
+ * window ends with the hub near its target, not mid-rise. */
+static void default_step_settles(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    sys.Kp = 1.65;
+    sys.Im = 5e-3;
+    slew_time_spec spec = {NULL, 0, 4, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN, NAN,
+                           NULL, 0};
+    slew_time_response *r = NULL;
+    slew_detail d;
+    slew_status st = slew_analysis_time(&sys, &spec, NULL, &r, &d);
+    if (st != SLEW_OK)
+        print_error("%s\n", d.text);
+    assert_int_equal(st, SLEW_OK);
+    assert_int_equal(r->series[0].kind, SLEW_MODEL_SERVO); /* the default */
+    assert_true(r->dt_default);
+    print_message("window %g s, hub at %g\n", r->window.tend,
+                  r->series[0].metrics.final_hub);
+    assert_true(fabs(r->series[0].metrics.final_hub - 1) < 0.05);
+    slew_time_response_free(&r);
+}
+
+static void bad_input(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_detail d;
+    slew_poles *p = NULL;
+    sys.Kp = 0;
+    slew_freqresp *r = NULL;
+    const slew_model_choice ex = {1, SLEW_MODEL_AUTO};
+    assert_int_equal(slew_analysis_freqresp(&sys, &ex, 1, 3,
+                                            SLEW_OUT_HUB_ANGLE, NULL, NULL, &r,
+                                            &d),
+                     SLEW_ERR_ARG);
+    assert_null(r);
+    assert_non_null(strstr(d.text, "kL/EI = 0"));
+    slew_system_default(&sys);
+    const slew_model_choice open = {0, SLEW_MODEL_OPEN_PINNED};
+    assert_int_equal(slew_analysis_freqresp(&sys, &open, 1, 3,
+                                            SLEW_OUT_HUB_ANGLE, NULL, NULL, &r,
+                                            &d),
+                     SLEW_ERR_ARG);
+    assert_non_null(strstr(d.text, "open-loop"));
+    sys.Kp = 1e15; /* kL/EI far above the case models' range */
+    assert_int_equal(slew_analysis_poles(&sys, (slew_model_choice){0,
+                                         SLEW_MODEL_CASE1}, 3, NULL, &p, &d),
+                     SLEW_ERR_RANGE);
+    assert_null(p);
+    assert_non_null(strstr(d.text, "use servo or exact"));
+    slew_analysis_settings s;
+    slew_analysis_defaults(&s);
+    assert_int_equal(slew_analysis_check(&s, &d), SLEW_OK);
+    s.verdict_tol = 0;
+    assert_int_equal(slew_analysis_check(&s, &d), SLEW_ERR_ARG);
+    assert_non_null(strstr(d.text, "verdict_tol"));
+    /* writers refuse a non-finite JSON number instead of printing it */
+    slew_pole bad = slew_pole_make(NAN, 1);
+    slew_poles pr = {"x", 0, 1, 0, 1, &bad};
+    capture c;
+    capture_open(&c);
+    assert_int_equal(slew_write_poles(c.fp, &pr, SLEW_FORMAT_JSON),
+                     SLEW_ERR_RANGE);
+    fclose(c.fp);
+    free(c.buf);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(writers_poles),
+        cmocka_unit_test(writers_freqresp),
+        cmocka_unit_test(writers_compare),
+        cmocka_unit_test(writers_time),
+        cmocka_unit_test(computes_match_models_ref),
+        cmocka_unit_test(computes_match_exact_ref),
+        cmocka_unit_test(freq_grid_clusters),
+        cmocka_unit_test(verdict_from_numbers),
+        cmocka_unit_test(time_window_policy),
+        cmocka_unit_test(default_step_settles),
+        cmocka_unit_test(bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
