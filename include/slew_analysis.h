@@ -150,6 +150,63 @@ typedef enum {
 } slew_format;
 
 /* ------------------------------------------------------------------------ */
+/** @name Eigenvalues and mode shapes                                        */
+/* ------------------------------------------------------------------------ */
+
+/** The eigen table of `slew eigen` (the paper's Table 1, generalized). */
+typedef struct {
+    slew_bc bc;          /**< the hub condition */
+    size_t n;            /**< modes */
+    slew_mode *modes;    /**< n mass-normalized modes (nondimensional) */
+    int has_si;          /**< 1: si, length, EI, rho are set */
+    double length, EI, rho; /**< the beam [m], [N m^2], [kg/m] */
+    slew_mode_dim *si;   /**< n SI values (NULL without has_si) */
+} slew_eigen_table;
+
+/** The first n modes for bc (1..SLEW_MAX_MODES) and, when beam is not
+ *  NULL ({length, EI, rho}, each finite and > 0), their SI values. */
+slew_status slew_analysis_eigen(const slew_bc *bc, size_t n,
+                                const double *beam, slew_eigen_table **out,
+                                slew_detail *detail);
+
+/** The hub condition of a system: spring with its kL/EI and j (the
+ *  paper's eigenanalysis neglects nothing here: j is the system's). */
+slew_status slew_system_bc(const slew_system *sys, slew_bc *bc);
+
+/** The eigen table of a system's beam on its servo spring, in SI (its
+ *  length, EI, rho). */
+slew_status slew_analysis_eigen_system(const slew_system *sys, size_t n,
+                                       slew_eigen_table **out,
+                                       slew_detail *detail);
+void slew_eigen_table_free(slew_eigen_table **t);
+
+/** Table ("Hub: ...", one row per mode, SI columns and tau0 when known),
+ *  CSV (index,beta,omega,slope0,tip,inertia[,omega_rad_s,...]) or JSON
+ *  {bc, ratio ("inf" for a clamp), hub_inertia, [si,] modes: [...]}. */
+slew_status slew_write_eigen(FILE *fp, const slew_eigen_table *t,
+                             slew_format fmt);
+
+/** Mode shapes on the grid xi_k = k / (points - 1). */
+typedef struct {
+    slew_bc bc;
+    size_t n;            /**< modes */
+    slew_mode *modes;    /**< n modes */
+    size_t points;       /**< grid points (>= 2) */
+    double *xi;          /**< points values of x / L */
+    double *phi;         /**< n x points, row i = mode i + 1 */
+} slew_mode_grid;
+
+/** Modes 1..n of bc on `points` points (n points <= 1e7). */
+slew_status slew_analysis_modes(const slew_bc *bc, size_t n, size_t points,
+                                slew_mode_grid **out, slew_detail *detail);
+void slew_mode_grid_free(slew_mode_grid **g);
+
+/** Table (beta row, then xi and phi_i columns), CSV (xi,phi_1,...) or
+ *  JSON {bc, ratio, hub_inertia, xi, modes: [{index, beta, phi}]}. */
+slew_status slew_write_modes(FILE *fp, const slew_mode_grid *g,
+                             slew_format fmt);
+
+/* ------------------------------------------------------------------------ */
 /** @name Poles                                                              */
 /* ------------------------------------------------------------------------ */
 

@@ -527,6 +527,88 @@ static void bad_input(void **state)
     free(c.buf);
 }
 
+static void writers_eigen_modes(void **state)
+{
+    (void)state;
+    const slew_bc spring = {SLEW_BC_SPRING, 1.0, 0.0};
+    const slew_bc clamped = {SLEW_BC_CLAMPED, 0, 0};
+    const slew_bc hub = {SLEW_BC_SPRING, 10.0, 0.1};
+    const slew_bc pinned = {SLEW_BC_PINNED, 0, 0};
+    const double beam[3] = {0.5, 3, 0.2};
+    for (int f = 0; f < 3; f++) {
+        slew_eigen_table *t = NULL;
+        capture c;
+        assert_int_equal(slew_analysis_eigen(&spring, 3, NULL, &t, NULL),
+                         SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_eigen(c.fp, t, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "eigen_spring_3", fmt_of(f));
+        slew_eigen_table_free(&t);
+        assert_int_equal(slew_analysis_eigen(&clamped, 2, beam, &t, NULL),
+                         SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_eigen(c.fp, t, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "eigen_clamped_si", fmt_of(f));
+        slew_eigen_table_free(&t);
+
+        slew_mode_grid *g = NULL;
+        assert_int_equal(slew_analysis_modes(&hub, 2, 6, &g, NULL), SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_modes(c.fp, g, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "modes_spring_2", fmt_of(f));
+        slew_mode_grid_free(&g);
+        assert_int_equal(slew_analysis_modes(&pinned, 2, 3, &g, NULL), SLEW_OK);
+        capture_open(&c);
+        assert_int_equal(slew_write_modes(c.fp, g, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "modes_pinned", fmt_of(f));
+        slew_mode_grid_free(&g);
+        assert_null(g);
+    }
+    slew_detail d;
+    slew_mode_grid *g = NULL;
+    assert_int_equal(slew_analysis_modes(&spring, 10000, 10000, &g, &d),
+                     SLEW_ERR_RANGE);
+    assert_null(g);
+}
+
+/* Eigen tables against tests/ref/eigen_roots.json (mpmath), and a system's
+ * table: its kL/EI and j, SI frequencies beta^2 / tau0. */
+static void eigen_matches_ref(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("eigen_roots.json");
+    size_t ic;
+    json_t *cj;
+    json_array_foreach(json_object_get(ref, "cases"), ic, cj) {
+        slew_bc bc = bc_from_ref(cj);
+        json_t *roots = json_object_get(cj, "roots");
+        size_t n = json_array_size(roots) < 20 ? json_array_size(roots) : 20;
+        slew_eigen_table *t = NULL;
+        assert_int_equal(slew_analysis_eigen(&bc, n, NULL, &t, NULL), SLEW_OK);
+        for (size_t i = 0; i < n; i++) {
+            const json_t *r = json_array_get(roots, i);
+            size_t idx = (size_t)json_integer_value(json_array_get(r, 0));
+            double beta = ref_num(json_array_get(r, 1));
+            assert_close(t->modes[idx - 1].beta, beta, 1e-14, 1e-300);
+        }
+        slew_eigen_table_free(&t);
+    }
+    json_decref(ref);
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_derived d;
+    assert_int_equal(slew_system_derive(&sys, &d), SLEW_OK);
+    slew_eigen_table *t = NULL;
+    assert_int_equal(slew_analysis_eigen_system(&sys, 3, &t, NULL), SLEW_OK);
+    assert_int_equal(t->bc.kind, SLEW_BC_SPRING);
+    assert_close(t->bc.ratio, d.ratio, 0, 0);
+    assert_true(t->has_si);
+    for (size_t i = 0; i < 3; i++)
+        assert_close(t->si[i].omega, t->modes[i].beta * t->modes[i].beta / d.tau0,
+                     1e-14, 0);
+    slew_eigen_table_free(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -534,6 +616,8 @@ int main(void)
         cmocka_unit_test(writers_freqresp),
         cmocka_unit_test(writers_compare),
         cmocka_unit_test(writers_time),
+        cmocka_unit_test(writers_eigen_modes),
+        cmocka_unit_test(eigen_matches_ref),
         cmocka_unit_test(computes_match_models_ref),
         cmocka_unit_test(computes_match_exact_ref),
         cmocka_unit_test(freq_grid_clusters),
