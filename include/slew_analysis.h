@@ -150,6 +150,16 @@ typedef enum {
 } slew_format;
 
 /* ------------------------------------------------------------------------ */
+/** @name Models                                                             */
+/* ------------------------------------------------------------------------ */
+
+/** The matrices of a model (built with slew_analysis_model): table (each
+ *  matrix with its row and column names), CSV (matrix,row,col,value) or
+ *  JSON {model, modes, ndof, input, rcond_M, M, D, K, B, A, Bu, C, Du (rows
+ *  of each matrix), outputs, states}. MAT files: slew_model_write_mat. */
+slew_status slew_write_model(FILE *fp, const slew_model *m, slew_format fmt);
+
+/* ------------------------------------------------------------------------ */
 /** @name Eigenvalues and mode shapes                                        */
 /* ------------------------------------------------------------------------ */
 

@@ -609,6 +609,26 @@ static void eigen_matches_ref(void **state)
     slew_eigen_table_free(&t);
 }
 
+static void writers_model(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const slew_model_kind k[2] = {SLEW_MODEL_CASE2, SLEW_MODEL_OPEN_PINNED};
+    const char *const name[2] = {"model_case2_1", "model_open_1"};
+    for (int i = 0; i < 2; i++) {
+        slew_model *m = NULL;
+        assert_int_equal(slew_analysis_model(&sys, k[i], 1, &m, NULL), SLEW_OK);
+        for (int f = 0; f < 3; f++) {
+            capture c;
+            capture_open(&c);
+            assert_int_equal(slew_write_model(c.fp, m, fmt_of(f)), SLEW_OK);
+            capture_check(&c, name[i], fmt_of(f));
+        }
+        slew_model_free(&m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -617,6 +637,7 @@ int main(void)
         cmocka_unit_test(writers_compare),
         cmocka_unit_test(writers_time),
         cmocka_unit_test(writers_eigen_modes),
+        cmocka_unit_test(writers_model),
         cmocka_unit_test(eigen_matches_ref),
         cmocka_unit_test(computes_match_models_ref),
         cmocka_unit_test(computes_match_exact_ref),
