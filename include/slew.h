@@ -531,6 +531,7 @@ typedef struct {
                               w -> 0 (the exact one is 1): the static error
                               the H-infinity measure hides behind the
                               resonance peaks (NAN: not compared) */
+    double tip_dc_error; /**< the same for the tip angle (exact: 1) */
     double band;        /**< top of the band [rad/s] */
     double undamped_at; /**< > 0: an undamped model resonance [rad/s] in
                              the band where the exact one is damped, which

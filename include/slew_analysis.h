@@ -76,7 +76,7 @@ typedef struct {
     double map_from, map_to; /**< 1e-3, 1e4: the kL/EI range */
     size_t map_points;       /**< 57: log-spaced kL/EI values */
 
-    /* Time windows (slew_time_window) */
+    /* Time windows (slew_analysis_time_window) */
     double maneuver_periods; /**< 2: default maneuver duration, in periods
                                   of the slowest oscillating pole */
     double tail_periods;     /**< 3: shown after a maneuver with a
@@ -104,13 +104,14 @@ typedef struct {
 /** The defaults above into *s. */
 void slew_analysis_defaults(slew_analysis_settings *s);
 
+/** Why a call failed, in one line (empty on success). */
+typedef struct {
+    char text[256];
+} slew_detail;
+
 /** SLEW_OK when every field is finite and in range (tolerances in (0, 1),
  *  counts >= 2, bands ordered); SLEW_ERR_ARG otherwise, naming the field in
  *  detail. */
-typedef struct {
-    char text[256]; /**< one line, empty on success */
-} slew_detail;
-
 slew_status slew_analysis_check(const slew_analysis_settings *s,
                                 slew_detail *detail);
 

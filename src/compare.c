@@ -7,11 +7,16 @@
  *    (case 1/2 carry N + 1 degrees of freedom; the top one is the
  *    truncation's guard mode, never converged);
  *  - pole_rel_errors[i] = min over model poles p of |p - p_i| / |p_i|;
+ *    (slew_pole_nearest, the one pairing of model and exact poles);
  *  - the response error is the relative H-infinity error
  *    max |H_m - H_e| / max |H_e| on a grid up to the geometric mean of the
  *    last resolved and the first unresolved exact pole (about 1.3-2x the
  *    last resolved one, never reaching an unresolved resonance), with
- *    points clustered at every exact and model resonance. */
+ *    points clustered at every exact and model resonance (slew_freq_grid,
+ *    the grid of every response);
+ *  - thresholds, band bottom, grid size and the static probe frequency are
+ *    the fields of slew_analysis_settings; the verdict is
+ *    slew_compare_verdict, its words slew_verdict_text (src/io). */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -57,7 +62,7 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
     memset(r, 0, sizeof *r);
     r->modes = modes;
     r->kind = kind;
-    r->hub_error = r->tip_error = r->hub_dc_error = NAN;
+    r->hub_error = r->tip_error = r->hub_dc_error = r->tip_dc_error = NAN;
     slew_model *m = NULL;
     double rc = NAN;
     r->status = slew_model_create(sys, kind, modes, &m, &rc);
@@ -141,14 +146,19 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
                 }
     r->undamped_at = und;
     if (m->closed_loop && ex[0].wn > 0) {
+        /* the static errors, at w -> 0 without meeting a rigid pole */
+        const slew_output o[2] = {SLEW_OUT_HUB_ANGLE, SLEW_OUT_TIP_ANGLE};
+        double *dc[2] = {&r->hub_dc_error, &r->tip_dc_error};
         double w0 = set->static_probe * ex[0].wn;
-        double complex h0m, h0e;
-        st = slew_model_freqresp(m, SLEW_OUT_HUB_ANGLE, &w0, 1, &h0m);
-        if (st == SLEW_OK)
-            st = slew_exact_freqresp(sys, SLEW_OUT_HUB_ANGLE, &w0, 1, &h0e);
+        for (int k = 0; k < 2 && st == SLEW_OK; k++) {
+            double complex h0m, h0e;
+            st = slew_model_freqresp(m, o[k], &w0, 1, &h0m);
+            if (st == SLEW_OK)
+                st = slew_exact_freqresp(sys, o[k], &w0, 1, &h0e);
+            *dc[k] = cabs(h0m - h0e);
+        }
         if (st != SLEW_OK)
             goto done;
-        r->hub_dc_error = cabs(h0m - h0e);
     }
     if (m->closed_loop && und > 0) {
         r->hub_error = r->tip_error = INFINITY;
@@ -227,6 +237,8 @@ slew_status slew_analysis_compare(const slew_system *sys,
         set = *set_in;
     else
         slew_analysis_defaults(&set);
+    if (slew_analysis_check(&set, NULL) != SLEW_OK)
+        return SLEW_ERR_ARG;
     if (!out || !kinds || nkinds == 0 || modes_lo < 1 || modes_hi < modes_lo ||
         modes_hi > SLEW_MODEL_MAX_MODES)
         return SLEW_ERR_ARG;

@@ -243,8 +243,11 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
     *res = NULL;
     slew_analysis_settings tmp;
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    slew_status st = slew_analysis_check(s, detail);
+    if (st != SLEW_OK)
+        return st;
     slew_derived d;
-    slew_status st = slew_system_derive(sys, &d);
+    st = slew_system_derive(sys, &d);
     if (st != SLEW_OK)
         return slew_detail_set_(detail, st, "bad system");
     if (!(d.ratio > 0))

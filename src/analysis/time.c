@@ -33,6 +33,9 @@ slew_status slew_analysis_time_window(const slew_pole *p, size_t n,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     slew_analysis_settings tmp;
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    slew_status st = slew_analysis_check(s, detail);
+    if (st != SLEW_OK)
+        return st;
     double wosc = INFINITY, wmin = INFINITY, wmax = 0;
     for (size_t k = 0; k < n; k++) {
         if (p[k].im > 0 && p[k].wn < wosc)
@@ -199,6 +202,8 @@ slew_status slew_analysis_time(const slew_system *sys,
     *out = NULL;
     slew_analysis_settings tmp;
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    if (slew_analysis_check(s, detail) != SLEW_OK)
+        return SLEW_ERR_ARG;
     const slew_model_kind *kinds = spec->kinds ? spec->kinds : &s->step_model;
     size_t nk = spec->kinds ? spec->nkinds : 1;
     if (nk == 0 || nk > SLEW_TIME_MAX_MODELS)

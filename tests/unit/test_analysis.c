@@ -149,6 +149,18 @@ static void writers_compare(void **state)
     slew_compare *c = NULL;
     assert_int_equal(slew_analysis_compare(&sys, k, 3, 1, 2, NULL, &c),
                      SLEW_OK);
+    /* static errors of both angles at the probe (servo: exact by its
+     * residual correction; open loops: not compared) */
+    for (size_t i = 0; i < c->nrows; i++) {
+        const slew_compare_row *r = &c->rows[i];
+        if (r->kind == SLEW_MODEL_OPEN_PINNED) {
+            assert_true(isnan(r->hub_dc_error) && isnan(r->tip_dc_error));
+        } else {
+            assert_true(isfinite(r->tip_dc_error));
+            if (r->kind == SLEW_MODEL_SERVO)
+                assert_true(r->hub_dc_error < 1e-9 && r->tip_dc_error < 1e-9);
+        }
+    }
     for (int f = 0; f < 3; f++) {
         capture cap;
         capture_open(&cap);
@@ -456,16 +468,19 @@ static void time_window_policy(void **state)
     assert_non_null(strstr(d.text, "limit"));
 }
 
-/* A slowly converging servo (small Kp, hub inertia): the default step
- * window ends with the hub near its target, not mid-rise. */
+/* A Quanser-like rig (a 0.42 m steel strip on a 70:1 geared servo) at
+ * Kp = 1.65: an overdamped servo pole at 3.65 rad/s, far below the first
+ * oscillating one (26.8 rad/s). The default step window must wait for it:
+ * scaled by the oscillation alone it ended at 0.29 s with the hub at 0.53
+ * of 1 rad. */
 static void default_step_settles(void **state)
 {
     (void)state;
-    slew_system sys;
-    slew_system_default(&sys);
-    sys.Kp = 1.65;
-    sys.Im = 5e-3;
-    slew_time_spec spec = {NULL, 0, 4, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN, NAN,
+    slew_system sys = {.length = 0.42, .EI = 0.166, .rho = 0.122,
+                       .Kt = 0.00768, .Kb = 0.00768, .Ra = 2.6, .Im = 3.9e-7,
+                       .cv = 0, .gear_ratio = 70, .hub_inertia = 0,
+                       .Kp = 1.65, .Kv = 0};
+    slew_time_spec spec = {NULL, 0, 3, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN, NAN,
                            NULL, 0};
     slew_time_response *r = NULL;
     slew_detail d;
@@ -477,7 +492,9 @@ static void default_step_settles(void **state)
     assert_true(r->dt_default);
     print_message("window %g s, hub at %g\n", r->window.tend,
                   r->series[0].metrics.final_hub);
-    assert_true(fabs(r->series[0].metrics.final_hub - 1) < 0.05);
+    assert_close(r->window.sigma_slow, 3.6513408, 1e-6, 0);
+    assert_true(r->window.tend >= log(50) / r->window.sigma_slow);
+    assert_true(fabs(r->series[0].metrics.final_hub - 1) < 0.03);
     slew_time_response_free(&r);
 }
 
