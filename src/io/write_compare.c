@@ -65,28 +65,29 @@ static slew_status compare_json(FILE *fp, const slew_compare *c,
     for (size_t i = 0; i < c->nexact && !bad; i++) {
         const slew_pole *p = &c->exact[i];
         json_t *o = json_object();
-        bad = !o || json_object_set_new(o, "re", slew_json_real_or_null_(p->re)) ||
+        bad = !o || json_array_append_new(ex, o) ||
+              json_object_set_new(o, "re", slew_json_real_or_null_(p->re)) ||
               json_object_set_new(o, "im", slew_json_real_or_null_(p->im)) ||
               json_object_set_new(o, "wn", slew_json_real_or_null_(p->wn)) ||
-              json_object_set_new(o, "zeta", slew_json_real_or_null_(p->zeta)) ||
-              json_array_append_new(ex, o);
+              json_object_set_new(o, "zeta", slew_json_real_or_null_(p->zeta));
     }
     for (size_t i = 0; i < c->nrows && !bad; i++) {
         const slew_compare_row *r = &c->rows[i];
         json_t *o = json_object(), *pe = json_array();
-        bad = !o || !pe;
+        /* o and pe owned by ms and o before anything can fail */
+        bad = !o || json_array_append_new(ms, o) || !pe ||
+              json_object_set_new(o, "model",
+                                  json_string(slew_model_name(r->kind))) ||
+              json_object_set_new(o, "modes", json_integer((json_int_t)r->modes)) ||
+              json_object_set_new(o, "status",
+                                  json_string(slew_status_str(r->status))) ||
+              json_object_set_new(o, "pole_rel_errors", pe);
         for (size_t k = 0; k < r->npoles && !bad; k++)
             bad = json_array_append_new(pe, slew_json_real_or_null_(
                                                 r->pole_rel_errors[k]));
         char verdict[sizeof r->verdict];
         slew_verdict_text(r, s, verdict, sizeof verdict);
         bad = bad ||
-              json_object_set_new(o, "model",
-                                  json_string(slew_model_name(r->kind))) ||
-              json_object_set_new(o, "modes", json_integer((json_int_t)r->modes)) ||
-              json_object_set_new(o, "status",
-                                  json_string(slew_status_str(r->status))) ||
-              json_object_set_new(o, "pole_rel_errors", pe) ||
               json_object_set_new(o, "hub_response_error",
                                   slew_json_real_or_null_(r->hub_error)) ||
               json_object_set_new(o, "tip_response_error",
@@ -98,13 +99,15 @@ static slew_status compare_json(FILE *fp, const slew_compare *c,
               json_object_set_new(o, "undamped_resonance_rad_s",
                                   r->undamped_at > 0 ? json_real(r->undamped_at)
                                                      : json_null()) ||
-              json_object_set_new(o, "verdict", json_string(verdict)) ||
-              json_array_append_new(ms, o);
+              json_object_set_new(o, "verdict", json_string(verdict));
     }
-    bad = bad || json_object_set_new(root, "exact_poles", ex) ||
+    /* set, not set_new: ex and ms are released below whatever failed */
+    bad = bad || json_object_set(root, "exact_poles", ex) ||
           json_object_set_new(root, "counted",
                               json_integer((json_int_t)c->counted)) ||
-          json_object_set_new(root, "models", ms);
+          json_object_set(root, "models", ms);
+    json_decref(ex);
+    json_decref(ms);
     return slew_json_emit_(fp, root, bad);
 }
 
@@ -179,27 +182,27 @@ static slew_status map_json(FILE *fp, const slew_map *m)
     int bad = !root || !ms || !r;
     for (size_t j = 0; j < m->nk && !bad; j++) {
         json_t *o = json_object(), *e = json_array(), *w = json_array();
-        bad = !o || !e || !w;
+        bad = !o || json_array_append_new(ms, o) ||
+              json_object_set_new(o, "model",
+                                  json_string(slew_model_name(m->kinds[j]))) ||
+              !e || json_object_set_new(o, "first_two_rel_error", e) ||
+              !w || json_object_set_new(o, "within_1pct", w);
         for (size_t i = 0; i < m->np && !bad; i++) {
             double x = m->err[j * m->np + i];
             bad = json_array_append_new(e, slew_json_real_or_null_(x)) ||
                   json_array_append_new(w, json_boolean(isfinite(x) &&
                                                         x < m->tol));
         }
-        bad = bad ||
-              json_object_set_new(o, "model",
-                                  json_string(slew_model_name(m->kinds[j]))) ||
-              json_object_set_new(o, "first_two_rel_error", e) ||
-              json_object_set_new(o, "within_1pct", w) ||
-              json_array_append_new(ms, o);
     }
-    bad = bad || json_object_set_new(root, "ratio", r) ||
+    bad = bad || json_object_set(root, "ratio", r) ||
           json_object_set_new(root, "hub_inertia_nd",
                               slew_json_real_or_null_(m->hub_inertia_nd)) ||
           json_object_set_new(root, "damping_nd",
                               slew_json_real_or_null_(m->damping_nd)) ||
           json_object_set_new(root, "modes", json_integer((json_int_t)m->modes)) ||
-          json_object_set_new(root, "models", ms);
+          json_object_set(root, "models", ms);
+    json_decref(r);
+    json_decref(ms);
     return slew_json_emit_(fp, root, bad);
 }
 

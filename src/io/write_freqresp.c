@@ -13,13 +13,14 @@ static slew_status write_json(FILE *fp, const slew_freqresp *b, double f,
     for (size_t j = 0; j < b->nseries && !bad; j++) {
         const slew_freqresp_series *sr = &b->series[j];
         json_t *o = json_object();
-        json_t *mg = slew_json_array_(sr->mag_db, b->n, 1);
-        json_t *ph = slew_json_array_(sr->phase_deg, b->n, 1);
-        bad = !o || !mg || !ph ||
+        /* appended first, so that ss owns it (set_new releases a value
+         * even when it fails, and ignores a NULL one) */
+        bad = !o || json_array_append_new(ss, o) ||
               json_object_set_new(o, "model", json_string(sr->label)) ||
-              json_object_set_new(o, "mag_db", mg) ||
-              json_object_set_new(o, "phase_deg", ph) ||
-              json_array_append_new(ss, o);
+              json_object_set_new(o, "mag_db",
+                                  slew_json_array_(sr->mag_db, b->n, 1)) ||
+              json_object_set_new(o, "phase_deg",
+                                  slew_json_array_(sr->phase_deg, b->n, 1));
     }
     bad = bad ||
           json_object_set_new(root, "output",
@@ -28,8 +29,10 @@ static slew_status write_json(FILE *fp, const slew_freqresp *b, double f,
                               json_string(slew_output_unit(b->out))) ||
           json_object_set_new(root, "w_unit", json_string(wu)) ||
           json_object_set_new(root, "phase_unwrapped", json_true()) ||
-          json_object_set_new(root, "w", ws) ||
-          json_object_set_new(root, "series", ss);
+          json_object_set(root, "w", ws) ||
+          json_object_set(root, "series", ss);
+    json_decref(ws);
+    json_decref(ss);
     return slew_json_emit_(fp, root, bad);
 }
 

@@ -126,12 +126,12 @@ static slew_status modes_json(FILE *fp, const slew_mode_grid *g)
     bad = bad || json_object_set(root, "xi", jx) != 0;
     for (size_t i = 0; i < g->n && !bad; i++) {
         json_t *o = json_object();
-        json_t *jp = slew_json_array_(g->phi + i * g->points, g->points, 1);
-        bad = !o || !jp || json_array_append_new(arr, o) != 0;
+        bad = !o || json_array_append_new(arr, o) != 0;
         bad = bad || json_object_set_new(o, "index", json_integer((json_int_t)(i + 1)));
         bad = bad || json_object_set_new(o, "beta", slew_json_real_(g->modes[i].beta));
-        bad = bad || json_object_set(o, "phi", jp) != 0;
-        json_decref(jp);
+        bad = bad || json_object_set_new(o, "phi", slew_json_array_(
+                                                       g->phi + i * g->points,
+                                                       g->points, 1)) != 0;
     }
     bad = bad || json_object_set(root, "modes", arr) != 0;
     json_decref(jx);

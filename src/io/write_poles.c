@@ -22,13 +22,14 @@ static slew_status write_json(FILE *fp, const slew_poles *r)
     for (size_t i = 0; i < r->n && !bad; i++) {
         const slew_pole *p = &r->p[i];
         json_t *o = json_object();
-        bad = !o || json_object_set_new(o, "re", slew_json_real_(p->re)) ||
+        /* appended first, so that arr owns it whatever fails below */
+        bad = !o || json_array_append_new(arr, o) ||
+              json_object_set_new(o, "re", slew_json_real_(p->re)) ||
               json_object_set_new(o, "im", slew_json_real_(p->im)) ||
               json_object_set_new(o, "wn", slew_json_real_(p->wn)) ||
               json_object_set_new(o, "zeta", slew_json_real_(p->zeta)) ||
               json_object_set_new(o, "hz", slew_json_real_(SLEW_HZ(p->wn))) ||
-              json_object_set_new(o, "stable", json_boolean(p->re < 0)) ||
-              json_array_append_new(arr, o);
+              json_object_set_new(o, "stable", json_boolean(p->re < 0));
     }
     bad = bad || json_object_set(root, "poles", arr);
     json_decref(arr);
