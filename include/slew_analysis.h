@@ -27,8 +27,13 @@
  *    live in the writers (src/io/write_*.c).
  *  - Writers take a caller's FILE * (they neither open, rename nor close
  *    it) and return SLEW_ERR_IO on a write error, SLEW_ERR_RANGE when a
- *    JSON number would be non-finite. Reals are printed with %.17g (JSON:
- *    17 significant digits), so that the text round-trips to the doubles.
+ *    JSON number would be non-finite. CSV and JSON reals have 17
+ *    significant digits (they round-trip to the doubles); tables round for
+ *    reading. The output of each writer is byte for byte what the `slew`
+ *    subcommand of the same name printed before it was ported onto this
+ *    layer (tests/ref/analysis/ holds the captures).
+ *  - Settings are checked (slew_analysis_check) by every compute that
+ *    takes them: SLEW_ERR_ARG and the field in detail.
  */
 #ifndef SLEW_ANALYSIS_H
 #define SLEW_ANALYSIS_H
