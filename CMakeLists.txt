@@ -47,6 +47,7 @@ endif()
 set(SLEW_PUBLIC_HEADERS
   include/slew.h
   include/slew_io.h
+  include/slew_analysis.h
 )
 
 # libslew: the numerics (slew.h); links LAPACK, SLICOT and libm only.
@@ -62,12 +63,26 @@ set(SLEW_CORE_SOURCES
   src/sim.c
   src/status.c
   src/system.c
+  src/analysis/freq.c
+  src/analysis/map.c
+  src/analysis/modes.c
+  src/analysis/poles.c
+  src/analysis/settings.c
+  src/analysis/time.c
+  src/analysis/verdict.c
 )
 
 # libslew_io: the file formats (slew_io.h); links libslew, inih, matio.
 set(SLEW_IO_SOURCES
   src/io/ini.c
   src/io/mat.c
+  src/io/write_compare.c
+  src/io/write_freqresp.c
+  src/io/write_json.c
+  src/io/write_model.c
+  src/io/write_modes.c
+  src/io/write_poles.c
+  src/io/write_time.c
 )
 
 # The ABI may change at every 0.x release, so the soname carries
@@ -88,7 +103,7 @@ function(slew_add_library name)
   cmake_parse_arguments(arg "" "USES" "SOURCES;LINKS" ${ARGN})
   add_library(${name}_objects OBJECT ${arg_SOURCES})
   set_target_properties(${name}_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(${name}_objects PRIVATE include src)
+  target_include_directories(${name}_objects PRIVATE include src src/analysis src/io)
   target_link_libraries(${name}_objects PRIVATE ${arg_LINKS})
 
   add_library(${name} SHARED $<TARGET_OBJECTS:${name}_objects>)
@@ -119,7 +134,7 @@ endfunction()
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
   LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot m)
 slew_add_library(slew_io SOURCES ${SLEW_IO_SOURCES} USES slew
-  LINKS PkgConfig::SLEW_IO_DEPS)
+  LINKS PkgConfig::SLEW_IO_DEPS m)
 
 # ---------------------------------------------------------------------------
 # The command-line program: a thin client of slew.h and slew_io.h, linked
@@ -222,6 +237,7 @@ if(SLEW_BUILD_TESTS)
   # reference data is found at ref/. They link the static libraries (and
   # the libraries' own dependencies, whose headers some of them use).
   set(SLEW_UNIT_TESTS
+    tests/unit/test_analysis.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
     tests/unit/test_exact.c

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "slew_analysis.h"
 
 static const char *help =
     "usage: slew compare [SYSTEM] [--model LIST] [--modes N|A..B]\n"
@@ -103,6 +104,14 @@ static int parse_modes(const char *text, size_t *lo, size_t *hi)
     return 0;
 }
 
+/* The verdict's words (the writers' sentence, default thresholds). */
+static const char *verdict_words(const slew_compare_row *r)
+{
+    static char buf[240];
+    slew_verdict_text(r, NULL, buf, sizeof buf);
+    return buf;
+}
+
 static json_t *jnum(double x)
 {
     return isfinite(x) ? json_real(x) : json_null();
@@ -144,7 +153,7 @@ static int write_compare(const slew_compare *c, cli_format fmt,
                   json_object_set_new(o, "undamped_resonance_rad_s",
                                       r->undamped_at > 0 ? json_real(r->undamped_at)
                                                          : json_null()) ||
-                  json_object_set_new(o, "verdict", json_string(r->verdict)) ||
+                  json_object_set_new(o, "verdict", json_string(verdict_words(r))) ||
                   json_array_append_new(ms, o);
         }
         bad = bad || json_object_set_new(root, "exact_poles", ex) ||
@@ -202,7 +211,7 @@ static int write_compare(const slew_compare *c, cli_format fmt,
             snprintf(tp, sizeof tp, "%.3g", 100 * r->tip_error);
         fprintf(f.fp, "%-13s %5zu %11s %11s %11s %11s %11s  %s\n",
                 slew_model_name(r->kind), r->modes, p1, p2, pw, hb, tp,
-                r->verdict);
+                verdict_words(r));
     }
     fputs("\nPole errors against the nearest model pole; hub/tip: relative "
           "H-infinity error of the response over the band the model "

@@ -3,12 +3,12 @@
 # static targets name these imported targets):
 #   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, LAPACK, BLAS (pkg-config)
 #   slew_deps::slicot          libslew:    SLICOT (MB05OD; no pkg-config file)
-#   PkgConfig::SLEW_IO_DEPS    libslew_io: inih, matio (pkg-config)
+#   PkgConfig::SLEW_IO_DEPS    libslew_io: inih, matio, jansson (pkg-config)
 # The module lists also fill Requires.private of slew.pc and slew_io.pc.
 # libm is linked by name.
 
 set(SLEW_CORE_PKG_MODULES lapacke lapack blas)
-set(SLEW_IO_PKG_MODULES inih matio)
+set(SLEW_IO_PKG_MODULES inih matio jansson)
 
 find_package(PkgConfig QUIET)
 

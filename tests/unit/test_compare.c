@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "slew.h"
+#include "slew_analysis.h"
 #include "test_util.h"
 
 /* Worst relative error of the model's poles against the first n exact
@@ -202,7 +203,9 @@ static void test_compare_run(void **state)
         const slew_compare_row *r = &c->rows[i];
         assert_int_equal(r->status, SLEW_OK);
         assert_int_equal(r->npoles, r->modes);
-        assert_true(strlen(r->verdict) > 10);
+        char words[240];
+        slew_verdict_text(r, NULL, words, sizeof words);
+        assert_true(strlen(words) > 10);
         assert_true(r->band > 0);
         if (r->kind == SLEW_MODEL_OPEN_CLAMPED) {
             assert_true(isnan(r->hub_error));
