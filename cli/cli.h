@@ -5,6 +5,7 @@
 #define SLEW_CLI_H
 
 #include <getopt.h>
+#include <signal.h>
 #include <jansson.h>
 #include <stdio.h>
 
@@ -99,19 +100,58 @@ slew_model *cli_model_create(const char *cmd, const slew_system *sys,
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);
 
-/* Output file written atomically: a temporary file beside the target,
- * renamed into place by cli_file_close. path NULL or "-" is stdout. */
+/* Output files (cli/output.c; the rules are in README.md, "Output
+ * files"). path NULL or "-" is stdout. A new or regular file, or a
+ * symbolic link to one, is replaced atomically: the complete output is
+ * written to a temporary beside the real file (links resolved, the link
+ * stays a link), which then gets the old file's mode (and owner, as root)
+ * and is renamed over it. A file with several hard links is instead
+ * copied into its inode once complete. A character device or FIFO
+ * (/dev/null, /dev/stdout, a terminal) is written through; a directory,
+ * block device or socket is refused, as is a read-only file. */
+struct cli_output; /* private to cli/output.c */
 typedef struct {
     FILE *fp;
-    char *path;
-    char *tmp;
+    const char *path; /* the name given, for messages; NULL for stdout */
+    struct cli_output *o;
 } cli_file;
 int cli_file_open(cli_file *f, const char *path);
-/* Flushes, checks for write errors, renames. 0 on success, else prints and
- * returns -1 (the target is left untouched). */
+/* Flushes, checks for write errors, puts the output in place. 0 on
+ * success, else prints and returns -1 (the target is left untouched). */
 int cli_file_close(cli_file *f);
 /* Abandons the output: removes the temporary file. */
 void cli_file_discard(cli_file *f);
+/* For a writer that takes a file name (the MAT writer): *tmp is the name
+ * to write (it may be replaced by rename), then cli_file_close or
+ * cli_file_discard as above; f->fp stays NULL. */
+int cli_file_open_named(cli_file *f, const char *path, const char **tmp);
+
+/* Two outputs of one command naming the same file, or an output naming
+ * the input, are refused before anything is written. cli_getopt claims
+ * the value of every --output/-o and --plot option, cli_load_system the
+ * SYSTEM file; a claim naming the same file as an earlier one of another
+ * role prints one line and returns -1 (same device and inode for existing
+ * files, same canonical name otherwise; character devices are never in
+ * conflict). cmd names the command in the message (NULL: the one of the
+ * previous claim). cli_getopt_reset starts a new command's claims. */
+int cli_claim(const char *cmd, const char *role, const char *path);
+void cli_claims_reset(void);
+
+/* Temporaries are removed on SIGINT, SIGTERM and SIGHUP, then the program
+ * exits with 128 + the signal. A temporary directory made by the caller
+ * is recorded with cli_temp_dir_add (with every file committed into it
+ * afterwards) and forgotten with cli_temp_dir_forget once it is renamed
+ * or removed. 0, or -1 after one line. */
+int cli_temp_dir_add(const char *dir);
+void cli_temp_dir_forget(const char *dir);
+/* path with its symbolic links followed (the last target need not exist)
+ * and its directory made canonical: the file an output really writes.
+ * malloc'ed; NULL with errno on failure. */
+char *cli_real_path(const char *path);
+/* Holds the cleanup signals back (and lets them in again) around a step
+ * that must not be cut in two, such as a rename into place. */
+void cli_signals_hold(sigset_t *old);
+void cli_signals_release(const sigset_t *old);
 
 /* Creates a directory and its parents (mkdir -p). -1 and a message on
  * failure. */
@@ -129,13 +169,15 @@ int cli_json_write(json_t *root, const char *path);
  * naming cmd, printed). */
 int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 
-/* Plot through a gnuplot pipe into FILE (.svg or .png by extension), via a
- * temporary file. Write gnuplot commands (and $data << EOD blocks) to
- * p->gp after cli_plot_open; cli_plot_close finishes and renames. */
+/* Plot through gnuplot into FILE (.svg or .png by extension), written as
+ * cli_file_open writes files. Write gnuplot commands (and $data << EOD
+ * blocks) to p->gp after cli_plot_open; cli_plot_close finishes and puts
+ * the figure in place. gnuplot's stderr is captured: when it fails, its
+ * reason becomes the one error line; its warnings on a figure it did draw
+ * are not shown. */
 typedef struct {
     FILE *gp;
-    char *path;
-    char *tmp;
+    struct cli_output *o;
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);
 /* The check cli_plot_open makes first (.svg or .png), for commands that

@@ -221,8 +221,18 @@ int cmd_model(int argc, char **argv)
     if (fmt == CLI_FMT_JSON) {
         rc = write_json(m, out);
     } else if (fmt == CLI_FMT_MAT) {
-        slew_status st = slew_model_write_mat(m, out);
-        rc = st == SLEW_OK ? 0 : (cli_fail(st, "cannot write '%s'", out), -1);
+        cli_file f;
+        const char *tmp;
+        rc = cli_file_open_named(&f, out, &tmp);
+        if (rc == 0) {
+            slew_status st = slew_model_write_mat(m, tmp);
+            if (st == SLEW_OK) {
+                rc = cli_file_close(&f);
+            } else {
+                rc = (cli_fail(st, "cannot write '%s'", out), -1);
+                cli_file_discard(&f);
+            }
+        }
     } else {
         cli_file f;
         rc = cli_file_open(&f, out);

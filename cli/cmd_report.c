@@ -9,7 +9,11 @@
  *
  * The directory is built as DIR.tmp-XXXXXX and swapped into place only
  * when report.md is complete, so a failure never leaves half a report and
- * never destroys the previous one. A subcommand that fails (or does not
+ * never destroys the previous one. DIR is replaced only when it is absent,
+ * empty or an earlier report: it holds exactly the files its manifest
+ * (.slew-report, written last) lists. A symbolic link DIR stays a link:
+ * the report goes where it points. On SIGINT, SIGTERM or SIGHUP the
+ * temporary directory goes (cli_temp_dir_add). A subcommand that fails (or does not
  * exist yet) makes its section say so, with one warning line on stderr;
  * it does not sink the report. */
 #define _GNU_SOURCE /* renameat2 for the atomic directory swap, nftw */
@@ -74,6 +78,7 @@ typedef struct {
     /* options */
     const char *system_path; /* NULL: the embedded default */
     char *dir;               /* final directory, no trailing slash */
+    char *real;              /* dir with its symbolic links followed */
     size_t modes;
     const char *fig_ext; /* ".svg" or ".png" */
     double angle;        /* maneuver angle [rad] */
@@ -499,50 +504,180 @@ static void rm_tree(const char *path)
     nftw(path, rm_one, 16, FTW_DEPTH | FTW_PHYS);
 }
 
-/* DIR may be absent, an empty directory, or an earlier report (it holds
- * report.md). Anything else is refused rather than replaced: -o $HOME
- * must not wipe a home directory. */
-static int check_target(const char *dir)
+#define MANIFEST ".slew-report"
+#define MANIFEST_HEAD                                                     \
+    "# slew report: the files slew wrote here (name, size in bytes). "   \
+    "slew replaces this\n# directory only while it holds these files "   \
+    "and nothing else.\n"
+
+typedef struct {
+    size_t n;
+    char name[REPORT_MAX_RUNS * 2][64];
+    long long size[REPORT_MAX_RUNS * 2];
+} manifest;
+
+/* Reads dir/.slew-report. 0, or -1 when it is missing or not one slew
+ * wrote. */
+static int manifest_read(const char *dir, manifest *mf)
+{
+    mf->n = 0;
+    char *p = xasprintf("%s/" MANIFEST, dir);
+    struct stat sb;
+    FILE *fp = p && lstat(p, &sb) == 0 && S_ISREG(sb.st_mode) ? fopen(p, "r")
+                                                              : NULL;
+    free(p);
+    if (!fp)
+        return -1;
+    char head[sizeof MANIFEST_HEAD];
+    size_t got = fread(head, 1, sizeof head - 1, fp);
+    int ok = got == sizeof head - 1 && memcmp(head, MANIFEST_HEAD, got) == 0;
+    char line[256];
+    while (ok && fgets(line, sizeof line, fp)) {
+        char name[64];
+        long long size;
+        char end;
+        if (mf->n == sizeof mf->name / sizeof mf->name[0] ||
+            sscanf(line, "%63s %lld%c", name, &size, &end) != 3 ||
+            end != '\n' || strchr(name, '/') || name[0] == '.')
+            ok = 0;
+        else {
+            memcpy(mf->name[mf->n], name, sizeof name);
+            mf->size[mf->n++] = size;
+        }
+    }
+    fclose(fp);
+    return ok ? 0 : -1;
+}
+
+/* DIR may be absent, an empty directory, or an earlier report: it holds
+ * its manifest and only (unchanged sizes of) the files listed there.
+ * Anything else is refused rather than replaced: -o $HOME or -o proj must
+ * not wipe a directory. shown is the name given, for the message. */
+static int check_target(const char *shown, const char *dir)
 {
     struct stat sb;
     if (stat(dir, &sb) != 0) {
         if (errno == ENOENT)
             return 0;
-        cli_error("report: cannot use '%s': %s", dir, strerror(errno));
+        cli_error("report: cannot use '%s': %s", shown, strerror(errno));
         return -1;
     }
     if (!S_ISDIR(sb.st_mode)) {
-        cli_error("report: '%s' exists and is not a directory", dir);
+        cli_error("report: '%s' exists and is not a directory", shown);
         return -1;
     }
     DIR *d = opendir(dir);
     if (!d) {
-        cli_error("report: cannot read '%s': %s", dir, strerror(errno));
+        cli_error("report: cannot read '%s': %s", shown, strerror(errno));
         return -1;
     }
-    int entries = 0, has_report = 0;
+    manifest *mf = malloc(sizeof *mf);
+    int have = -2; /* -2: not read yet */
+    int rc = 0;
     struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+    while (rc == 0 && (e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0 ||
+            strcmp(e->d_name, MANIFEST) == 0)
             continue;
-        entries++;
-        if (strcmp(e->d_name, "report.md") == 0)
-            has_report = 1;
+        if (have == -2)
+            have = mf ? manifest_read(dir, mf) : -1;
+        if (have != 0) {
+            cli_error("report: refusing to replace '%s': it is not empty and "
+                      "is not a report slew wrote (no valid " MANIFEST ")",
+                      shown);
+            rc = -1;
+            break;
+        }
+        size_t k = 0;
+        while (k < mf->n && strcmp(mf->name[k], e->d_name) != 0)
+            k++;
+        char *p = xasprintf("%s/%s", dir, e->d_name);
+        struct stat fs;
+        int listed = k < mf->n;
+        int same = listed && p && lstat(p, &fs) == 0 && S_ISREG(fs.st_mode) &&
+                   (long long)fs.st_size == mf->size[k];
+        free(p);
+        if (!same) {
+            cli_error("report: refusing to replace '%s': '%s' in it %s", shown,
+                      e->d_name,
+                      listed ? "was changed since slew wrote it"
+                             : "is not part of the report slew wrote there");
+            rc = -1;
+        }
     }
     closedir(d);
-    if (entries && !has_report) {
-        cli_error("report: refusing to replace '%s': it is not empty and "
-                  "holds no report.md",
-                  dir);
-        return -1;
-    }
-    return 0;
+    free(mf);
+    return rc;
 }
 
-/* Creates DIR's parent (mkdir -p) and the temporary sibling DIR.tmp-*. */
+/* Writes the manifest of the finished temporary directory: every file in
+ * it (the report is flat). */
+static int write_manifest(report *r)
+{
+    DIR *d = opendir(r->tmp);
+    if (!d) {
+        cli_error("report: cannot read '%s': %s", r->dir, strerror(errno));
+        return -1;
+    }
+    cli_file f;
+    char *path = path_in(r, MANIFEST);
+    int rc = path ? cli_file_open(&f, path) : -1;
+    free(path);
+    if (rc != 0) {
+        closedir(d);
+        return -1;
+    }
+    fputs(MANIFEST_HEAD, f.fp);
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        char *p = xasprintf("%s/%s", r->tmp, e->d_name);
+        struct stat sb;
+        if (p && e->d_name[0] != '.' && lstat(p, &sb) == 0 &&
+            S_ISREG(sb.st_mode))
+            fprintf(f.fp, "%s %lld\n", e->d_name, (long long)sb.st_size);
+        free(p);
+    }
+    closedir(d);
+    return cli_file_close(&f);
+}
+
+/* Removes an earlier report (moved aside): the files its manifest lists,
+ * the manifest, then the directory, which is left if anything else
+ * appeared in it. */
+static void remove_report(const char *dir)
+{
+    manifest *mf = malloc(sizeof *mf);
+    if (mf && manifest_read(dir, mf) == 0)
+        for (size_t i = 0; i < mf->n; i++) {
+            char *p = xasprintf("%s/%s", dir, mf->name[i]);
+            if (p)
+                unlink(p);
+            free(p);
+        }
+    free(mf);
+    char *p = xasprintf("%s/" MANIFEST, dir);
+    if (p)
+        unlink(p);
+    free(p);
+    if (rmdir(dir) != 0 && errno != ENOENT)
+        fprintf(stderr, "slew: report: kept '%s': %s\n", dir, strerror(errno));
+}
+
+/* Creates DIR's parent (mkdir -p) and the temporary sibling DIR.tmp-*,
+ * beside the real directory when DIR is a symbolic link. */
 static int make_tmp(report *r)
 {
-    char *parent = strdup(r->dir);
+    struct stat sb;
+    r->real = lstat(r->dir, &sb) == 0 && S_ISLNK(sb.st_mode)
+                  ? cli_real_path(r->dir)
+                  : strdup(r->dir);
+    if (!r->real) {
+        cli_error("report: cannot use '%s': %s", r->dir, strerror(errno));
+        return -1;
+    }
+    if (check_target(r->dir, r->real) != 0)
+        return -1;
+    char *parent = strdup(r->real);
     if (!parent) {
         cli_error("report: out of memory");
         return -1;
@@ -559,10 +694,16 @@ static int make_tmp(report *r)
     free(parent);
     if (rc != 0)
         return -1;
-    r->tmp = xasprintf("%s.tmp-XXXXXX", r->dir);
+    r->tmp = xasprintf("%s.tmp-XXXXXX", r->real);
     if (!r->tmp || !mkdtemp(r->tmp)) {
         cli_error("report: cannot write '%s': %s", r->dir,
                   r->tmp ? strerror(errno) : "out of memory");
+        free(r->tmp);
+        r->tmp = NULL;
+        return -1;
+    }
+    if (cli_temp_dir_add(r->tmp) != 0) {
+        rmdir(r->tmp);
         free(r->tmp);
         r->tmp = NULL;
         return -1;
@@ -593,47 +734,71 @@ static void publish_perms(const char *dir)
 }
 
 /* Puts the finished temporary directory in DIR's place. With an old
- * report there, the two are exchanged atomically (renameat2) and the old
- * one removed afterwards; where the file system cannot exchange, the old
- * one is moved aside first and moved back if the second rename fails. */
-static int commit(report *r)
+ * report there (checked again: nothing may have appeared meanwhile), the
+ * two are exchanged atomically (renameat2) and the old one removed
+ * afterwards; where the file system cannot exchange, the old one is moved
+ * aside first and moved back if the second rename fails. The cleanup
+ * signals wait until it is done: an interrupt never leaves two halves. */
+static int commit_held(report *r)
 {
     publish_perms(r->tmp);
+    if (write_manifest(r) != 0 || check_target(r->dir, r->real) != 0)
+        return -1;
     struct stat sb;
-    if (lstat(r->dir, &sb) != 0) {
-        if (rename(r->tmp, r->dir) == 0)
+    if (lstat(r->real, &sb) != 0) {
+        if (rename(r->tmp, r->real) == 0) {
+            cli_temp_dir_forget(r->real);
             return 0;
+        }
         cli_error("report: cannot write '%s': %s", r->dir, strerror(errno));
         return -1;
     }
-    if (renameat2(AT_FDCWD, r->tmp, AT_FDCWD, r->dir, RENAME_EXCHANGE) == 0) {
-        rm_tree(r->tmp); /* now the old report */
+    if (renameat2(AT_FDCWD, r->tmp, AT_FDCWD, r->real, RENAME_EXCHANGE) ==
+        0) {
+        cli_temp_dir_forget(r->tmp);
+        cli_temp_dir_forget(r->real);
+        remove_report(r->tmp); /* now the old report */
         return 0;
     }
-    char *old = xasprintf("%s.old-XXXXXX", r->dir);
+    char *old = xasprintf("%s.old-XXXXXX", r->real);
     if (!old || !mkdtemp(old)) {
         cli_error("report: cannot replace '%s': %s", r->dir,
                   old ? strerror(errno) : "out of memory");
         free(old);
         return -1;
     }
-    if (rename(r->dir, old) != 0) {
+    if (rename(r->real, old) != 0) {
         cli_error("report: cannot replace '%s': %s", r->dir, strerror(errno));
         rmdir(old);
         free(old);
         return -1;
     }
-    if (rename(r->tmp, r->dir) != 0) {
+    if (rename(r->tmp, r->real) != 0) {
         int e = errno;
-        if (rename(old, r->dir) != 0)
+        if (rename(old, r->real) != 0)
             rmdir(old);
         cli_error("report: cannot write '%s': %s", r->dir, strerror(e));
         free(old);
         return -1;
     }
-    rm_tree(old);
+    cli_temp_dir_forget(r->tmp);
+    cli_temp_dir_forget(r->real);
+    remove_report(old);
     free(old);
     return 0;
+}
+
+static int commit(report *r)
+{
+    sigset_t held;
+    cli_signals_hold(&held);
+    int rc = commit_held(r);
+    if (rc != 0) {
+        rm_tree(r->tmp);
+        cli_temp_dir_forget(r->tmp);
+    }
+    cli_signals_release(&held);
+    return rc;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2379,6 +2544,7 @@ static void report_free(report *r)
     free(r->pole_fig_err);
     free(r->maneuver_fig_err);
     free(r->tmp);
+    free(r->real);
     free(r->dir);
     free(r);
 }
@@ -2466,8 +2632,7 @@ int cmd_report(int argc, char **argv)
         report_free(r);
         return rc < 0 ? CLI_EXIT_OK : rc;
     }
-    if (cli_load_system(r->system_path, &r->sys) != 0 ||
-        check_target(r->dir) != 0 || make_tmp(r) != 0) {
+    if (cli_load_system(r->system_path, &r->sys) != 0 || make_tmp(r) != 0) {
         report_free(r);
         return CLI_EXIT_USAGE;
     }
@@ -2509,17 +2674,28 @@ int cmd_report(int argc, char **argv)
                    &r->maneuver_fig_err);
     if (!fail && write_markdown(r) != 0)
         fail = 1;
-    if (fail || commit(r) != 0) {
+    if (fail) {
         /* The error line is out; the temporary directory goes. */
         rm_tree(r->tmp);
+        cli_temp_dir_forget(r->tmp);
+    }
+    if (fail || commit(r) != 0) {
         report_free(r);
         sigaction(SIGPIPE, &old_pipe, NULL);
         return CLI_EXIT_FAIL;
     }
     sigaction(SIGPIPE, &old_pipe, NULL);
     cli_progress("report", 1);
-    for (size_t i = 0; i < r->nwarn; i++)
-        fprintf(stderr, "slew: %s\n", r->warn[i]);
+    /* One line however many parts failed: report.md says what each is. */
+    if (r->nwarn == 1)
+        fprintf(stderr, "slew: %s\n", r->warn[0]);
+    else if (r->nwarn > 1)
+        fprintf(stderr,
+                "slew: report: %zu parts failed or warned (see "
+                "%s/report.md); the first: %s\n",
+                r->nwarn, r->dir,
+                strncmp(r->warn[0], "report: ", 8) == 0 ? r->warn[0] + 8
+                                                        : r->warn[0]);
     printf("%s/report.md\n", r->dir);
     rc = fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     report_free(r);

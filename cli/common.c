@@ -5,8 +5,6 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -41,6 +39,20 @@ void cli_getopt_reset(void)
 {
     optind = 0; /* 0 makes glibc re-initialise its state */
     opterr = 0;
+    cli_claims_reset();
+}
+
+/* The long name of option c as returned by getopt_long (index: the long
+ * option used, or -1 for a short one). */
+static const char *option_name(const struct option *longopts, int index,
+                               int c)
+{
+    if (index >= 0)
+        return longopts[index].name;
+    for (const struct option *o = longopts; o && o->name; o++)
+        if (!o->flag && o->val == c && o->has_arg != no_argument)
+            return o->name;
+    return NULL;
 }
 
 int cli_getopt(int argc, char **argv, const char *shortopts,
@@ -50,7 +62,18 @@ int cli_getopt(int argc, char **argv, const char *shortopts,
     /* '+': stop at the first non-option is not wanted (SYSTEM may come
      * anywhere), ':' reports a missing argument as ':'. */
     snprintf(spec, sizeof spec, ":%s", shortopts);
-    int c = getopt_long(argc, argv, spec, longopts, NULL);
+    int index = -1;
+    int c = getopt_long(argc, argv, spec, longopts, &index);
+    const char *name = c >= 0 && c != '?' && c != ':'
+                           ? option_name(longopts, index, c)
+                           : NULL;
+    /* Every output file (-o, whose long form is --output everywhere but
+     * in bode, and --plot) is claimed as it is parsed, so that two outputs
+     * naming one file are refused before either is written. */
+    int plot = name && strcmp(name, "plot") == 0;
+    if ((c == 'o' || plot) &&
+        cli_claim(argv[0], plot ? "--plot" : "-o", optarg) != 0)
+        return -2;
     if (c == '?') {
         const char *arg = argv[optind - 1];
         if (optopt && !(arg[0] == '-' && arg[1] == '-'))
@@ -332,6 +355,8 @@ int cli_load_system(const char *path, slew_system *sys)
         slew_system_default(sys);
         return 0;
     }
+    if (cli_claim(NULL, "SYSTEM", path) != 0)
+        return -1;
     char msg[512];
     slew_status st = slew_system_load(path, sys, msg, sizeof msg);
     if (st != SLEW_OK) {
@@ -339,135 +364,6 @@ int cli_load_system(const char *path, slew_system *sys)
         return -1;
     }
     return 0;
-}
-
-static int is_stdout(const char *path)
-{
-    return !path || strcmp(path, "-") == 0;
-}
-
-/* A temporary name in the target's directory, so rename() is atomic. */
-static char *make_temp(const char *path, const char *suffix, FILE **fp)
-{
-    size_t len = strlen(path) + 32;
-    char *tmp = malloc(len);
-    if (!tmp)
-        return NULL;
-    /* mkstemps keeps the extension, which gnuplot does not need but which
-     * makes a stray temporary recognisable. */
-    snprintf(tmp, len, "%s.tmp-XXXXXX%s", path, suffix);
-    int fd = mkstemps(tmp, (int)strlen(suffix));
-    if (fd < 0) {
-        free(tmp);
-        return NULL;
-    }
-    /* mkstemps creates 0600; an output file should get the usual
-     * permissions, as if it had been created with fopen(). */
-    mode_t mask = umask(0);
-    umask(mask);
-    (void)fchmod(fd, 0666 & ~mask);
-    if (fp) {
-        *fp = fdopen(fd, "w");
-        if (!*fp) {
-            close(fd);
-            unlink(tmp);
-            free(tmp);
-            return NULL;
-        }
-    } else {
-        close(fd);
-    }
-    return tmp;
-}
-
-int cli_file_open(cli_file *f, const char *path)
-{
-    memset(f, 0, sizeof *f);
-    if (is_stdout(path)) {
-        f->fp = stdout;
-        return 0;
-    }
-    struct stat sb;
-    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        cli_error("cannot write '%s': it is a directory", path);
-        return -1;
-    }
-    f->path = strdup(path);
-    f->tmp = f->path ? make_temp(path, "", &f->fp) : NULL;
-    if (!f->tmp) {
-        cli_error("cannot write '%s': %s", path, strerror(errno));
-        free(f->path);
-        f->path = NULL;
-        return -1;
-    }
-    return 0;
-}
-
-void cli_file_discard(cli_file *f)
-{
-    if (f->tmp) {
-        if (f->fp)
-            fclose(f->fp);
-        unlink(f->tmp);
-    }
-    free(f->tmp);
-    free(f->path);
-    memset(f, 0, sizeof *f);
-}
-
-int cli_file_close(cli_file *f)
-{
-    if (!f->tmp) {
-        int bad = fflush(stdout) != 0 || ferror(stdout);
-        memset(f, 0, sizeof *f);
-        if (bad) {
-            cli_error("cannot write to standard output: %s", strerror(errno));
-            return -1;
-        }
-        return 0;
-    }
-    int bad = fflush(f->fp) != 0 || ferror(f->fp);
-    bad |= fclose(f->fp) != 0;
-    f->fp = NULL;
-    if (bad || rename(f->tmp, f->path) != 0) {
-        cli_error("cannot write '%s': %s", f->path, strerror(errno));
-        cli_file_discard(f);
-        return -1;
-    }
-    free(f->tmp);
-    free(f->path);
-    memset(f, 0, sizeof *f);
-    return 0;
-}
-
-int cli_mkdirs(const char *dir)
-{
-    char *buf = strdup(dir);
-    if (!buf) {
-        cli_error("out of memory");
-        return -1;
-    }
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || *p == '\0') {
-            char saved = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-                cli_error("cannot create directory '%s': %s", buf,
-                          strerror(errno));
-                free(buf);
-                return -1;
-            }
-            *p = saved;
-            if (saved == '\0')
-                break;
-        }
-    }
-    struct stat sb;
-    int ok = stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode);
-    if (!ok)
-        cli_error("cannot create directory '%s': not a directory", dir);
-    free(buf);
-    return ok ? 0 : -1;
 }
 
 json_t *cli_json_real(double x)
@@ -516,91 +412,6 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
                  : cli_json_write(root, path);
     json_decref(root);
     return rc;
-}
-
-static const char *extension(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    const char *dot = strrchr(path, '.');
-    return (dot && (!slash || dot > slash)) ? dot : "";
-}
-
-int cli_plot_check(const char *path)
-{
-    const char *ext = extension(path);
-    if (strcmp(ext, ".svg") == 0 || strcmp(ext, ".png") == 0)
-        return 0;
-    cli_error("--plot: '%s' must end in .svg or .png", path);
-    return -1;
-}
-
-void cli_plot_quote(FILE *gp, const char *s)
-{
-    fputc('"', gp);
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\')
-            fputc('\\', gp);
-        fputc(*s, gp);
-    }
-    fputc('"', gp);
-}
-
-int cli_plot_open(cli_plot *p, const char *path)
-{
-    memset(p, 0, sizeof *p);
-    if (cli_plot_check(path) != 0)
-        return -1;
-    const char *ext = extension(path);
-    const char *term =
-        strcmp(ext, ".svg") == 0
-            ? "svg size 900,600 dynamic enhanced font 'Helvetica,13' "
-              "background rgb 'white'"
-            : "pngcairo size 1200,800 enhanced font 'Helvetica,13' "
-              "background rgb 'white'";
-    p->path = strdup(path);
-    p->tmp = p->path ? make_temp(path, ext, NULL) : NULL;
-    if (!p->tmp) {
-        cli_error("cannot write '%s': %s", path, strerror(errno));
-        free(p->path);
-        p->path = NULL;
-        return -1;
-    }
-    fflush(NULL);
-    p->gp = popen("gnuplot", "w");
-    if (!p->gp) {
-        cli_error("cannot start gnuplot: %s", strerror(errno));
-        unlink(p->tmp);
-        free(p->tmp);
-        free(p->path);
-        return -1;
-    }
-    fprintf(p->gp, "set terminal %s\nset output ", term);
-    cli_plot_quote(p->gp, p->tmp);
-    fputs("\nset grid\nset key box opaque\n", p->gp);
-    return 0;
-}
-
-int cli_plot_close(cli_plot *p)
-{
-    fputs("\nunset output\nexit\n", p->gp);
-    int rc = pclose(p->gp);
-    p->gp = NULL;
-    struct stat sb;
-    int ok = rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 0 &&
-             stat(p->tmp, &sb) == 0 && sb.st_size > 0;
-    if (!ok) {
-        cli_error("gnuplot failed to write '%s' (is gnuplot installed?)",
-                  p->path);
-        unlink(p->tmp);
-    } else if (rename(p->tmp, p->path) != 0) {
-        cli_error("cannot write '%s': %s", p->path, strerror(errno));
-        unlink(p->tmp);
-        ok = 0;
-    }
-    free(p->tmp);
-    free(p->path);
-    memset(p, 0, sizeof *p);
-    return ok ? 0 : -1;
 }
 
 void cli_progress(const char *what, double frac)

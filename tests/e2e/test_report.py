@@ -257,11 +257,16 @@ def main():
     # The default system, into a fresh directory whose parent must be made.
     d = os.path.join(base, "out", "report")
     report_ok(d)
-    # Replaced as a whole by a second run; nothing stale survives.
+    # A file slew did not write makes it no longer an earlier report: the
+    # second run refuses and touches nothing (tests/e2e/test_output_safety.py
+    # has the rest); without it the report is replaced as a whole.
     with open(os.path.join(d, "stale.txt"), "w") as fp:
         fp.write("old")
+    before = sorted(os.listdir(d))
+    bad(["report", "-o", d, "--modes", "2"], "refusing")
+    check(sorted(os.listdir(d)) == before, "a refused run changed the report")
+    os.remove(os.path.join(d, "stale.txt"))
     report_ok(d, numbers=False)
-    check(not os.path.exists(os.path.join(d, "stale.txt")), "second run left a stale file in the report")
     # A trailing slash names the same directory.
     rc, out, err = run("report", "-o", d + "/", "--modes", "2", timeout=900)
     check(rc == 0 and out.strip() == os.path.join(d, "report.md"), f"-o DIR/: {rc} {out!r} {err[:200]!r}")
