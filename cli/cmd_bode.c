@@ -309,9 +309,11 @@ int cmd_bode(int argc, char **argv)
             if (find_signal(optarg))
                 sig = find_signal(optarg);
             else if (c == 'O' && (strchr(optarg, '.') || strchr(optarg, '/') ||
-                                    strcmp(optarg, "-") == 0))
+                                    strcmp(optarg, "-") == 0)) {
                 out = optarg; /* the common meaning: a file */
-            else {
+                if (cli_claim(argv[0], "-o", optarg) != 0)
+                    goto fail;
+            } else {
                 cli_error("--%s: unknown signal '%s' (expected hub, tip, "
                           "tipdef, voltage, current or torque)",
                           c == 'O' ? "output" : "signal", optarg);

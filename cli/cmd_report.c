@@ -695,20 +695,23 @@ static int make_tmp(report *r)
     if (rc != 0)
         return -1;
     r->tmp = xasprintf("%s.tmp-XXXXXX", r->real);
+    /* Made and recorded with the signals held: no interrupt between. */
+    sigset_t held;
+    cli_signals_hold(&held);
     if (!r->tmp || !mkdtemp(r->tmp)) {
         cli_error("report: cannot write '%s': %s", r->dir,
                   r->tmp ? strerror(errno) : "out of memory");
-        free(r->tmp);
-        r->tmp = NULL;
-        return -1;
-    }
-    if (cli_temp_dir_add(r->tmp) != 0) {
+        rc = -1;
+    } else if (cli_temp_dir_add(r->tmp) != 0) {
         rmdir(r->tmp);
+        rc = -1;
+    }
+    cli_signals_release(&held);
+    if (rc != 0) {
         free(r->tmp);
         r->tmp = NULL;
-        return -1;
     }
-    return 0;
+    return rc;
 }
 
 /* mkdtemp and the atomic output files are private (0700, 0600) while

@@ -48,20 +48,6 @@ static void on_cleanup_signal(int sig)
     _exit(128 + sig);
 }
 
-void cli_signals_hold(sigset_t *old)
-{
-    sigset_t s;
-    sigemptyset(&s);
-    for (int i = 0; i < NCLEANUP; i++)
-        sigaddset(&s, cleanup_signals[i]);
-    sigprocmask(SIG_BLOCK, &s, old);
-}
-
-void cli_signals_release(const sigset_t *old)
-{
-    sigprocmask(SIG_SETMASK, old, NULL);
-}
-
 static void install_handlers(void)
 {
     static int done;
@@ -82,10 +68,24 @@ static void install_handlers(void)
     }
 }
 
+void cli_signals_hold(sigset_t *old)
+{
+    install_handlers();
+    sigset_t s;
+    sigemptyset(&s);
+    for (int i = 0; i < NCLEANUP; i++)
+        sigaddset(&s, cleanup_signals[i]);
+    sigprocmask(SIG_BLOCK, &s, old);
+}
+
+void cli_signals_release(const sigset_t *old)
+{
+    sigprocmask(SIG_SETMASK, old, NULL);
+}
+
 /* Records path (copied); 0, or -1 when out of memory. */
 static int temp_add(const char *path, int dir)
 {
-    install_handlers();
     char *copy = strdup(path);
     if (!copy)
         return -1;
@@ -458,18 +458,20 @@ static int make_temp(struct cli_output *o, const char *suffix,
     /* The suffix keeps the extension: a stray temporary stays
      * recognisable. */
     snprintf(o->tmp, len, "%s.tmp-XXXXXX%s", o->real, suffix);
+    /* Made and recorded with the signals held: no interrupt between. */
+    sigset_t held;
+    cli_signals_hold(&held);
     int fd = mkstemps(o->tmp, (int)strlen(suffix));
+    if (fd >= 0 && temp_add(o->tmp, 0) != 0) {
+        unlink(o->tmp);
+        close(fd);
+        fd = -1;
+        errno = ENOMEM;
+    }
+    cli_signals_release(&held);
     if (fd < 0) {
         free(o->tmp);
         o->tmp = NULL;
-        return -1;
-    }
-    if (temp_add(o->tmp, 0) != 0) {
-        unlink(o->tmp);
-        close(fd);
-        free(o->tmp);
-        o->tmp = NULL;
-        errno = ENOMEM;
         return -1;
     }
     if (old) {
@@ -696,11 +698,15 @@ int cli_file_open_named(cli_file *f, const char *path, const char **tmp)
         const char *dir = getenv("TMPDIR");
         size_t len = strlen(dir && *dir ? dir : "/tmp") + 32;
         o->tmp = malloc(len);
+        sigset_t held;
+        cli_signals_hold(&held);
         if (o->tmp) {
             snprintf(o->tmp, len, "%s/slew-XXXXXX", dir && *dir ? dir : "/tmp");
             fd = mkstemp(o->tmp);
         }
-        if (!o->tmp || fd < 0 || temp_add(o->tmp, 0) != 0) {
+        int bad = !o->tmp || fd < 0 || temp_add(o->tmp, 0) != 0;
+        cli_signals_release(&held);
+        if (bad) {
             cli_error("cannot write '%s': no temporary file: %s", path,
                       strerror(errno));
             if (fd >= 0) {
