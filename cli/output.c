@@ -404,13 +404,12 @@ struct cli_output {
     char *shown; /* the name given, for messages */
     char *real;  /* the file written, links resolved (REPLACE, INPLACE) */
     char *tmp;   /* the complete output is first written here */
-    dev_t dev;   /* INPLACE: the inode that must receive it */
-    ino_t ino;
     int fd;      /* DIRECT: the open target */
     int descriptor; /* DIRECT: /dev/stdout and the like: this descriptor */
     int named;   /* written by name by someone else (cli_file_open_named) */
     int have_old;
-    struct stat old; /* the file replaced: its mode and owner are kept */
+    struct stat old; /* the file replaced: its mode and owner are kept,
+                      * and (INPLACE) the inode that must receive it */
     /* gnuplot */
     pid_t pid;
     FILE *err;
@@ -501,8 +500,8 @@ static int target_open(struct cli_output **out, const char *path,
     size_t plen = strlen(path);
     struct stat sb;
     int fd = -1;
-    if (plen && path[plen - 1] == '/') {
-        errno = EISDIR;
+    if (plen == 0 || path[plen - 1] == '/') {
+        errno = plen ? EISDIR : ENOENT; /* as the shell says */
         goto fail;
     }
     o->real = resolve(path, &fd);
@@ -538,8 +537,6 @@ static int target_open(struct cli_output **out, const char *path,
         goto fail; /* a read-only file is not replaced behind its back */
     } else {
         o->how = sb.st_nlink > 1 ? HOW_INPLACE : HOW_REPLACE;
-        o->dev = sb.st_dev;
-        o->ino = sb.st_ino;
         fd = make_temp(o, suffix, &sb);
     }
     if (fd >= 0)
