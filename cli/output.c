@@ -37,7 +37,7 @@ static size_t ntemps, cap_temps;
 static const int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP};
 enum { NCLEANUP = sizeof cleanup_signals / sizeof cleanup_signals[0] };
 
-static void on_cleanup_signal(int sig)
+static void remove_temps(void)
 {
     for (size_t i = ntemps; i-- > 0;)
         if (!temps[i].dir)
@@ -45,6 +45,11 @@ static void on_cleanup_signal(int sig)
     for (size_t i = ntemps; i-- > 0;)
         if (temps[i].dir)
             rmdir(temps[i].path);
+}
+
+static void on_cleanup_signal(int sig)
+{
+    remove_temps();
     _exit(128 + sig);
 }
 
@@ -54,6 +59,9 @@ static void install_handlers(void)
     if (done)
         return;
     done = 1;
+    /* Also when something exits the process behind our back (LAPACK's
+     * default xerbla stops the program): normally nothing is left. */
+    atexit(remove_temps);
     struct sigaction sa = {.sa_handler = on_cleanup_signal};
     sigemptyset(&sa.sa_mask);
     for (int i = 0; i < NCLEANUP; i++)

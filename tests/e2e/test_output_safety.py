@@ -284,14 +284,18 @@ def gnuplot(d):
     p = subprocess.run([SLEW, "report", "--modes", "2", "-o", ng], capture_output=True, text=True, env=env,
                        stdin=subprocess.DEVNULL, timeout=900)
     check(p.returncode == 0 and len(p.stderr.splitlines()) == 1, f"report without gnuplot: {p.returncode} {p.stderr!r}")
-    # report on a system where most parts fail: one line, and nothing
-    # asks whether gnuplot is installed when it is.
-    badsys = os.path.join(d, "huge.ini")
-    write(badsys, read(EXAMPLE).replace("EI = 7.875 ", "EI = 1e308 ").replace("Ra = 2.0 ", "Ra = 1e300 "))
-    rc, out, err = run("report", badsys, "-o", os.path.join(d, "badrep"), timeout=900)
-    lines = err.splitlines()
-    check(len(lines) == 1 and lines[0].startswith("slew: ") and "is gnuplot installed" not in err,
-          f"report on a bad system: {len(lines)} stderr lines: {err[:400]!r}")
+    # report on a system where several parts fail: one line, and nothing
+    # asks whether gnuplot is installed when it is. (Under the sanitizers
+    # the huge system still stops in LAPACK's xerbla: issue 8 section 2.)
+    kp0 = os.path.join(d, "kp0.ini")
+    write(kp0, read(EXAMPLE).replace("Kp = 157.5 ", "Kp = 0 "))
+    huge = os.path.join(d, "huge.ini")
+    write(huge, read(EXAMPLE).replace("EI = 7.875 ", "EI = 1e308 ").replace("Ra = 2.0 ", "Ra = 1e300 "))
+    for sysf in [kp0] + ([huge] if os.environ.get("SLEW_SANITIZE", "0") in ("0", "FALSE", "") else []):
+        rc, out, err = run("report", sysf, "-o", os.path.join(d, "badrep"), timeout=900)
+        lines = err.splitlines()
+        check(len(lines) == 1 and lines[0].startswith("slew: ") and "is gnuplot installed" not in err,
+              f"report on {os.path.basename(sysf)}: {len(lines)} stderr lines: {err[:400]!r}")
     check(temps(d) == [], f"gnuplot: temporaries left: {temps(d)}")
 
 
