@@ -160,6 +160,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_table2.c
     cli/common.c
     cli/main.c
+    cli/output.c
   )
   add_executable(slew_cli ${SLEW_CLI_SOURCES})
   set_target_properties(slew_cli PROPERTIES OUTPUT_NAME slew)
@@ -268,6 +269,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_models_cli.py
+      tests/e2e/test_output_safety.py
       tests/e2e/test_report.py
       tests/e2e/test_step_cli.py
     )
