@@ -43,13 +43,21 @@ int cli_getopt(int argc, char **argv, const char *shortopts,
 /* Call once before the first cli_getopt of a subcommand. */
 void cli_getopt_reset(void);
 
-/* Strict numbers: the whole text must be a number. Finite, in [lo, hi],
- * unless flags say otherwise. Prints the error and returns -1 on failure. */
+/* Strict numbers: the whole text must be a number of slew_number_parse's
+ * grammar (the system file's), or the word inf where CLI_ALLOW_INF allows
+ * it; in [lo, hi] (lo excluded with CLI_LO_OPEN). cli_size takes decimal
+ * digits only (an optional leading +). Prints the error and returns -1 on
+ * failure. */
 enum { CLI_ALLOW_INF = 1, CLI_LO_OPEN = 2 };
 int cli_double(const char *opt, const char *text, double lo, double hi,
                unsigned flags, double *out);
 int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
              size_t *out);
+/* A comma-separated list of every list option: splits text into *n items
+ * (*items: one malloc'ed block, free(*items) releases all). An empty list
+ * or an empty item ("a,", ",a", "a,,b") is an error (printed, -1). */
+int cli_list_split(const char *opt, const char *text, char ***items,
+                   size_t *n);
 /* Comma-separated list of doubles (each as cli_double); *out malloc'ed. */
 int cli_double_list(const char *opt, const char *text, double lo, double hi,
                     unsigned flags, double **out, size_t *n);

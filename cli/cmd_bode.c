@@ -72,38 +72,37 @@ typedef struct {
 
 static int parse_models(const char *text, series_def *m, size_t *n)
 {
-    char *copy = strdup(text);
-    if (!copy)
-        return cli_error("--model: out of memory"), -1;
-    *n = 0;
-    char *save = NULL;
+    char **items;
+    size_t ni;
+    if (cli_list_split("--model", text, &items, &ni) != 0)
+        return -1;
     int rc = 0;
-    for (char *t = strtok_r(copy, ",", &save); t && rc == 0;
-         t = strtok_r(NULL, ",", &save)) {
+    *n = 0;
+    for (size_t i = 0; i < ni && rc == 0; i++) {
+        const char *t = items[i];
+        series_def *d = &m[*n];
         if (*n == MAXM) {
             rc = (cli_error("--model: at most %d models", MAXM), -1);
             break;
         }
-        series_def *d = &m[*n];
         memset(d, 0, sizeof *d);
         if (strcmp(t, "exact") == 0) {
             d->exact = 1;
         } else if (slew_model_parse(t, &d->kind) != SLEW_OK) {
             rc = (cli_error("--model: unknown model '%s' (expected exact, "
-                           "case1, case2, case3, servo or auto)", t), -1);
+                            "case1, case2, case3, servo or auto)", t), -1);
             break;
         } else if (d->kind == SLEW_MODEL_OPEN_CLAMPED ||
                    d->kind == SLEW_MODEL_OPEN_PINNED) {
             rc = (cli_error("--model: '%s' is an open-loop model (torque "
-                           "input); bode shows responses to theta_ref", t), -1);
+                            "input); bode shows responses to theta_ref", t),
+                  -1);
             break;
         }
         snprintf(d->label, sizeof d->label, "%s", t);
         (*n)++;
     }
-    if (rc == 0 && *n == 0)
-        rc = (cli_error("--model: empty list"), -1);
-    free(copy);
+    free(items);
     return rc;
 }
 

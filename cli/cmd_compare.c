@@ -50,31 +50,25 @@ static const char *colour(slew_model_kind k)
 
 static int parse_models(const char *text, slew_model_kind *k, size_t *n)
 {
-    char *copy = strdup(text);
-    if (!copy)
-        return cli_error("--model: out of memory"), -1;
-    *n = 0;
-    char *save = NULL;
+    char **items;
+    size_t ni;
+    if (cli_list_split("--model", text, &items, &ni) != 0)
+        return -1;
     int rc = 0;
-    for (char *t = strtok_r(copy, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        if (*n == MAXK) {
-            rc = -1;
-            cli_error("--model: at most %d models", MAXK);
-            break;
-        }
-        if (slew_model_parse(t, &k[*n]) != SLEW_OK) {
-            rc = -1;
-            cli_error("--model: unknown model '%s' (expected open-clamped, "
-                      "open-pinned, case1, case2, case3, servo or auto)", t);
-            break;
-        }
-        (*n)++;
+    *n = 0;
+    for (size_t i = 0; i < ni && rc == 0; i++) {
+        if (*n == MAXK)
+            rc = (cli_error("--model: at most %d models", MAXK), -1);
+        else if (slew_model_parse(items[i], &k[*n]) != SLEW_OK)
+            rc = (cli_error("--model: unknown model '%s' (expected "
+                            "open-clamped, open-pinned, case1, case2, "
+                            "case3, servo or auto)",
+                            items[i]),
+                  -1);
+        else
+            (*n)++;
     }
-    if (rc == 0 && *n == 0) {
-        rc = -1;
-        cli_error("--model: empty list");
-    }
-    free(copy);
+    free(items);
     return rc;
 }
 

@@ -358,35 +358,29 @@ static int pole_range(job *j, double *wlow, double *whigh)
 
 static int split_models(const char *list, job *j)
 {
-    const char *p = list;
-    while (1) {
-        const char *comma = strchr(p, ',');
-        size_t len = comma ? (size_t)(comma - p) : strlen(p);
-        char buf[32];
-        if (len == 0 || len >= sizeof buf)
-            return cli_error("--model: bad list '%s' (names separated by "
-                             "commas)",
-                             list),
-                   -1;
-        memcpy(buf, p, len);
-        buf[len] = '\0';
+    char **items;
+    size_t n;
+    if (cli_list_split("--model", list, &items, &n) != 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++) {
         slew_model_kind kind;
-        if (slew_model_parse(buf, &kind) != SLEW_OK)
-            return cli_error("--model: unknown model '%s' (expected "
-                             "open-clamped, open-pinned, case1, case2, "
-                             "case3, servo or auto)",
-                             buf),
-                   -1;
-        if (j->nm == MAX_MODELS)
-            return cli_error("--model: at most %d models", MAX_MODELS), -1;
-        j->name[j->nm] = slew_model_name(kind);
-        j->kind[j->nm] = kind;
-        j->nm++;
-        if (!comma)
-            break;
-        p = comma + 1;
+        if (slew_model_parse(items[i], &kind) != SLEW_OK)
+            rc = (cli_error("--model: unknown model '%s' (expected "
+                            "open-clamped, open-pinned, case1, case2, "
+                            "case3, servo or auto)",
+                            items[i]),
+                  -1);
+        else if (j->nm == MAX_MODELS)
+            rc = (cli_error("--model: at most %d models", MAX_MODELS), -1);
+        else {
+            j->name[j->nm] = slew_model_name(kind);
+            j->kind[j->nm] = kind;
+            j->nm++;
+        }
     }
-    return 0;
+    free(items);
+    return rc;
 }
 
 int cmd_step(int argc, char **argv)

@@ -75,31 +75,22 @@ int cli_double(const char *opt, const char *text, double lo, double hi,
         cli_error("%s: empty value (a number is needed)", opt);
         return -1;
     }
-    errno = 0;
-    char *end = NULL;
+    /* The system file's grammar (slew_number_parse), plus the word inf. */
     double v;
-    if (strcmp(text, "inf") == 0 || strcmp(text, "Inf") == 0 ||
-        strcmp(text, "infinity") == 0) {
+    slew_status st = SLEW_OK;
+    if (strcmp(text, "inf") == 0)
         v = INFINITY;
-        end = (char *)text + strlen(text);
-    } else {
-        v = strtod(text, &end);
-    }
-    if (end == text || *end != '\0') {
-        cli_error("%s: '%s' is not a number", opt, text);
-        return -1;
-    }
-    if (isnan(v)) {
-        cli_error("%s: NaN is not allowed", opt);
-        return -1;
-    }
-    /* Overflow (1e999) is refused even where inf is allowed: only the word
-     * "inf" means infinity. Underflow to a tiny value is accepted. */
-    if (errno == ERANGE && fabs(v) > 1.0) {
+    else
+        st = slew_number_parse(text, &v);
+    if (st == SLEW_ERR_RANGE) { /* 1e999: only the word inf is infinite */
         cli_error("%s: '%s' is out of range", opt, text);
         return -1;
     }
-    if (isinf(v) && !(flags & CLI_ALLOW_INF && v > 0)) {
+    if (st != SLEW_OK) {
+        cli_error("%s: '%s' is not a number", opt, text);
+        return -1;
+    }
+    if (isinf(v) && !(flags & CLI_ALLOW_INF)) {
         cli_error("%s: '%s' must be finite", opt, text);
         return -1;
     }
@@ -120,20 +111,19 @@ int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
         cli_error("%s: empty value (a whole number is needed)", opt);
         return -1;
     }
-    const char *p = text;
-    while (*p == ' ')
-        p++;
-    if (*p == '-') {
+    if (*text == '-') {
         cli_error("%s: '%s' must not be negative", opt, text);
         return -1;
     }
-    errno = 0;
-    char *end = NULL;
-    unsigned long long v = strtoull(p, &end, 10);
-    if (end == p || *end != '\0') {
+    /* Digits only (strtoull alone would take spaces, a sign and 0x). */
+    const char *p = text + (*text == '+');
+    size_t ndigits = strspn(p, "0123456789");
+    if (ndigits == 0 || p[ndigits] != '\0') {
         cli_error("%s: '%s' is not a whole number", opt, text);
         return -1;
     }
+    errno = 0;
+    unsigned long long v = strtoull(p, NULL, 10);
     if (errno == ERANGE || v < lo || v > hi) {
         cli_error("%s: %s is outside the allowed range [%zu, %zu]", opt, text,
                   lo, hi);
@@ -143,38 +133,66 @@ int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
     return 0;
 }
 
-int cli_double_list(const char *opt, const char *text, double lo, double hi,
-                    unsigned flags, double **out, size_t *n)
+int cli_list_split(const char *opt, const char *text, char ***items,
+                   size_t *n)
 {
+    *items = NULL;
+    *n = 0;
+    if (!text || !*text) {
+        cli_error("%s: empty list", opt);
+        return -1;
+    }
     size_t cap = 1;
     for (const char *p = text; *p; p++)
         cap += (*p == ',');
-    double *v = malloc(cap * sizeof *v);
-    char *copy = strdup(text);
-    if (!v || !copy) {
-        free(v);
-        free(copy);
+    /* One block: the pointers, then a copy of the text they point into. */
+    size_t len = strlen(text) + 1;
+    char **v = malloc(cap * sizeof *v + len);
+    if (!v) {
         cli_error("%s: out of memory", opt);
         return -1;
     }
-    size_t k = 0;
-    char *tok = copy;
-    /* strtok would merge empty fields; walk by hand so "1,,2" is an error. */
-    for (;;) {
+    char *tok = memcpy((char *)(v + cap), text, len);
+    /* By hand, not strtok, which would merge "1,,2" and drop "a,". */
+    for (size_t k = 0; k < cap; k++) {
         char *comma = strchr(tok, ',');
         if (comma)
             *comma = '\0';
-        if (cli_double(opt, tok, lo, hi, flags, &v[k]) != 0) {
+        if (!*tok) {
+            cli_error("%s: empty item %zu in '%s'", opt, k + 1, text);
             free(v);
-            free(copy);
             return -1;
         }
-        k++;
-        if (!comma)
-            break;
-        tok = comma + 1;
+        v[k] = tok;
+        if (comma)
+            tok = comma + 1;
     }
-    free(copy);
+    *items = v;
+    *n = cap;
+    return 0;
+}
+
+int cli_double_list(const char *opt, const char *text, double lo, double hi,
+                    unsigned flags, double **out, size_t *n)
+{
+    char **items;
+    size_t k;
+    if (cli_list_split(opt, text, &items, &k) != 0)
+        return -1;
+    double *v = malloc(k * sizeof *v);
+    if (!v) {
+        free(items);
+        cli_error("%s: out of memory", opt);
+        return -1;
+    }
+    for (size_t i = 0; i < k; i++) {
+        if (cli_double(opt, items[i], lo, hi, flags, &v[i]) != 0) {
+            free(v);
+            free(items);
+            return -1;
+        }
+    }
+    free(items);
     *out = v;
     *n = k;
     return 0;

@@ -709,6 +709,18 @@ void slew_sim_rewind(slew_sim *s);
 /* ------------------------------------------------------------------------ */
 
 /**
+ * The number grammar of every number a user gives slew (system files and
+ * command-line options): the whole text is [+-]D[.D][(e|E)[+-]D], D a run of
+ * decimal digits (one may be empty around the point, not both), as in
+ * "1", "-2.5", ".5", "3.", "1e-3". No spaces, hex, inf, nan or trailing
+ * text. SLEW_OK and *out (finite; an underflow gives a tiny value or 0, and
+ * -0 gives 0); SLEW_ERR_PARSE for any other text, SLEW_ERR_RANGE when the
+ * value overflows (1e999), SLEW_ERR_ARG for NULL. *out is untouched on
+ * failure.
+ */
+slew_status slew_number_parse(const char *text, double *out);
+
+/**
  * Reads a system INI file (sections [beam] [motor] [gear] [hub] [servo],
  * SI units, `#` and `;` comments; see the README). Required: [beam] length,
  * EI (or E and I), rho (or density and area); [motor] Kt, Kb, Ra, Im;

@@ -207,45 +207,6 @@ static char *reader(char *str, int num, void *stream)
     return str;
 }
 
-/* Decimal numbers only: no hex, inf, nan or trailing units. */
-static int parse_number(const char *s, double *out)
-{
-    const char *q = s;
-    int digits = 0;
-    if (*q == '+' || *q == '-')
-        q++;
-    while (isdigit((unsigned char)*q)) {
-        q++;
-        digits++;
-    }
-    if (*q == '.') {
-        q++;
-        while (isdigit((unsigned char)*q)) {
-            q++;
-            digits++;
-        }
-    }
-    if (!digits)
-        return -1;
-    if (*q == 'e' || *q == 'E') {
-        q++;
-        if (*q == '+' || *q == '-')
-            q++;
-        if (!isdigit((unsigned char)*q))
-            return -1;
-        while (isdigit((unsigned char)*q))
-            q++;
-    }
-    if (*q != '\0')
-        return -1;
-    errno = 0;
-    double v = strtod(s, NULL);
-    if (!isfinite(v))
-        return -2;
-    *out = v + 0.0; /* "-0" is 0 */
-    return 0;
-}
-
 static void expected_keys(int section, char *buf, size_t len)
 {
     buf[0] = '\0';
@@ -295,12 +256,12 @@ static int handler(void *user, const char *section, const char *name,
         return 0;
     }
     double v;
-    int rc = parse_number(value, &v);
-    if (rc == -1) {
+    slew_status rc = slew_number_parse(value, &v);
+    if (rc == SLEW_ERR_PARSE) {
         fail(p, p->line, "[%s] %s: '%s' is not a number", sec, kn, value);
         return 0;
     }
-    if (rc == -2) {
+    if (rc != SLEW_OK) {
         fail(p, p->line, "[%s] %s: %s is out of range", sec, kn, value);
         return 0;
     }
