@@ -6,12 +6,7 @@
 #include <time.h>
 
 #include "cli.h"
-
-#define BENCH_MAX_RATIOS ((size_t)1000000)
-#define BENCH_MAX_MODES ((size_t)100000)
-/* At ~1.5e7 roots/s, 2e8 roots take ~15 s (a pass that long is timed
- * once, without repetition). */
-#define BENCH_MAX_ROOTS 2e8
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew bench eigen [--ratios M] [--modes N] [--format table|csv|json]\n"

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "work_limits.h"
 
 static const char help[] =
     "usage: slew bench step [--modes N] [--steps S] [--form auto|dense|modal]\n"
@@ -15,7 +16,8 @@ static const char help[] =
     "and prints one line: steps=S seconds=T steps_per_s=R.\n"
     "\n"
     "  --modes N   flexible modes, 1..200 (default 10: 22 states)\n"
-    "  --steps S   time steps, 1..1e9 (default 2000000)\n"
+    "  --steps S   time steps, 1..1000000000 (default 2000000), with\n"
+    "              S x states <= 1e10 (about 20 s)\n"
     "  --form F    stepping form (default auto: modal when well conditioned)\n"
     "  -o FILE     write the line to FILE\n";
 
@@ -44,11 +46,11 @@ int cmd_bench_step(int argc, char **argv)
     while ((c = cli_getopt(argc, argv, "m:s:o:h", opts)) != -1) {
         switch (c) {
         case 'm':
-            if (cli_size("--modes", optarg, 1, 200, &modes) != 0)
+            if (cli_size("--modes", optarg, 1, BENCH_STEP_MAX_MODES, &modes) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case 's':
-            if (cli_size("--steps", optarg, 1, 1000000000, &steps) != 0)
+            if (cli_size("--steps", optarg, 1, BENCH_STEP_MAX_STEPS, &steps) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case 'F':
@@ -80,6 +82,11 @@ int cmd_bench_step(int argc, char **argv)
     }
     if (optind < argc)
         return cli_error("bench step: unexpected argument '%s'", argv[optind]);
+    const double work = (double)steps * (double)(2 * modes + 2);
+    if (work > BENCH_STEP_MAX_WORK)
+        return cli_error("bench step: --steps %zu x %zu states = %.3g is "
+                         "above the limit %.0e: fewer --steps or --modes",
+                         steps, 2 * modes + 2, work, BENCH_STEP_MAX_WORK);
     slew_system sys;
     slew_system_default(&sys);
     slew_model *m = NULL;

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew bode [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
@@ -38,8 +39,6 @@ static const char *help =
     "  -o FILE        write the data to FILE instead of standard output\n"
     "  --plot FILE    Bode plot (.svg or .png)\n"
     "  -h, --help     this text\n";
-
-#define MAXM 8
 
 typedef struct {
     const char *name;
@@ -81,8 +80,8 @@ static int parse_models(const char *text, series_def *m, size_t *n)
     for (size_t i = 0; i < ni && rc == 0; i++) {
         const char *t = items[i];
         series_def *d = &m[*n];
-        if (*n == MAXM) {
-            rc = (cli_error("--model: at most %d models", MAXM), -1);
+        if (*n == BODE_MAX_MODELS) {
+            rc = (cli_error("--model: at most %d models", BODE_MAX_MODELS), -1);
             break;
         }
         memset(d, 0, sizeof *d);
@@ -284,7 +283,7 @@ int cmd_bode(int argc, char **argv)
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_TABLE;
-    series_def models[MAXM];
+    series_def models[BODE_MAX_MODELS];
     size_t nm = 1, modes = 4, np = 400, nat = 0;
     memset(models, 0, sizeof models);
     models[0].exact = 1;
@@ -326,7 +325,7 @@ int cmd_bode(int argc, char **argv)
                 goto fail;
             break;
         case 'P':
-            if (cli_size("--points", optarg, 2, 1000000, &np))
+            if (cli_size("--points", optarg, 2, BODE_MAX_POINTS, &np))
                 goto fail;
             have_points = 1;
             break;
@@ -335,8 +334,8 @@ int cmd_bode(int argc, char **argv)
             at = NULL;
             if (cli_double_list("--at", optarg, 0, 1e15, 0, &at, &nat))
                 goto fail;
-            if (nat > 1000000) {
-                cli_error("--at: at most 1000000 frequencies");
+            if (nat > BODE_MAX_POINTS) {
+                cli_error("--at: at most %zu frequencies", BODE_MAX_POINTS);
                 goto fail;
             }
             break;
@@ -395,7 +394,7 @@ int cmd_bode(int argc, char **argv)
     size_t nex = modes + 2;
     slew_pole *ex = malloc(nex * sizeof *ex);
     bode_data b = {0};
-    slew_model *mdl[MAXM] = {0};
+    slew_model *mdl[BODE_MAX_MODELS] = {0};
     double complex *H = NULL;
     if (!ex) {
         cli_error("%s: out of memory", argv[0]);
@@ -474,6 +473,35 @@ int cmd_bode(int argc, char **argv)
         qsort(b.w, b.n, sizeof *b.w, cmp_d);
         b.n = unique(b.w, b.n);
     }
+    /* Bounds before the solves: one per frequency and model. */
+    double work = 0;
+    const series_def *heavy = NULL;
+    for (size_t j = 0; j < nm; j++) {
+        if (!mdl[j])
+            continue;
+        double n = (double)mdl[j]->nstates;
+        work += (double)b.n * n * n * n;
+        if (!heavy || mdl[j]->nstates > mdl[heavy - models]->nstates)
+            heavy = &models[j];
+    }
+    if (work > CLI_MAX_WORK) {
+        cli_error("%s: %zu frequencies x %s (%zu states) is about %.2g "
+                  "operations, above the limit %.0e: use fewer --modes, "
+                  "--points or a narrower --from/--to (each pole adds 13 "
+                  "points), or --at",
+                  argv[0], b.n, heavy->label, mdl[heavy - models]->nstates,
+                  work, CLI_MAX_WORK);
+        rc = CLI_EXIT_USAGE;
+        goto done;
+    }
+    if (plotfile && b.n * nm > CLI_PLOT_MAX_POINTS) {
+        cli_error("%s: --plot: %zu frequencies x %zu models is more than a "
+                  "plot takes (%zu points): use fewer --points, --modes or "
+                  "models, or no --plot",
+                  argv[0], b.n, nm, CLI_PLOT_MAX_POINTS);
+        rc = CLI_EXIT_USAGE;
+        goto done;
+    }
     b.mag = malloc(nm * b.n * sizeof *b.mag);
     b.ph = malloc(nm * b.n * sizeof *b.ph);
     H = malloc(b.n * sizeof *H);
@@ -481,9 +509,23 @@ int cmd_bode(int argc, char **argv)
         cli_error("%s: out of memory", argv[0]);
         goto done;
     }
+    /* In chunks, for the progress of a long run (above about a second). */
+    const int slow = work > 1e10;
+    double done_work = 0;
     for (size_t j = 0; j < nm; j++) {
-        st = models[j].exact ? slew_exact_freqresp(&sys, sig->out, b.w, b.n, H)
-                             : slew_model_freqresp(mdl[j], sig->out, b.w, b.n, H);
+        const size_t chunk = slow ? 64 : b.n;
+        for (size_t i = 0; i < b.n && st == SLEW_OK; i += chunk) {
+            size_t k = b.n - i < chunk ? b.n - i : chunk;
+            st = models[j].exact
+                     ? slew_exact_freqresp(&sys, sig->out, b.w + i, k, H + i)
+                     : slew_model_freqresp(mdl[j], sig->out, b.w + i, k,
+                                           H + i);
+            if (mdl[j] && slow) {
+                double n = (double)mdl[j]->nstates;
+                done_work += (double)k * n * n * n;
+                cli_progress("slew bode", done_work / work);
+            }
+        }
         if (st != SLEW_OK) {
             cli_fail(st, "%s: cannot evaluate the response of %s", argv[0],
                      models[j].label);
@@ -506,12 +548,14 @@ int cmd_bode(int argc, char **argv)
             prev = p;
         }
     }
+    if (slow)
+        cli_progress("slew bode", 1.0);
     /* plot first: if gnuplot fails, nothing has reached stdout */
     rc = plotfile && plot_out(&b, models, nm, sig, hz, plotfile) ? CLI_EXIT_FAIL : 0;
     if (rc == 0)
         rc = write_out(&b, models, nm, sig, hz, fmt, out) ? CLI_EXIT_FAIL : 0;
 done:
-    for (size_t j = 0; j < MAXM; j++)
+    for (size_t j = 0; j < BODE_MAX_MODELS; j++)
         slew_model_free(&mdl[j]);
     free(ex);
     free(b.w);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew compare [SYSTEM] [--model LIST] [--modes N|A..B]\n"
@@ -38,8 +39,6 @@ static const char *help =
     "                 or with --map first-two-pole error against kL/EI\n"
     "  -h, --help     this text\n";
 
-#define MAXK 8
-
 /* One colour per model kind, the same in every plot. */
 static const char *colour(slew_model_kind k)
 {
@@ -57,8 +56,8 @@ static int parse_models(const char *text, slew_model_kind *k, size_t *n)
     int rc = 0;
     *n = 0;
     for (size_t i = 0; i < ni && rc == 0; i++) {
-        if (*n == MAXK)
-            rc = (cli_error("--model: at most %d models", MAXK), -1);
+        if (*n == COMPARE_MAX_MODELS)
+            rc = (cli_error("--model: at most %d models", COMPARE_MAX_MODELS), -1);
         else if (slew_model_parse(items[i], &k[*n]) != SLEW_OK)
             rc = (cli_error("--model: unknown model '%s' (expected "
                             "open-clamped, open-pinned, case1, case2, "
@@ -92,9 +91,45 @@ static int parse_modes(const char *text, size_t *lo, size_t *hi)
         return -1;
     if (*hi < *lo)
         return cli_error("--modes: empty range %zu..%zu", *lo, *hi), -1;
-    if (*hi - *lo > 64)
-        return cli_error("--modes: at most 65 mode counts in a range"), -1;
+    if (*hi - *lo >= COMPARE_MAX_COUNTS)
+        return cli_error("--modes: at most %d mode counts in a range",
+                         COMPARE_MAX_COUNTS),
+               -1;
     return 0;
+}
+
+/* The dense linear algebra of a comparison, in CLI_MAX_WORK's units: per
+ * model and mode count N (2N + 2 states at most), its eigenvalues and, for
+ * a closed loop, two responses on a band grid of about 300 + 26 N
+ * frequencies (13 around each exact and model pole in the band); per map
+ * point, the eigenvalues only. */
+static double compare_work(const slew_model_kind *k, size_t nk, size_t lo,
+                           size_t hi, size_t map_points)
+{
+    double work = 0;
+    for (size_t n = lo; n <= hi; n++) {
+        double states = 2.0 * (double)n + 2, cube = states * states * states;
+        for (size_t i = 0; i < nk; i++) {
+            int open = k[i] == SLEW_MODEL_OPEN_CLAMPED ||
+                       k[i] == SLEW_MODEL_OPEN_PINNED;
+            double solves = map_points
+                                ? (double)map_points * CLI_WORK_EIG
+                                : CLI_WORK_EIG +
+                                      (open ? 0 : 2 * (300 + 26 * (double)n));
+            work += solves * cube;
+        }
+    }
+    return work;
+}
+
+/* One line when the work is above CLI_MAX_WORK; 0 otherwise. */
+static int refuse_work(double work, const char *cmd, int map)
+{
+    if (work <= CLI_MAX_WORK)
+        return 0;
+    return cli_error("%s: this comparison is about %.2g operations, above "
+                     "the limit %.0e: use fewer --modes or --model%s",
+                     cmd, work, CLI_MAX_WORK, map ? " or --points" : "");
 }
 
 static json_t *jnum(double x)
@@ -421,12 +456,12 @@ int cmd_compare(int argc, char **argv)
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_TABLE;
-    slew_model_kind kinds[MAXK] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
+    slew_model_kind kinds[COMPARE_MAX_MODELS] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
                                    SLEW_MODEL_CASE3, SLEW_MODEL_SERVO,
                                    SLEW_MODEL_OPEN_CLAMPED,
                                    SLEW_MODEL_OPEN_PINNED};
     size_t nk = 6, lo = 0, hi = 0, np = 57;
-    int map = 0, have_range = 0, have_points = 0, have_models = 0;
+    int map = 0, have_range = 0, have_points = 0, have_models = 0, have_to = 0;
     double from = 1e-3, to = 1e4;
     int c;
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
@@ -451,10 +486,10 @@ int cmd_compare(int argc, char **argv)
         case 'T':
             if (cli_double("--to", optarg, 0, 1e12, CLI_LO_OPEN, &to))
                 return CLI_EXIT_USAGE;
-            have_range = 1;
+            have_range = have_to = 1;
             break;
         case 'P':
-            if (cli_size("--points", optarg, 1, 2000, &np))
+            if (cli_size("--points", optarg, 1, COMPARE_MAX_POINTS, &np))
                 return CLI_EXIT_USAGE;
             have_points = 1;
             break;
@@ -474,7 +509,11 @@ int cmd_compare(int argc, char **argv)
     if (!map && (have_range || have_points))
         return cli_error("%s: --from, --to and --points belong to --map",
                          argv[0]);
-    if (map && !(to > from))
+    if (map && np == 1 && have_to)
+        return cli_error("%s: --map --points 1 evaluates kL/EI = --from "
+                         "only; --to needs --points 2 or more",
+                         argv[0]);
+    if (map && np > 1 && !(to > from))
         return cli_error("%s: --to (%g) must be above --from (%g)", argv[0],
                          to, from);
     if (plotfile && cli_plot_check(plotfile) != 0)
@@ -494,13 +533,18 @@ int cmd_compare(int argc, char **argv)
         if (lo != hi)
             return cli_error("%s: --map takes one mode count (--modes N)",
                              argv[0]);
-        return run_map(&sys, kinds, nk, lo ? lo : 4, from, to, np, fmt, out,
+        size_t modes = lo ? lo : 4;
+        if (refuse_work(compare_work(kinds, nk, modes, modes, np), argv[0], 1))
+            return CLI_EXIT_USAGE;
+        return run_map(&sys, kinds, nk, modes, from, to, np, fmt, out,
                        plotfile);
     }
     if (!lo) {
         lo = 1;
         hi = 6;
     }
+    if (refuse_work(compare_work(kinds, nk, lo, hi, 0), argv[0], 0))
+        return CLI_EXIT_USAGE;
     slew_compare *cmp = NULL;
     slew_status st = slew_compare_run(&sys, kinds, nk, lo, hi, &cmp);
     if (st != SLEW_OK)

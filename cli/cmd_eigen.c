@@ -6,9 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
-
-/* Most modes `slew eigen` lists (the library goes to SLEW_MAX_MODES). */
-#define EIGEN_MAX_MODES ((size_t)100000)
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew eigen [--bc clamped|pinned|spring] [--ratio K] [--hub-inertia J]\n"

@@ -6,11 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
-
-#define MODES_MAX_MODES ((size_t)10000)
-#define MODES_MAX_POINTS ((size_t)1000000)
-/* Bound on modes x points (the JSON of 1e7 numbers is ~250 MB). */
-#define MODES_MAX_VALUES ((size_t)10000000)
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew modes [--bc clamped|pinned|spring] [--ratio K] [--hub-inertia J]\n"
@@ -52,6 +48,23 @@ static void shapes(const slew_mode *m, size_t n, const double *xi, size_t np,
         slew_mode_eval_many(&m[i], xi, np, phi + i * np);
 }
 
+/* Curves of a plot: more are unreadable (the data keeps all modes). */
+#define PLOT_MAX_CURVES ((size_t)10)
+
+/* The grid points a plot of `curves` curves shows: every stride-th, and
+ * the last (xi = 1), so that the plot sends gnuplot at most
+ * CLI_PLOT_MAX_POINTS points. */
+static size_t plot_stride(size_t np, size_t curves)
+{
+    size_t per = CLI_PLOT_MAX_POINTS / curves;
+    return (np + per - 3) / (per - 1); /* ceil((np - 1) / (per - 1)) */
+}
+
+static size_t plot_next(size_t k, size_t np, size_t stride)
+{
+    return k + 1 == np ? np : (k + stride < np ? k + stride : np - 1);
+}
+
 /* Fig. 4: modes 1..3 for four ratios, one panel per mode. */
 static int plot_fig4(const char *path, const double *xi, size_t np)
 {
@@ -77,7 +90,8 @@ static int plot_fig4(const char *path, const double *xi, size_t np)
         for (int r = 0; r < 4; r++) {
             fprintf(p.gp, "$m%d_%d << EOD\n", i + 1, r);
             slew_mode_eval_many(&m[r][i], xi, np, phi);
-            for (size_t k = 0; k < np; k++)
+            for (size_t k = 0, st = plot_stride(np, 3 * 4); k < np;
+                 k = plot_next(k, np, st))
                 fprintf(p.gp, "%.10g %.10g\n", xi[k], phi[k]);
             fputs("EOD\n", p.gp);
         }
@@ -117,8 +131,10 @@ static int plot_modes(const char *path, const slew_bc *bc, const slew_mode *m,
     cli_plot p;
     if (cli_plot_open(&p, path) != 0)
         return -1;
+    if (n > PLOT_MAX_CURVES)
+        n = PLOT_MAX_CURVES; /* and only their columns go to gnuplot */
     fputs("$d << EOD\n", p.gp);
-    for (size_t k = 0; k < np; k++) {
+    for (size_t k = 0, st = plot_stride(np, n); k < np; k = plot_next(k, np, st)) {
         fprintf(p.gp, "%.10g", xi[k]);
         for (size_t i = 0; i < n; i++)
             fprintf(p.gp, " %.10g", phi[i * np + k]);
@@ -137,9 +153,6 @@ static int plot_modes(const char *path, const slew_bc *bc, const slew_mode *m,
             "set ylabel 'phi_i(x/L) (nondimensional)'\n"
             "set xrange [0:1]\nset key outside right top\n",
             what);
-    /* More curves than this are unreadable; the data keeps all modes. */
-    if (n > 10)
-        n = 10;
     fputs("plot ", p.gp);
     for (size_t i = 0; i < n; i++)
         fprintf(p.gp, "%s$d using 1:%zu with lines lw 2 title 'mode %zu, "
@@ -219,12 +232,17 @@ static int emit_text(const char *out, cli_format fmt, const slew_bc *bc,
             fprintf(f.fp, ",phi_%zu", i + 1);
         fputc('\n', f.fp);
     }
+    const int slow = n * np > 1000000; /* about a second of text */
     for (size_t k = 0; k < np; k++) {
+        if (slow && k % 1024 == 0)
+            cli_progress("slew modes", (double)k / (double)np);
         fprintf(f.fp, csv ? "%.17g" : "%12.8f", xi[k]);
         for (size_t i = 0; i < n; i++)
             fprintf(f.fp, csv ? ",%.17g" : " %20.15g", phi[i * np + k]);
         fputc('\n', f.fp);
     }
+    if (slow)
+        cli_progress("slew modes", 1.0);
     return cli_file_close(&f);
 }
 

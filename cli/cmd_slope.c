@@ -5,8 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
-
-#define SLOPE_MAX_POINTS ((size_t)100000)
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew slope [--from A] [--to B] [--points P] [--plot FILE]\n"

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew step [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
@@ -52,10 +53,8 @@ static const char *help =
     "  -o, --output FILE   write to FILE instead of standard output\n"
     "  -h, --help      this text\n"
     "\n"
-    "At most 10000000 samples per model.\n";
+    "At most 10000000 samples in all (models x samples).\n";
 
-#define MAX_MODELS 8
-#define MAX_SAMPLES 10000000.0
 #define DEFAULT_SAMPLES 200000.0
 #define CHUNK 2048
 #define PLOT_POINTS 4000
@@ -73,10 +72,10 @@ static const char *col_name(int c, int closed)
 }
 
 typedef struct {
-    slew_model *m[MAX_MODELS];
-    slew_sim *s[MAX_MODELS];
-    const char *name[MAX_MODELS];
-    slew_model_kind kind[MAX_MODELS];
+    slew_model *m[STEP_MAX_MODELS];
+    slew_sim *s[STEP_MAX_MODELS];
+    const char *name[STEP_MAX_MODELS];
+    slew_model_kind kind[STEP_MAX_MODELS];
     size_t nm;
     size_t nsamples;
     double dt;
@@ -371,8 +370,8 @@ static int split_models(const char *list, job *j)
                             "case3, servo or auto)",
                             items[i]),
                   -1);
-        else if (j->nm == MAX_MODELS)
-            rc = (cli_error("--model: at most %d models", MAX_MODELS), -1);
+        else if (j->nm == STEP_MAX_MODELS)
+            rc = (cli_error("--model: at most %d models", STEP_MAX_MODELS), -1);
         else {
             j->name[j->nm] = slew_model_name(kind);
             j->kind[j->nm] = kind;
@@ -418,7 +417,7 @@ int cmd_step(int argc, char **argv)
             models = optarg;
             break;
         case 'n':
-            if (cli_size("--modes", optarg, 1, 200, &modes))
+            if (cli_size("--modes", optarg, 1, STEP_MAX_MODES, &modes))
                 goto done;
             break;
         case 'p':
@@ -530,11 +529,12 @@ int cmd_step(int argc, char **argv)
             dt *= 2;
     }
     const double ns = floor(tend / dt * (1 + 4 * 2.2e-16)) + 1;
-    if (!(ns <= MAX_SAMPLES)) {
+    if (!(ns * (double)j.nm <= STEP_MAX_SAMPLES)) {
         rc = CLI_EXIT_USAGE;
-        cli_error("step: --time %g with --dt %g gives %.3g samples; the "
-                  "limit is %.0f",
-                  tend, dt, ns, MAX_SAMPLES);
+        cli_error("step: %zu model%s x %.3g samples (--time %g, --dt %g) "
+                  "is above the limit of %.0f samples in all: fewer models, "
+                  "a shorter --time or a larger --dt",
+                  j.nm, j.nm > 1 ? "s" : "", ns, tend, dt, STEP_MAX_SAMPLES);
         goto done;
     }
     j.nsamples = (size_t)ns;
