@@ -290,7 +290,7 @@ int cmd_bode(int argc, char **argv)
     snprintf(models[0].label, sizeof models[0].label, "exact");
     const signal_def *sig = &signals[0];
     double from = NAN, to = NAN, *at = NULL;
-    int hz = 0, have_points = 0;
+    int hz = 0, have_points = 0, have_modes = 0;
     int c, rc = CLI_EXIT_USAGE;
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
         switch (c) {
@@ -301,6 +301,7 @@ int cmd_bode(int argc, char **argv)
         case 'n':
             if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
                 goto fail;
+            have_modes = 1;
             break;
         case 'O':
         case 'S':
@@ -365,6 +366,15 @@ int cmd_bode(int argc, char **argv)
         goto fail;
     if (at && (!isnan(from) || !isnan(to) || have_points)) {
         cli_error("%s: --at excludes --from, --to and --points", argv[0]);
+        goto fail;
+    }
+    int truncated = 0;
+    for (size_t j = 0; j < nm; j++)
+        truncated |= !models[j].exact;
+    if (at && have_modes && !truncated) {
+        cli_error("%s: --modes sets the truncated models and the default "
+                  "band; with --at and only the exact model it has no effect",
+                  argv[0]);
         goto fail;
     }
     if (!isnan(from) && !isnan(to) && !(to > from)) {

@@ -407,7 +407,7 @@ int cmd_step(int argc, char **argv)
     double tend = NAN, dt = NAN;
     double *x0 = NULL;
     size_t nx0 = 0;
-    int c, rc = CLI_EXIT_USAGE;
+    int c, rc = CLI_EXIT_USAGE, have_angle = 0;
     job j;
     memset(&j, 0, sizeof j);
     while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:x:f:P:o:h",
@@ -431,6 +431,7 @@ int cmd_step(int argc, char **argv)
         case 'a':
             if (cli_double("--angle", optarg, -1e6, 1e6, 0, &prof.angle))
                 goto done;
+            have_angle = 1;
             break;
         case 'd':
             if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
@@ -477,6 +478,18 @@ int cmd_step(int argc, char **argv)
         goto done;
     if (x0 && prof.kind != SLEW_PROFILE_FREE) {
         cli_error("--x0: initial states are for --profile free");
+        goto done;
+    }
+    if (x0 && have_angle) {
+        cli_error("--angle: a free response from --x0 has no angle (zero "
+                  "input); give one of them");
+        goto done;
+    }
+    if (isfinite(prof.duration) && (prof.kind == SLEW_PROFILE_STEP ||
+                                    prof.kind == SLEW_PROFILE_FREE)) {
+        cli_error("--duration: the %s profile has no maneuver time (use "
+                  "--time for the end of the run)",
+                  slew_profile_name(prof.kind));
         goto done;
     }
     if (x0 && j.nm != 1) {
