@@ -82,9 +82,15 @@ int cmd_bench_eigen(int argc, char **argv)
     double sum = 0.0, dt = 0.0;
     size_t passes = 0;
     double t_start = now();
+    /* Progress on a terminal for a pass of about a second or more, at most
+     * 100 lines, so that it does not weigh on the timing. */
+    const int slow = roots > 1.5e7;
+    const size_t every = M / 100 + 1;
     for (int timed = 0;; timed = 1) {
         double t0 = now(), pass_sum = 0.0;
         for (size_t i = 0; i < M; i++) {
+            if (slow && i % every == 0)
+                cli_progress("bench eigen", (double)i / (double)M);
             double e = M > 1 ? -3.0 + 6.0 * (double)i / (double)(M - 1) : -3.0;
             slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e), 0.0};
             slew_status st = slew_eigen_roots(&bc, N, beta);
@@ -108,6 +114,8 @@ int cmd_bench_eigen(int argc, char **argv)
                 break;
         }
     }
+    if (slow)
+        cli_progress("bench eigen", 1.0);
     if (passes > 0)
         dt /= (double)passes;
     free(beta);
