@@ -78,7 +78,7 @@ refused_quickly(["bode", "--modes", "400", "--model", "servo", "--points", "5"],
 refused_quickly(["compare", "--modes", "300..310"], "limit")
 refused_quickly(["compare", "--map", "--modes", "400"], "limit")
 refused_quickly(["step", "--model", "case1,case2,case3,servo,auto,case1,case2,servo",
-                 "--time", "10", "--dt", "1e-6"], "limit")
+                 "--time", "5", "--dt", "1e-6"], "limit")  # 8 x 5e6 samples
 refused_quickly(["bench", "step", "--steps", "1000000000"], "limit")
 refused_quickly(["bench", "step", "--modes", "200", "--steps", "100000000"], "limit")
 refused_quickly(["bode", "--from", "1", "--to", "1000", "--points", "100000",
