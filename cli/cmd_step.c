@@ -266,7 +266,12 @@ static int write_plot(job *j, const char *path, const slew_profile *p,
     cli_plot pl;
     if (cli_plot_open(&pl, path) != 0)
         return -1;
-    size_t stride = (j->nsamples + PLOT_POINTS - 1) / PLOT_POINTS;
+    /* Rows per model: PLOT_POINTS, fewer for many models, so that the
+     * plot's 4 curves a model stay within CLI_PLOT_MAX_POINTS in all. */
+    size_t rows = CLI_PLOT_MAX_POINTS / (4 * j->nm);
+    if (rows > PLOT_POINTS)
+        rows = PLOT_POINTS;
+    size_t stride = (j->nsamples + rows - 1) / rows;
     plot_ctx c = {pl.gp, stride ? stride : 1};
     for (size_t i = 0; i < j->nm; i++) {
         fprintf(pl.gp, "$m%zu << EOD\n", i);

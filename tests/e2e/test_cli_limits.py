@@ -103,7 +103,8 @@ open(m.group(1), 'w').write('<svg/>')
 os.chmod(os.path.join(fake, "gnuplot"), stat.S_IRWXU)
 env = dict(os.environ, PATH=fake + os.pathsep + os.environ["PATH"])
 for args in (["modes", "--bc", "pinned", "--modes", "10000", "--points", "1000"],
-             ["modes", "--points", "1000000"]):
+             ["modes", "--points", "1000000"],
+             ["step", "--model", "case1,case2,case3,servo,auto,case1,case2,servo"]):
     if os.path.exists(log):
         os.remove(log)
     try:
