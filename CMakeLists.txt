@@ -76,6 +76,7 @@ set(SLEW_CORE_SOURCES
 set(SLEW_IO_SOURCES
   src/io/ini.c
   src/io/mat.c
+  src/io/number.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_json.c
@@ -245,6 +246,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_ini.c
     tests/unit/test_models.c
     tests/unit/test_modes.c
+    tests/unit/test_number.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c
@@ -265,6 +267,7 @@ if(SLEW_BUILD_TESTS)
   if(SLEW_BUILD_CLI)
     set(SLEW_E2E_TESTS
       tests/e2e/test_cli_general.py
+      tests/e2e/test_cli_limits.py
       tests/e2e/test_eigen_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py

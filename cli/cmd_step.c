@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "work_limits.h"
 
 static const char *help =
     "usage: slew step [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
@@ -52,10 +53,8 @@ static const char *help =
     "  -o, --output FILE   write to FILE instead of standard output\n"
     "  -h, --help      this text\n"
     "\n"
-    "At most 10000000 samples per model.\n";
+    "At most 10000000 samples in all (models x samples).\n";
 
-#define MAX_MODELS 8
-#define MAX_SAMPLES 10000000.0
 #define DEFAULT_SAMPLES 200000.0
 #define CHUNK 2048
 #define PLOT_POINTS 4000
@@ -73,10 +72,10 @@ static const char *col_name(int c, int closed)
 }
 
 typedef struct {
-    slew_model *m[MAX_MODELS];
-    slew_sim *s[MAX_MODELS];
-    const char *name[MAX_MODELS];
-    slew_model_kind kind[MAX_MODELS];
+    slew_model *m[STEP_MAX_MODELS];
+    slew_sim *s[STEP_MAX_MODELS];
+    const char *name[STEP_MAX_MODELS];
+    slew_model_kind kind[STEP_MAX_MODELS];
     size_t nm;
     size_t nsamples;
     double dt;
@@ -267,7 +266,12 @@ static int write_plot(job *j, const char *path, const slew_profile *p,
     cli_plot pl;
     if (cli_plot_open(&pl, path) != 0)
         return -1;
-    size_t stride = (j->nsamples + PLOT_POINTS - 1) / PLOT_POINTS;
+    /* Rows per model: PLOT_POINTS, fewer for many models, so that the
+     * plot's 4 curves a model stay within CLI_PLOT_MAX_POINTS in all. */
+    size_t rows = CLI_PLOT_MAX_POINTS / (4 * j->nm);
+    if (rows > PLOT_POINTS)
+        rows = PLOT_POINTS;
+    size_t stride = (j->nsamples + rows - 1) / rows;
     plot_ctx c = {pl.gp, stride ? stride : 1};
     for (size_t i = 0; i < j->nm; i++) {
         fprintf(pl.gp, "$m%zu << EOD\n", i);
@@ -358,35 +362,29 @@ static int pole_range(job *j, double *wlow, double *whigh)
 
 static int split_models(const char *list, job *j)
 {
-    const char *p = list;
-    while (1) {
-        const char *comma = strchr(p, ',');
-        size_t len = comma ? (size_t)(comma - p) : strlen(p);
-        char buf[32];
-        if (len == 0 || len >= sizeof buf)
-            return cli_error("--model: bad list '%s' (names separated by "
-                             "commas)",
-                             list),
-                   -1;
-        memcpy(buf, p, len);
-        buf[len] = '\0';
+    char **items;
+    size_t n;
+    if (cli_list_split("--model", list, &items, &n) != 0)
+        return -1;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++) {
         slew_model_kind kind;
-        if (slew_model_parse(buf, &kind) != SLEW_OK)
-            return cli_error("--model: unknown model '%s' (expected "
-                             "open-clamped, open-pinned, case1, case2, "
-                             "case3, servo or auto)",
-                             buf),
-                   -1;
-        if (j->nm == MAX_MODELS)
-            return cli_error("--model: at most %d models", MAX_MODELS), -1;
-        j->name[j->nm] = slew_model_name(kind);
-        j->kind[j->nm] = kind;
-        j->nm++;
-        if (!comma)
-            break;
-        p = comma + 1;
+        if (slew_model_parse(items[i], &kind) != SLEW_OK)
+            rc = (cli_error("--model: unknown model '%s' (expected "
+                            "open-clamped, open-pinned, case1, case2, "
+                            "case3, servo or auto)",
+                            items[i]),
+                  -1);
+        else if (j->nm == STEP_MAX_MODELS)
+            rc = (cli_error("--model: at most %d models", STEP_MAX_MODELS), -1);
+        else {
+            j->name[j->nm] = slew_model_name(kind);
+            j->kind[j->nm] = kind;
+            j->nm++;
+        }
     }
-    return 0;
+    free(items);
+    return rc;
 }
 
 int cmd_step(int argc, char **argv)
@@ -414,7 +412,7 @@ int cmd_step(int argc, char **argv)
     double tend = NAN, dt = NAN;
     double *x0 = NULL;
     size_t nx0 = 0;
-    int c, rc = CLI_EXIT_USAGE;
+    int c, rc = CLI_EXIT_USAGE, have_angle = 0;
     job j;
     memset(&j, 0, sizeof j);
     while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:x:f:P:o:h",
@@ -424,7 +422,7 @@ int cmd_step(int argc, char **argv)
             models = optarg;
             break;
         case 'n':
-            if (cli_size("--modes", optarg, 1, 200, &modes))
+            if (cli_size("--modes", optarg, 1, STEP_MAX_MODES, &modes))
                 goto done;
             break;
         case 'p':
@@ -438,6 +436,7 @@ int cmd_step(int argc, char **argv)
         case 'a':
             if (cli_double("--angle", optarg, -1e6, 1e6, 0, &prof.angle))
                 goto done;
+            have_angle = 1;
             break;
         case 'd':
             if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
@@ -484,6 +483,18 @@ int cmd_step(int argc, char **argv)
         goto done;
     if (x0 && prof.kind != SLEW_PROFILE_FREE) {
         cli_error("--x0: initial states are for --profile free");
+        goto done;
+    }
+    if (x0 && have_angle) {
+        cli_error("--angle: a free response from --x0 has no angle (zero "
+                  "input); give one of them");
+        goto done;
+    }
+    if (isfinite(prof.duration) && (prof.kind == SLEW_PROFILE_STEP ||
+                                    prof.kind == SLEW_PROFILE_FREE)) {
+        cli_error("--duration: the %s profile has no maneuver time (use "
+                  "--time for the end of the run)",
+                  slew_profile_name(prof.kind));
         goto done;
     }
     if (x0 && j.nm != 1) {
@@ -536,11 +547,12 @@ int cmd_step(int argc, char **argv)
             dt *= 2;
     }
     const double ns = floor(tend / dt * (1 + 4 * 2.2e-16)) + 1;
-    if (!(ns <= MAX_SAMPLES)) {
+    if (!(ns * (double)j.nm <= STEP_MAX_SAMPLES)) {
         rc = CLI_EXIT_USAGE;
-        cli_error("step: --time %g with --dt %g gives %.3g samples; the "
-                  "limit is %.0f",
-                  tend, dt, ns, MAX_SAMPLES);
+        cli_error("step: %zu model%s x %.3g samples (--time %g, --dt %g) "
+                  "is above the limit of %.0f samples in all: fewer models, "
+                  "a shorter --time or a larger --dt",
+                  j.nm, j.nm > 1 ? "s" : "", ns, tend, dt, STEP_MAX_SAMPLES);
         goto done;
     }
     j.nsamples = (size_t)ns;

@@ -257,7 +257,7 @@ def signals(d):
     temporary exists (no timing)."""
     st = os.path.join(d, "st.csv")
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        interrupt(["step", "--model", "case1,case2,servo", "--time", "900", "--dt", "1e-4", "--format", "csv",
+        interrupt(["step", "--model", "case1,case2,servo", "--time", "300", "--dt", "1e-4", "--format", "csv",
                    "-o", st], st + ".tmp-*", sig, st + "*", "step -o")
     rep = os.path.join(d, "sigrep")
     for sig in (signal.SIGINT, signal.SIGTERM):
