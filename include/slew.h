@@ -722,6 +722,12 @@ void slew_sim_rewind(slew_sim *s);
 slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
                              size_t msglen);
 
+/** The same for the len bytes at text (need not end in a NUL; a NUL byte
+ *  inside is an error, as in a file), read exactly as slew_system_load
+ *  reads a file; name stands for FILE in the message. */
+slew_status slew_system_parse(const char *text, size_t len, const char *name,
+                              slew_system *sys, char *msg, size_t msglen);
+
 /** Writes M, D, K, B, A, Bu, C, Du (same names) to a MATLAB v5 file with
  *  libmatio, through a temporary file renamed into place. */
 slew_status slew_model_write_mat(const slew_model *m, const char *path);

@@ -350,23 +350,17 @@ static double opt(const parser *p, int k, double dflt)
     return p->key_line[k] ? p->val[k] : dflt;
 }
 
-slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
-                             size_t msglen)
+/* The system in the open stream fp (closed here); name labels messages. */
+static slew_status load_stream(FILE *fp, const char *name, slew_system *sys,
+                               char *msg, size_t msglen)
 {
-    if (msg && msglen)
-        msg[0] = '\0';
-    if (!path || !sys) {
-        if (msg && msglen)
-            snprintf(msg, msglen, "no system file given");
-        return SLEW_ERR_ARG;
-    }
     parser p;
     memset(&p, 0, sizeof p);
-    p.path = path;
+    p.path = name;
     p.section = -1;
     p.msg = msg;
     p.msglen = msglen;
-    p.fp = fopen(path, "r");
+    p.fp = fp;
     if (!p.fp) {
         fail(&p, 0, "cannot open: %s", strerror(errno));
         return SLEW_ERR_IO;
@@ -448,4 +442,33 @@ slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
     }
     *sys = s;
     return SLEW_OK;
+}
+
+slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
+                             size_t msglen)
+{
+    if (msg && msglen)
+        msg[0] = '\0';
+    if (!path || !sys) {
+        if (msg && msglen)
+            snprintf(msg, msglen, "no system file given");
+        return SLEW_ERR_ARG;
+    }
+    return load_stream(fopen(path, "r"), path, sys, msg, msglen);
+}
+
+slew_status slew_system_parse(const char *text, size_t len, const char *name,
+                              slew_system *sys, char *msg, size_t msglen)
+{
+    if (msg && msglen)
+        msg[0] = '\0';
+    if ((!text && len) || !name || !sys) {
+        if (msg && msglen)
+            snprintf(msg, msglen, "no system text given");
+        return SLEW_ERR_ARG;
+    }
+    /* fmemopen reads the len bytes as they are (NUL bytes included, so
+     * they are refused as in a file); NULL would make it allocate. */
+    FILE *fp = fmemopen(len ? (void *)text : (void *)"", len, "r");
+    return load_stream(fp, name, sys, msg, msglen);
 }
