@@ -95,6 +95,11 @@ static void fail(parser *p, int line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(p->msg + n, p->msglen - (size_t)n, fmt, ap);
     va_end(ap);
+    /* The message quotes the file (and its name): a control character
+     * from there (a CR, an escape) must not break the one line. */
+    for (char *c = p->msg; *c; c++)
+        if (iscntrl((unsigned char)*c))
+            *c = '?';
 }
 
 static char *trim(char *s)

@@ -92,6 +92,13 @@ static void edge_cases(void **state)
                                        sizeof msg),
                      SLEW_ERR_PARSE);
     assert_non_null(strstr(msg, "nul:2: NUL byte"));
+    /* Control characters quoted from the file (found by fuzz_system: a CR
+     * inside a key) are replaced, so that the message stays one line. */
+    const char cr[] = "[beam]\nl\x01\rength = 1\n";
+    assert_int_equal(slew_system_parse(cr, sizeof cr - 1, "cr", &s, msg,
+                                       sizeof msg),
+                     SLEW_ERR_PARSE);
+    assert_non_null(strstr(msg, "cr:2: [beam] l??ength: unknown key"));
     assert_int_equal(slew_system_parse(NULL, 1, "x", &s, msg, sizeof msg),
                      SLEW_ERR_ARG);
     assert_int_equal(slew_system_parse("", 0, NULL, &s, msg, sizeof msg),
