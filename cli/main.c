@@ -1,5 +1,6 @@
 /* slew: command-line client of libslew. Dispatches to one file per
- * subcommand; no physics here. */
+ * subcommand; no physics here. main() itself is in entry.c, so that the
+ * fuzz target (fuzz/fuzz_cli.c) can link everything else. */
 #include <stdio.h>
 #include <string.h>
 
@@ -53,12 +54,11 @@ static int bench(int argc, char **argv)
                      argv[1]);
 }
 
-int main(int argc, char **argv)
+int slew_main(int argc, char **argv)
 {
-    if (argc < 2) {
-        usage(stderr);
-        return CLI_EXIT_USAGE;
-    }
+    if (argc < 2) /* an error is one line; the usage is for --help */
+        return cli_error("no command given (usage: slew COMMAND [OPTIONS]; "
+                         "see 'slew --help')");
     const char *name = argv[1];
     if (strcmp(name, "--version") == 0 || strcmp(name, "-V") == 0) {
         printf("slew %s\n", SLEW_VERSION);

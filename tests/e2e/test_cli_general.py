@@ -57,8 +57,7 @@ def main():
         check(rc == 0 and err == "", f"slew {h}: {rc} {err!r}")
         for name in list(SUBCOMMANDS) + ["bench"]:
             check(re.search(rf"^\s+{name}\s", out, re.M) is not None, f"slew {h} does not list {name}")
-    rc, out, err = run()
-    check(rc == 2 and out == "" and "usage" in err, f"slew without a command: {rc} {out!r} {err[:100]!r}")
+    bad([], "usage", "slew without a command")
     bad(["frobnicate"], "unknown command")
     bad(["--frobnicate"], "unknown command")
     bad(["bench"], "bench")
