@@ -1,4 +1,5 @@
 /* Plumbing shared by the subcommands. See cli.h. */
+#include <ctype.h>
 #include <errno.h>
 #include <float.h>
 #include <math.h>
@@ -12,9 +13,19 @@
 #include "cli.h"
 
 static void vmessage(const char *fmt, va_list ap)
+    __attribute__((format(printf, 1, 0)));
+
+static void vmessage(const char *fmt, va_list ap)
 {
+    /* Messages quote arguments and file contents: a control character
+     * from there (a newline, a CR, an escape) must not break the line. */
+    char text[1024];
+    vsnprintf(text, sizeof text, fmt, ap);
+    for (char *c = text; *c; c++)
+        if (iscntrl((unsigned char)*c))
+            *c = '?';
     fputs("slew: ", stderr);
-    vfprintf(stderr, fmt, ap);
+    fputs(text, stderr);
 }
 
 int cli_error(const char *fmt, ...)
