@@ -11,6 +11,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2")
 
 option(SLEW_WERROR "Treat warnings as errors" OFF)
 option(SLEW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SLEW_FUZZ "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wformat=2)
@@ -78,3 +79,7 @@ foreach(src ${SLEW_E2E_TESTS})
   set_tests_properties(e2e.${name} PROPERTIES
     ENVIRONMENT "SLEW_BUILD_DIR=${CMAKE_BINARY_DIR};SLEW_SANITIZE=$<BOOL:${SLEW_SANITIZE}>")
 endforeach()
+
+if(SLEW_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -13,6 +13,9 @@
 /* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
 enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
 
+/* The whole program (main.c): argv[1] names the subcommand. */
+int slew_main(int argc, char **argv);
+
 /* Subcommands (one file each in cli/). argv[0] is the subcommand name. */
 int cmd_eigen(int argc, char **argv);
 int cmd_table2(int argc, char **argv);
