@@ -59,6 +59,9 @@ def main():
             check(re.search(rf"^\s+{name}\s", out, re.M) is not None, f"slew {h} does not list {name}")
     bad([], "usage", "slew without a command")
     bad(["frobnicate"], "unknown command")
+    # Control characters quoted from an argument do not break the line.
+    bad(["info", "no\nsuch\r.ini"], "no?such?.ini")
+    bad(["frob\nnicate"], "frob?nicate")
     bad(["--frobnicate"], "unknown command")
     bad(["bench"], "bench")
     bad(["bench", "frobnicate"], "unknown benchmark")
