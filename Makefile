@@ -16,9 +16,11 @@ SLEW       := $(BUILD)/slew
 # What building and testing need. octave and python3-scipy: MAT-file
 # interoperability tests; libslicot-dev: MB05OD matrix exponential for the
 # exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
+# clang and libclang-rt-dev: libFuzzer and clang's sanitizers for fuzz/.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
 	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
-	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave
+	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave \
+	clang libclang-rt-dev
 
 .PHONY: all deps build build-asan build-fuzz run test test-release test-asan test-fuzz \
 	fuzz bench clean
