@@ -22,6 +22,7 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" slew_top_leve
 option(SLEW_BUILD_CLI "Build the slew command-line program (needs jansson)" ${slew_top_level})
 option(SLEW_BUILD_TESTS "Build the tests (needs cmocka, jansson, python3)" ${slew_top_level})
 option(SLEW_BUILD_BENCH "Build the benchmark programs of bench/" ${slew_top_level})
+option(SLEW_FUZZ "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wformat=2)
@@ -160,6 +161,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_step.c
     cli/cmd_table2.c
     cli/common.c
+    cli/entry.c
     cli/main.c
     cli/output.c
   )
@@ -185,7 +187,10 @@ if(SLEW_BUILD_BENCH)
   endforeach()
 endif()
 
-# Fuzzers: the option SLEW_FUZZ and its add_subdirectory(fuzz) go here.
+# Fuzzers (clang, -DSLEW_FUZZ=ON): fuzz/CMakeLists.txt.
+if(SLEW_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # ---------------------------------------------------------------------------
 # Installation: headers, both flavours of both libraries, pkg-config files
@@ -244,6 +249,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_eigen.c
     tests/unit/test_exact.c
     tests/unit/test_ini.c
+    tests/unit/test_ini_parse.c
     tests/unit/test_models.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
