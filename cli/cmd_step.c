@@ -525,6 +525,13 @@ int cmd_step(int argc, char **argv)
         prof.duration = uses_T ? 2 * Tslow : 1.0;
     if (!isfinite(tend))
         tend = uses_T ? prof.duration + 3 * Tslow : 5 * Tslow;
+    if (slew_profile_check(&prof) == SLEW_ERR_RANGE) {
+        rc = CLI_EXIT_USAGE;
+        cli_error("step: --duration %g s is too short for a %s of %g: the "
+                  "profile's rates overflow",
+                  prof.duration, slew_profile_name(prof.kind), prof.angle);
+        goto done;
+    }
     int dt_given = isfinite(dt);
     if (!dt_given) {
         dt = 2 * M_PI / whigh / 20;

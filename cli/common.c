@@ -309,6 +309,14 @@ slew_model *cli_model_create(const char *cmd, const slew_system *sys,
                       cmd);
         return NULL;
     }
+    if (st == SLEW_ERR_UNSUPPORTED && kind == SLEW_MODEL_SERVO) {
+        cli_error("%s: Kp = 0: the servo model is built on the closed-loop "
+                  "modes, which need a position gain (without one the beam "
+                  "has a rigid-body mode and theta_ref does not act); use "
+                  "open-pinned, case3 or a Kp > 0",
+                  cmd);
+        return NULL;
+    }
     slew_derived d;
     if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
         d.ratio > SLEW_MODEL_RATIO_MAX) {

@@ -193,7 +193,9 @@ typedef struct {
 } slew_mode_dim;
 
 /** SI values of mode for a beam of length [m], EI [N m^2] and rho [kg/m]
- *  (each finite and > 0, else SLEW_ERR_ARG). */
+ *  (each finite and > 0, else SLEW_ERR_ARG). SLEW_ERR_RANGE (and *out
+ *  untouched) if a scale (tau0, sqrt(rho L)) or a result is not a
+ *  positive finite double, e.g. a 5e-324 m beam. */
 slew_status slew_mode_si(const slew_mode *mode, double length, double EI,
                          double rho, slew_mode_dim *out);
 
@@ -225,10 +227,22 @@ typedef struct {
  *  inertia, Kp = 157.5 V/rad, Kv = 0. */
 void slew_system_default(slew_system *sys);
 
+/** Range of the time unit tau0 = L^2 sqrt(rho/EI) [s] accepted by
+ *  slew_system_check: inside it the squared frequencies w_i^2 =
+ *  (beta_i^2 / tau0)^2 of every mode a model can hold are normal doubles. */
+#define SLEW_TAU0_MIN 1e-140
+#define SLEW_TAU0_MAX 1e140
+
 /** SLEW_OK if every field is finite and physical (the bounds of each
  *  field's comment); otherwise SLEW_ERR_ARG and, if bad_field is not NULL,
  *  the offending field's name. SLEW_ERR_RANGE if the fields are fine one by
- *  one but a derived quantity overflows or vanishes. */
+ *  one but one is subnormal (nonzero, below DBL_MIN) or a derived
+ *  quantity is not usable: one overflows, I_b vanishes,
+ *  tau0 lies outside [SLEW_TAU0_MIN, SLEW_TAU0_MAX], j exceeds
+ *  SLEW_HUB_INERTIA_MAX, or Kp > 0 but kL/EI < SLEW_RATIO_MIN (1 + j); then
+ *  *bad_field (static text, one line without a period) says which quantity
+ *  and which bound, e.g. "derived quantity kL/EI = N_g Kt Kp L / (Ra EI) is
+ *  below 1e-300 (1 + j) though Kp > 0". */
 slew_status slew_system_check(const slew_system *sys, const char **bad_field);
 
 /** Quantities derived from a system (physics notes §1). */
@@ -355,6 +369,11 @@ typedef struct {
  * reciprocal condition number (NaN if M was never formed). On
  * SLEW_ERR_ILLCOND (rcond < SLEW_RCOND_MIN or M not positive definite:
  * case 2 as kL/EI -> 0 with no motor inertia, Eq. 30) *out is NULL.
+ * SLEW_ERR_UNSUPPORTED for SERVO without position feedback (Kp = 0): its
+ * closed-loop modes then include a rigid-body mode (w = 0) and theta_ref
+ * does not act. SLEW_ERR_RANGE if a matrix would hold an inf or NaN (the
+ * system's scales overflow when combined); a model returned is finite.
+ * Errors of slew_system_derive are passed on.
  */
 slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                               size_t modes, slew_model **out, double *rcond);
@@ -451,7 +470,10 @@ typedef struct {
  * s = 0 (kappa = b = 0, the rigid mode) is returned once; with b = 0 every
  * root is exactly on the imaginary axis. Allocates nothing for lists up to
  * about 480 roots unless the fast search fails its count and the fallback
- * search (a grid of Newton starts) runs; n <= 100000 (0.5 s).
+ * search (a grid of Newton starts) runs; n <= 100000 (0.5 s), and with
+ * n == 0 a bound that holds at most about 100000 roots (SLEW_ERR_RANGE
+ * above, as for ratio and hub_inertia outside the bounds of
+ * slew_bc_check).
  */
 slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
                                 double bound, double complex *s, size_t cap,
@@ -613,7 +635,9 @@ typedef struct {
                           finite; unused by STEP and FREE */
 } slew_profile;
 
-/** SLEW_OK if p is a valid profile, SLEW_ERR_ARG otherwise. */
+/** SLEW_OK if p is a valid profile, SLEW_ERR_ARG otherwise;
+ *  SLEW_ERR_RANGE when the duration is so short that the profile's rates
+ *  (up to |angle| (2 pi)^4 / duration^4) overflow. */
 slew_status slew_profile_check(const slew_profile *p);
 
 /**
@@ -672,7 +696,9 @@ typedef struct slew_sim slew_sim;
  * Discretizes m at output step dt [s] > 0 for profile p, starting from
  * state x0 (nstates values, NULL = rest). Allocates everything the steps
  * need; slew_sim_run then allocates nothing. The model may be freed after
- * this call. SLEW_ERR_RANGE if dt * |A| overflows the exponential.
+ * this call. SLEW_ERR_RANGE if dt * |A| overflows the exponential, if the
+ * hold error bound overflows (dt far beyond the profile's duration) or for
+ * a profile that slew_profile_check refuses with SLEW_ERR_RANGE.
  */
 slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
                             double dt, const double *x0, slew_sim_form form,

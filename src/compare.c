@@ -99,6 +99,11 @@ static void verdict(slew_compare_row *r, const slew_pole *ex)
             snprintf(r->verdict, sizeof r->verdict,
                      "cannot be built: M is singular or badly conditioned "
                      "(rcond %.2g)", r->rcond);
+        else if (r->status == SLEW_ERR_UNSUPPORTED &&
+                 r->kind == SLEW_MODEL_SERVO)
+            snprintf(r->verdict, sizeof r->verdict,
+                     "cannot be built: Kp = 0 (its closed-loop modes need a "
+                     "position gain)");
         else
             snprintf(r->verdict, sizeof r->verdict, "cannot be built: %s",
                      slew_status_str(r->status));

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "numcheck.h"
 #include "slew.h"
 
 #define SERIES_BETA 1.2
@@ -360,6 +361,9 @@ static void real_scan(const nd *p, const series_tab *ct, rootset *rs,
     double lo = 1e-9;
     if (p->kappa > 0)
         lo = fmin(lo, 1e-3 * p->kappa / (p->b + 1.0));
+    /* A real root below 1e-300 cannot be resolved (the count then fails);
+     * the floor keeps the grid size finite and small. */
+    lo = fmax(lo, 1e-300);
     if (smax <= lo)
         return;
     size_t np = (size_t)(16.0 * log10(smax / lo)) + 8;
@@ -548,6 +552,15 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
         return SLEW_ERR_ARG;
     if (n > 100000 || (n > 0 && cap < n) || cap == 0)
         return n > 100000 ? SLEW_ERR_RANGE : SLEW_ERR_ARG;
+    /* The limits of slew_bc_check: a kappa between 0 and SLEW_RATIO_MIN
+     * puts the rigid-body root at a subnormal |s|. */
+    if ((p.kappa > 0 && p.kappa < SLEW_RATIO_MIN * (1.0 + p.j)) ||
+        p.j > SLEW_HUB_INERTIA_MAX)
+        return SLEW_ERR_RANGE;
+    /* more roots below the bound than any list may hold (one per family
+     * m, beta < (m + 1) pi): the family counts below then fit an int */
+    if (n == 0 && sqrt(bound) / M_PI - 1.0 > 100000.0)
+        return SLEW_ERR_RANGE;
     /* beta^2 must stay well inside double range with room for the
      * fourth power of kappa(s) */
     if (n == 0 && bound > 1e30)
@@ -691,8 +704,13 @@ static slew_status poles_common(const slew_system *sys, size_t n,
     slew_exact_count c = {0};
     st = slew_exact_roots_nd(&p, n, wmax * d.tau0, s, room, &found, &c);
     if (st == SLEW_OK) {
-        for (size_t i = 0; i < found; i++)
+        for (size_t i = 0; i < found; i++) {
             to_pole(s[i], d.tau0, &poles[i]);
+            if (!isfinite(poles[i].wn) || !isfinite(poles[i].zeta))
+                st = SLEW_ERR_RANGE;
+        }
+    }
+    if (st == SLEW_OK) {
         if (nout)
             *nout = found;
         if (counted)
@@ -820,6 +838,8 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
         case SLEW_OUT_TORQUE: H[i] = ng * sys->Kt * ia; break;
         default: return SLEW_ERR_ARG;
         }
+        if (!slew_all_finite_complex_(&H[i], 1))
+            return SLEW_ERR_RANGE; /* an SI scale overflowed */
     }
     return SLEW_OK;
 }

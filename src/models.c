@@ -22,6 +22,7 @@
 
 #include <lapacke.h>
 
+#include "numcheck.h"
 #include "slew.h"
 
 static const char *const model_names[SLEW_MODEL_COUNT_] = {
@@ -317,6 +318,13 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
         d.ratio > SLEW_MODEL_RATIO_MAX)
         return SLEW_ERR_RANGE;
 
+    /* Without position feedback (Kp = 0, kappa = 0) the servo's basis, the
+     * closed-loop modes, starts with a rigid-body mode: w_1 = 0, so there is
+     * no static position to correct to, and theta_ref (B = k Gamma = 0)
+     * does not act at all. */
+    if (kind == SLEW_MODEL_SERVO && d.ratio == 0)
+        return SLEW_ERR_UNSUPPORTED;
+
     slew_bc bc;
     size_t ncompute, skip;
     basis_of(kind, &d, modes, &bc, &ncompute, &skip);
@@ -432,7 +440,15 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     outputs(m, hp, tipdef, tipang);
     if (kind == SLEW_MODEL_SERVO)
         servo_static_correction(m, w2, hp, tipdef, tipang);
-    st = state_space(m, work);
+    /* M D K B A Bu C Du are one run of the block. A system whose scales
+     * overflow (EI = 1e308 with Ra = 1e300) can leave inf or NaN here: it
+     * is refused before LAPACK sees it (dpotrf would call a NaN pivot "not
+     * positive definite"), and again once A and Bu are formed. */
+    size_t nmodel = 3 * n * n + n + ns * ns + ns + no * ns + no;
+    st = slew_all_finite_(m->M, nmodel) ? state_space(m, work)
+                                        : SLEW_ERR_RANGE;
+    if (st == SLEW_OK && !slew_all_finite_(m->M, nmodel))
+        st = SLEW_ERR_RANGE;
     if (rcond)
         *rcond = m->rcond_M;
     if (st != SLEW_OK) {

@@ -284,11 +284,21 @@ slew_status slew_mode_si(const slew_mode *m, double length, double EI,
         return SLEW_ERR_ARG;
     double tau0 = length * length * sqrt(rho / EI);
     double srl = sqrt(rho * length);
-    out->omega = m->omega / tau0;
-    out->freq = SLEW_HZ(out->omega);
-    out->slope0 = m->slope0 / (length * srl);
-    out->tip = m->tip / srl;
-    out->inertia = sqrt(rho * length * length * length) * m->inertia;
-    out->tau0 = tau0;
+    /* The scales themselves must be representable: a 5e-324 m beam has
+     * tau0 = 0, which would print as infinite frequencies. */
+    if (!(tau0 > 0 && isfinite(tau0)) || !(srl > 0 && isfinite(srl)) ||
+        !(srl * length > 0 && isfinite(srl * length)))
+        return SLEW_ERR_RANGE;
+    slew_mode_dim d;
+    d.omega = m->omega / tau0;
+    d.freq = SLEW_HZ(d.omega);
+    d.slope0 = m->slope0 / (length * srl);
+    d.tip = m->tip / srl;
+    d.inertia = srl * length * m->inertia;
+    d.tau0 = tau0;
+    if (!isfinite(d.omega) || !isfinite(d.slope0) || !isfinite(d.tip) ||
+        !isfinite(d.inertia))
+        return SLEW_ERR_RANGE;
+    *out = d;
     return SLEW_OK;
 }

@@ -6,6 +6,7 @@
 
 #include <lapacke.h>
 
+#include "numcheck.h"
 #include "slew.h"
 
 static int pole_cmp(const void *a, const void *b)
@@ -37,6 +38,11 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
     if (!m || !poles || !count)
         return SLEW_ERR_ARG;
     size_t ns = m->nstates;
+    /* A model built by slew_model_create is finite; one edited by its
+     * caller may not be, and LAPACK's balancing would reject it (or, in
+     * older versions, loop on it). */
+    if (!m->A || !slew_all_finite_(m->A, ns * ns))
+        return SLEW_ERR_RANGE;
     /* Work: the deflated matrix, wr, wi, the kept indices. */
     double *a = malloc((ns * ns + 2 * ns) * sizeof *a);
     size_t *keep = malloc(ns * sizeof *keep);
@@ -132,6 +138,9 @@ slew_status slew_model_poles(const slew_model *m, slew_pole *poles,
     }
     free(a);
     free(keep);
+    for (size_t i = 0; st == SLEW_OK && i < out; i++)
+        if (!isfinite(poles[i].wn) || !isfinite(poles[i].zeta))
+            st = SLEW_ERR_RANGE;
     if (st != SLEW_OK)
         return st;
     qsort(poles, out, sizeof *poles, pole_cmp);

@@ -40,6 +40,12 @@ slew_status slew_profile_check(const slew_profile *p)
                         p->kind != SLEW_PROFILE_FREE;
     if (uses_duration && !(p->duration > 0 && isfinite(p->duration)))
         return SLEW_ERR_ARG;
+    /* The rates up to the fourth, at most |angle| (2 pi)^4 / T^4, must be
+     * representable (a 1e-300 s cycloid has none). */
+    const double T = p->duration, T4 = T * T * T * T;
+    if (uses_duration && p->angle != 0.0 &&
+        !isfinite(fabs(p->angle) * TWO_PI * TWO_PI * TWO_PI * TWO_PI / T4))
+        return SLEW_ERR_RANGE;
     return SLEW_OK;
 }
 

@@ -34,6 +34,7 @@
 
 #include <lapacke.h>
 
+#include "numcheck.h"
 #include "slew.h"
 
 /* SLICOT MB05OD (Fortran): exp(A delta) by diagonal Pade with scaling and
@@ -368,19 +369,8 @@ static int model_ok(const slew_model *m)
         m->nstates % 2 != 0 || m->nstates > SIM_MAX_STATES)
         return 0;
     size_t n = m->nstates;
-    for (size_t i = 0; i < n * n; i++)
-        if (!isfinite(m->A[i]))
-            return 0;
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(m->Bu[i]))
-            return 0;
-    for (size_t i = 0; i < NOUT * n; i++)
-        if (!isfinite(m->C[i]))
-            return 0;
-    for (size_t i = 0; i < NOUT; i++)
-        if (!isfinite(m->Du[i]))
-            return 0;
-    return 1;
+    return slew_all_finite_(m->A, n * n) && slew_all_finite_(m->Bu, n) &&
+           slew_all_finite_(m->C, NOUT * n) && slew_all_finite_(m->Du, NOUT);
 }
 
 slew_status slew_model_equilibrium(const slew_model *m, double u, double *x)
@@ -413,6 +403,8 @@ slew_status slew_model_equilibrium(const slew_model *m, double u, double *x)
         if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, LU,
                            (lapack_int)n, ipiv, x, (lapack_int)n) != 0)
             st = SLEW_ERR_LAPACK;
+        else if (!slew_all_finite_(x, n))
+            st = SLEW_ERR_RANGE;
     }
     free(LU);
     free(ipiv);
@@ -545,6 +537,8 @@ slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
     if (!out)
         return SLEW_ERR_ARG;
     *out = NULL;
+    if (p && slew_profile_check(p) == SLEW_ERR_RANGE)
+        return SLEW_ERR_RANGE;
     if (!model_ok(m) || slew_profile_check(p) != SLEW_OK ||
         !(dt > 0 && isfinite(dt)) ||
         (form != SLEW_SIM_AUTO && form != SLEW_SIM_DENSE &&
@@ -610,6 +604,10 @@ slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
         s->Ec[i] = s->E[i] + s->E[2 * n + i];
     s->info.hold_error =
         slew_profile_max_d4(p) * dt * dt * dt * dt / 384.0;
+    if (!isfinite(s->info.hold_error)) {
+        st = SLEW_ERR_RANGE; /* dt far beyond the profile's time scale */
+        goto fail;
+    }
     place_breakpoint(s);
     if (s->kb != SIZE_MAX) {
         const double h1 = p->duration - (double)s->kb * dt;
@@ -885,8 +883,10 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
         }
         s->k = k + 1;
     }
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(s->x[i]))
-            return SLEW_ERR_RANGE;
+    /* A state or output that overflowed is an error, never a sample. */
+    if (!slew_all_finite_(s->x, n) ||
+        (y && !slew_all_finite_(y, nrows * NOUT)) ||
+        (x && !slew_all_finite_(x, nrows * n)))
+        return SLEW_ERR_RANGE;
     return SLEW_OK;
 }

@@ -1,5 +1,6 @@
 /* The physical system: defaults, validation, derived quantities (physics
  * notes §1; paper Eqs. 13-18 with the armature inductance neglected). */
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -31,21 +32,20 @@ typedef struct {
     const char *name;
     size_t offset;
     int strictly_positive;
+    const char *subnormal; /* the message for 0 < |v| < DBL_MIN */
 } field_rule;
 
+#define SLEW_FIELD_(name, pos)                                                \
+    {#name, offsetof(slew_system, name), pos,                                 \
+     #name " is a subnormal number, below 2.2e-308"}
+
 static const field_rule rules[] = {
-    {"length", offsetof(slew_system, length), 1},
-    {"EI", offsetof(slew_system, EI), 1},
-    {"rho", offsetof(slew_system, rho), 1},
-    {"Kt", offsetof(slew_system, Kt), 1},
-    {"Kb", offsetof(slew_system, Kb), 0},
-    {"Ra", offsetof(slew_system, Ra), 1},
-    {"Im", offsetof(slew_system, Im), 0},
-    {"cv", offsetof(slew_system, cv), 0},
-    {"gear_ratio", offsetof(slew_system, gear_ratio), 1},
-    {"hub_inertia", offsetof(slew_system, hub_inertia), 0},
-    {"Kp", offsetof(slew_system, Kp), 0},
-    {"Kv", offsetof(slew_system, Kv), 0},
+    SLEW_FIELD_(length, 1), SLEW_FIELD_(EI, 1),
+    SLEW_FIELD_(rho, 1),    SLEW_FIELD_(Kt, 1),
+    SLEW_FIELD_(Kb, 0),     SLEW_FIELD_(Ra, 1),
+    SLEW_FIELD_(Im, 0),     SLEW_FIELD_(cv, 0),
+    SLEW_FIELD_(gear_ratio, 1), SLEW_FIELD_(hub_inertia, 0),
+    SLEW_FIELD_(Kp, 0),     SLEW_FIELD_(Kv, 0),
 };
 
 static void derive_unchecked(const slew_system *s, slew_derived *d)
@@ -63,6 +63,58 @@ static void derive_unchecked(const slew_system *s, slew_derived *d)
     d->paper_case = slew_paper_case(d->ratio);
 }
 
+/* Individually sane values can still combine into overflow or underflow
+ * (a 1e200 m beam, EI = 1e308 with Ra = 1e300): every derived quantity
+ * must be finite, the ones that divide later must not vanish, and the
+ * nondimensional ones must lie where the eigenanalysis works. Returns what
+ * is wrong, in the user's terms, or NULL. */
+static const char *derived_problem(const slew_system *s, const slew_derived *d)
+{
+    static const struct {
+        size_t offset;
+        const char *overflow;
+    } finite_rules[] = {
+        {offsetof(slew_derived, k),
+         "derived quantity k = N_g Kt Kp / Ra overflows"},
+        {offsetof(slew_derived, b_v),
+         "derived quantity b_v = (cv + Kb Kt / Ra) N_g^2 + N_g Kt Kv / Ra "
+         "overflows"},
+        {offsetof(slew_derived, J),
+         "derived quantity J = Im N_g^2 + hub inertia overflows"},
+        {offsetof(slew_derived, I_b),
+         "derived quantity I_b = rho L^3 / 3 overflows"},
+        {offsetof(slew_derived, tau0),
+         "derived quantity tau0 = L^2 sqrt(rho / EI) overflows"},
+        {offsetof(slew_derived, ratio),
+         "derived quantity kL/EI overflows"},
+        {offsetof(slew_derived, hub_inertia_nd),
+         "derived quantity j = J / (rho L^3) overflows"},
+        {offsetof(slew_derived, damping_nd),
+         "derived quantity b = b_v L / (EI tau0) overflows"},
+    };
+    for (size_t i = 0; i < sizeof finite_rules / sizeof finite_rules[0];
+         i++) {
+        double v = *(const double *)((const char *)d + finite_rules[i].offset);
+        if (!isfinite(v))
+            return finite_rules[i].overflow;
+    }
+    if (!(d->I_b >= DBL_MIN))
+        return "derived quantity I_b = rho L^3 / 3 underflows (below "
+               "2.2e-308)";
+    if (!(d->tau0 >= SLEW_TAU0_MIN))
+        return "derived quantity tau0 = L^2 sqrt(rho / EI) is below 1e-140 s";
+    if (!(d->tau0 <= SLEW_TAU0_MAX))
+        return "derived quantity tau0 = L^2 sqrt(rho / EI) is above 1e140 s";
+    if (d->hub_inertia_nd > SLEW_HUB_INERTIA_MAX)
+        return "derived quantity j = J / (rho L^3) is above 1e12";
+    /* Kp > 0 is a servo; a stiffness that rounds to (nearly) nothing would
+     * make it read as "no position feedback" (kL/EI = 0). */
+    if (s->Kp > 0 && !(d->ratio >= SLEW_RATIO_MIN * (1.0 + d->hub_inertia_nd)))
+        return "derived quantity kL/EI = N_g Kt Kp L / (Ra EI) is below "
+               "1e-300 (1 + j) though Kp > 0";
+    return NULL;
+}
+
 slew_status slew_system_check(const slew_system *sys, const char **bad_field)
 {
     if (bad_field)
@@ -78,24 +130,22 @@ slew_status slew_system_check(const slew_system *sys, const char **bad_field)
             return SLEW_ERR_ARG;
         }
     }
-    /* Individually sane values can still combine into overflow or
-     * underflow (a 1e200 m beam): every derived quantity must be finite,
-     * and the ones that divide later must not vanish. */
-    slew_derived d;
-    derive_unchecked(sys, &d);
-    const double vals[] = {d.k,     d.b_v,   d.J,
-                           d.I_b,   d.tau0,  d.ratio,
-                           d.hub_inertia_nd, d.damping_nd};
-    for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
-        if (!isfinite(vals[i])) {
+    /* A subnormal value has lost its precision already, and dividing by
+     * one (Ra = 1.6e-318) overflows what follows. */
+    for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++) {
+        double v = *(const double *)((const char *)sys + rules[i].offset);
+        if (v != 0 && v < DBL_MIN) {
             if (bad_field)
-                *bad_field = "derived quantities overflow";
+                *bad_field = rules[i].subnormal;
             return SLEW_ERR_RANGE;
         }
     }
-    if (!(d.I_b > 0) || !(d.tau0 > 0)) {
+    slew_derived d;
+    derive_unchecked(sys, &d);
+    const char *why = derived_problem(sys, &d);
+    if (why) {
         if (bad_field)
-            *bad_field = "derived quantities vanish";
+            *bad_field = why;
         return SLEW_ERR_RANGE;
     }
     return SLEW_OK;

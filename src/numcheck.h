@@ -1,0 +1,17 @@
+/* Private: guards on the numbers that enter and leave the numerics (every
+ * matrix is checked before LAPACK sees it, every result before a caller
+ * does). */
+#ifndef SLEW_NUMCHECK_H
+#define SLEW_NUMCHECK_H
+
+#include <complex.h>
+#include <stddef.h>
+
+/* 1 if x[0..n-1] are all finite. Also links the quiet XERBLA (numcheck.c)
+ * into every program that calls LAPACK through the library. */
+int slew_all_finite_(const double *x, size_t n);
+
+/* The same for complex values. */
+int slew_all_finite_complex_(const double complex *z, size_t n);
+
+#endif
