@@ -221,7 +221,13 @@ int cmd_eigen(int argc, char **argv)
     slew_status st = slew_modes(&bc, n, m);
     for (size_t i = 0; st == SLEW_OK && si && i < n; i++)
         st = slew_mode_si(&m[i], phys[0], phys[1], phys[2], &si[i]);
-    if (st != SLEW_OK)
+    if (st == SLEW_ERR_RANGE && si) {
+        rc = CLI_EXIT_USAGE;
+        cli_error("eigen: --length %g --EI %g --rho %g: the time unit "
+                  "tau0 = L^2 sqrt(rho/EI) or a mode's SI value is not a "
+                  "representable number; check the units",
+                  phys[0], phys[1], phys[2]);
+    } else if (st != SLEW_OK)
         rc = cli_fail(st, "eigen: cannot compute the modes");
     else if (fmt == CLI_FMT_JSON)
         rc = emit_json(out, &bc, m, si, n, phys) == 0 ? CLI_EXIT_OK
