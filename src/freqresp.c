@@ -145,7 +145,9 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
             st = SLEW_ERR_RANGE;
             break;
         }
-        H[k] = CMPLX(yr, yi);
+        /* yr + I yi is exact for finite parts (checked above); CMPLX is
+         * missing from glibc's complex.h under clang. */
+        H[k] = yr + I * yi;
     }
     free(Z);
     free(ipiv);
