@@ -385,8 +385,10 @@ int cmd_bode(int argc, char **argv)
         goto fail;
     }
     if (!(d.ratio > 0)) {
-        cli_error("%s: kL/EI = 0 (Kp = 0 or Kt = 0): theta_ref does not act, "
-                  "there is no response to show", argv[0]);
+        /* Kt > 0 always, and a Kp > 0 whose kL/EI underflows is refused
+         * by slew_system_check: here Kp really is 0. */
+        cli_error("%s: Kp = 0 (kL/EI = 0): theta_ref does not act, there is "
+                  "no response to show", argv[0]);
         goto fail;
     }
     double unit = hz ? 2 * M_PI : 1.0; /* user frequency -> rad/s */

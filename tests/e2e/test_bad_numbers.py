@@ -91,6 +91,7 @@ refused(["eigen", "--bc", "pinned", "--length", "1e-200", "--EI", "1", "--rho", 
 kp0 = system(d, "kp0.ini", Kp="0")
 for cmd in ("step", "poles", "model"):
     refused([cmd, kp0, "--model", "servo"], "Kp = 0", forbid=("invalid argument",))
+refused(["bode", kp0, "--points", "3"], "Kp = 0", forbid=("Kt = 0",))
 
 # A sweep of extreme values through every command that prints numbers:
 # each either succeeds with finite numbers only, or fails with one line.
