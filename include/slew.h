@@ -15,7 +15,12 @@
  *
  * Conventions that hold everywhere:
  *  - Every fallible call returns a ::slew_status: SLEW_OK (0) on success, a
- *    negative code on failure. The library never prints, exits or aborts.
+ *    negative code on failure. The library never prints, exits or aborts;
+ *    it defines LAPACK's error handlers xerbla_ and LAPACKE_xerbla as
+ *    silent ones (an illegal LAPACK call then becomes SLEW_ERR_LAPACK), so
+ *    a program linking libslew must not define its own.
+ *  - No inf or NaN leaves the library: a model, pole, response or sample
+ *    that would hold one is an error (SLEW_ERR_RANGE) instead.
  *  - Public structs carry SI units unless a field says "nondimensional".
  *  - Matrices are flat, column-major double arrays (LAPACK layout); the
  *    leading dimension equals the row count unless stated.
