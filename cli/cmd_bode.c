@@ -444,7 +444,10 @@ int cmd_bode(int argc, char **argv)
         double *zw = NULL;
         if (sig->out == SLEW_OUT_HUB_ANGLE) {
             double bmax = sqrt(hi * d.tau0);
-            nz = (size_t)(bmax / M_PI) + 2;
+            /* range-checked before the cast; beyond SLEW_MAX_MODES
+             * slew_eigen_roots refuses anyway and no zero is clustered */
+            double nzd = bmax / M_PI + 2;
+            nz = nzd <= (double)SLEW_MAX_MODES ? (size_t)nzd : 0;
             zw = malloc(nz * sizeof *zw);
             slew_bc cl = {SLEW_BC_CLAMPED, 0, 0};
             if (!zw || slew_eigen_roots(&cl, nz, zw) != SLEW_OK)

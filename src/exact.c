@@ -446,6 +446,8 @@ static long count_zeros(const nd *p, const series_tab *ct, double R,
     if (samples)
         *samples = ns;
     double z = total / M_PI;
+    if (!(fabs(z) < 1e15)) /* NaN, or no count lround could hold */
+        return -1;
     long zi = lround(z);
     if (fabs(z - (double)zi) > 0.1 || zi < 0)
         return -1;

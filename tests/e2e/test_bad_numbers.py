@@ -93,6 +93,13 @@ for cmd in ("step", "poles", "model"):
     refused([cmd, kp0, "--model", "servo"], "Kp = 0", forbid=("invalid argument",))
 refused(["bode", kp0, "--points", "3"], "Kp = 0", forbid=("Kt = 0",))
 
+# tau0 = 1e70 s with the band up to 1e15 rad/s: the hub-zero count
+# (1e42) was cast to size_t unchecked (clang's float-cast-overflow).
+slow = system(d, "slow.ini", length="1e35", EI="1", rho="1", Kp="1e40")
+r = run_bounded("bode", slow, "--to", "1e15", "--points", "3")
+check(r is not None and r[0] == 0 and not NONFINITE.search(r[1]) and r[2] == "",
+      f"bode on a tau0 = 1e70 s system: {r and r[2]!r}")
+
 # A sweep of extreme values through every command that prints numbers:
 # each either succeeds with finite numbers only, or fails with one line.
 extremes = {
