@@ -326,6 +326,13 @@ slew_model *cli_model_create(const char *cmd, const slew_system *sys,
                   cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
         return NULL;
     }
+    if (st == SLEW_ERR_RANGE && modes <= SLEW_MODEL_MAX_MODES) {
+        cli_error("%s: cannot build model %s with %zu modes: its matrices "
+                  "would hold inf or NaN (the system's scales combine beyond "
+                  "double range); check the units",
+                  cmd, slew_model_name(kind), modes);
+        return NULL;
+    }
     if (st != SLEW_OK) {
         cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
                  slew_model_name(kind), modes);

@@ -67,6 +67,11 @@ for args in (["poles", big, "--model", "servo"], ["poles", big],
              ["bode", big, "--points", "3"], ["step", big, "--model", "servo"]):
     refused(args, "tau0", forbid=("Kp = 0",))
 
+# cv = 1e308: b = 5.6e307 is finite, but the model's D overflows.
+cvbig = system(d, "cvbig.ini", cv="1e308", Kb="2.2250738585072014e-308")
+for model in ("servo", "case3", "open-pinned"):
+    refused(["poles", cvbig, "--model", model], "inf or NaN")
+
 # kL/EI = 6e-313 (subnormal) though Kp = 157.5.
 tiny = os.path.join(BS, "subnormal_ratio.ini")
 for args in (["bode", tiny, "--points", "3"], ["poles", tiny, "--model", "exact"],
