@@ -59,6 +59,7 @@ set(SLEW_CORE_SOURCES
   src/freqresp.c
   src/models.c
   src/modes.c
+  src/numcheck.c
   src/poles.c
   src/profile.c
   src/sim.c
@@ -250,9 +251,11 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
+    tests/unit/test_bad_numbers.c
     tests/unit/test_models.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
+    tests/unit/test_numcheck.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c
@@ -272,6 +275,7 @@ if(SLEW_BUILD_TESTS)
   # compare numbers (never text) against the committed references.
   if(SLEW_BUILD_CLI)
     set(SLEW_E2E_TESTS
+      tests/e2e/test_bad_numbers.py
       tests/e2e/test_cli_general.py
       tests/e2e/test_cli_limits.py
       tests/e2e/test_eigen_cli.py

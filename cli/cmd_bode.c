@@ -395,8 +395,10 @@ int cmd_bode(int argc, char **argv)
         goto fail;
     }
     if (!(d.ratio > 0)) {
-        cli_error("%s: kL/EI = 0 (Kp = 0 or Kt = 0): theta_ref does not act, "
-                  "there is no response to show", argv[0]);
+        /* Kt > 0 always, and a Kp > 0 whose kL/EI underflows is refused
+         * by slew_system_check: here Kp really is 0. */
+        cli_error("%s: Kp = 0 (kL/EI = 0): theta_ref does not act, there is "
+                  "no response to show", argv[0]);
         goto fail;
     }
     double unit = hz ? 2 * M_PI : 1.0; /* user frequency -> rad/s */
@@ -452,7 +454,10 @@ int cmd_bode(int argc, char **argv)
         double *zw = NULL;
         if (sig->out == SLEW_OUT_HUB_ANGLE) {
             double bmax = sqrt(hi * d.tau0);
-            nz = (size_t)(bmax / M_PI) + 2;
+            /* range-checked before the cast; beyond SLEW_MAX_MODES
+             * slew_eigen_roots refuses anyway and no zero is clustered */
+            double nzd = bmax / M_PI + 2;
+            nz = nzd <= (double)SLEW_MAX_MODES ? (size_t)nzd : 0;
             zw = malloc(nz * sizeof *zw);
             slew_bc cl = {SLEW_BC_CLAMPED, 0, 0};
             if (!zw || slew_eigen_roots(&cl, nz, zw) != SLEW_OK)

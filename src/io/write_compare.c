@@ -15,6 +15,10 @@ void slew_verdict_text(const slew_compare_row *r,
         if (r->status == SLEW_ERR_ILLCOND)
             snprintf(buf, len, "cannot be built: M is singular or badly "
                      "conditioned (rcond %.2g)", r->rcond);
+        else if (r->status == SLEW_ERR_UNSUPPORTED &&
+                 r->kind == SLEW_MODEL_SERVO)
+            snprintf(buf, len, "cannot be built: Kp = 0 (its closed-loop "
+                     "modes need a position gain)");
         else
             snprintf(buf, len, "cannot be built: %s",
                      slew_status_str(r->status));

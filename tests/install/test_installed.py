@@ -175,6 +175,8 @@ def main():
         rc, out, _ = sh(["nm", "-D", "--defined-only", so])
         check(rc == 0, f"nm {so}")
         exported |= {l.split()[2] for l in out.splitlines() if len(l.split()) == 3}
+    # The silent LAPACK error handlers (src/numcheck.c) are exported too.
+    exported -= {"xerbla_", "LAPACKE_xerbla"}
     check(exported == declared,
           f"exported symbols = declared functions: extra {sorted(exported - declared)}, "
           f"missing {sorted(declared - exported)}")
