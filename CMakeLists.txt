@@ -65,6 +65,7 @@ set(SLEW_CORE_SOURCES
   src/sim.c
   src/status.c
   src/system.c
+  src/analysis/cost.c
   src/analysis/freq.c
   src/analysis/map.c
   src/analysis/modes.c

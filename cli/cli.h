@@ -11,6 +11,7 @@
 
 #include "slew.h"
 #include "slew_io.h"
+#include "slew_analysis.h"
 
 /* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
 enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
@@ -76,6 +77,8 @@ typedef enum {
 /* The formats of every data-printing subcommand. */
 #define CLI_FMTS_TEXT (CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON)
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
+/* The library's format of a text format (table, csv, json). */
+slew_format cli_format_slew(cli_format fmt);
 
 /* The options every subcommand shares, for the default branch of its
  * option switch: --format F ('f', one of `formats`), -o/--output FILE
@@ -107,6 +110,11 @@ int cli_system_operand(int argc, char **argv, const char **path);
  * case models' range, any other failure. NULL after printing one line. */
 slew_model *cli_model_create(const char *cmd, const slew_system *sys,
                              slew_model_kind kind, size_t modes);
+
+/* One line "slew: cmd: detail" for a failed library call (detail: the
+ * text of its slew_detail; empty: the status text); returns CLI_EXIT_USAGE
+ * for SLEW_ERR_ARG (the input was wrong), CLI_EXIT_FAIL otherwise. */
+int cli_fail_detail(const char *cmd, slew_status st, const char *detail);
 
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
@@ -197,6 +205,8 @@ int cli_plot_open(cli_plot *p, const char *path);
 int cli_plot_check(const char *path);
 int cli_plot_close(cli_plot *p);
 void cli_plot_quote(FILE *gp, const char *s);
+/* The colour of a model kind, the same in every plot. */
+const char *cli_plot_colour(slew_model_kind k);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */

@@ -471,3 +471,19 @@ void cli_progress(const char *what, double frac)
         fprintf(stderr, "\r%s: %3.0f%%", what, 100.0 * frac);
     fflush(stderr);
 }
+
+int cli_fail_detail(const char *cmd, slew_status st, const char *detail)
+{
+    if (detail && detail[0])
+        cli_error("%s: %s", cmd, detail);
+    else
+        cli_error("%s: %s", cmd, slew_status_str(st));
+    return st == SLEW_ERR_ARG ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+}
+
+slew_format cli_format_slew(cli_format fmt)
+{
+    return fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
+           : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV
+                                : SLEW_FORMAT_TABLE;
+}

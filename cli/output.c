@@ -828,6 +828,13 @@ void cli_plot_quote(FILE *gp, const char *s)
     fputc('"', gp);
 }
 
+const char *cli_plot_colour(slew_model_kind k)
+{
+    static const char *c[] = {"#66a61e", "#e6ab02", "#1b9e77", "#d95f02",
+                              "#7570b3", "#e7298a", "#a6761d"};
+    return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
+}
+
 /* Starts gnuplot reading commands from a pipe, its stderr into o->err.
  * Returns the pipe's write end or -1 with errno. */
 static int spawn_gnuplot(struct cli_output *o)

@@ -561,6 +561,66 @@ void slew_time_response_free(slew_time_response **r);
 slew_status slew_write_time(FILE *fp, const slew_time_response *r,
                             slew_format fmt);
 
+/* ------------------------------------------------------------------------ */
+/** @name Work estimates                                                     */
+/* ------------------------------------------------------------------------ */
+
+/* What a compute will cost, from the same inputs and before any of the
+ * heavy work, so that a program can refuse a run that would take minutes
+ * or fill the memory. Dense linear algebra is counted in n^3 units, n a
+ * model's states: one complex solve of its order per frequency, and
+ * SLEW_COST_EIG of them for its eigenvalues (about 1e10 units a second on
+ * one core). */
+
+/** An eigendecomposition of order n, in n^3 units. */
+#define SLEW_COST_EIG 100.0
+
+/** The work of a slew_analysis_freqresp call. */
+typedef struct {
+    size_t points;   /**< frequencies of the grid */
+    double ops;      /**< points x states^3 summed over the truncated
+                          models (the exact responses are not counted) */
+    size_t heaviest; /**< index in choices of the truncated model with the
+                          most states (nc: none) */
+    size_t states;   /**< its states (0: none) */
+    char label[32];  /**< its series label ("" : none) */
+} slew_freqresp_cost;
+
+/** The cost of slew_analysis_freqresp with the same arguments: builds the
+ *  models and the grid (the exact and model poles), evaluates nothing.
+ *  Fails as slew_analysis_freqresp would, with the same detail. */
+slew_status slew_analysis_freqresp_cost(const slew_system *sys,
+                                        const slew_model_choice *choices,
+                                        size_t nc, size_t modes,
+                                        slew_output out,
+                                        const slew_freq_spec *where,
+                                        const slew_analysis_settings *s,
+                                        slew_freqresp_cost *cost,
+                                        slew_detail *detail);
+
+/** The cost of slew_analysis_compare with the same models and mode counts
+ *  (s NULL: defaults): per model and count N (2N + 2 states at most) its
+ *  eigenvalues and, for a closed loop, two responses on a band grid of
+ *  about compare_points + 26 N frequencies. Needs no system. */
+double slew_analysis_compare_cost(const slew_model_kind *kinds, size_t nkinds,
+                                  size_t modes_lo, size_t modes_hi,
+                                  const slew_analysis_settings *s);
+
+/** The cost of slew_analysis_map: map_points eigendecompositions per
+ *  model. */
+double slew_analysis_map_cost(const slew_model_kind *kinds, size_t nk,
+                              size_t modes, const slew_analysis_settings *s);
+
+/** The window slew_analysis_time would simulate spec on (its models'
+ *  poles through slew_analysis_time_window), without simulating; fails as
+ *  slew_analysis_time would before its first sample. A run holds
+ *  win.samples x (2 + SLEW_OUT_COUNT) doubles per model. */
+slew_status slew_analysis_time_plan(const slew_system *sys,
+                                    const slew_time_spec *spec,
+                                    const slew_analysis_settings *s,
+                                    slew_time_window *win,
+                                    slew_detail *detail);
+
 #ifdef __cplusplus
 }
 #endif

@@ -227,12 +227,15 @@ static slew_status polar(slew_freqresp *r, size_t j, slew_detail *detail)
     return SLEW_OK;
 }
 
-slew_status slew_analysis_freqresp(const slew_system *sys,
-                                   const slew_model_choice *choices, size_t nc,
-                                   size_t modes, slew_output out,
-                                   const slew_freq_spec *where,
-                                   const slew_analysis_settings *s_in,
-                                   slew_freqresp **res, slew_detail *detail)
+/* Everything of a response but its values: the checks, the models
+ * (into mdl), the labels and the grid. On failure *res is NULL. */
+static slew_status prepare(const slew_system *sys,
+                           const slew_model_choice *choices, size_t nc,
+                           size_t modes, slew_output out,
+                           const slew_freq_spec *where,
+                           const slew_analysis_settings *s_in,
+                           slew_model **mdl, slew_freqresp **res,
+                           slew_detail *detail)
 {
     if (detail)
         detail->text[0] = '\0';
@@ -251,9 +254,9 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
     if (st != SLEW_OK)
         return slew_detail_set_(detail, st, "bad system");
     if (!(d.ratio > 0))
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "kL/EI = 0 (Kp = 0 or "
-                                "Kt = 0): theta_ref does not act, there is "
-                                "no response to show");
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "Kp = 0 (kL/EI = 0): "
+                                "theta_ref does not act, there is no "
+                                "response to show");
     for (size_t j = 0; j < nc; j++)
         if (!choices[j].exact &&
             (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||
@@ -265,7 +268,6 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
     slew_freqresp *r = calloc(1, sizeof *r);
     size_t nex = modes + 2;
     slew_pole *ex = malloc(nex * sizeof *ex);
-    slew_model *mdl[SLEW_FREQRESP_MAX_SERIES] = {0};
     if (!r || !ex) {
         st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
         goto done;
@@ -308,8 +310,68 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
         r->n = where->nat;
     } else {
         st = band_grid(sys, mdl, nc, ex, nex, modes, out, where, s, r, detail);
-        if (st != SLEW_OK)
-            goto done;
+    }
+done:
+    free(ex);
+    if (st != SLEW_OK) {
+        for (size_t j = 0; j < nc; j++)
+            slew_model_free(&mdl[j]);
+        slew_freqresp_free(&r);
+    }
+    *res = r;
+    return st;
+}
+
+slew_status slew_analysis_freqresp_cost(const slew_system *sys,
+                                        const slew_model_choice *choices,
+                                        size_t nc, size_t modes,
+                                        slew_output out,
+                                        const slew_freq_spec *where,
+                                        const slew_analysis_settings *s,
+                                        slew_freqresp_cost *cost,
+                                        slew_detail *detail)
+{
+    if (!cost)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    slew_model *mdl[SLEW_FREQRESP_MAX_SERIES] = {0};
+    slew_freqresp *r = NULL;
+    slew_status st =
+        prepare(sys, choices, nc, modes, out, where, s, mdl, &r, detail);
+    if (st != SLEW_OK)
+        return st;
+    *cost = (slew_freqresp_cost){r->n, 0, nc, 0, ""};
+    for (size_t j = 0; j < nc; j++) {
+        if (!mdl[j])
+            continue;
+        double n = (double)mdl[j]->nstates;
+        cost->ops += (double)r->n * n * n * n;
+        if (mdl[j]->nstates > cost->states) {
+            cost->heaviest = j;
+            cost->states = mdl[j]->nstates;
+            snprintf(cost->label, sizeof cost->label, "%s",
+                     r->series[j].label);
+        }
+        slew_model_free(&mdl[j]);
+    }
+    slew_freqresp_free(&r);
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_freqresp(const slew_system *sys,
+                                   const slew_model_choice *choices, size_t nc,
+                                   size_t modes, slew_output out,
+                                   const slew_freq_spec *where,
+                                   const slew_analysis_settings *s,
+                                   slew_freqresp **res, slew_detail *detail)
+{
+    slew_model *mdl[SLEW_FREQRESP_MAX_SERIES] = {0};
+    slew_freqresp *r = NULL;
+    slew_status st =
+        prepare(sys, choices, nc, modes, out, where, s, mdl, &r, detail);
+    if (st != SLEW_OK) {
+        if (res)
+            *res = NULL;
+        return st;
     }
     for (size_t j = 0; j < nc; j++) {
         slew_freqresp_series *sr = &r->series[j];
@@ -336,7 +398,6 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
 done:
     for (size_t j = 0; j < SLEW_FREQRESP_MAX_SERIES; j++)
         slew_model_free(&mdl[j]);
-    free(ex);
     if (st != SLEW_OK)
         slew_freqresp_free(&r);
     *res = r;

@@ -145,7 +145,7 @@ static slew_status simulate(const slew_model *m, const slew_time_response *r,
             free(xe);
             return slew_detail_set_(detail, SLEW_ERR_ARG, "model %s has no "
                                     "equilibrium (a rigid-body mode): give "
-                                    "the initial state", sr->name);
+                                    "the initial state (--x0)", sr->name);
         }
         x0 = xe;
     }
@@ -190,18 +190,13 @@ static slew_status simulate(const slew_model *m, const slew_time_response *r,
     return SLEW_OK;
 }
 
-slew_status slew_analysis_time(const slew_system *sys,
-                               const slew_time_spec *spec,
-                               const slew_analysis_settings *s_in,
-                               slew_time_response **out, slew_detail *detail)
+/* The checks, models (into m, nk of them) and window of spec: everything
+ * of a time response before its first sample. */
+static slew_status setup(const slew_system *sys, const slew_time_spec *spec,
+                         const slew_analysis_settings *s, slew_model **m,
+                         size_t *nk_out, slew_time_window *win,
+                         slew_detail *detail)
 {
-    if (detail)
-        detail->text[0] = '\0';
-    if (!out || !sys || !spec)
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
-    *out = NULL;
-    slew_analysis_settings tmp;
-    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
     if (slew_analysis_check(s, detail) != SLEW_OK)
         return SLEW_ERR_ARG;
     const slew_model_kind *kinds = spec->kinds ? spec->kinds : &s->step_model;
@@ -216,52 +211,94 @@ slew_status slew_analysis_time(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "an initial state needs "
                                 "one model (state vectors differ between "
                                 "models)");
-    slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
+    *nk_out = nk;
+    slew_status st;
+    for (size_t i = 0; i < nk; i++) {
+        st = slew_analysis_model(sys, kinds[i], spec->modes, &m[i], detail);
+        if (st != SLEW_OK)
+            return st;
+        if (m[i]->closed_loop != m[0]->closed_loop)
+            return slew_detail_set_(detail, SLEW_ERR_ARG, "%s and %s have "
+                                    "different inputs (torque, theta_ref): "
+                                    "run them separately",
+                                    slew_model_name(m[0]->kind),
+                                    slew_model_name(m[i]->kind));
+    }
+    if (spec->x0 && spec->nx0 != m[0]->nstates)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "%zu initial values "
+                                "given, model %s has %zu states", spec->nx0,
+                                slew_model_name(m[0]->kind), m[0]->nstates);
     slew_pole *poles = NULL;
+    size_t np = 0;
+    st = all_poles(m, nk, &poles, &np, detail);
+    if (st == SLEW_OK)
+        st = slew_analysis_time_window(poles, np, spec->profile.kind,
+                                       spec->profile.duration, spec->tend,
+                                       spec->dt, s, win, detail);
+    free(poles);
+    if (st != SLEW_OK)
+        return st;
+    slew_profile prof = spec->profile;
+    prof.duration = win->duration;
+    st = slew_profile_check(&prof);
+    if (st == SLEW_ERR_RANGE)
+        return slew_detail_set_(detail, st, "--duration %g s is too short "
+                                "for a %s of %g: the profile's rates "
+                                "overflow", prof.duration,
+                                slew_profile_name(prof.kind), prof.angle);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "bad profile");
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_time_plan(const slew_system *sys,
+                                    const slew_time_spec *spec,
+                                    const slew_analysis_settings *s_in,
+                                    slew_time_window *win,
+                                    slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!sys || !spec || !win)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
+    size_t nk = 0;
+    slew_status st = setup(sys, spec, s, m, &nk, win, detail);
+    for (size_t i = 0; i < SLEW_TIME_MAX_MODELS; i++)
+        slew_model_free(&m[i]);
+    return st;
+}
+
+slew_status slew_analysis_time(const slew_system *sys,
+                               const slew_time_spec *spec,
+                               const slew_analysis_settings *s_in,
+                               slew_time_response **out, slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out || !sys || !spec)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *out = NULL;
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
+    slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
+    size_t nk = 0;
     slew_time_response *r = calloc(1, sizeof *r);
     slew_status st = r ? SLEW_OK : SLEW_ERR_NOMEM;
     if (st != SLEW_OK) {
         slew_detail_set_(detail, st, "out of memory");
         goto done;
     }
+    st = setup(sys, spec, s, m, &nk, &r->window, detail);
+    if (st != SLEW_OK)
+        goto done;
     r->modes = spec->modes;
     r->profile = spec->profile;
-    for (size_t i = 0; i < nk; i++) {
-        st = slew_analysis_model(sys, kinds[i], spec->modes, &m[i], detail);
-        if (st != SLEW_OK)
-            goto done;
-        if (m[i]->closed_loop != m[0]->closed_loop) {
-            st = slew_detail_set_(detail, SLEW_ERR_ARG, "%s and %s have "
-                                  "different inputs (torque, theta_ref): run "
-                                  "them separately",
-                                  slew_model_name(m[0]->kind),
-                                  slew_model_name(m[i]->kind));
-            goto done;
-        }
-    }
-    if (spec->x0 && spec->nx0 != m[0]->nstates) {
-        st = slew_detail_set_(detail, SLEW_ERR_ARG, "%zu initial values "
-                              "given, model %s has %zu states", spec->nx0,
-                              slew_model_name(m[0]->kind), m[0]->nstates);
-        goto done;
-    }
-    size_t np = 0;
-    st = all_poles(m, nk, &poles, &np, detail);
-    if (st != SLEW_OK)
-        goto done;
-    st = slew_analysis_time_window(poles, np, spec->profile.kind,
-                                   spec->profile.duration, spec->tend,
-                                   spec->dt, s, &r->window, detail);
-    if (st != SLEW_OK)
-        goto done;
     r->dt_default = !isfinite(spec->dt);
     r->profile.duration = r->window.duration;
     r->samples = r->window.samples;
-    st = slew_profile_check(&r->profile);
-    if (st != SLEW_OK) {
-        slew_detail_set_(detail, st, "bad profile");
-        goto done;
-    }
     r->t = malloc(r->samples * sizeof *r->t);
     if (!r->t) {
         st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
@@ -282,7 +319,6 @@ slew_status slew_analysis_time(const slew_system *sys,
 done:
     for (size_t i = 0; i < SLEW_TIME_MAX_MODELS; i++)
         slew_model_free(&m[i]);
-    free(poles);
     if (st != SLEW_OK)
         slew_time_response_free(&r);
     *out = r;
