@@ -177,8 +177,10 @@ static slew_status band_grid(const slew_system *sys, slew_model *const *mdl,
     double *zeros = NULL;
     size_t nz = 0;
     slew_status st = SLEW_OK;
+    /* zeros up to hi / 0.9: the cluster of one just above the band
+     * reaches into it */
     if (out == SLEW_OUT_HUB_ANGLE &&
-        slew_hub_zeros(sys, hi, &zeros, &nz) != SLEW_OK)
+        slew_hub_zeros(sys, hi / (1 + rel_off[0]), &zeros, &nz) != SLEW_OK)
         nz = 0; /* a refinement only: the log grid stands without it */
     size_t npol = nex;
     for (size_t j = 0; j < nc; j++)
