@@ -2,6 +2,7 @@
  * Parse, then slew_analysis_time (models, default window, simulation) and
  * slew_write_time; the plot is drawn here from the samples. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -277,6 +278,7 @@ int cmd_step(int argc, char **argv)
         goto done;
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
+    set.max_samples = SIZE_MAX; /* bounded below for all models together */
     slew_detail detail;
     slew_time_window win;
     slew_status st = slew_analysis_time_plan(&sys, &spec, &set, &win, &detail);

@@ -95,9 +95,10 @@ typedef struct {
     double settle_tol;       /**< 0.02: the window also lasts until the
                                   slowest decaying pole has fallen to this
                                   fraction, exp(-sigma t) = settle_tol */
-    double settle_max_periods; /**< 50: but never longer than this many
-                                    slowest periods (a lightly damped beam
-                                    mode would take minutes) */
+    double settle_max_periods; /**< 500: but never longer than this many
+                                    slowest periods (the default system,
+                                    zeta = 0.0018, needs 350; a beam mode
+                                    at zeta = 1e-5 would need 60000) */
     size_t period_samples;   /**< 20: samples per period of the fastest
                                   pole for the default dt */
     size_t maneuver_samples; /**< 400: and at least this many per maneuver */

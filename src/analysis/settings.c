@@ -26,7 +26,7 @@ void slew_analysis_defaults(slew_analysis_settings *s)
         .tail_periods = 3,
         .rest_periods = 5,
         .settle_tol = 0.02,
-        .settle_max_periods = 50,
+        .settle_max_periods = 500,
         .period_samples = 20,
         .maneuver_samples = 400,
         .default_samples = 200000,
@@ -79,7 +79,8 @@ slew_status slew_analysis_check(const slew_analysis_settings *s,
     BAD_(fraction(s->compare_lo), "compare_lo");
     BAD_(s->compare_points >= 2, "compare_points");
     BAD_(positive(s->map_from) && positive(s->map_to) &&
-             s->map_to > s->map_from, "map_from/map_to");
+             (s->map_to > s->map_from || s->map_points == 1),
+         "map_from/map_to"); /* one point: map_from only */
     BAD_(s->map_points >= 1, "map_points");
     BAD_(positive(s->maneuver_periods), "maneuver_periods");
     BAD_(positive(s->tail_periods), "tail_periods");

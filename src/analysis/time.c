@@ -241,8 +241,8 @@ static slew_status setup(const slew_system *sys, const slew_time_spec *spec,
     slew_profile prof = spec->profile;
     prof.duration = win->duration;
     st = slew_profile_check(&prof);
-    if (st == SLEW_ERR_RANGE)
-        return slew_detail_set_(detail, st, "--duration %g s is too short "
+    if (st == SLEW_ERR_RANGE) /* the duration given is the cause */
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "--duration %g s is too short "
                                 "for a %s of %g: the profile's rates "
                                 "overflow", prof.duration,
                                 slew_profile_name(prof.kind), prof.angle);

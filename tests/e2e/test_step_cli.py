@@ -116,6 +116,55 @@ if d:
     check(1000 < d["samples"] <= 200000, f"default samples {d['samples']}")
     check(d["angle"] == 1.0 and d["profile"] == "step", "default step of 1 rad")
 
+# Without --model: the most accurate model (servo); the paper's auto stays.
+d = run_json("step", "--time", 0.01, "--dt", 0.001)
+if d:
+    check(d["model"] == "servo", f"default model {d['model']}")
+d = run_json("step", "--model", "auto", "--time", 0.01, "--dt", 0.001)
+if d:
+    check(d["model"] == "case2", f"auto at kL/EI = 1: {d['model']}")
+
+# The default window waits for the slowest pole to settle: the hub ends
+# within 2 % of the commanded radian, on every example and on a slow rig (a
+# Quanser-like 0.42 m strip on a 70:1 geared servo at Kp = 1.65, whose
+# overdamped servo pole at about 3.65 rad/s lies far below the first beam
+# mode: a window scaled by the oscillation alone ended at 1.01 s with the
+# hub at 0.949).
+QUANSER = {"length": 0.42, "EI": 0.166, "rho": 0.122, "Kt": 0.00768,
+           "Kb": 0.00768, "Ra": 2.6, "Im": 3.9e-7, "cv": 0, "ratio": 70,
+           "inertia": 0, "Kp": 1.65, "Kv": 0}
+rig = os.path.join(tmpdir(), "quanser.ini")
+with open(rig, "w") as f:
+    f.write("[beam]\nlength = {length}\nEI = {EI}\nrho = {rho}\n"
+            "[motor]\nKt = {Kt}\nKb = {Kb}\nRa = {Ra}\nIm = {Im}\ncv = {cv}\n"
+            "[gear]\nratio = {ratio}\n[hub]\ninertia = {inertia}\n"
+            "[servo]\nKp = {Kp}\nKv = {Kv}\n".format(**QUANSER))
+EXAMPLES = os.path.join(HERE, "..", "..", "examples")
+systems = sorted(os.path.join(EXAMPLES, n) for n in os.listdir(EXAMPLES)
+                 if n.endswith(".ini")) + [rig]
+for path in systems:
+    name = os.path.basename(path)
+    d = run_json("step", path, "--format", "json")
+    if not d:
+        continue
+    hub = d["series"]["hub_angle"]
+    check(d["model"] == "servo", f"{name}: default model {d['model']}")
+    check(abs(hub[-1] - 1) < 0.02,
+          f"{name}: hub at {hub[-1]:.4f} of 1 rad at the end ({d['t'][-1]:.4g} s)")
+# The rig's slow pole, derived here as a rigid beam on the geared servo
+# (J s^2 + c s + k, J = N^2 Im + rho L^3 / 3, c = N^2 Kt Kb / Ra + N^2 cv,
+# k = N Kt Kp / Ra): the window lasts at least its 2 % settling time.
+q = QUANSER
+J = q["ratio"] ** 2 * q["Im"] + q["rho"] * q["length"] ** 3 / 3
+c_ = q["ratio"] ** 2 * (q["Kt"] * q["Kb"] / q["Ra"] + q["cv"])
+k = q["ratio"] * q["Kt"] * q["Kp"] / q["Ra"]
+sigma = (c_ - math.sqrt(c_ * c_ - 4 * J * k)) / (2 * J)
+d = run_json("step", rig, "--format", "json")
+if d:
+    check(abs(sigma - 3.65) < 0.1, f"rigid-body slow pole {sigma}")
+    check(d["t"][-1] >= 0.97 * math.log(50) / sigma,
+          f"rig window {d['t'][-1]} s, settling {math.log(50) / sigma:.4g} s")
+
 # Output to a file, plot, and the aliasing warning.
 tmp = tmpdir()
 o = os.path.join(tmp, "s.json")
