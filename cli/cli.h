@@ -141,6 +141,10 @@ int cli_file_open(cli_file *f, const char *path);
 int cli_file_close(cli_file *f);
 /* Abandons the output: removes the temporary file. */
 void cli_file_discard(cli_file *f);
+/* After a library writer (its status `written`): cli_file_close, or on a
+ * write error one line "cmd: cannot write the output" and
+ * cli_file_discard. CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_file_finish(cli_file *f, const char *cmd, slew_status written);
 /* For a writer that takes a file name (the MAT writer): *tmp is the name
  * to write (it may be replaced by rename), then cli_file_close or
  * cli_file_discard as above; f->fp stays NULL. */
@@ -207,6 +211,15 @@ int cli_plot_close(cli_plot *p);
 void cli_plot_quote(FILE *gp, const char *s);
 /* The colour of a model kind, the same in every plot. */
 const char *cli_plot_colour(slew_model_kind k);
+/* Plots of library results into FILE (.svg or .png; cli/plots.c): Bode
+ * magnitude and phase (hz: frequencies in Hz), the worst pole error of a
+ * comparison against the mode count, the kL/EI map, and a time response
+ * (hub angle, tip deflection, voltage; thinned to CLI_PLOT_MAX_POINTS). 0
+ * on success, -1 after one message. */
+int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
+int cli_plot_compare(const char *path, const slew_compare *c);
+int cli_plot_map(const char *path, const slew_map *m);
+int cli_plot_time(const char *path, const slew_time_response *r);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */

@@ -70,51 +70,6 @@ static int parse_models(const char *text, slew_model_choice *m, size_t *n)
     return rc;
 }
 
-static int plot_out(const slew_freqresp *r, int hz, const char *path)
-{
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    FILE *gp = pl.gp;
-    double f = hz ? SLEW_HZ(1.0) : 1.0;
-    fputs("$d << EOD\n", gp);
-    for (size_t i = 0; i < r->n; i++) {
-        fprintf(gp, "%.10g", r->w[i] * f);
-        for (size_t j = 0; j < r->nseries; j++)
-            fprintf(gp, " %.8g %.8g", r->series[j].mag_db[i],
-                    r->series[j].phase_deg[i]);
-        fputc('\n', gp);
-    }
-    fputs("EOD\n", gp);
-    char title[160];
-    snprintf(title, sizeof title, "Frequency response: %s [%s] per unit "
-             "theta_{ref}", slew_output_short_name(r->out),
-             slew_output_unit(r->out));
-    fputs("set multiplot layout 2,1 title ", gp);
-    cli_plot_quote(gp, title);
-    fprintf(gp, "\nset logscale x\nset format x '10^{%%L}'\nset key outside "
-                "right\nset ylabel 'magnitude [dB]'\nunset xlabel\n"
-                "set lmargin 12\nset rmargin 22\nset autoscale xfix\n");
-    for (int panel = 0; panel < 2; panel++) {
-        if (panel == 1)
-            fprintf(gp, "set ylabel 'phase [deg] (unwrapped)'\nset xlabel "
-                        "'frequency [%s]'\n", hz ? "Hz" : "rad/s");
-        fputs("plot ", gp);
-        for (size_t j = 0; j < r->nseries; j++) {
-            const slew_freqresp_series *sr = &r->series[j];
-            int exact = sr->choice.exact;
-            fprintf(gp, "%s$d using 1:%zu with lines lw %s dt %zu lc rgb '%s' "
-                        "title ", j ? ", " : "", 2 + 2 * j + (size_t)panel,
-                    exact ? "3" : "2", exact ? (size_t)1 : j + 1,
-                    exact ? "black" : cli_plot_colour(sr->choice.kind));
-            cli_plot_quote(gp, sr->label);
-        }
-        fputc('\n', gp);
-    }
-    fputs("unset multiplot\n", gp);
-    return cli_plot_close(&pl);
-}
-
 /* Refuses (one line, 0 otherwise) a run above the work or plot limits. */
 static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
                   const char *plotfile)
@@ -278,15 +233,11 @@ int cmd_bode(int argc, char **argv)
     /* plot first: if gnuplot fails, nothing has reached stdout */
     rc = CLI_EXIT_FAIL;
     cli_file f;
-    if ((!plotfile || plot_out(res, hz, plotfile) == 0) &&
-        cli_file_open(&f, out) == 0) {
-        if (slew_write_freqresp(f.fp, res, cli_format_slew(fmt), hz) != SLEW_OK) {
-            cli_error("%s: cannot write the output", argv[0]);
-            cli_file_discard(&f);
-        } else if (cli_file_close(&f) == 0) {
-            rc = CLI_EXIT_OK;
-        }
-    }
+    if ((!plotfile || cli_plot_freqresp(plotfile, res, hz) == 0) &&
+        cli_file_open(&f, out) == 0)
+        rc = cli_file_finish(&f, argv[0],
+                             slew_write_freqresp(f.fp, res,
+                                                 cli_format_slew(fmt), hz));
     slew_freqresp_free(&res);
 done:
     free(at);

@@ -102,108 +102,6 @@ static int refuse_work(double work, const char *cmd, int map)
                      cmd, work, CLI_MAX_WORK, map ? " or --points" : "");
 }
 
-/* Closes an output a writer filled (st its status): the exit code. */
-static int write_result(cli_file *f, slew_status st)
-{
-    if (st != SLEW_OK) {
-        cli_error("compare: cannot write the output");
-        cli_file_discard(f);
-        return CLI_EXIT_FAIL;
-    }
-    return cli_file_close(f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-}
-
-static int plot_compare(const slew_compare *c, const char *path)
-{
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    FILE *gp = pl.gp;
-    fputs("set title 'Worst relative pole error against the exact closed "
-          "loop'\nset xlabel 'basis modes N'\nset ylabel 'max_i |p - p_i| / "
-          "|p_i| over the first N exact poles'\nset logscale y\nset format y "
-          "'10^{%L}'\nset key outside right\nset xtics 1\n",
-          gp);
-    /* one data block per model */
-    size_t nblock = 0;
-    const char *names[16];
-    slew_model_kind kinds[16];
-    for (size_t i = 0; i < c->nrows; i++) {
-        const char *nm = slew_model_name(c->rows[i].kind);
-        if (i == 0 || strcmp(nm, slew_model_name(c->rows[i - 1].kind)) != 0) {
-            if (nblock)
-                fputs("EOD\n", gp);
-            if (nblock == 16)
-                break;
-            names[nblock] = nm;
-            kinds[nblock] = c->rows[i].kind;
-            fprintf(gp, "$m%zu << EOD\n", nblock++);
-        }
-        const slew_compare_row *r = &c->rows[i];
-        double worst = 0;
-        for (size_t k = 0; k < r->npoles; k++)
-            worst = fmax(worst, r->pole_rel_errors[k]);
-        if (r->npoles && worst > 0)
-            fprintf(gp, "%zu %.6g\n", r->modes, fmax(worst, 1e-16));
-    }
-    if (nblock)
-        fputs("EOD\n", gp);
-    fputs("plot 0.01 with lines dt 2 lc rgb 'gray' title '1%'", gp);
-    for (size_t b = 0; b < nblock; b++) {
-        fprintf(gp, ", $m%zu using 1:2 with linespoints lw 2 lc rgb '%s' "
-                    "title ", b, cli_plot_colour(kinds[b]));
-        cli_plot_quote(gp, names[b]);
-    }
-    fputc('\n', gp);
-    return cli_plot_close(&pl);
-}
-
-static int plot_map(const slew_map *m, const char *path)
-{
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    FILE *gp = pl.gp;
-    char title[160];
-    snprintf(title, sizeof title,
-             "First two closed-loop poles against the exact solution (%zu "
-             "modes, j = %.3g, b = %.3g)", m->modes, m->hub_inertia_nd,
-             m->damping_nd);
-    fputs("set title ", gp);
-    cli_plot_quote(gp, title);
-    fputs("\nset xlabel 'kL/EI'\nset ylabel 'worst relative error of poles 1 "
-          "and 2'\nset logscale xy\nset format x '10^{%L}'\nset format y "
-          "'10^{%L}'\nset key outside right\nset yrange [1e-12:10]\n"
-          "set arrow from first 1, graph 0 to first 1, graph 1 nohead dt 2 "
-          "lw 1.5 lc rgb 'gray40' front\n"
-          "set arrow from first 10, graph 0 to first 10, graph 1 nohead dt 2 "
-          "lw 1.5 lc rgb 'gray40' front\n"
-          "set label 'case 3' at graph 0.02, graph 0.95\n"
-          "set label 'case 2' at 1.3, graph 0.95\nset label 'case 1' at 13, "
-          "graph 0.95\n",
-          gp);
-    for (size_t j = 0; j < m->nk; j++) {
-        fprintf(gp, "$m%zu << EOD\n", j);
-        for (size_t i = 0; i < m->np; i++) {
-            double x = m->err[j * m->np + i];
-            if (isfinite(x))
-                fprintf(gp, "%.8g %.6g\n", m->ratio[i], fmax(x, 1e-12));
-            else
-                fputs("\n", gp); /* gap where the model cannot be built */
-        }
-        fputs("EOD\n", gp);
-    }
-    fputs("plot 0.01 with lines dt 2 lc rgb 'black' title '1%'", gp);
-    for (size_t j = 0; j < m->nk; j++) {
-        fprintf(gp, ", $m%zu using 1:2 with linespoints pt %zu lw 2 lc rgb "
-                    "'%s' title ", j, j + 4, cli_plot_colour(m->kinds[j]));
-        cli_plot_quote(gp, slew_model_name(m->kinds[j]));
-    }
-    fputc('\n', gp);
-    return cli_plot_close(&pl);
-}
-
-
 static int run_map(const slew_system *sys, const slew_model_kind *k,
                    size_t nk, size_t modes, const slew_analysis_settings *set,
                    cli_format fmt, const char *out, const char *plotfile)
@@ -217,8 +115,8 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
         return cli_fail_detail("compare", st, detail.text);
     int rc = CLI_EXIT_FAIL;
     cli_file f;
-    if ((!plotfile || plot_map(m, plotfile) == 0) && cli_file_open(&f, out) == 0)
-        rc = write_result(&f, slew_write_map(f.fp, m, cli_format_slew(fmt)));
+    if ((!plotfile || cli_plot_map(plotfile, m) == 0) && cli_file_open(&f, out) == 0)
+        rc = cli_file_finish(&f, "compare", slew_write_map(f.fp, m, cli_format_slew(fmt)));
     slew_map_free(&m);
     return rc;
 }
@@ -329,9 +227,9 @@ int cmd_compare(int argc, char **argv)
     /* plot first: if gnuplot fails, nothing has reached stdout */
     int rc = CLI_EXIT_FAIL;
     cli_file f;
-    if ((!plotfile || plot_compare(cmp, plotfile) == 0) &&
+    if ((!plotfile || cli_plot_compare(plotfile, cmp) == 0) &&
         cli_file_open(&f, out) == 0)
-        rc = write_result(&f, slew_write_compare(f.fp, cmp, &set,
+        rc = cli_file_finish(&f, "compare", slew_write_compare(f.fp, cmp, &set,
                                                  cli_format_slew(fmt)));
     slew_compare_free(&cmp);
     return rc;

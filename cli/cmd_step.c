@@ -56,70 +56,6 @@ static const char *help =
     "\n"
     "At most 10000000 samples in all (models x samples).\n";
 
-/* Rows per model in a plot: PLOT_POINTS, fewer for many models, so that
- * the plot's 4 curves a model stay within CLI_PLOT_MAX_POINTS in all. */
-#define PLOT_POINTS 4000
-
-static int write_plot(const slew_time_response *r, const char *path)
-{
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    size_t rows = CLI_PLOT_MAX_POINTS / (4 * r->nseries);
-    if (rows > PLOT_POINTS)
-        rows = PLOT_POINTS;
-    size_t stride = (r->samples + rows - 1) / rows;
-    if (!stride)
-        stride = 1;
-    for (size_t i = 0; i < r->nseries; i++) {
-        const slew_time_series *sr = &r->series[i];
-        fprintf(pl.gp, "$m%zu << EOD\n", i);
-        for (size_t k = 0; k < r->samples; k += stride) {
-            const double *y = sr->y + k * SLEW_OUT_COUNT;
-            fprintf(pl.gp, "%.10g %.10g %.10g %.10g %.10g\n", r->t[k],
-                    sr->u[k], y[SLEW_OUT_HUB_ANGLE],
-                    1e3 * y[SLEW_OUT_TIP_DEFLECTION], y[SLEW_OUT_VOLTAGE]);
-        }
-        fputs("EOD\n", pl.gp);
-    }
-    const slew_profile *p = &r->profile;
-    const int closed = r->series[0].closed_loop;
-    fprintf(pl.gp, "set multiplot layout 3,1 title ");
-    char title[256];
-    snprintf(title, sizeof title, "Slew maneuver: %s profile, %s %g %s%s",
-             slew_profile_name(p->kind), closed ? "angle" : "torque",
-             p->angle, closed ? "rad" : "N m",
-             stride > 1 ? " (plot thinned)" : "");
-    cli_plot_quote(pl.gp, title);
-    fputs("\nset key outside right top\nset lmargin 12\nset rmargin 28\n"
-          "set autoscale xfix\n",
-          pl.gp);
-    const char *ylab[3] = {closed ? "angle [rad]" : "hub angle [rad]",
-                           "tip deflection [mm]", "voltage [V]"};
-    for (int panel = 0; panel < 3; panel++) {
-        fputs("set ylabel ", pl.gp);
-        cli_plot_quote(pl.gp, ylab[panel]);
-        fputs(panel == 2 ? "\nset xlabel \"time t [s]\"\n"
-                         : "\nunset xlabel\n",
-              pl.gp);
-        fputs("plot ", pl.gp);
-        for (size_t i = 0; i < r->nseries; i++) {
-            char key[80];
-            snprintf(key, sizeof key, "%s hub angle", r->series[i].name);
-            fprintf(pl.gp, "%s$m%zu using 1:%d with lines lw 2 title ",
-                    i ? ", " : "", i, 3 + panel);
-            cli_plot_quote(pl.gp, panel == 0 ? key : r->series[i].name);
-        }
-        if (panel == 0 && closed)
-            fputs(", $m0 using 1:2 with lines dt 2 lc rgb 'black' title "
-                  "\"reference theta_{ref}\"",
-                  pl.gp);
-        fputc('\n', pl.gp);
-    }
-    fputs("unset multiplot\n", pl.gp);
-    return cli_plot_close(&pl);
-}
-
 static int parse_models(const char *list, slew_model_kind *kinds, size_t *nk)
 {
     char **items;
@@ -305,14 +241,9 @@ int cmd_step(int argc, char **argv)
      * not leave data already written to standard output. */
     rc = CLI_EXIT_FAIL;
     cli_file f;
-    if ((!plot || write_plot(res, plot) == 0) && cli_file_open(&f, out) == 0) {
-        if (slew_write_time(f.fp, res, cli_format_slew(fmt)) != SLEW_OK) {
-            cli_error("step: cannot write the output");
-            cli_file_discard(&f);
-        } else if (cli_file_close(&f) == 0) {
-            rc = CLI_EXIT_OK;
-        }
-    }
+    if ((!plot || cli_plot_time(plot, res) == 0) && cli_file_open(&f, out) == 0)
+        rc = cli_file_finish(&f, argv[0],
+                             slew_write_time(f.fp, res, cli_format_slew(fmt)));
     slew_time_response_free(&res);
 done:
     free(x0);

@@ -8,12 +8,11 @@
 
 #include <stddef.h>
 
-/* Dense linear algebra of the model commands (bode, compare), counted in
- * states^3: one complex solve of a model's order per frequency, and
- * CLI_WORK_EIG of them for its eigenvalues. 1e10 units take about 0.7 s
- * on one core of the reference machine, so the limit is about 7 s. */
+/* Dense linear algebra of the model commands (bode, compare), in the
+ * states^3 units of the analysis layer's cost estimates
+ * (slew_analysis_*_cost). 1e10 units take about 0.7 s on one core of the
+ * reference machine, so the limit is about 7 s. */
 #define CLI_MAX_WORK 1e11
-#define CLI_WORK_EIG 100.0
 
 /* Points of all the curves of one plot together, sent to gnuplot (which
  * reads a pipe slowly, a few 10^4 lines a second): a uniform grid with more
