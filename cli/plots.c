@@ -79,12 +79,10 @@ int cli_plot_compare(const char *path, const slew_compare *c)
             kinds[nblock] = c->rows[i].kind;
             fprintf(gp, "$m%zu << EOD\n", nblock++);
         }
-        const slew_compare_row *r = &c->rows[i];
-        double worst = 0;
-        for (size_t k = 0; k < r->npoles; k++)
-            worst = fmax(worst, r->pole_rel_errors[k]);
-        if (r->npoles && worst > 0)
-            fprintf(gp, "%zu %.6g\n", r->modes, fmax(worst, 1e-16));
+        slew_verdict v;
+        slew_compare_verdict(&c->rows[i], NULL, &v);
+        if (c->rows[i].npoles && v.worst > 0)
+            fprintf(gp, "%zu %.6g\n", c->rows[i].modes, fmax(v.worst, 1e-16));
     }
     if (nblock)
         fputs("EOD\n", gp);

@@ -193,10 +193,14 @@ static slew_status simulate(const slew_model *m, const slew_time_response *r,
 /* The checks, models (into m, nk of them) and window of spec: everything
  * of a time response before its first sample. */
 static slew_status setup(const slew_system *sys, const slew_time_spec *spec,
-                         const slew_analysis_settings *s, slew_model **m,
+                         const slew_analysis_settings *s_in, slew_model **m,
                          size_t *nk_out, slew_time_window *win,
                          slew_detail *detail)
 {
+    if (!sys || !spec)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
     if (slew_analysis_check(s, detail) != SLEW_OK)
         return SLEW_ERR_ARG;
     const slew_model_kind *kinds = spec->kinds ? spec->kinds : &s->step_model;
@@ -253,16 +257,14 @@ static slew_status setup(const slew_system *sys, const slew_time_spec *spec,
 
 slew_status slew_analysis_time_plan(const slew_system *sys,
                                     const slew_time_spec *spec,
-                                    const slew_analysis_settings *s_in,
+                                    const slew_analysis_settings *s,
                                     slew_time_window *win,
                                     slew_detail *detail)
 {
     if (detail)
         detail->text[0] = '\0';
-    if (!sys || !spec || !win)
+    if (!win)
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
-    slew_analysis_settings tmp;
-    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
     slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
     size_t nk = 0;
     slew_status st = setup(sys, spec, s, m, &nk, win, detail);
@@ -273,16 +275,14 @@ slew_status slew_analysis_time_plan(const slew_system *sys,
 
 slew_status slew_analysis_time(const slew_system *sys,
                                const slew_time_spec *spec,
-                               const slew_analysis_settings *s_in,
+                               const slew_analysis_settings *s,
                                slew_time_response **out, slew_detail *detail)
 {
     if (detail)
         detail->text[0] = '\0';
-    if (!out || !sys || !spec)
+    if (!out)
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     *out = NULL;
-    slew_analysis_settings tmp;
-    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
     slew_model *m[SLEW_TIME_MAX_MODELS] = {0};
     size_t nk = 0;
     slew_time_response *r = calloc(1, sizeof *r);
