@@ -74,6 +74,17 @@ static int parse_models(const char *text, slew_model_choice *m, size_t *n)
 static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
                   const char *plotfile)
 {
+    if (13 * cost->hub_zeros > BODE_MAX_CLUSTER_POINTS)
+        return cli_error("%s: the band holds %zu hub zeros, about %zu "
+                         "frequencies around them, above the limit of %zu "
+                         "points: use a narrower --from/--to, or --at",
+                         cmd, cost->hub_zeros, 13 * cost->hub_zeros,
+                         BODE_MAX_CLUSTER_POINTS);
+    if ((double)cost->points * (double)nm > (double)BODE_MAX_POINTS)
+        return cli_error("%s: %zu frequencies x %zu models is above the "
+                         "limit of %zu points (each pole and hub zero in the "
+                         "band adds about 13): use a narrower --from/--to, "
+                         "or --at", cmd, cost->points, nm, BODE_MAX_POINTS);
     if (cost->ops > CLI_MAX_WORK)
         return cli_error("%s: %zu frequencies x %s (%zu states) is about "
                          "%.2g operations, above the limit %.0e: use fewer "

@@ -585,6 +585,8 @@ typedef struct {
                           most states (nc: none) */
     size_t states;   /**< its states (0: none) */
     char label[32];  /**< its series label ("" : none) */
+    size_t hub_zeros; /**< hub zeros in a band of the hub angle, each
+                           clustered with about 13 points (0 for --at) */
 } slew_freqresp_cost;
 
 /** The cost of slew_analysis_freqresp with the same arguments: builds the

@@ -341,7 +341,23 @@ slew_status slew_analysis_freqresp_cost(const slew_system *sys,
         prepare(sys, choices, nc, modes, out, where, s, mdl, &r, detail);
     if (st != SLEW_OK)
         return st;
-    *cost = (slew_freqresp_cost){r->n, 0, nc, 0, ""};
+    *cost = (slew_freqresp_cost){r->n, 0, nc, 0, "", 0};
+    double *zeros = NULL;
+    size_t nz = 0;
+    slew_derived d;
+    if (out == SLEW_OUT_HUB_ANGLE && !(where && where->at) && r->n &&
+        slew_system_derive(sys, &d) == SLEW_OK) {
+        /* the band is w[0] .. w[n - 1]; too many zeros to list (the grid
+         * then goes without them): beta_i ~ (i - 1/2) pi counts them */
+        double lo = r->w[0], hi = r->w[r->n - 1];
+        st = slew_hub_zeros(sys, hi, &zeros, &nz);
+        for (size_t i = 0; st == SLEW_OK && i < nz; i++)
+            cost->hub_zeros += zeros[i] >= lo;
+        if (st == SLEW_ERR_RANGE)
+            cost->hub_zeros = (size_t)((sqrt(hi * d.tau0) -
+                                        sqrt(lo * d.tau0)) / M_PI);
+        free(zeros);
+    }
     for (size_t j = 0; j < nc; j++) {
         if (!mdl[j])
             continue;
