@@ -31,6 +31,7 @@
 #include <math.h>
 
 #include "beam_internal.h"
+#include "eigen_root_fits.h"
 
 /* Clamped-free roots 1 + cos b cosh b = 0, from mpmath at 40 digits.  From
  * k = 13 on, c_k = (k - 1/2) pi to within 1e-17 relative. */
@@ -57,6 +58,7 @@ static const double clamped_roots[] = {
 
 /* Roots from this index on are solved by the phase condition. */
 #define PHASE_FROM 8
+_Static_assert(ROOT_FIT_N == PHASE_FROM - 1, "a fit for each root below");
 
 
 double slew_clamped_root_(size_t k)
@@ -146,72 +148,105 @@ static double krylov_sum(double x, int k)
     return slew_krylov_sum_(x, k, x >= -4.0 ? 7 : 10);
 }
 
-/* The characteristic function, scaled to be O(1), and its derivative, with
- * the sign convention g(c_(i-1)+) = (-1)^i (see count()):
+/* The characteristic function and its first two derivatives in beta,
+ * g[0..2], with the sign convention g(c_(i-1)+) = (-1)^i (see count()):
  *   beta <= 2:  f = beta (s C - c S) - kappa_eff (1 + c C)  (series)
  *   beta > 2:   g = f / cosh beta.
- * Both carry the sign of f. */
-static void charfun(double b, double kappa, double j, double *g, double *dg)
+ * Both carry the sign of f.  Only the ratios of g, g', g'' matter to the
+ * solver: they are divided by max(1, kappa, j beta^4) only when that is so
+ * large that the products of a Halley step could overflow (dividing rather
+ * than multiplying by 1/max, which is subnormal for kappa ~ DBL_MAX). */
+static void charfun(double b, double kappa, double j, double g[3])
 {
-    double lam = b * b * b * b;
-    /* Scale by max(1, kappa, j beta^4) so that any finite kappa works;
-     * divide rather than multiply by 1/max, which is subnormal for
-     * kappa ~ DBL_MAX. */
-    double big = fmax(1.0, fmax(kappa, j * lam));
-    double kw = (kappa - j * lam) / big; /* kappa_eff * w */
+    double b2 = b * b, lam = b2 * b2;
+    double keff = kappa - j * lam, dkeff = 4.0 * j * b2 * b,
+           d2keff = 12.0 * j * b2; /* -keff', -keff'' */
+    double p, dp, d2p, n, dn, d2n;
     if (b <= 2.0) {
+        /* With x = -4 beta^4 (docs/physics.md §4.2): s C - c S = 4 b^3 K3,
+         * 2 s S = 4 b^2 K2, s C + c S = 2 b K1, c C = K0, K_k the Krylov
+         * sums; (s C - c S)' = 2 s S, (2 s S)' = 2 (s C + c S). */
         double x = -4.0 * lam;
-        double sc = 4.0 * b * b * b * krylov_sum(x, 3); /* sC - cS */
-        double p = b * sc;                              /* beta (sC - cS) */
-        double n = 1.0 + krylov_sum(x, 0);            /* 1 + cC */
-        /* d/db [b (sC - cS)] = (sC - cS) + 2 b s S, with 2 s S from its
-         * own series: 2 sin sinh = 4 sum (-4)^m b^(4m+2) / (4m+2)!. */
-        double ss2 = 4.0 * b * b * krylov_sum(x, 2);
-        double dp = sc + b * ss2;
-        double dn = -sc;
-        *g = p / big - kw * n;
-        *dg = (dp + 4.0 * j * b * b * b * n) / big - kw * dn;
-        return;
+        double sc = 4.0 * b2 * b * krylov_sum(x, 3);
+        double ss2 = 4.0 * b2 * krylov_sum(x, 2);
+        double cp = 2.0 * b * krylov_sum(x, 1);
+        p = b * sc; /* beta (sC - cS) */
+        dp = sc + b * ss2;
+        d2p = 2.0 * (ss2 + b * cp);
+        n = 1.0 + krylov_sum(x, 0); /* 1 + cC */
+        dn = -sc;
+        d2n = -ss2;
+    } else {
+        /* f / cosh = b u - keff v, u = s - c tanh, v = sech + c, with
+         * tanh' = sech^2, sech' = -sech tanh; both from e^-b, no overflow. */
+        double s = sin(b), c = cos(b);
+        double eb = exp(-b), e = eb * eb, d = 1.0 / (1.0 + e);
+        double t = (1.0 - e) * d, sg = 2.0 * eb * d, sg2 = sg * sg;
+        double u = s - c * t;
+        double du = c + s * t - c * sg2;
+        double d2u = c * t - s + 2.0 * sg2 * (s + c * t);
+        p = b * u;
+        dp = u + b * du;
+        d2p = 2.0 * du + b * d2u;
+        n = sg + c;
+        dn = -sg * t - s;
+        d2n = sg * (1.0 - 2.0 * sg2) - c;
     }
-    double s = sin(b), c = cos(b);
-    double eb = exp(-b), e = eb * eb;
-    double t = (1.0 - e) / (1.0 + e);
-    double sg = 2.0 * eb / (1.0 + e);
-    double u = s - c * t;
-    double v = sg + c;
-    *g = b * u / big - kw * v;
-    *dg = (u + b * (c + s * t - c * sg * sg) + 4.0 * j * b * b * b * v) / big +
-          kw * (sg * t + s);
+    /* f = p - keff n, keff' = -dkeff, keff'' = -d2keff. */
+    double f0 = p - keff * n;
+    double f1 = dp + dkeff * n - keff * dn;
+    double f2 = d2p + d2keff * n + 2.0 * dkeff * dn - keff * d2n;
+    if (kappa > 1e100 || j * lam > 1e100) {
+        /* Rare: form each term scaled. */
+        double big = kappa > j * lam ? kappa : j * lam;
+        double kw = keff / big, dkw = dkeff / big, d2kw = d2keff / big;
+        f0 = p / big - kw * n;
+        f1 = dp / big + dkw * n - kw * dn;
+        f2 = d2p / big + d2kw * n + 2.0 * dkw * dn - kw * d2n;
+    }
+    g[0] = f0;
+    g[1] = f1;
+    g[2] = f2;
 }
 
-/* Safeguarded Newton on (a, b), where g has sign sa just right of a and
- * -sa just left of b.  The endpoint signs are known from the counting
- * argument and never evaluated, so a root closer to an endpoint than the
- * rounding of g converges to that endpoint instead of being lost. */
+/* Safeguarded Halley iteration on (a, b), where g has sign sa just right
+ * of a and -sa just left of b.  The endpoint signs are known from the
+ * counting argument and never evaluated, so a root closer to an endpoint
+ * than the rounding of g converges to that endpoint instead of being
+ * lost.  From the starting values of fit_guesses (relative error below
+ * 1e-10 for j = 0) one step suffices: its error is ~ C step^3 with
+ * C = (g''/2g')^2 - g'''/6g' of order 1 / min(beta, 1)^2 (g oscillates
+ * with unit period in beta and is a polynomial in beta^4 near 0), so a step
+ * below 1e-7 min(beta, 1) leaves an error below 1e-20 beta.  Far from the
+ * root, where the Halley correction is large, a Newton step is taken
+ * (error ~ (g''/2g') step^2: accepted below 1e-9 beta). */
 static slew_status solve_bracket(double a, double b, int sa, double x,
                                  double kappa, double j, double *root)
 {
     if (!(x > a && x < b))
         x = 0.5 * (a + b);
     for (int it = 0; it < 400; it++) {
-        double g, dg;
-        charfun(x, kappa, j, &g, &dg);
-        if (g == 0.0)
+        double g[3];
+        charfun(x, kappa, j, g);
+        if (g[0] == 0.0)
             break;
-        if ((g > 0) == (sa > 0))
+        if ((g[0] > 0) == (sa > 0))
             a = x;
         else
             b = x;
-        double step = g / dg;
+        /* Halley: step = (g/g') / (1 - g g''/(2 g'^2)), one division, taken
+         * while the correction factor lies in [2/3, 2] and its products
+         * cannot underflow (g ~ beta^4 near 0). */
+        double g1sq = g[1] * g[1], den = 2.0 * g1sq - g[0] * g[2];
+        int halley = x > 1e-30 && den >= g1sq && den <= 3.0 * g1sq;
+        double step = halley ? 2.0 * g[0] * g[1] / den : g[0] / g[1];
         /* A step below half an ulp leaves x unchanged: converged. */
         if (x - step == x)
             break;
         double xn = x - step;
         if (!(xn > a && xn < b) || !isfinite(xn)) {
             xn = (a == 0.0) ? 0.25 * b : 0.5 * (a + b);
-        } else if (fabs(step) <= 1e-9 * x) {
-            /* Quadratic convergence: the error after this step is
-             * ~ (g''/2g') step^2, below 1e-17 x here. */
+        } else if (fabs(step) <= (halley ? 1e-7 * (x < 1.0 ? x : 1.0) : 1e-9 * x)) {
             x = xn;
             break;
         }
@@ -305,39 +340,51 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
     return SLEW_ERR_NOCONV;
 }
 
-/* Root i (1-based) of a spring hub with kappa in [0, inf), j >= 0, solved
- * in its bracket (c_(i-1), c_i). */
-static slew_status spring_root(size_t i, double kappa, double j,
-                               double *root)
+/* Starting values for roots 1 to ROOT_FIT_N without hub inertia, from the
+ * fits of tools/gen_root_fits.py (relative error below 1e-10, no
+ * transcendental call): polynomials in x_i = (kappa - s_i) / (kappa + s_i).
+ * All at once: the independent chains overlap in the processor. */
+static void fit_guesses(double kappa, double guess[ROOT_FIT_N])
 {
-    double a = slew_clamped_root_(i - 1), b = slew_clamped_root_(i);
-    int sa = (i % 2) ? -1 : 1;
-    double x0;
+    double t[ROOT_FIT_N], x[ROOT_FIT_N], p[ROOT_FIT_N];
+    for (int i = 0; i < ROOT_FIT_N; i++) {
+        /* t = kappa / (kappa + s) directly: 1 + x would lose a tiny kappa. */
+        t[i] = kappa / (kappa + root_fit_scale[i]);
+        x[i] = 2.0 * t[i] - 1.0;
+        p[i] = root_fit_coef[i][ROOT_FIT_DEG];
+    }
+    for (int k = ROOT_FIT_DEG - 1; k >= 0; k--)
+        for (int i = 0; i < ROOT_FIT_N; i++)
+            p[i] = p[i] * x[i] + root_fit_coef[i][k];
+    for (int i = 1; i < ROOT_FIT_N; i++)
+        guess[i] = p[i];
+    double c2 = clamped_roots[1] * clamped_roots[1];
+    guess[0] = sqrt(sqrt(c2 * c2 * t[0] * p[0])); /* c_1^4 t rho(x) */
+}
+
+/* Starting value for root i < PHASE_FROM with a hub inertia j > 0. */
+static double inertia_guess(size_t i, double kappa, double j)
+{
     if (i == 1) {
-        if (kappa == 0.0) {
-            *root = 0.0; /* rigid mode */
-            return SLEW_OK;
-        }
         /* The hub stiffness of the first interval, R(beta) = beta (sC - cS)
          * / (1 + cC), is within 2% of (lam / 3) / (1 - lam / c_1^4), lam =
          * beta^4, over (0, c_1): the root of kappa = R + j lam from this
          * model is a quadratic in lam, taken in its cancellation-free
          * form. */
-        double c4 = b * b * b * b;
+        double c4 = clamped_roots[1] * clamped_roots[1];
+        c4 *= c4;
         double qa = j / c4, qb = kappa / c4 + j + 1.0 / 3.0;
         double lam = 2.0 * kappa / (qb + sqrt(qb * qb - 4.0 * qa * kappa));
-        x0 = sqrt(sqrt(lam));
-    } else {
-        /* The asymptotic phase condition, exact up to sech beta. */
-        double m = (double)(i - 1) * SLEW_PI_HI_;
-        double al = 0.0, dal, d2al, x = m;
-        for (int it = 0; it < 3; it++) {
-            phase(x, kappa, j, &al, &dal, &d2al);
-            x = m + al;
-        }
-        x0 = x;
+        return sqrt(sqrt(lam));
     }
-    return solve_bracket(a, b, sa, x0, kappa, j, root);
+    /* The asymptotic phase condition, exact up to sech beta. */
+    double m = (double)(i - 1) * SLEW_PI_HI_;
+    double al = 0.0, dal, d2al, x = m;
+    for (int it = 0; it < 3; it++) {
+        phase(x, kappa, j, &al, &dal, &d2al);
+        x = m + al;
+    }
+    return x;
 }
 
 slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
@@ -352,12 +399,21 @@ slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
         return SLEW_OK;
     }
     double kappa = num->kappa, j = num->j;
+    /* Roots 1 to 7 in their brackets (c_(i-1), c_i). */
     size_t nsmall = n < PHASE_FROM - 1 ? n : PHASE_FROM - 1;
+    double start[ROOT_FIT_N];
+    if (j == 0.0)
+        fit_guesses(kappa, start);
     for (size_t i = 1; i <= nsmall; i++) {
-        double r;
-        slew_status st = spring_root(i, kappa, j, &r);
-        if (st != SLEW_OK)
-            return st;
+        double r = 0.0; /* kappa = 0: root 1 is the rigid mode */
+        if (i > 1 || kappa > 0.0) {
+            double x0 = j == 0.0 ? start[i - 1] : inertia_guess(i, kappa, j);
+            slew_status st =
+                solve_bracket(slew_clamped_root_(i - 1), slew_clamped_root_(i),
+                              (i % 2) ? -1 : 1, x0, kappa, j, &r);
+            if (st != SLEW_OK)
+                return st;
+        }
         ROOT_(i - 1) = r;
     }
     /* Phase roots: start each from the phase extrapolated linearly from
@@ -431,14 +487,13 @@ slew_status slew_eigen_count(const slew_bc *bc, double b, size_t *count)
     }
     /* Sign of K = kappa_eff - R from the characteristic function f:
      * f = -(1 + c C) K, and sign(1 + c C) = (-1)^k between roots. */
-    double g, dg;
-    charfun(b, num.kappa, num.j, &g, &dg);
-    (void)dg;
+    double g[3];
+    charfun(b, num.kappa, num.j, g);
     int neg_k; /* K < 0 */
     if (k % 2 == 0)
-        neg_k = g > 0;
+        neg_k = g[0] > 0;
     else
-        neg_k = g < 0;
+        neg_k = g[0] < 0;
     *count = k + (size_t)neg_k;
     return SLEW_OK;
 }
