@@ -148,24 +148,25 @@ static double krylov_sum(double x, int k)
     return slew_krylov_sum_(x, k, x >= -4.0 ? 7 : 10);
 }
 
-/* The characteristic function and its first two derivatives in beta,
- * g[0..2], with the sign convention g(c_(i-1)+) = (-1)^i (see count()):
+/* The characteristic function and its first three derivatives in beta,
+ * g[0..3], with the sign convention g(c_(i-1)+) = (-1)^i (see count()):
  *   beta <= 2:  f = beta (s C - c S) - kappa_eff (1 + c C)  (series)
  *   beta > 2:   g = f / cosh beta.
  * Both carry the sign of f.  Only the ratios of g, g', g'' matter to the
  * solver: they are divided by max(1, kappa, j beta^4) only when that is so
  * large that the products of a Halley step could overflow (dividing rather
  * than multiplying by 1/max, which is subnormal for kappa ~ DBL_MAX). */
-static void charfun(double b, double kappa, double j, double g[3])
+static void charfun(double b, double kappa, double j, double g[4])
 {
     double b2 = b * b, lam = b2 * b2;
     double keff = kappa - j * lam, dkeff = 4.0 * j * b2 * b,
-           d2keff = 12.0 * j * b2; /* -keff', -keff'' */
-    double p, dp, d2p, n, dn, d2n;
+           d2keff = 12.0 * j * b2, d3keff = 24.0 * j * b; /* -keff', ... */
+    double p, dp, d2p, d3p, n, dn, d2n, d3n;
     if (b <= 2.0) {
         /* With x = -4 beta^4 (docs/physics.md §4.2): s C - c S = 4 b^3 K3,
          * 2 s S = 4 b^2 K2, s C + c S = 2 b K1, c C = K0, K_k the Krylov
-         * sums; (s C - c S)' = 2 s S, (2 s S)' = 2 (s C + c S). */
+         * sums; (s C - c S)' = 2 s S, (2 s S)' = 2 (s C + c S),
+         * (s C + c S)' = 2 c C. */
         double x = -4.0 * lam;
         double sc = 4.0 * b2 * b * krylov_sum(x, 3);
         double ss2 = 4.0 * b2 * krylov_sum(x, 2);
@@ -173,9 +174,12 @@ static void charfun(double b, double kappa, double j, double g[3])
         p = b * sc; /* beta (sC - cS) */
         dp = sc + b * ss2;
         d2p = 2.0 * (ss2 + b * cp);
-        n = 1.0 + krylov_sum(x, 0); /* 1 + cC */
+        double cc = krylov_sum(x, 0);
+        d3p = 6.0 * cp + 4.0 * b * cc;
+        n = 1.0 + cc; /* 1 + cC */
         dn = -sc;
         d2n = -ss2;
+        d3n = -2.0 * cp;
     } else {
         /* f / cosh = b u - keff v, u = s - c tanh, v = sech + c, with
          * tanh' = sech^2, sech' = -sech tanh; both from e^-b, no overflow. */
@@ -185,48 +189,57 @@ static void charfun(double b, double kappa, double j, double g[3])
         double u = s - c * t;
         double du = c + s * t - c * sg2;
         double d2u = c * t - s + 2.0 * sg2 * (s + c * t);
+        double d3u = c * (sg2 - 1.0) - s * t - 4.0 * sg2 * t * (s + c * t) +
+                     2.0 * sg2 * (c - s * t + c * sg2);
         p = b * u;
         dp = u + b * du;
         d2p = 2.0 * du + b * d2u;
+        d3p = 3.0 * d2u + b * d3u;
         n = sg + c;
         dn = -sg * t - s;
         d2n = sg * (1.0 - 2.0 * sg2) - c;
+        d3n = s - sg * t * (1.0 - 6.0 * sg2);
     }
     /* f = p - keff n, keff' = -dkeff, keff'' = -d2keff. */
     double f0 = p - keff * n;
     double f1 = dp + dkeff * n - keff * dn;
     double f2 = d2p + d2keff * n + 2.0 * dkeff * dn - keff * d2n;
+    double f3 = d3p + d3keff * n + 3.0 * (d2keff * dn + dkeff * d2n) - keff * d3n;
     if (kappa > 1e100 || j * lam > 1e100) {
         /* Rare: form each term scaled. */
         double big = kappa > j * lam ? kappa : j * lam;
-        double kw = keff / big, dkw = dkeff / big, d2kw = d2keff / big;
+        double kw = keff / big, dkw = dkeff / big, d2kw = d2keff / big,
+               d3kw = d3keff / big;
         f0 = p / big - kw * n;
         f1 = dp / big + dkw * n - kw * dn;
         f2 = d2p / big + d2kw * n + 2.0 * dkw * dn - kw * d2n;
+        f3 = d3p / big + d3kw * n + 3.0 * (d2kw * dn + dkw * d2n) - kw * d3n;
     }
     g[0] = f0;
     g[1] = f1;
     g[2] = f2;
+    g[3] = f3;
 }
 
 /* Safeguarded Halley iteration on (a, b), where g has sign sa just right
  * of a and -sa just left of b.  The endpoint signs are known from the
  * counting argument and never evaluated, so a root closer to an endpoint
  * than the rounding of g converges to that endpoint instead of being
- * lost.  From the starting values of fit_guesses (relative error below
- * 1e-10 for j = 0) one step suffices: its error is ~ C step^3 with
- * C = (g''/2g')^2 - g'''/6g' of order 1 / min(beta, 1)^2 (g oscillates
- * with unit period in beta and is a polynomial in beta^4 near 0), so a step
- * below 1e-7 min(beta, 1) leaves an error below 1e-20 beta.  Far from the
- * root, where the Halley correction is large, a Newton step is taken
- * (error ~ (g''/2g') step^2: accepted below 1e-9 beta). */
+ * lost.  After a Halley step s the error is ~ |C| |s|^3, C = (g''/2g')^2 -
+ * g'''/6g' from the derivatives at hand, after a Newton step (taken far
+ * from the root, where the Halley correction is large, and below beta =
+ * 1e-30, where its products would underflow) ~ |g''/2g'| s^2; the
+ * iteration stops once that is below 1e-17 beta.  From the starting values
+ * of fit_guesses (j = 0, relative error below 1e-10) that is after one
+ * step. */
 static slew_status solve_bracket(double a, double b, int sa, double x,
                                  double kappa, double j, double *root)
 {
+    const double tol = 1e-17;
     if (!(x > a && x < b))
         x = 0.5 * (a + b);
     for (int it = 0; it < 400; it++) {
-        double g[3];
+        double g[4];
         charfun(x, kappa, j, g);
         if (g[0] == 0.0)
             break;
@@ -235,18 +248,21 @@ static slew_status solve_bracket(double a, double b, int sa, double x,
         else
             b = x;
         /* Halley: step = (g/g') / (1 - g g''/(2 g'^2)), one division, taken
-         * while the correction factor lies in [2/3, 2] and its products
-         * cannot underflow (g ~ beta^4 near 0). */
+         * while the correction factor lies in [2/3, 2]. */
         double g1sq = g[1] * g[1], den = 2.0 * g1sq - g[0] * g[2];
         int halley = x > 1e-30 && den >= g1sq && den <= 3.0 * g1sq;
         double step = halley ? 2.0 * g[0] * g[1] / den : g[0] / g[1];
         /* A step below half an ulp leaves x unchanged: converged. */
         if (x - step == x)
             break;
-        double xn = x - step;
+        double xn = x - step, as = fabs(step);
+        int done = halley ? fabs(3.0 * g[2] * g[2] - 2.0 * g[1] * g[3]) * as *
+                                    as * as <=
+                                12.0 * g1sq * tol * x
+                          : fabs(g[2] / g[1]) * as * as <= 2.0 * tol * x;
         if (!(xn > a && xn < b) || !isfinite(xn)) {
             xn = (a == 0.0) ? 0.25 * b : 0.5 * (a + b);
-        } else if (fabs(step) <= (halley ? 1e-7 * (x < 1.0 ? x : 1.0) : 1e-9 * x)) {
+        } else if (done) {
             x = xn;
             break;
         }
@@ -487,7 +503,7 @@ slew_status slew_eigen_count(const slew_bc *bc, double b, size_t *count)
     }
     /* Sign of K = kappa_eff - R from the characteristic function f:
      * f = -(1 + c C) K, and sign(1 + c C) = (-1)^k between roots. */
-    double g[3];
+    double g[4];
     charfun(b, num.kappa, num.j, g);
     int neg_k; /* K < 0 */
     if (k % 2 == 0)
