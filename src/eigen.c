@@ -24,9 +24,13 @@
  * (the asymptote tan beta = 1 + kappa / beta) with a correction |delta| <
  * 1.5 sech beta that vanishes in double precision from beta > 39 on; it is
  * solved by a Newton iteration with no trigonometric call (see
- * solve_phase).  Below, a safeguarded Newton iteration works on the full
- * equation: as a power series for beta <= 2 (the textbook form cancels for
- * the small first root of a soft spring) and divided by cosh beta above. */
+ * solve_phase), for roots 8 on with a hub inertia and 11 on without.
+ * Below, a safeguarded Halley iteration works on the full equation: as a
+ * power series for beta <= 2 (the textbook form cancels for the small
+ * first root of a soft spring) and divided by cosh beta above.  Without a
+ * hub inertia it starts from fitted values (eigen_root_fits.h, made by
+ * tools/gen_root_fits.py) close enough for a single step: one sincos and
+ * one exp per root. */
 #include <float.h>
 #include <math.h>
 
@@ -56,9 +60,11 @@ static const double clamped_roots[] = {
 };
 #define NTABLE (sizeof clamped_roots / sizeof clamped_roots[0])
 
-/* Roots from this index on are solved by the phase condition. */
+/* Roots from this index on are solved by the phase condition (from
+ * ROOT_FIT_N + 1 on without hub inertia, where fitted starting values make
+ * the full equation cheaper up to there). */
 #define PHASE_FROM 8
-_Static_assert(ROOT_FIT_N == PHASE_FROM - 1, "a fit for each root below");
+_Static_assert(ROOT_FIT_N >= PHASE_FROM - 1, "a fit for each root below");
 
 
 double slew_clamped_root_(size_t k)
@@ -238,6 +244,7 @@ static slew_status solve_bracket(double a, double b, int sa, double x,
     const double tol = 1e-17;
     if (!(x > a && x < b))
         x = 0.5 * (a + b);
+    double gprev = INFINITY;
     for (int it = 0; it < 400; it++) {
         double g[4];
         charfun(x, kappa, j, g);
@@ -260,12 +267,14 @@ static slew_status solve_bracket(double a, double b, int sa, double x,
                                     as * as <=
                                 12.0 * g1sq * tol * x
                           : fabs(g[2] / g[1]) * as * as <= 2.0 * tol * x;
-        if (!(xn > a && xn < b) || !isfinite(xn)) {
+        if (!(xn > a && xn < b) || !isfinite(xn) || fabs(g[0]) > 0.5 * gprev) {
+            /* Out of the bracket, or no progress (steps cycling): bisect. */
             xn = (a == 0.0) ? 0.25 * b : 0.5 * (a + b);
         } else if (done) {
             x = xn;
             break;
         }
+        gprev = fabs(g[0]);
         if (b - a <= 2.0 * DBL_EPSILON * b) {
             x = 0.5 * (a + b);
             break;
@@ -318,6 +327,7 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
     double b = mhi + (mlo + alpha0);
     if (!(b > lo && b < hi))
         b = 0.5 * (lo + hi);
+    double hprev = INFINITY;
     for (int it = 0; it < 200; it++) {
         double al, dal, d2al, x = 0.0;
         phase(b, kappa, j, &al, &dal, &d2al);
@@ -344,8 +354,12 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
             *alpha_out = al;
             return SLEW_OK;
         }
-        if (!(bn > lo && bn < hi))
+        /* Bisect when a step leaves the bracket or fails to halve |h|:
+         * where kappa_eff changes sign alpha turns steeply and Newton
+         * steps can cycle between the ends of the bracket. */
+        if (!(bn > lo && bn < hi) || fabs(h) > 0.5 * hprev)
             bn = 0.5 * (lo + hi);
+        hprev = fabs(h);
         if (hi - lo <= 4.0 * DBL_EPSILON * hi) {
             *root = 0.5 * (lo + hi);
             *alpha_out = al;
@@ -415,8 +429,9 @@ slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
         return SLEW_OK;
     }
     double kappa = num->kappa, j = num->j;
-    /* Roots 1 to 7 in their brackets (c_(i-1), c_i). */
-    size_t nsmall = n < PHASE_FROM - 1 ? n : PHASE_FROM - 1;
+    /* The first roots in their brackets (c_(i-1), c_i). */
+    size_t nbracket = j == 0.0 ? ROOT_FIT_N : PHASE_FROM - 1;
+    size_t nsmall = n < nbracket ? n : nbracket;
     double start[ROOT_FIT_N];
     if (j == 0.0)
         fit_guesses(kappa, start);
@@ -435,12 +450,12 @@ slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
     /* Phase roots: start each from the phase extrapolated linearly from
      * the two previous roots (alpha varies as 1/beta). */
     double al1 = 0.0, al2 = 0.0;
-    if (n >= PHASE_FROM) {
-        double x = (double)(PHASE_FROM - 1) * SLEW_PI_HI_, d, d2;
+    if (n > nbracket) {
+        double x = (double)nbracket * SLEW_PI_HI_, d, d2;
         phase(x + 0.7, kappa, j, &al1, &d, &d2);
         al2 = al1;
     }
-    for (size_t i = PHASE_FROM; i <= n; i++) {
+    for (size_t i = nbracket + 1; i <= n; i++) {
         double guess = 2.0 * al1 - al2, al, r;
         if (!(guess > -1.5707963267948966 && guess < 1.5707963267948966))
             guess = al1;

@@ -1,4 +1,4 @@
-/* Roots 1-7 of the spring hub over many random (kL/EI, j) pairs
+/* Roots 1-10 of the spring hub over many random (kL/EI, j) pairs
  * (default 1e5; SLEW_RANDOM_PAIRS=N sets N, e.g. 1000000 once by hand).
  * Each root is checked by means independent of the solver's path:
  *   - it lies in its proved bracket [c_(i-1), c_i] (docs/physics.md §5);
@@ -17,7 +17,7 @@
 
 #include "slew.h"
 
-enum { NROOTS = 7 };
+enum { NROOTS = 10 };
 
 static uint64_t rng_state = 0x9E3779B97F4A7C15u;
 
@@ -60,7 +60,11 @@ static void check_pair(double kappa, double j, const double *clamped,
 {
     slew_bc bc = {SLEW_BC_SPRING, kappa, j};
     double beta[NROOTS];
-    assert_int_equal(slew_eigen_roots(&bc, NROOTS, beta), SLEW_OK);
+    slew_status st = slew_eigen_roots(&bc, NROOTS, beta);
+    if (st != SLEW_OK) {
+        print_error("kappa %.17g j %.17g: %s\n", kappa, j, slew_status_str(st));
+        fail();
+    }
     for (size_t i = 1; i <= NROOTS; i++) {
         double x = beta[i - 1];
         if (i == 1 && kappa == 0.0) {
