@@ -236,7 +236,7 @@ static void charfun(double b, double kappa, double j, double g[4])
  * from the root, where the Halley correction is large, and below beta =
  * 1e-30, where its products would underflow) ~ |g''/2g'| s^2; the
  * iteration stops once that is below 1e-17 beta.  From the starting values
- * of fit_guesses (j = 0, relative error below 1e-10) that is after one
+ * of fit_guesses (j = 0, relative error below 2e-10) that is after one
  * step. */
 static slew_status solve_bracket(double a, double b, int sa, double x,
                                  double kappa, double j, double *root)
@@ -371,7 +371,7 @@ static slew_status solve_phase(size_t i, double kappa, double j, double alpha0,
 }
 
 /* Starting values for roots 1 to ROOT_FIT_N without hub inertia, from the
- * fits of tools/gen_root_fits.py (relative error below 1e-10, no
+ * fits of tools/gen_root_fits.py (relative error below 2e-10, no
  * transcendental call): polynomials in x_i = (kappa - s_i) / (kappa + s_i).
  * All at once: the independent chains overlap in the processor. */
 static void fit_guesses(double kappa, double guess[ROOT_FIT_N])
