@@ -175,6 +175,7 @@ endif()
 # Benchmarks (run by `make bench`, never by the tests).
 if(SLEW_BUILD_BENCH)
   set(SLEW_BENCH_SOURCES
+    bench/bench_roots.c
     bench/bench_eigen.c
     bench/bench_exact.c
     bench/bench_modes.c
@@ -248,6 +249,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_analysis.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
+    tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
