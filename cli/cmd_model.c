@@ -5,17 +5,20 @@
 #include <string.h>
 
 #include "cli.h"
+#include "slew_analysis.h"
 
 static const char *help =
     "usage: slew model [SYSTEM] [--model NAME] [--modes N]\n"
     "                  [--format table|csv|json|mat] [-o FILE]\n"
     "\n"
-    "The truncated model M q'' + D q' + K q = B u of a system (SI), its state\n"
-    "space x = [q; q'], x' = A x + Bu u, y = C x + Du u, and the names of its\n"
-    "outputs (rows of C: hub_angle [rad], tip_deflection from the hub line\n"
+    "The truncated model M q'' + Dmp q' + K q = F u of a system (SI), its\n"
+    "state space x = [q; q'], x' = A x + B u, y = C x + D u, and the names of\n"
+    "its outputs (rows of C: hub_angle [rad], tip_deflection from the hub line\n"
     "[m], tip_angle [rad], voltage [V], current [A], torque [N m]) and\n"
     "states. u is theta_ref [rad] for the closed loops, the motor torque at\n"
-    "the beam [N m] for the open loops.\n"
+    "the beam [N m] for the open loops. The names M, Dmp, K, F, A, B, C, D\n"
+    "are the same in every format: ss(S.A, S.B, S.C, S.D) after\n"
+    "S = load('model.mat') in MATLAB/Octave.\n"
     "\n"
     "  --model NAME   open-clamped, open-pinned (Eq. 11), case1 (Eq. 19),\n"
     "                 case2 (Eqs. 19, 26-28), case3 (Eq. 31), servo, or auto\n"
@@ -25,149 +28,6 @@ static const char *help =
     "                 mat (MATLAB v5 file, needs -o)\n"
     "  -o, --output FILE   write to FILE instead of standard output\n"
     "  -h, --help     this text\n";
-
-/* Builds the model or prints why not (the singular-M case says what to
- * use instead). */
-static json_t *rows_json(const double *X, size_t rows, size_t cols)
-{
-    json_t *a = json_array();
-    for (size_t i = 0; a && i < rows; i++) {
-        json_t *r = cli_json_array(X + i, cols, rows);
-        if (!r || json_array_append_new(a, r) != 0) {
-            json_decref(a);
-            return NULL;
-        }
-    }
-    return a;
-}
-
-/* Name of coordinate or state i into buf. */
-static void name_of(const slew_model *m, size_t i, char *buf, size_t len)
-{
-    if (slew_model_state_name(m, i, buf, len) != SLEW_OK)
-        snprintf(buf, len, "x%zu", i + 1);
-}
-
-static int write_json(const slew_model *m, const char *out)
-{
-    size_t n = m->ndof, ns = m->nstates, no = SLEW_OUT_COUNT;
-    json_t *root = json_object();
-    json_t *outs = json_array(), *states = json_array();
-    int bad = !root || !outs || !states;
-    bad = bad ||
-          json_object_set_new(root, "model",
-                              json_string(slew_model_name(m->kind))) ||
-          json_object_set_new(root, "modes", json_integer((json_int_t)m->modes)) ||
-          json_object_set_new(root, "ndof", json_integer((json_int_t)n)) ||
-          json_object_set_new(root, "input",
-                              json_string(m->closed_loop ? "theta_ref"
-                                                         : "torque")) ||
-          json_object_set_new(root, "rcond_M", cli_json_real(m->rcond_M)) ||
-          json_object_set_new(root, "M", rows_json(m->M, n, n)) ||
-          json_object_set_new(root, "D", rows_json(m->D, n, n)) ||
-          json_object_set_new(root, "K", rows_json(m->K, n, n)) ||
-          json_object_set_new(root, "B", cli_json_array(m->B, n, 1)) ||
-          json_object_set_new(root, "A", rows_json(m->A, ns, ns)) ||
-          json_object_set_new(root, "Bu", cli_json_array(m->Bu, ns, 1)) ||
-          json_object_set_new(root, "C", rows_json(m->C, no, ns)) ||
-          json_object_set_new(root, "Du", cli_json_array(m->Du, no, 1));
-    for (size_t o = 0; !bad && o < no; o++)
-        bad = json_array_append_new(
-            outs, json_string(slew_output_name((slew_output)o)));
-    for (size_t i = 0; !bad && i < ns; i++) {
-        char buf[32];
-        name_of(m, i, buf, sizeof buf);
-        bad = json_array_append_new(states, json_string(buf));
-    }
-    bad = bad || json_object_set(root, "outputs", outs) ||
-          json_object_set(root, "states", states);
-    int rc = cli_json_emit(root, bad, "model", out);
-    json_decref(outs);
-    json_decref(states);
-    return rc;
-}
-
-/* Row and column labels of each matrix. */
-typedef enum { LAB_DOF, LAB_STATE, LAB_OUTPUT, LAB_INPUT } label_kind;
-
-static void label(const slew_model *m, label_kind k, size_t i, char *buf,
-                  size_t len)
-{
-    switch (k) {
-    case LAB_DOF:
-    case LAB_STATE:
-        name_of(m, i, buf, len);
-        break;
-    case LAB_OUTPUT:
-        snprintf(buf, len, "%s", slew_output_name((slew_output)i));
-        break;
-    default:
-        snprintf(buf, len, "%s", m->closed_loop ? "theta_ref" : "torque");
-        break;
-    }
-}
-
-typedef struct {
-    const char *name;
-    const double *X;
-    size_t rows, cols;
-    label_kind rl, cl;
-} matrix;
-
-static void write_text(const slew_model *m, FILE *fp, int csv)
-{
-    size_t n = m->ndof, ns = m->nstates, no = SLEW_OUT_COUNT;
-    const matrix mats[] = {
-        {"M", m->M, n, n, LAB_DOF, LAB_DOF},
-        {"D", m->D, n, n, LAB_DOF, LAB_DOF},
-        {"K", m->K, n, n, LAB_DOF, LAB_DOF},
-        {"B", m->B, n, 1, LAB_DOF, LAB_INPUT},
-        {"A", m->A, ns, ns, LAB_STATE, LAB_STATE},
-        {"Bu", m->Bu, ns, 1, LAB_STATE, LAB_INPUT},
-        {"C", m->C, no, ns, LAB_OUTPUT, LAB_STATE},
-        {"Du", m->Du, no, 1, LAB_OUTPUT, LAB_INPUT},
-    };
-    char rb[32], cb[32];
-    if (csv) {
-        fputs("matrix,row,col,value\n", fp);
-        for (size_t k = 0; k < sizeof mats / sizeof mats[0]; k++)
-            for (size_t i = 0; i < mats[k].rows; i++)
-                for (size_t j = 0; j < mats[k].cols; j++) {
-                    label(m, mats[k].rl, i, rb, sizeof rb);
-                    label(m, mats[k].cl, j, cb, sizeof cb);
-                    fprintf(fp, "%s,%s,%s,%.17g\n", mats[k].name, rb, cb,
-                            mats[k].X[i + j * mats[k].rows]);
-                }
-        return;
-    }
-    fprintf(fp,
-            "Model %s, %zu basis modes: %zu degrees of freedom, %zu states, "
-            "input %s\n",
-            slew_model_name(m->kind), m->modes, n, ns,
-            m->closed_loop ? "theta_ref [rad]" : "torque at the beam [N m]");
-    fprintf(fp, "kL/EI = %.6g (paper case %d); rcond(M) = %.3g\n",
-            m->derived.ratio, m->derived.paper_case, m->rcond_M);
-    fputs("Units: theta [rad], q [sqrt(kg) m]; M, D, K in SI; outputs: "
-          "hub_angle, tip_angle [rad], tip_deflection [m], voltage [V], "
-          "current [A], torque [N m]\n",
-          fp);
-    for (size_t k = 0; k < sizeof mats / sizeof mats[0]; k++) {
-        fprintf(fp, "\n%s (%zu x %zu)\n%-15s", mats[k].name, mats[k].rows,
-                mats[k].cols, "");
-        for (size_t j = 0; j < mats[k].cols; j++) {
-            label(m, mats[k].cl, j, cb, sizeof cb);
-            fprintf(fp, " %13s", cb);
-        }
-        fputc('\n', fp);
-        for (size_t i = 0; i < mats[k].rows; i++) {
-            label(m, mats[k].rl, i, rb, sizeof rb);
-            fprintf(fp, "%-15s", rb);
-            for (size_t j = 0; j < mats[k].cols; j++)
-                fprintf(fp, " %13.6g", mats[k].X[i + j * mats[k].rows]);
-            fputc('\n', fp);
-        }
-    }
-}
 
 int cmd_model(int argc, char **argv)
 {
@@ -218,16 +78,21 @@ int cmd_model(int argc, char **argv)
     if (!m)
         return CLI_EXIT_FAIL;
     int rc;
-    if (fmt == CLI_FMT_JSON) {
-        rc = write_json(m, out);
-    } else if (fmt == CLI_FMT_MAT) {
+    if (fmt == CLI_FMT_MAT) {
         slew_status st = slew_model_write_mat(m, out);
         rc = st == SLEW_OK ? 0 : (cli_fail(st, "cannot write '%s'", out), -1);
     } else {
+        slew_format text = fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
+                           : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV
+                                                : SLEW_FORMAT_TABLE;
         cli_file f;
         rc = cli_file_open(&f, out);
-        if (rc == 0) {
-            write_text(m, f.fp, fmt == CLI_FMT_CSV);
+        slew_status st = rc == 0 ? slew_write_model(f.fp, m, text) : SLEW_OK;
+        if (st != SLEW_OK) {
+            cli_fail(st, "%s: cannot write the model", argv[0]);
+            cli_file_discard(&f);
+            rc = -1;
+        } else if (rc == 0) {
             rc = cli_file_close(&f);
         }
     }

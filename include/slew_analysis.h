@@ -165,8 +165,15 @@ typedef enum {
 
 /** The matrices of a model (built with slew_analysis_model): table (each
  *  matrix with its row and column names), CSV (matrix,row,col,value) or
- *  JSON {model, modes, ndof, input, rcond_M, M, D, K, B, A, Bu, C, Du (rows
- *  of each matrix), outputs, states}. MAT files: slew_model_write_mat. */
+ *  JSON {model, modes, ndof, input, rcond_M, M, Dmp, K, F, A, B, C, D (rows
+ *  of each matrix), outputs, states}. MAT files: slew_model_write_mat.
+ *
+ *  Exported names (the same in every format, MAT included):
+ *  - state space x' = A x + B u, y = C x + D u, as MATLAB/Octave
+ *    (ss(S.A, S.B, S.C, S.D)), python-control and scipy.signal name it:
+ *    A, B, C, D are the fields A, Bu, C, Du of slew_model;
+ *  - second-order form M q'' + Dmp q' + K q = F u: M, Dmp (damping), K,
+ *    F (input vector) are the fields M, D, K, B of slew_model. */
 slew_status slew_write_model(FILE *fp, const slew_model *m, slew_format fmt);
 
 /* ------------------------------------------------------------------------ */

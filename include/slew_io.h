@@ -32,8 +32,10 @@ extern "C" {
 slew_status slew_system_load(const char *path, slew_system *sys, char *msg,
                              size_t msglen);
 
-/** Writes M, D, K, B, A, Bu, C, Du (same names) to a MATLAB v5 file with
- *  libmatio, through a temporary file renamed into place. */
+/** Writes a model to a MATLAB v5 file with libmatio, through a temporary
+ *  file renamed into place, under the names of slew_write_model: model,
+ *  modes, M, Dmp, K, F (second-order form), A, B, C, D (state space:
+ *  ss(S.A, S.B, S.C, S.D) in MATLAB/Octave), outputs, states. */
 slew_status slew_model_write_mat(const slew_model *m, const char *path);
 
 #ifdef __cplusplus

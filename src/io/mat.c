@@ -1,7 +1,8 @@
 /* A model as a MATLAB v5 file (libmatio), with the names of the JSON output:
- * model (char), modes (double), M D K (ndof x ndof), B (ndof x 1), A, Bu
- * (nstates x 1), C (6 x nstates), Du (6 x 1), outputs and states (1 x n
- * cell arrays of char). Written to a temporary file and renamed into place,
+ * model (char), modes (double), M Dmp K (ndof x ndof), F (ndof x 1), A
+ * (nstates x nstates), B (nstates x 1), C (6 x nstates), D (6 x 1),
+ * outputs and states (1 x n cell arrays of char): ss(S.A, S.B, S.C, S.D)
+ * in MATLAB/Octave. Written to a temporary file and renamed into place,
  * so that a failed write never leaves a half file under the target name. */
 #include <errno.h>
 #include <stdint.h>
@@ -108,13 +109,13 @@ slew_status slew_model_write_mat(const slew_model *m, const char *path)
     rc |= put(mat, str("model", slew_model_name(m->kind)));
     rc |= put(mat, dbl("modes", 1, 1, &modes));
     rc |= put(mat, dbl("M", n, n, m->M));
-    rc |= put(mat, dbl("D", n, n, m->D));
+    rc |= put(mat, dbl("Dmp", n, n, m->D));
     rc |= put(mat, dbl("K", n, n, m->K));
-    rc |= put(mat, dbl("B", n, 1, m->B));
+    rc |= put(mat, dbl("F", n, 1, m->B));
     rc |= put(mat, dbl("A", ns, ns, m->A));
-    rc |= put(mat, dbl("Bu", ns, 1, m->Bu));
+    rc |= put(mat, dbl("B", ns, 1, m->Bu));
     rc |= put(mat, dbl("C", no, ns, m->C));
-    rc |= put(mat, dbl("Du", no, 1, m->Du));
+    rc |= put(mat, dbl("D", no, 1, m->Du));
     rc |= put(mat, cellstr("outputs", no, output_name, m));
     rc |= put(mat, cellstr("states", ns, state_name, m));
     rc |= Mat_Close(mat);

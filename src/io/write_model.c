@@ -1,6 +1,9 @@
 /* Writer of a slew_model: the matrices of `slew model` (table, CSV of
  * matrix,row,col,value, JSON; MAT files are slew_model_write_mat in
- * mat.c, which libmatio writes to a path, not a FILE *). */
+ * mat.c, which libmatio writes to a path, not a FILE *). The exported
+ * names are those of slew_analysis.h: the state space A, B, C, D as every
+ * control tool spells it, the second-order model M, Dmp, K, F (the struct
+ * fields m->D, m->B, m->Bu, m->Du are Dmp, F, B, D here). */
 #include <stdio.h>
 
 #include "write_internal.h"
@@ -41,13 +44,13 @@ static slew_status write_json(FILE *fp, const slew_model *m)
                                                          : "torque")) ||
           json_object_set_new(root, "rcond_M", slew_json_real_(m->rcond_M)) ||
           json_object_set_new(root, "M", rows_json(m->M, n, n)) ||
-          json_object_set_new(root, "D", rows_json(m->D, n, n)) ||
+          json_object_set_new(root, "Dmp", rows_json(m->D, n, n)) ||
           json_object_set_new(root, "K", rows_json(m->K, n, n)) ||
-          json_object_set_new(root, "B", slew_json_array_(m->B, n, 1)) ||
+          json_object_set_new(root, "F", slew_json_array_(m->B, n, 1)) ||
           json_object_set_new(root, "A", rows_json(m->A, ns, ns)) ||
-          json_object_set_new(root, "Bu", slew_json_array_(m->Bu, ns, 1)) ||
+          json_object_set_new(root, "B", slew_json_array_(m->Bu, ns, 1)) ||
           json_object_set_new(root, "C", rows_json(m->C, no, ns)) ||
-          json_object_set_new(root, "Du", slew_json_array_(m->Du, no, 1));
+          json_object_set_new(root, "D", slew_json_array_(m->Du, no, 1));
     for (size_t o = 0; !bad && o < no; o++)
         bad = json_array_append_new(
             outs, json_string(slew_output_name((slew_output)o)));
@@ -95,13 +98,13 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
     size_t n = m->ndof, ns = m->nstates, no = SLEW_OUT_COUNT;
     const matrix mats[] = {
         {"M", m->M, n, n, LAB_DOF, LAB_DOF},
-        {"D", m->D, n, n, LAB_DOF, LAB_DOF},
+        {"Dmp", m->D, n, n, LAB_DOF, LAB_DOF},
         {"K", m->K, n, n, LAB_DOF, LAB_DOF},
-        {"B", m->B, n, 1, LAB_DOF, LAB_INPUT},
+        {"F", m->B, n, 1, LAB_DOF, LAB_INPUT},
         {"A", m->A, ns, ns, LAB_STATE, LAB_STATE},
-        {"Bu", m->Bu, ns, 1, LAB_STATE, LAB_INPUT},
+        {"B", m->Bu, ns, 1, LAB_STATE, LAB_INPUT},
         {"C", m->C, no, ns, LAB_OUTPUT, LAB_STATE},
-        {"Du", m->Du, no, 1, LAB_OUTPUT, LAB_INPUT},
+        {"D", m->Du, no, 1, LAB_OUTPUT, LAB_INPUT},
     };
     char rb[32], cb[32];
     if (csv) {
@@ -123,7 +126,7 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
             m->closed_loop ? "theta_ref [rad]" : "torque at the beam [N m]");
     fprintf(fp, "kL/EI = %.6g (paper case %d); rcond(M) = %.3g\n",
             m->derived.ratio, m->derived.paper_case, m->rcond_M);
-    fputs("Units: theta [rad], q [sqrt(kg) m]; M, D, K in SI; outputs: "
+    fputs("Units: theta [rad], q [sqrt(kg) m]; M, Dmp, K in SI; outputs: "
           "hub_angle, tip_angle [rad], tip_deflection [m], voltage [V], "
           "current [A], torque [N m]\n",
           fp);

@@ -1,6 +1,8 @@
 """`slew model --format mat` files are real MATLAB v5 files: GNU Octave
-loads them and its eig(A) matches slew's poles, and scipy.io.loadmat reads
-the same matrices as the JSON output."""
+loads them, its eig(A) matches slew's poles and its control package builds
+ss(S.A, S.B, S.C, S.D) with the same poles and DC gain; scipy.io.loadmat
+reads the same matrices as the JSON output and scipy.signal.StateSpace
+takes them under the names every control tool uses (A, B, C, D)."""
 import json
 import os
 import shutil
@@ -41,7 +43,12 @@ for sysargs, model, modes in CASES:
             "printf('%s\\n', S.model);"
             "printf('%s ', S.outputs{:}); printf('\\n');"
             "printf('%.17g %.17g\\n', [real(e) imag(e)]');"
-            "printf('BU %.17g\\n', norm(S.Bu - [zeros(rows(S.M),1); S.M \\ S.B]) / norm(S.Bu));"
+            "printf('BU %.17g\\n', norm(S.B - [zeros(rows(S.M),1); S.M \\ S.F]) / norm(S.B));"
+            # The control package's ss() takes the names as they are.
+            "pkg load control;"
+            "sys = ss(S.A, S.B, S.C, S.D);"
+            "[a, b, c, d] = ssdata(sys);"
+            "printf('SS %d %d %d\\n', isequal(a, S.A), isequal(b, S.B) && isequal(c, S.C) && isequal(d, S.D), size(sys, 1));"
         )
         p = subprocess.run([octave, "--no-gui", "--quiet", "--no-window-system", "--eval", script]
                            if octave.endswith("octave") else [octave, "--quiet", "--eval", script],
@@ -52,9 +59,11 @@ for sysargs, model, modes in CASES:
             check(r == c == len(js["A"]) == nst, f"octave sizes {model}")
             check(lines[1] == model, f"octave model name {lines[1]!r}")
             check(lines[2].split() == js["outputs"], f"octave outputs {lines[2]!r}")
-            ev = [tuple(map(float, l.split())) for l in lines[3:] if not l.startswith("BU")]
+            ev = [tuple(map(float, l.split())) for l in lines[3:] if l[:2] not in ("BU", "SS")]
             bu = [float(l.split()[1]) for l in lines if l.startswith("BU")]
-            check(bu and bu[0] < 1e-12, f"octave: Bu = [0; M \\ B] ({bu})")
+            check(bu and bu[0] < 1e-12, f"octave: B = [0; M \\ F] ({bu})")
+            ss = [l.split()[1:] for l in lines if l.startswith("SS")]
+            check(ss == [["1", "1", "6"]], f"octave ss(S.A, S.B, S.C, S.D) {model}: {ss}")
             # Octave's poles, folded as slew lists them (im >= 0 once).
             big = max(abs(complex(*e)) for e in ev)
             mine = poles["poles"]
@@ -73,7 +82,10 @@ for sysargs, model, modes in CASES:
     code = (
         "import json, sys, scipy.io\n"
         f"m = scipy.io.loadmat({mat!r})\n"
-        "out = {k: m[k].tolist() for k in ('M', 'D', 'K', 'B', 'A', 'Bu', 'C', 'Du')}\n"
+        "import scipy.signal\n"
+        "out = {k: m[k].tolist() for k in ('M', 'Dmp', 'K', 'F', 'A', 'B', 'C', 'D')}\n"
+        "ss = scipy.signal.StateSpace(m['A'], m['B'], m['C'], m['D'])\n"
+        "out['ss_shape'] = [ss.A.shape[0], ss.C.shape[0], ss.B.shape[1]]\n"
         "out['model'] = str(m['model'][0])\n"
         "out['modes'] = float(m['modes'][0][0])\n"
         "out['states'] = [str(s[0]) for s in m['states'][0]]\n"
@@ -86,9 +98,11 @@ for sysargs, model, modes in CASES:
         sm = json.loads(p.stdout)
         check(sm["model"] == model and sm["modes"] == modes, "scipy model/modes")
         check(sm["states"] == js["states"] and sm["outputs"] == js["outputs"], "scipy names")
-        for k in ("M", "D", "K", "A", "C"):
+        for k in ("M", "Dmp", "K", "A", "C"):
             check(sm[k] == js[k], f"scipy {model} {k} equals the JSON (bit for bit)")
-        for k in ("B", "Bu", "Du"):
+        for k in ("F", "B", "D"):
             check([x[0] for x in sm[k]] == js[k], f"scipy {model} {k} equals the JSON")
+        check(sm["ss_shape"] == [len(js["A"]), 6, 1],
+              f"scipy.signal.StateSpace(A, B, C, D) {model}: {sm['ss_shape']}")
 
 finish()

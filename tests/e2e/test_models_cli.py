@@ -58,6 +58,8 @@ vals = {r["quantity"]: float(r["value"]) for r in rows}
 close(vals.get("ratio"), 1.0, 1e-15, what="info csv ratio")
 
 # ---- model ---------------------------------------------------------------
+EXPORTED = {"M": "M", "Dmp": "D", "K": "K", "F": "B",
+            "A": "A", "B": "Bu", "C": "C", "D": "Du"}
 for name, model, modes in [("default", "case2", 5), ("geared", "case1", 2),
                            ("hub-inertia", "servo", 5), ("direct-drive", "open-pinned", 2),
                            ("default", "case3", 5), ("direct-drive", "open-clamped", 5)]:
@@ -68,10 +70,11 @@ for name, model, modes in [("default", "case2", 5), ("geared", "case1", 2),
         continue
     e = entry(name, model, modes)
     check(j["model"] == model and j["modes"] == modes, f"model {model} echo")
-    for key in ("M", "D", "K", "A", "C"):
-        close_matrix(j[key], e[key], f"{name} {model} {key}")
-    for key in ("B", "Bu", "Du"):
-        close_matrix(j[key], e[key], f"{name} {model} {key}")
+    # Exported names (state space A, B, C, D as control tools spell it;
+    # second-order M, Dmp, K, F) -> the reference's struct names.
+    for key, ref_key in EXPORTED.items():
+        close_matrix(j.get(key, []), e[ref_key], f"{name} {model} {key}")
+    check(not {"Bu", "Du"} & set(j), f"{name} {model}: no old names Bu, Du")
     check(j["outputs"] == ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque"],
           "outputs names")
     check(len(j["states"]) == len(j["A"]) and j["states"][-1].endswith("_dot"), "states names")

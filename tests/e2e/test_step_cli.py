@@ -23,8 +23,9 @@ SERIES = ["theta_ref", "hub_angle", "tip_deflection", "tip_angle", "voltage",
 
 def model_json(name, modes):
     m = run_json("model", "--model", name, "--modes", modes)
-    return {"nstates": len(m["A"]), "A": m["A"], "Bu": m["Bu"], "C": m["C"],
-            "Du": m["Du"]}
+    # slew model's A, B, C, D under gen_sim's (struct) names
+    return {"nstates": len(m["A"]), "A": m["A"], "Bu": m["B"], "C": m["C"],
+            "Du": m["D"]}
 
 
 def against_reference(name, modes, profile, angle, duration, tend, dt, ks):
