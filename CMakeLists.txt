@@ -268,6 +268,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_models_cli.py
+      tests/e2e/test_output_format.py
       tests/e2e/test_report.py
       tests/e2e/test_step_cli.py
     )

@@ -56,6 +56,7 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
                     unsigned flags, double **out, size_t *n);
 
 typedef enum {
+    CLI_FMT_DEFAULT = 0, /* no --format: from -o's extension, else table */
     CLI_FMT_TABLE = 1,
     CLI_FMT_CSV = 2,
     CLI_FMT_JSON = 4,
@@ -64,6 +65,16 @@ typedef enum {
 /* The formats of every data-printing subcommand. */
 #define CLI_FMTS_TEXT (CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON)
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
+
+/* After option parsing, with fmt starting as CLI_FMT_DEFAULT: settles the
+ * format from --format and the extension of -o FILE (case-insensitive):
+ * .txt table, .csv, .json, .mat. No --format: the extension's format, or
+ * table for no or an unknown extension (-o out.dat is a table). Refused,
+ * one line and -1: an extension naming another format than --format, a
+ * format the command does not write (.mat outside `model`), and .svg/.png
+ * (figures come from --plot FILE; has_plot says whether cmd has it). */
+int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
+                       unsigned allowed, int has_plot);
 
 /* The options every subcommand shares, for the default branch of its
  * option switch: --format F ('f', one of `formats`), -o/--output FILE
@@ -150,6 +161,8 @@ void cli_plot_quote(FILE *gp, const char *s);
 void cli_progress(const char *what, double frac);
 
 /* Shared help text fragments. */
-#define CLI_FORMAT_HELP "  --format table|csv|json   output format (default table)\n"
+#define CLI_FORMAT_HELP                                                        \
+    "  --format table|csv|json   output format (default: from -o FILE's\n"      \
+    "                            .txt, .csv or .json, else table)\n"
 
 #endif

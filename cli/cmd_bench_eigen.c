@@ -50,7 +50,7 @@ int cmd_bench_eigen(int argc, char **argv)
     cli_getopt_reset();
     size_t M = 1000, N = 1000;
     const char *out = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
@@ -70,6 +70,8 @@ int cmd_bench_eigen(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve("bench eigen", &fmt, out, CLI_FMTS_TEXT, 0) != 0)
+        return CLI_EXIT_USAGE;
     if (optind < argc)
         return cli_error("bench eigen: unexpected argument '%s'", argv[optind]);
     double roots = (double)M * (double)N;

@@ -284,7 +284,7 @@ int cmd_bode(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     series_def models[MAXM];
     size_t nm = 1, modes = 4, np = 400, nat = 0;
     memset(models, 0, sizeof models);
@@ -363,6 +363,8 @@ int cmd_bode(int argc, char **argv)
             goto fail;
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        goto fail;
     if (cli_system_operand(argc, argv, &path) != 0)
         goto fail;
     if (at && (!isnan(from) || !isnan(to) || have_points)) {

@@ -435,7 +435,7 @@ int cmd_compare(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kinds[MAXK] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
                                    SLEW_MODEL_CASE3, SLEW_MODEL_SERVO,
                                    SLEW_MODEL_OPEN_CLAMPED,
@@ -484,6 +484,8 @@ int cmd_compare(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     if (!map && (have_range || have_points))

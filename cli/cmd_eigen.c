@@ -169,7 +169,7 @@ int cmd_eigen(int argc, char **argv)
     int have_phys[3] = {0, 0, 0};
     size_t n = 4;
     const char *out = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
@@ -199,6 +199,8 @@ int cmd_eigen(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
+        return CLI_EXIT_USAGE;
     if (optind < argc)
         return cli_error("eigen: unexpected argument '%s' (see 'slew eigen "
                          "--help')",

@@ -31,7 +31,7 @@ int cmd_info(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "f:o:h", longopts)) != -1) {
         switch (c) {
@@ -43,6 +43,8 @@ int cmd_info(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
+        return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_system sys;

@@ -24,8 +24,9 @@ static const char *help =
     "                 case2 (Eqs. 19, 26-28), case3 (Eq. 31), servo, or auto\n"
     "                 (the paper's case for this kL/EI; default)\n"
     "  --modes N      basis modes 1..N (default 5; case3 keeps 2..N)\n"
-    "  --format F     table (default), csv (matrix,row,col,value), json, or\n"
-    "                 mat (MATLAB v5 file, needs -o)\n"
+    "  --format F     table, csv (matrix,row,col,value), json, or mat (MATLAB\n"
+    "                 v5 file, needs -o); default: from -o FILE's .txt, .csv,\n"
+    "                 .json or .mat, else table\n"
     "  -o, --output FILE   write to FILE instead of standard output\n"
     "  -h, --help     this text\n";
 
@@ -40,7 +41,7 @@ int cmd_model(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kind = SLEW_MODEL_AUTO;
     size_t modes = 5;
     int c;
@@ -66,6 +67,9 @@ int cmd_model(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT | CLI_FMT_MAT,
+                           0) != 0)
+        return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     if (fmt == CLI_FMT_MAT && (!out || strcmp(out, "-") == 0))

@@ -246,7 +246,7 @@ int cmd_modes(int argc, char **argv)
     int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
     size_t n = 3, np = 101;
     const char *out = NULL, *plot = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
@@ -271,6 +271,8 @@ int cmd_modes(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        return CLI_EXIT_USAGE;
     if (optind < argc)
         return cli_error("modes: unexpected argument '%s' (see 'slew modes "
                          "--help')",

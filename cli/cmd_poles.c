@@ -132,7 +132,7 @@ int cmd_poles(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kind = SLEW_MODEL_AUTO;
     int exact = 0;
     size_t modes = 5;
@@ -165,6 +165,8 @@ int cmd_poles(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     /* refuse before any output is written */

@@ -42,7 +42,7 @@ int cmd_slope(int argc, char **argv)
     double from = 1e-3, to = 1e3;
     size_t np = 61;
     const char *out = NULL, *plot = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
@@ -69,6 +69,8 @@ int cmd_slope(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        return CLI_EXIT_USAGE;
     if (optind < argc)
         return cli_error("slope: unexpected argument '%s' (see 'slew slope "
                          "--help')",

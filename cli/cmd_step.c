@@ -46,7 +46,8 @@ static const char *help =
     "                  samples (they stay exact): a warning says so\n"
     "  --x0 LIST       initial state, nstates values in the order of 'slew\n"
     "                  model' (one model only)\n"
-    "  --format F      table (default), csv, or json\n"
+    "  --format F      table, csv, or json (default: from -o FILE's .txt,\n"
+    "                  .csv or .json, else table)\n"
     "  --plot FILE     hub angle, tip deflection and voltage against time\n"
     "                  (.svg or .png)\n"
     "  -o, --output FILE   write to FILE instead of standard output\n"
@@ -408,7 +409,7 @@ int cmd_step(int argc, char **argv)
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL,
                *models = "auto";
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     size_t modes = 5;
     slew_profile prof = {SLEW_PROFILE_STEP, 1.0, NAN};
     double tend = NAN, dt = NAN;
@@ -478,6 +479,8 @@ int cmd_step(int argc, char **argv)
             goto done;
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        goto done;
     if (cli_system_operand(argc, argv, &path) != 0)
         goto done;
     if (split_models(models, &j) != 0)

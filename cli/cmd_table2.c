@@ -53,7 +53,7 @@ int cmd_table2(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
         switch (c) {
@@ -65,6 +65,8 @@ int cmd_table2(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
+        return CLI_EXIT_USAGE;
     if (optind < argc)
         return cli_error("table2: unexpected argument '%s' (see 'slew table2 "
                          "--help')",

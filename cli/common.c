@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -180,31 +181,88 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
     return 0;
 }
 
+static const char *extension(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    const char *dot = strrchr(path, '.');
+    return (dot && (!slash || dot > slash)) ? dot : "";
+}
+
+/* The formats by --format name and by -o extension. */
+static const struct {
+    const char *name, *ext;
+    cli_format fmt;
+} format_names[] = {{"table", ".txt", CLI_FMT_TABLE},
+                    {"csv", ".csv", CLI_FMT_CSV},
+                    {"json", ".json", CLI_FMT_JSON},
+                    {"mat", ".mat", CLI_FMT_MAT}};
+#define NFORMATS (sizeof format_names / sizeof format_names[0])
+
+static const char *format_name(cli_format fmt)
+{
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (format_names[i].fmt == fmt)
+            return format_names[i].name;
+    return "?";
+}
+
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
 {
-    static const struct {
-        const char *name;
-        cli_format fmt;
-    } names[] = {{"table", CLI_FMT_TABLE},
-                 {"csv", CLI_FMT_CSV},
-                 {"json", CLI_FMT_JSON},
-                 {"mat", CLI_FMT_MAT}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (strcmp(text, names[i].name) == 0 && (allowed & names[i].fmt)) {
-            *out = names[i].fmt;
+    for (size_t i = 0; i < NFORMATS; i++) {
+        if (strcmp(text, format_names[i].name) == 0 &&
+            (allowed & format_names[i].fmt)) {
+            *out = format_names[i].fmt;
             return 0;
         }
     }
     char list[64] = "";
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (allowed & names[i].fmt) {
+    for (size_t i = 0; i < NFORMATS; i++) {
+        if (allowed & format_names[i].fmt) {
             if (*list)
                 strcat(list, "|");
-            strcat(list, names[i].name);
+            strcat(list, format_names[i].name);
         }
     }
     cli_error("--format: unknown format '%s' (expected %s)", text, list);
     return -1;
+}
+
+int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
+                       unsigned allowed, int has_plot)
+{
+    const char *ext = out ? extension(out) : "";
+    if (strcasecmp(ext, ".svg") == 0 || strcasecmp(ext, ".png") == 0) {
+        if (has_plot)
+            cli_error("%s: -o '%s' writes data, not a figure: use --plot "
+                      "'%s' (and -o for a .txt, .csv or .json file)",
+                      cmd, out, out);
+        else
+            cli_error("%s: -o '%s': %s draws no figures (write a .txt, .csv "
+                      "or .json file)",
+                      cmd, out, cmd);
+        return -1;
+    }
+    cli_format from_ext = CLI_FMT_DEFAULT;
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (strcasecmp(ext, format_names[i].ext) == 0)
+            from_ext = format_names[i].fmt;
+    if (from_ext != CLI_FMT_DEFAULT && !(allowed & from_ext)) {
+        cli_error("%s: -o '%s': %s does not write %s files", cmd, out, cmd,
+                  format_name(from_ext));
+        return -1;
+    }
+    if (from_ext != CLI_FMT_DEFAULT && *fmt != CLI_FMT_DEFAULT &&
+        *fmt != from_ext) {
+        cli_error("%s: --format %s contradicts -o '%s' (a %s file): give "
+                  "one of them",
+                  cmd, format_name(*fmt), out, format_name(from_ext));
+        return -1;
+    }
+    /* An unknown or no extension (out.dat, results) keeps --format, or the
+     * terminal's table as without -o. */
+    if (*fmt == CLI_FMT_DEFAULT)
+        *fmt = from_ext != CLI_FMT_DEFAULT ? from_ext : CLI_FMT_TABLE;
+    return 0;
 }
 
 int cli_shared_option(int c, const char *help, unsigned formats,
@@ -516,13 +574,6 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
                  : cli_json_write(root, path);
     json_decref(root);
     return rc;
-}
-
-static const char *extension(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    const char *dot = strrchr(path, '.');
-    return (dot && (!slash || dot > slash)) ? dot : "";
 }
 
 int cli_plot_check(const char *path)
