@@ -66,6 +66,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/freq.c
   src/analysis/map.c
   src/analysis/modes.c
+  src/analysis/plausibility.c
   src/analysis/poles.c
   src/analysis/settings.c
   src/analysis/time.c
@@ -267,6 +268,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_eigen_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
+      tests/e2e/test_info_cli.py
       tests/e2e/test_models_cli.py
       tests/e2e/test_output_format.py
       tests/e2e/test_report.py

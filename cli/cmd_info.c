@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "slew_analysis.h"
 
 static const char *help =
     "usage: slew info [SYSTEM] [--format table|csv|json] [-o FILE]\n"
@@ -12,7 +13,13 @@ static const char *help =
     "J = Im N_g^2 + hub inertia, rigid-beam inertia I_b = rho L^3/3, time\n"
     "unit tau0 = L^2 sqrt(rho/EI), compliance ratio kL/EI, j = J/(rho L^3),\n"
     "b = b_v L/(EI tau0), and the paper's case (1: kL/EI > 10, 2: 1..10,\n"
-    "3: < 1). SYSTEM is an INI file; without it the embedded default.\n"
+    "3: < 1). Also the beam's mass rho L, the inertia I_b + J about the\n"
+    "axis and the beam's first clamped-free frequency beta_1^2/(2 pi tau0)\n"
+    "(beta_1 = 1.8751). A warning on stderr (the exit status stays 0) for a\n"
+    "value that looks like a unit slip: rho above 100 kg/m (a density in\n"
+    "kg/m^3?), EI and rho that need a strip under 10 um even of beryllium\n"
+    "(E in GPa?), a length above 100 m (millimetres?). SYSTEM is an INI\n"
+    "file; without it the embedded default.\n"
     "\n" CLI_FORMAT_HELP
     "  -o, --output FILE         write to FILE instead of standard output\n"
     "  -h, --help                this text\n";
@@ -21,6 +28,38 @@ typedef struct {
     const char *key, *unit, *what;
     double value;
 } row;
+
+/* The unit slips slew_system_plausibility flags: their JSON names (the
+ * field at fault) and one warning line each. */
+static const struct {
+    slew_implausible flag;
+    const char *key;
+} slips[] = {{SLEW_IMPLAUSIBLE_RHO, "rho"},
+             {SLEW_IMPLAUSIBLE_EI, "EI"},
+             {SLEW_IMPLAUSIBLE_LENGTH, "length"}};
+#define NSLIPS (sizeof slips / sizeof slips[0])
+
+static void warn_implausible(const slew_system *sys,
+                             const slew_plausibility *pl)
+{
+    if (pl->flags & SLEW_IMPLAUSIBLE_RHO)
+        fprintf(stderr,
+                "slew: warning: rho = %g kg/m makes the %g m beam weigh "
+                "%.4g kg: a density in kg/m^3? rho is the mass per length "
+                "(density x cross-section area)\n",
+                sys->rho, sys->length, pl->beam_mass);
+    if (pl->flags & SLEW_IMPLAUSIBLE_EI)
+        fprintf(stderr,
+                "slew: warning: EI = %g N m^2 with rho = %g kg/m would "
+                "need a strip %.2g m thin even of beryllium: E in GPa? E "
+                "is in Pa (N/m^2), EI in N m^2\n",
+                sys->EI, sys->rho, pl->thinnest_strip);
+    if (pl->flags & SLEW_IMPLAUSIBLE_LENGTH)
+        fprintf(stderr,
+                "slew: warning: length = %g m: in millimetres? the length "
+                "is in metres\n",
+                sys->length);
+}
 
 int cmd_info(int argc, char **argv)
 {
@@ -51,10 +90,14 @@ int cmd_info(int argc, char **argv)
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
     slew_derived d;
+    slew_plausibility pl;
     slew_status st = slew_system_derive(&sys, &d);
+    if (st == SLEW_OK)
+        st = slew_system_plausibility(&sys, &pl);
     if (st != SLEW_OK)
         return cli_fail(st, "%s: cannot derive the system's quantities",
                         argv[0]);
+    warn_implausible(&sys, &pl);
 
     const row rows[] = {
         {"k", "N m/rad", "servo stiffness", d.k},
@@ -65,6 +108,10 @@ int cmd_info(int argc, char **argv)
         {"hub_inertia_nd", "-", "j = J/(rho L^3)", d.hub_inertia_nd},
         {"damping_nd", "-", "b = b_v L/(EI tau0)", d.damping_nd},
         {"tau0", "s", "time unit L^2 sqrt(rho/EI)", d.tau0},
+        {"beam_mass", "kg", "beam mass rho L", pl.beam_mass},
+        {"rotating_inertia", "kg m^2", "I_b + J about the axis",
+         pl.rotating_inertia},
+        {"f1_clamped", "Hz", "1st clamped-free frequency", pl.f1_clamped},
     };
     const size_t nrows = sizeof rows / sizeof rows[0];
     const row inputs[] = {
@@ -91,6 +138,13 @@ int cmd_info(int argc, char **argv)
                                       cli_json_real(rows[i].value)) != 0;
         bad = bad || json_object_set_new(root, "case",
                                          json_integer(d.paper_case)) != 0;
+        json_t *warnings = json_array();
+        bad = bad || !warnings ||
+              json_object_set_new(root, "warnings", warnings) != 0;
+        for (size_t i = 0; i < NSLIPS && !bad; i++)
+            if (pl.flags & slips[i].flag)
+                bad = json_array_append_new(warnings,
+                                            json_string(slips[i].key)) != 0;
         for (size_t i = 0; i < ninputs && !bad; i++)
             bad = json_object_set_new(js, inputs[i].key,
                                       cli_json_real(inputs[i].value)) != 0;

@@ -160,6 +160,62 @@ typedef enum {
 } slew_format;
 
 /* ------------------------------------------------------------------------ */
+/** @name Systems: what `slew info` echoes, and unit slips                   */
+/* ------------------------------------------------------------------------ */
+
+/** Above this per-length density [kg/m] rho is taken for a material
+ *  density in kg/m^3 (steel 7850, aluminium 2700, wood 500): 100 kg/m is
+ *  a solid steel bar 11 cm square, no flexible slewing beam. */
+#define SLEW_PLAUSIBLE_RHO_MAX 100.0
+/** Above this length [m] L is taken for millimetres (a 0.42 m beam as
+ *  420): the longest slewed booms of space structures are tens of
+ *  metres. */
+#define SLEW_PLAUSIBLE_LENGTH_MAX 100.0
+/** Largest specific modulus E/rho_v [m^2/s^2] of a structural material
+ *  (beryllium 1.6e8; CFRP about 1.2e8; steel and aluminium 2.6e7). */
+#define SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX 1.6e8
+/** A beam whose EI and rho need a solid rectangular strip thinner than
+ *  this [m] even of the stiffest material has E in GPa rather than Pa
+ *  (EI 1e9 too small; the default beam needs 1.2 mm, a 0.1 mm steel shim
+ *  40 um). */
+#define SLEW_PLAUSIBLE_THICKNESS_MIN 1e-5
+
+/** The unit slips slew_system_plausibility finds (bit flags). */
+typedef enum {
+    SLEW_IMPLAUSIBLE_RHO = 1,    /**< rho > SLEW_PLAUSIBLE_RHO_MAX: a
+                                      volumetric density? */
+    SLEW_IMPLAUSIBLE_EI = 2,     /**< thinnest_strip <
+                                      SLEW_PLAUSIBLE_THICKNESS_MIN: E in
+                                      GPa? (not raised with
+                                      SLEW_IMPLAUSIBLE_RHO, which explains
+                                      a thin strip by itself) */
+    SLEW_IMPLAUSIBLE_LENGTH = 4  /**< L > SLEW_PLAUSIBLE_LENGTH_MAX: mm? */
+} slew_implausible;
+
+/** A system's physical summary and the unit slips it suggests. */
+typedef struct {
+    double beam_mass;         /**< rho L [kg] */
+    double rotating_inertia;  /**< I_b + J about the slewing axis [kg m^2]
+                                   (beam, motor through the gear, hub) */
+    double f1_clamped;        /**< first clamped-free frequency of the beam
+                                   alone, beta_1^2 / (2 pi tau0) [Hz],
+                                   beta_1 = 1.8751... (1 + cos b cosh b =
+                                   0): the scale of every flexible mode */
+    double thinnest_strip;    /**< sqrt(12 EI / rho) /
+                                   sqrt(SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX)
+                                   [m]: the thickness of a solid strip of
+                                   the stiffest material with this EI and
+                                   rho (any other section or material is
+                                   thicker) */
+    unsigned flags;           /**< slew_implausible bits; 0 if plausible */
+} slew_plausibility;
+
+/** The summary of a valid system (slew_system_check) and its plausibility
+ *  flags. The flags are advice: such a system is still computed. */
+slew_status slew_system_plausibility(const slew_system *sys,
+                                     slew_plausibility *out);
+
+/* ------------------------------------------------------------------------ */
 /** @name Models                                                             */
 /* ------------------------------------------------------------------------ */
 

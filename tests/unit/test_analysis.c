@@ -647,6 +647,65 @@ static void writers_model(void **state)
     }
 }
 
+/* slew_system_plausibility: the numbers (f1 from beta_1 of
+ * tests/ref/eigen_roots.json, mpmath) and each threshold on both sides. */
+static void system_plausibility(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("eigen_roots.json");
+    const json_t *clamped = json_array_get(json_object_get(ref, "cases"), 0);
+    assert_string_equal(json_string_value(json_object_get(clamped, "bc")),
+                        "clamped");
+    double beta1 = ref_num(json_array_get(
+        json_array_get(json_object_get(clamped, "roots"), 0), 1));
+    json_decref(ref);
+
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_derived d;
+    assert_int_equal(slew_system_derive(&sys, &d), SLEW_OK);
+    slew_plausibility p;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    assert_close(p.beam_mass, 0.405, 1e-15, 0);
+    assert_close(p.rotating_inertia, 0.135 + 1e-4, 1e-15, 0);
+    assert_close(p.f1_clamped, beta1 * beta1 / (2 * M_PI * d.tau0), 1e-15, 0);
+
+    sys.rho = SLEW_PLAUSIBLE_RHO_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.rho = nextafter(SLEW_PLAUSIBLE_RHO_MAX, INFINITY);
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_RHO); /* not also EI */
+
+    slew_system_default(&sys);
+    sys.length = SLEW_PLAUSIBLE_LENGTH_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.length = 1.01 * SLEW_PLAUSIBLE_LENGTH_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_LENGTH);
+
+    /* thinnest_strip = SLEW_PLAUSIBLE_THICKNESS_MIN at EI = h^2 rho c2 / 12 */
+    slew_system_default(&sys);
+    double ei = SLEW_PLAUSIBLE_THICKNESS_MIN * SLEW_PLAUSIBLE_THICKNESS_MIN *
+                sys.rho * SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX / 12.0;
+    sys.EI = 1.01 * ei;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.EI = 0.99 * ei;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_EI);
+    sys.EI = 7.875e-9; /* the default beam with E in GPa */
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_EI);
+
+    assert_int_equal(slew_system_plausibility(NULL, &p), SLEW_ERR_ARG);
+    assert_int_equal(slew_system_plausibility(&sys, NULL), SLEW_ERR_ARG);
+    sys.rho = -1;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -664,6 +723,7 @@ int main(void)
         cmocka_unit_test(time_window_policy),
         cmocka_unit_test(default_step_settles),
         cmocka_unit_test(bad_input),
+        cmocka_unit_test(system_plausibility),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
