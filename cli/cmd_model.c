@@ -1,7 +1,5 @@
 /* slew model [SYSTEM] --model NAME --modes N: matrices and state space. */
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
