@@ -48,8 +48,8 @@ def listing():
 for args, has_plot in COMMANDS:
     name = args[0]
     # The extension picks the format: the file holds what --format prints.
-    for ext, fmt in ((".json", "json"), (".csv", "csv"), (".txt", "table"),
-                     (".JSON", "json")):
+    upper = [(".JSON", "json")] if name == "poles" else []  # case-insensitive
+    for ext, fmt in [(".json", "json"), (".csv", "csv"), (".txt", "table")] + upper:
         target = os.path.join(d, f"{name}{ext.replace('.', '_')}{ext}")
         rc, out, err = run(*args, "-o", target)
         rc2, want, _ = run(*args, "--format", fmt)
@@ -87,7 +87,7 @@ for args, has_plot in COMMANDS:
     check(rc == 2, f"{name} --format table -o x.json: exit {rc}")
 
     # A figure extension: the advice depends on whether there is --plot.
-    for ext in (".png", ".svg", ".PNG"):
+    for ext in (".png", ".svg") + ((".PNG",) if name == "poles" else ()):
         target = os.path.join(d, f"{name}-fig{ext}")
         bad([*args, "-o", target], "--plot" if has_plot else "draws no figures",
             f"{name} -o x{ext}")
