@@ -15,7 +15,7 @@ static const char *help =
     "b = b_v L/(EI tau0), and the paper's case (1: kL/EI > 10, 2: 1..10,\n"
     "3: < 1). Also the beam's mass rho L, the inertia I_b + J about the\n"
     "axis and the beam's first clamped-free frequency beta_1^2/(2 pi tau0)\n"
-    "(beta_1 = 1.8751). A warning on stderr (the exit status stays 0) for a\n"
+    "in Hz (beta_1 = 1.8751). A warning on stderr (exit status still 0) for a\n"
     "value that looks like a unit slip: rho above 100 kg/m (a density in\n"
     "kg/m^3?), EI and rho that need a strip under 10 um even of beryllium\n"
     "(E in GPa?), a length above 100 m (millimetres?). SYSTEM is an INI\n"
