@@ -21,7 +21,7 @@ SLEW       := $(BUILD)/slew
 # clang and libclang-rt-dev: libFuzzer and clang's sanitizers for fuzz/.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
 	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
-	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave \
+	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave octave-control \
 	clang libclang-rt-dev
 
 .PHONY: all deps build build-asan build-fuzz run test test-release test-asan test-fuzz \

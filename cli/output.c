@@ -801,16 +801,9 @@ int cli_mkdirs(const char *dir)
 /* Plots                                                                */
 /* ------------------------------------------------------------------ */
 
-static const char *extension(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    const char *dot = strrchr(path, '.');
-    return (dot && (!slash || dot > slash)) ? dot : "";
-}
-
 int cli_plot_check(const char *path)
 {
-    const char *ext = extension(path);
+    const char *ext = cli_extension(path);
     if (strcmp(ext, ".svg") == 0 || strcmp(ext, ".png") == 0)
         return 0;
     cli_error("--plot: '%s' must end in .svg or .png", path);
@@ -860,7 +853,7 @@ int cli_plot_open(cli_plot *p, const char *path)
     memset(p, 0, sizeof *p);
     if (cli_plot_check(path) != 0)
         return -1;
-    const char *ext = extension(path);
+    const char *ext = cli_extension(path);
     const char *term =
         strcmp(ext, ".svg") == 0
             ? "svg size 900,600 dynamic enhanced font 'Helvetica,13' "

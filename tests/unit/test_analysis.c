@@ -5,6 +5,7 @@
 #include "test_util.h"
 
 #include <complex.h>
+#include <math.h>
 #include <stdlib.h>
 
 #include "slew_analysis.h"
@@ -52,8 +53,19 @@ static char *read_all(const char *path, size_t *len)
     return b;
 }
 
-/* The writer's output equals tests/ref/analysis/NAME.EXT byte for byte
- * (on a difference: the first differing line of each). */
+/* Where a number starts at p (a digit, or a sign or point before one). */
+static int number_at(const char *p)
+{
+    if (*p == '-' || *p == '+' || *p == '.')
+        p++;
+    return *p >= '0' && *p <= '9';
+}
+
+/* The writer's output equals tests/ref/analysis/NAME.EXT: the same text,
+ * and the same numbers to 1e-9 relative (the captures were printed by the
+ * CLI before the port; a later change in the last bits of a root must not
+ * fail the writers' test, the references in tests/ref check the numbers).
+ * On a difference: the line where it starts. */
 static void capture_check(capture *c, const char *name, slew_format fmt)
 {
     assert_int_equal(fclose(c->fp), 0);
@@ -61,20 +73,41 @@ static void capture_check(capture *c, const char *name, slew_format fmt)
     snprintf(path, sizeof path, "ref/analysis/%s.%s", name, ext[fmt]);
     size_t n;
     char *want = read_all(path, &n);
-    size_t i = 0;
-    while (i < n && i < c->len && want[i] == c->buf[i])
-        i++;
-    if (i != n || n != c->len) {
-        size_t ls = i;
+    want = realloc(want, n + 1);
+    assert_non_null(want);
+    want[n] = '\0';
+    char *got = realloc(c->buf, c->len + 1);
+    assert_non_null(got);
+    got[c->len] = '\0';
+    const char *w = want, *g = got;
+    int same = 1;
+    while (*w && *g && same) {
+        int wn = number_at(w), gn = number_at(g);
+        if (wn && gn) {
+            char *we, *ge;
+            double a = strtod(w, &we), b = strtod(g, &ge);
+            double scale = fmax(fabs(a), fabs(b));
+            same = fabs(a - b) <= 1e-9 * scale;
+            w = we;
+            g = ge;
+        } else {
+            same = *w++ == *g++;
+        }
+    }
+    same = same && *w == '\0' && *g == '\0';
+    if (!same) {
+        size_t i = (size_t)(w - want), ls = i;
         while (ls > 0 && want[ls - 1] != '\n')
             ls--;
-        print_error("%s differs at byte %zu (line starting at %zu):\n"
-                    " want: %.120s\n got:  %.120s\n", path, i, ls, want + ls,
-                    ls < c->len ? c->buf + ls : "(end)");
+        size_t gs = (size_t)(g - got);
+        while (gs > 0 && got[gs - 1] != '\n')
+            gs--;
+        print_error("%s differs near byte %zu:\n want: %.120s\n got:  %.120s\n",
+                    path, i, want + ls, got + gs);
         fail();
     }
     free(want);
-    free(c->buf);
+    free(got);
 }
 
 static slew_format fmt_of(int f) { return (slew_format)f; }
@@ -647,6 +680,65 @@ static void writers_model(void **state)
     }
 }
 
+/* slew_system_plausibility: the numbers (f1 from beta_1 of
+ * tests/ref/eigen_roots.json, mpmath) and each threshold on both sides. */
+static void system_plausibility(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("eigen_roots.json");
+    const json_t *clamped = json_array_get(json_object_get(ref, "cases"), 0);
+    assert_string_equal(json_string_value(json_object_get(clamped, "bc")),
+                        "clamped");
+    double beta1 = ref_num(json_array_get(
+        json_array_get(json_object_get(clamped, "roots"), 0), 1));
+    json_decref(ref);
+
+    slew_system sys;
+    slew_system_default(&sys);
+    slew_derived d;
+    assert_int_equal(slew_system_derive(&sys, &d), SLEW_OK);
+    slew_plausibility p;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    assert_close(p.beam_mass, 0.405, 1e-15, 0);
+    assert_close(p.rotating_inertia, 0.135 + 1e-4, 1e-15, 0);
+    assert_close(p.f1_clamped, beta1 * beta1 / (2 * M_PI * d.tau0), 1e-15, 0);
+
+    sys.rho = SLEW_PLAUSIBLE_RHO_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.rho = nextafter(SLEW_PLAUSIBLE_RHO_MAX, INFINITY);
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_RHO); /* not also EI */
+
+    slew_system_default(&sys);
+    sys.length = SLEW_PLAUSIBLE_LENGTH_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.length = 1.01 * SLEW_PLAUSIBLE_LENGTH_MAX;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_LENGTH);
+
+    /* thinnest_strip = SLEW_PLAUSIBLE_THICKNESS_MIN at EI = h^2 rho c2 / 12 */
+    slew_system_default(&sys);
+    double ei = SLEW_PLAUSIBLE_THICKNESS_MIN * SLEW_PLAUSIBLE_THICKNESS_MIN *
+                sys.rho * SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX / 12.0;
+    sys.EI = 1.01 * ei;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, 0);
+    sys.EI = 0.99 * ei;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_EI);
+    sys.EI = 7.875e-9; /* the default beam with E in GPa */
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_OK);
+    assert_int_equal(p.flags, SLEW_IMPLAUSIBLE_EI);
+
+    assert_int_equal(slew_system_plausibility(NULL, &p), SLEW_ERR_ARG);
+    assert_int_equal(slew_system_plausibility(&sys, NULL), SLEW_ERR_ARG);
+    sys.rho = -1;
+    assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -664,6 +756,7 @@ int main(void)
         cmocka_unit_test(time_window_policy),
         cmocka_unit_test(default_step_settles),
         cmocka_unit_test(bad_input),
+        cmocka_unit_test(system_plausibility),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
