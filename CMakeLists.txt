@@ -50,8 +50,9 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_analysis.h
 )
 
-# libslew: the numerics (slew.h); links LAPACK, SLICOT and libm only.
+# libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
 set(SLEW_CORE_SOURCES
+  src/blas.c
   src/compare.c
   src/eigen.c
   src/exact.c
@@ -133,6 +134,10 @@ endfunction()
 
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
   LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot m)
+# src/blas.c's constructor (OpenBLAS on one thread by default) is referenced
+# by nothing, so a static link must ask for it; slew.pc says the same.
+set(SLEW_STATIC_LINK_OPTION "-Wl,--undefined=slew_blas_threads_default_")
+target_link_options(slew_static INTERFACE ${SLEW_STATIC_LINK_OPTION})
 slew_add_library(slew_io SOURCES ${SLEW_IO_SOURCES} USES slew
   LINKS PkgConfig::SLEW_IO_DEPS m)
 
@@ -238,6 +243,7 @@ if(SLEW_BUILD_TESTS)
   # the libraries' own dependencies, whose headers some of them use).
   set(SLEW_UNIT_TESTS
     tests/unit/test_analysis.c
+    tests/unit/test_blas.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
     tests/unit/test_exact.c

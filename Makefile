@@ -14,7 +14,7 @@ SLEW       := $(BUILD)/slew
 # interoperability tests; libslicot-dev: MB05OD matrix exponential for the
 # exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
-	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
+	liblapacke-dev libopenblas-pthread-dev libinih-dev libjansson-dev \
 	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave
 
 .PHONY: all deps build build-asan run test test-release test-asan bench clean

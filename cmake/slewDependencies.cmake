@@ -1,13 +1,19 @@
 # What the slew libraries link, found the same way by the build
 # (CMakeLists.txt) and by an installed package (slewConfig.cmake, whose
 # static targets name these imported targets):
-#   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, LAPACK, BLAS (pkg-config)
+#   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, OpenBLAS (pkg-config)
 #   slew_deps::slicot          libslew:    SLICOT (MB05OD; no pkg-config file)
 #   PkgConfig::SLEW_IO_DEPS    libslew_io: inih, matio, jansson (pkg-config)
 # The module lists also fill Requires.private of slew.pc and slew_io.pc.
 # libm is linked by name.
 
-set(SLEW_CORE_PKG_MODULES lapacke lapack blas)
+# The BLAS and LAPACK are OpenBLAS's, named directly (pkg-config openblas)
+# rather than through Debian's libblas.so.3/liblapack.so.3 alternatives,
+# which may select the reference BLAS (several times slower at 400 modes).
+# libopenblas.so.0 is then a direct dependency, found before the
+# liblapack.so.3 that liblapacke (and libslicot) name, so that their LAPACK
+# and BLAS calls bind to OpenBLAS whatever the alternatives select.
+set(SLEW_CORE_PKG_MODULES lapacke openblas)
 set(SLEW_IO_PKG_MODULES inih matio jansson)
 
 find_package(PkgConfig QUIET)
