@@ -384,7 +384,7 @@ typedef struct {
 } slew_pole;
 
 /**
- * Eigenvalues of m->A (LAPACK dgeevx, balanced), one entry per conjugate
+ * Eigenvalues of m->A (LAPACK, balanced QR), one entry per conjugate
  * pair and per real pole, sorted by wn (then zeta), into poles (room for
  * m->nstates entries); *count receives the number written. A zero column
  * of A (the rigid mode of an open loop, or of a loop with Kp = 0) is
