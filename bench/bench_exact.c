@@ -1,7 +1,9 @@
 /* Speed of the exact solution: the first 100 exact poles in
  * under 1 ms and a 10,000-point exact frequency response in under 2 ms, one
- * core. Prints the median of repeated runs for the default system and for
- * a strongly damped, heavy-hub one. Usage: bench_exact [REPEATS] */
+ * core, and the time per point of each output (to set against
+ * bench/peers/peer_exact_numpy.py, whose command line for the same grid is
+ * printed). Prints the median of repeated runs for the default system and
+ * for a strongly damped, heavy-hub one. Usage: bench_exact [REPEATS] */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -83,6 +85,24 @@ int main(int argc, char **argv)
         printf("  10000-point exact tip response:             %8.3f ms  "
                "(target < 2 ms) %s\n",
                1e3 * tf, tf < 2e-3 ? "ok" : "SLOW");
+        printf("  per point, each output alone:");
+        for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+            for (int r = 0; r < reps; r++) {
+                double t0 = now();
+                slew_status st =
+                    slew_exact_freqresp(&sys, (slew_output)o, w, NW, H);
+                t[r] = now() - t0;
+                if (st != SLEW_OK)
+                    return 1;
+            }
+            printf(" %s %.1f ns%s", slew_output_name((slew_output)o),
+                   1e9 * median(t, reps) / NW,
+                   o + 1 < SLEW_OUT_COUNT ? "," : "\n");
+        }
+        printf("  peer: python3 bench/peers/peer_exact_numpy.py %.17g %.17g "
+               "%.17g %.17g %.17g %d\n",
+               d.ratio, d.hub_inertia_nd, d.damping_nd, w[0] * d.tau0,
+               w[NW - 1] * d.tau0, NW);
     }
     free(t);
     return 0;

@@ -21,7 +21,7 @@
 #include "slew.h"
 
 #define SERIES_BETA 1.2
-#define NSERIES 12
+#define NSERIES 12 /* even: horner_real pairs the coefficients */
 
 typedef struct {
     double kappa, j, b;
@@ -57,6 +57,18 @@ static double complex horner(const double *c, double complex z)
     for (int k = NSERIES - 2; k >= 0; k--)
         r = r * z + c[k];
     return r;
+}
+
+/* The same for real z, as two chains in z^2 (even and odd coefficients)
+ * that the processor runs side by side: half the latency of one chain. */
+static double horner_real(const double *c, double z)
+{
+    double z2 = z * z, even = c[NSERIES - 2], odd = c[NSERIES - 1];
+    for (int k = NSERIES - 4; k >= 0; k -= 2) {
+        even = even * z2 + c[k];
+        odd = odd * z2 + c[k + 1];
+    }
+    return even + z * odd;
 }
 
 static double complex dhorner(const double *c, double complex z)
@@ -723,31 +735,44 @@ slew_status slew_exact_poles_below(const slew_system *sys, double wmax,
 /* ---------------------------------------------------------------------- */
 /* Frequency responses                                                     */
 
-static void response(const nd *p, const series_tab *ct, double w,
-                     double complex h[4])
+/* The responses h[0..3] of slew_exact_response_nd share everything but
+ * their numerators: beta, the trig and hyperbolic terms, and 1/F. */
+enum { WANT_HUB = 1, WANT_TIP = 2, WANT_TIP_REL = 4, WANT_COMP = 8 };
+
+/* h[k] for the bits k of want (the others untouched) at s = i w. Returns 0
+ * if F(i w) = 0 (exactly on an undamped pole), 1 otherwise. One exp, one
+ * sincos and one complex reciprocal per point whatever is wanted. */
+static int response(const nd *p, const series_tab *ct, double w, int want,
+                    double complex h[4])
 {
     int neg = w < 0;
     w = fabs(w);
     if (p->kappa == 0) {
         h[0] = h[1] = h[2] = 0;
         h[3] = 1;
-        return;
+        return 1;
     }
     double beta = sqrt(w);
-    double Nn, Pp, Tt, TN;
+    double Nn, Pp, Tt = 0.0, TN = 0.0;
     if (beta < SERIES_BETA) {
         double z = w * w;
-        Nn = creal(horner(ct->n, z));
-        Pp = creal(horner(ct->p, z));
-        Tt = creal(horner(ct->t, z));
-        TN = creal(horner(ct->tn, z));
+        Nn = horner_real(ct->n, z);
+        Pp = horner_real(ct->p, z);
+        if (want & WANT_TIP)
+            Tt = horner_real(ct->t, z);
+        if (want & WANT_TIP_REL)
+            TN = horner_real(ct->tn, z);
     } else {
-        /* divided by cosh(beta) */
-        double th = tanh(beta), sh = beta < 700 ? 1.0 / cosh(beta) : 0.0;
+        /* divided by cosh(beta): sech and tanh from one e^{-beta} (no
+         * cancellation in 1 -+ e^{-2 beta} for beta >= 1.2; it underflows
+         * to sech = 0, tanh = 1 for large beta); q = 1 / ((1 + e2) beta)
+         * serves both them and T's division by beta */
+        double em = exp(-beta), e2 = em * em, q = 1.0 / ((1.0 + e2) * beta);
+        double sh = 2.0 * em * q * beta, th = (1.0 - e2) * q * beta;
         double c = cos(beta), s = sin(beta);
         Nn = sh + c;
         Pp = beta * (s - c * th);
-        Tt = (s * sh + th) / beta;
+        Tt = (2.0 * em * s + 1.0 - e2) * q;
         TN = Tt - Nn;
     }
     /* Above w = 1 everything is divided by w^2, so that kappa(i w) ~ -j w^2
@@ -755,27 +780,54 @@ static void response(const nd *p, const series_tab *ct, double w,
     double sc = 1.0;
     /* dks = kappa(i w) - kappa, formed directly: subtracting kappa from
      * kappa(i w) would cancel at low w (h[3] = 1 - H_hub) */
-    double complex dks = -p->j * w * w + I * p->b * w;
-    if (w > 1 && p->j > 0) {
-        sc = (1.0 / w) * (1.0 / w);
-        dks = -p->j + I * p->b / w;
-    } else if (w > 1 && p->b > 0) {
-        sc = 1.0 / w;
-        dks = I * p->b;
-    } else if (w > 1) {
-        sc = 1.0 / beta; /* P ~ beta dominates */
-        dks = 0;
+    double dre = -p->j * w * w, dim = p->b * w;
+    if (w > 1) {
+        double iw = 1.0 / w;
+        if (p->j > 0) {
+            sc = iw * iw;
+            dre = -p->j;
+            dim = p->b * iw;
+        } else if (p->b > 0) {
+            sc = iw;
+            dre = 0;
+            dim = p->b;
+        } else {
+            sc = 1.0 / beta; /* P ~ beta dominates */
+            dre = dim = 0;
+        }
     }
-    double ksc = p->kappa * sc;
-    double complex kss = ksc + dks;
-    double complex F = kss * Nn - Pp * sc;
-    h[0] = ksc * Nn / F;
-    h[1] = ksc * Tt / F;
-    h[2] = ksc * TN / F;
-    h[3] = (dks * Nn - Pp * sc) / F;
+    double ksc = p->kappa * sc, psc = Pp * sc;
+    /* F = (ksc + dks) Nn - psc and 1/F = conj(F) / |F|^2, scaled by the
+     * larger part of F where |F|^2 would leave the normal range */
+    double fre = (ksc + dre) * Nn - psc, fim = dim * Nn;
+    double d = fre * fre + fim * fim, ire, iim;
+    if (d > 0x1p-1000 && d < 0x1p1000) {
+        double id = 1.0 / d;
+        ire = fre * id;
+        iim = -fim * id;
+    } else {
+        double fm = fmax(fabs(fre), fabs(fim));
+        if (!(fm > 0) || !isfinite(fm))
+            return 0;
+        double ur = fre / fm, ui = fim / fm;
+        d = fm * (ur * ur + ui * ui);
+        ire = ur / d;
+        iim = -ui / d;
+    }
     if (neg)
-        for (int i = 0; i < 4; i++)
-            h[i] = conj(h[i]);
+        iim = -iim; /* 1/conj(F) */
+    if (want & WANT_HUB)
+        h[0] = CMPLX(ksc * Nn * ire, ksc * Nn * iim);
+    if (want & WANT_TIP)
+        h[1] = CMPLX(ksc * Tt * ire, ksc * Tt * iim);
+    if (want & WANT_TIP_REL)
+        h[2] = CMPLX(ksc * TN * ire, ksc * TN * iim);
+    if (want & WANT_COMP) {
+        /* (dks Nn - psc) / F, dks conjugated with 1/F for w < 0 */
+        double nre = dre * Nn - psc, nim = (neg ? -dim : dim) * Nn;
+        h[3] = CMPLX(nre * ire - nim * iim, nre * iim + nim * ire);
+    }
+    return 1;
 }
 
 void slew_exact_response_nd(const slew_exact_nd *par, double w,
@@ -784,7 +836,9 @@ void slew_exact_response_nd(const slew_exact_nd *par, double w,
     series_tab ct;
     series_init(&ct);
     nd p = {par->ratio, par->hub_inertia, par->damping};
-    response(&p, &ct, w, h);
+    if (!response(&p, &ct, w, WANT_HUB | WANT_TIP | WANT_TIP_REL | WANT_COMP,
+                  h))
+        h[0] = h[1] = h[2] = h[3] = CMPLX(INFINITY, 0); /* on a pole */
 }
 
 slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
@@ -800,25 +854,28 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
     series_init(&ct);
     nd p = {d.ratio, d.hub_inertia_nd, d.damping_nd};
     double ng = sys->gear_ratio;
+    int want = out == SLEW_OUT_TIP_ANGLE        ? WANT_TIP
+               : out == SLEW_OUT_TIP_DEFLECTION ? WANT_TIP_REL
+               : out == SLEW_OUT_HUB_ANGLE      ? WANT_HUB
+                                                : WANT_HUB | WANT_COMP;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(w[i]))
             return SLEW_ERR_ARG;
         double complex h[4];
-        response(&p, &ct, w[i] * d.tau0, h);
-        if (!isfinite(creal(h[0])) || !isfinite(cimag(h[0])) ||
-            !isfinite(creal(h[3])) || !isfinite(cimag(h[3])))
+        if (!response(&p, &ct, w[i] * d.tau0, want, h))
             return SLEW_ERR_RANGE; /* exactly on an undamped pole */
-        double complex rate = I * w[i] * h[0];
-        double complex ea = sys->Kp * h[3] - sys->Kv * rate;
-        double complex ia = (ea - sys->Kb * ng * rate) / sys->Ra;
         switch (out) {
         case SLEW_OUT_HUB_ANGLE: H[i] = h[0]; break;
         case SLEW_OUT_TIP_ANGLE: H[i] = h[1]; break;
         case SLEW_OUT_TIP_DEFLECTION: H[i] = sys->length * h[2]; break;
-        case SLEW_OUT_VOLTAGE: H[i] = ea; break;
-        case SLEW_OUT_CURRENT: H[i] = ia; break;
-        case SLEW_OUT_TORQUE: H[i] = ng * sys->Kt * ia; break;
-        default: return SLEW_ERR_ARG;
+        default: {
+            double complex rate = I * w[i] * h[0];
+            double complex ea = sys->Kp * h[3] - sys->Kv * rate;
+            double complex ia = (ea - sys->Kb * ng * rate) / sys->Ra;
+            H[i] = out == SLEW_OUT_VOLTAGE   ? ea
+                   : out == SLEW_OUT_CURRENT ? ia
+                                             : ng * sys->Kt * ia;
+        }
         }
     }
     return SLEW_OK;
