@@ -38,8 +38,9 @@ slew_pole slew_pole_make(double re, double im)
  * spans w_1^2 .. w_N^2), Hessenberg reduction, the Schur form T without its
  * Schur vectors, then the condition numbers from the eigenvectors of T
  * (rconde is invariant under the orthogonal similarity). Skipping the
- * Schur vectors and the back-transformation makes it about 2x faster than
- * dgeevx at 800 states, with the same eigenvalues and bounds. */
+ * Schur vectors and the back-transformation makes it 1.45x faster than
+ * dgeevx at 802 states (case1, 400 modes, OpenBLAS), with the same
+ * eigenvalues and bounds. */
 static slew_status balanced_eigenvalues(double *a, size_t nk, double *wr,
                                         double *wi, double *abnrm,
                                         double **rconde)
