@@ -26,8 +26,13 @@
  *  - Hot paths (root solves, mode evaluation, time steps) never allocate.
  *
  * Everything declared here is in libslew (pkg-config `slew`, CMake
- * `slew::slew`), which links LAPACK, SLICOT and libm only. Reading system
- * files and writing MAT files are in libslew_io, declared in slew_io.h.
+ * `slew::slew`), which links LAPACKE, OpenBLAS, SLICOT and libm only.
+ * Reading system files and writing MAT files are in libslew_io, declared in
+ * slew_io.h.
+ *
+ * Threads: loading libslew sets OpenBLAS to one thread, unless the
+ * environment names a count (OPENBLAS_NUM_THREADS, GOTO_NUM_THREADS or
+ * OMP_NUM_THREADS); a later openblas_set_num_threads by the program wins.
  */
 #ifndef SLEW_H
 #define SLEW_H
