@@ -148,6 +148,24 @@ static void test_dc_gain_and_range(void **state)
     }
 }
 
+/* Negative w gives the conjugate of every response, exactly, on both
+ * sides of the series/closed-form switch and of w = 1. */
+static void test_negative_w_is_conjugate(void **state)
+{
+    (void)state;
+    slew_exact_nd cases[3] = {{1, 0, 0}, {0.05, 3, 0.7}, {200, 0.01, 2}};
+    for (int i = 0; i < 3; i++)
+        for (double w = 1e-3; w < 1e6; w *= 1.9) {
+            double complex hp[4], hn[4];
+            slew_exact_response_nd(&cases[i], w, hp);
+            slew_exact_response_nd(&cases[i], -w, hn);
+            for (int q = 0; q < 4; q++) {
+                assert_true(creal(hn[q]) == creal(hp[q]));
+                assert_true(cimag(hn[q]) == -cimag(hp[q]));
+            }
+        }
+}
+
 /* The SI wrapper: voltage = Kp (1 - H_hub) - Kv s H_hub, tip deflection =
  * L (H_tip - H_hub), against the nondimensional forms. */
 static void test_si_outputs(void **state)
@@ -287,6 +305,7 @@ int main(void)
         cmocka_unit_test(test_roots_below_bound),
         cmocka_unit_test(test_responses),
         cmocka_unit_test(test_dc_gain_and_range),
+        cmocka_unit_test(test_negative_w_is_conjugate),
         cmocka_unit_test(test_si_outputs),
         cmocka_unit_test(test_many_roots),
         cmocka_unit_test(test_undamped_equals_spring_free),
