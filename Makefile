@@ -20,7 +20,7 @@ SLEW       := $(BUILD)/slew
 # exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
 # clang and libclang-rt-dev: libFuzzer and clang's sanitizers for fuzz/.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
-	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
+	liblapacke-dev libopenblas-pthread-dev libinih-dev libjansson-dev \
 	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave octave-control \
 	clang libclang-rt-dev
 

@@ -62,7 +62,7 @@ static int number_at(const char *p)
 }
 
 /* The writer's output equals tests/ref/analysis/NAME.EXT: the same text,
- * and the same numbers to 1e-9 relative (the captures were printed by the
+ * and the same numbers to 1e-9 relative + 1e-12 (the captures were printed by the
  * CLI before the port; a later change in the last bits of a root must not
  * fail the writers' test, the references in tests/ref check the numbers).
  * On a difference: the line where it starts. */
@@ -87,7 +87,7 @@ static void capture_check(capture *c, const char *name, slew_format fmt)
             char *we, *ge;
             double a = strtod(w, &we), b = strtod(g, &ge);
             double scale = fmax(fabs(a), fabs(b));
-            same = fabs(a - b) <= 1e-9 * scale;
+            same = fabs(a - b) <= 1e-9 * scale + 1e-12;
             w = we;
             g = ge;
         } else {
