@@ -465,6 +465,24 @@ int cmd_bode(int argc, char **argv)
             if (!zw || slew_eigen_roots(&cl, nz, zw) != SLEW_OK)
                 nz = 0;
         }
+        /* Refuse a band whose hub zeros alone would cluster more
+         * frequencies than the output limit, before building the grid. */
+        size_t nz_band = 0;
+        for (size_t i = 0; i < nz; i++) {
+            double wz = zw[i] * zw[i] / d.tau0;
+            nz_band += wz >= lo && wz <= hi;
+        }
+        if ((double)(np + 13 * nz_band) * (double)nm >
+            (double)BODE_MAX_POINTS) {
+            free(zw);
+            cli_error("%s: the band holds %zu hub zeros, about %zu "
+                      "frequencies x %zu models, above the limit of %zu "
+                      "points: use a narrower --from/--to, or --at",
+                      argv[0], nz_band, np + 13 * nz_band, nm,
+                      BODE_MAX_POINTS);
+            rc = CLI_EXIT_USAGE;
+            goto done;
+        }
         size_t cap = np + 13 * (nex + mpoles_n) + 12 * nz + 16;
         b.w = malloc(cap * sizeof *b.w);
         if (!b.w) {
@@ -492,7 +510,17 @@ int cmd_bode(int argc, char **argv)
         qsort(b.w, b.n, sizeof *b.w, cmp_d);
         b.n = unique(b.w, b.n);
     }
-    /* Bounds before the solves: one per frequency and model. */
+    /* Bounds before the solves: one per frequency and model, and the
+     * output (the clusters around every exact pole and hub zero of a wide
+     * band can hold millions of frequencies even for the exact model). */
+    if ((double)b.n * (double)nm > (double)BODE_MAX_POINTS) {
+        cli_error("%s: %zu frequencies x %zu models is above the limit of "
+                  "%zu points (each pole and hub zero in the band adds about "
+                  "13): use a narrower --from/--to, or --at",
+                  argv[0], b.n, nm, BODE_MAX_POINTS);
+        rc = CLI_EXIT_USAGE;
+        goto done;
+    }
     double work = 0;
     const series_def *heavy = NULL;
     for (size_t j = 0; j < nm; j++) {

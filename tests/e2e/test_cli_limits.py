@@ -75,6 +75,10 @@ bad(["bode", "--at", "1,2", "--modes", "3"], "--modes")
 
 # --- work that would run away: refused, one line, naming the limit ----------
 refused_quickly(["bode", "--modes", "400", "--model", "servo", "--points", "5"], "limit")
+# A wide band of the exact model alone: millions of frequencies clustered at
+# the hub zeros (found by fuzz_cli: bode --from 1.556e9 wrote 2e6 lines).
+refused_quickly(["bode", "--from", "1556082420."], "limit")
+refused_quickly(["bode", "--from", "15560820000"], "limit")
 refused_quickly(["compare", "--modes", "300..310"], "limit")
 refused_quickly(["compare", "--map", "--modes", "400"], "limit")
 refused_quickly(["step", "--model", "case1,case2,case3,servo,auto,case1,case2,servo",
