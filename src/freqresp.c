@@ -10,13 +10,9 @@
 
 #include <lapacke.h>
 
+#include "numcheck.h"
 #include "slew.h"
 
-/* glibc defines CMPLX only for GCC >= 4.7, which clang does not claim to
- * be; clang has the same builtin. */
-#if !defined(CMPLX) && defined(__clang__)
-#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
-#endif
 
 /* Below this many unknowns the inline elimination is used. */
 #define SMALL_N 32

@@ -7,6 +7,13 @@
 #include <complex.h>
 #include <stddef.h>
 
+/* CMPLX(x, y) builds x + iy exactly (also for infinite parts, where x + I*y
+ * would make a NaN). glibc defines it only for GCC >= 4.7, which clang
+ * does not claim to be; clang has the same builtin. */
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 /* 1 if x[0..n-1] are all finite. Also links the quiet XERBLA (numcheck.c)
  * into every program that calls LAPACK through the library. */
 int slew_all_finite_(const double *x, size_t n);
