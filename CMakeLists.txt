@@ -69,6 +69,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/map.c
   src/analysis/modes.c
   src/analysis/poles.c
+  src/analysis/report.c
   src/analysis/settings.c
   src/analysis/time.c
   src/analysis/verdict.c
@@ -158,6 +159,8 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
+    cli/report_dir.c
+    cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
     cli/cmd_table2.c
@@ -246,6 +249,7 @@ if(SLEW_BUILD_TESTS)
   # the libraries' own dependencies, whose headers some of them use).
   set(SLEW_UNIT_TESTS
     tests/unit/test_analysis.c
+    tests/unit/test_analysis_report.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
     tests/unit/test_exact.c

@@ -35,6 +35,11 @@ int cmd_report(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* While buf is set (not NULL), the first message of cli_error and
+ * cli_fail goes into buf[0..len-1] (without "slew: ") instead of stderr,
+ * and later ones are dropped: for a command that reports a failed part
+ * in its own words (the report). NULL restores stderr. */
+void cli_errors_keep(char *buf, size_t len);
 /* The same with the status text appended; returns CLI_EXIT_FAIL. */
 int cli_fail(slew_status st, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
@@ -190,8 +195,16 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 typedef struct {
     FILE *gp;
     struct cli_output *o;
+    size_t drawn; /* after cli_plot_close: figures put in place */
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);
+/* Ends the current figure and starts the next one, FILE, in the same
+ * gnuplot (one process for many figures; settings start afresh). 0, or -1
+ * after one line (the figures so far stay open: close them). On
+ * cli_plot_close the figures gnuplot finished before a failure are put in
+ * place (the first `drawn`, in order), the others discarded; the one
+ * error line names the first figure lost. */
+int cli_plot_next(cli_plot *p, const char *path);
 /* The check cli_plot_open makes first (.svg or .png), for commands that
  * must refuse a bad --plot before writing any other output. 0 or -1. */
 int cli_plot_check(const char *path);

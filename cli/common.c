@@ -13,6 +13,19 @@
 static void vmessage(const char *fmt, va_list ap)
     __attribute__((format(printf, 1, 0)));
 
+/* cli_errors_keep: messages go here instead of stderr. */
+static char *kept;
+static size_t kept_len;
+static int kept_now; /* the last message was the one kept */
+
+void cli_errors_keep(char *buf, size_t len)
+{
+    kept = buf;
+    kept_len = len;
+    if (buf && len)
+        buf[0] = '\0';
+}
+
 static void vmessage(const char *fmt, va_list ap)
 {
     /* Messages quote arguments and file contents: a control character
@@ -22,6 +35,12 @@ static void vmessage(const char *fmt, va_list ap)
     for (char *c = text; *c; c++)
         if (iscntrl((unsigned char)*c))
             *c = '?';
+    if (kept) {
+        kept_now = !kept[0]; /* the first message is the cause */
+        if (kept_now)
+            snprintf(kept, kept_len, "%s", text);
+        return;
+    }
     fputs("slew: ", stderr);
     fputs(text, stderr);
 }
@@ -32,7 +51,8 @@ int cli_error(const char *fmt, ...)
     va_start(ap, fmt);
     vmessage(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
+    if (!kept)
+        fputc('\n', stderr);
     return CLI_EXIT_USAGE;
 }
 
@@ -42,7 +62,13 @@ int cli_fail(slew_status st, const char *fmt, ...)
     va_start(ap, fmt);
     vmessage(fmt, ap);
     va_end(ap);
-    fprintf(stderr, ": %s\n", slew_status_str(st));
+    if (kept) {
+        size_t n = kept_now ? strlen(kept) : kept_len;
+        if (n + 1 < kept_len)
+            snprintf(kept + n, kept_len - n, ": %s", slew_status_str(st));
+    } else {
+        fprintf(stderr, ": %s\n", slew_status_str(st));
+    }
     return CLI_EXIT_FAIL;
 }
 

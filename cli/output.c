@@ -418,10 +418,11 @@ struct cli_output {
     int have_old;
     struct stat old; /* the file replaced: its mode and owner are kept,
                       * and (INPLACE) the inode that must receive it */
-    /* gnuplot */
+    /* gnuplot (the first figure of a plot holds the process) */
     pid_t pid;
     FILE *err;
     struct sigaction old_pipe;
+    struct cli_output *next; /* the plot's next figure */
 };
 
 static void output_free(struct cli_output *o)
@@ -828,8 +829,11 @@ void cli_plot_quote(FILE *gp, const char *s)
     fputc('"', gp);
 }
 
-/* Starts gnuplot reading commands from a pipe, its stderr into o->err.
- * Returns the pipe's write end or -1 with errno. */
+/* Starts gnuplot reading its script from a pipe, its stderr into o->err.
+ * The pipe is named as a script file (/dev/stdin): gnuplot then reads it
+ * as a file, in blocks, about 30 times faster than interactive input, and
+ * stops at the first error. Returns the pipe's write end or -1 with
+ * errno. */
 static int spawn_gnuplot(struct cli_output *o)
 {
     int pfd[2];
@@ -842,7 +846,7 @@ static int spawn_gnuplot(struct cli_output *o)
     posix_spawn_file_actions_adddup2(&fa, pfd[0], STDIN_FILENO);
     posix_spawn_file_actions_adddup2(&fa, fileno(o->err), STDERR_FILENO);
     posix_spawn_file_actions_addclose(&fa, pfd[0]);
-    char *argv[] = {"gnuplot", NULL};
+    char *argv[] = {"gnuplot", "/dev/stdin", NULL};
     fflush(stdout); /* a plot to /dev/stdout comes after what we printed */
     int e = posix_spawnp(&o->pid, "gnuplot", &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
@@ -855,24 +859,48 @@ static int spawn_gnuplot(struct cli_output *o)
     return pfd[1];
 }
 
-int cli_plot_open(cli_plot *p, const char *path)
+/* The terminal and output of a figure, and a fresh start for its
+ * settings. */
+static void figure_begin(FILE *gp, const struct cli_output *o,
+                         const char *path)
 {
-    memset(p, 0, sizeof *p);
-    if (cli_plot_check(path) != 0)
-        return -1;
-    const char *ext = extension(path);
     const char *term =
-        strcmp(ext, ".svg") == 0
+        strcmp(extension(path), ".svg") == 0
             ? "svg size 900,600 dynamic enhanced font 'Helvetica,13' "
               "background rgb 'white'"
             : "pngcairo size 1200,800 enhanced font 'Helvetica,13' "
               "background rgb 'white'";
-    int fd = target_open(&p->o, path, ext, 0);
+    fprintf(gp, "reset\nset terminal %s\nset output ", term);
+    /* A device or FIFO is opened by gnuplot itself: /dev/stdout is ours. */
+    cli_plot_quote(gp, o->how == HOW_DIRECT ? path : o->tmp);
+    fputs("\nset grid\nset key box opaque\n", gp);
+}
+
+/* A figure's target (its temporary), checked; NULL after one line. */
+static struct cli_output *figure_target(const char *path)
+{
+    struct cli_output *o;
+    if (cli_plot_check(path) != 0)
+        return NULL;
+    int fd = target_open(&o, path, extension(path), 0);
     if (fd < 0)
-        return -1;
-    struct cli_output *o = p->o;
+        return NULL;
     if (o->how != HOW_DIRECT)
         close(fd); /* gnuplot opens the temporary by name */
+    return o;
+}
+
+/* Marks the end of figure k on gnuplot's stderr: the figures before a
+ * failure are complete. */
+#define FIGURE_DONE "slew-figure-done"
+
+int cli_plot_open(cli_plot *p, const char *path)
+{
+    memset(p, 0, sizeof *p);
+    struct cli_output *o = figure_target(path);
+    if (!o)
+        return -1;
+    p->o = o;
     int w = spawn_gnuplot(o);
     if (w < 0 || !(p->gp = fdopen(w, "w"))) {
         if (errno == ENOENT)
@@ -898,10 +926,21 @@ int cli_plot_open(cli_plot *p, const char *path)
     struct sigaction ign = {.sa_handler = SIG_IGN};
     sigemptyset(&ign.sa_mask);
     sigaction(SIGPIPE, &ign, &o->old_pipe);
-    fprintf(p->gp, "set terminal %s\nset output ", term);
-    /* A device or FIFO is opened by gnuplot itself: /dev/stdout is ours. */
-    cli_plot_quote(p->gp, o->how == HOW_DIRECT ? path : o->tmp);
-    fputs("\nset grid\nset key box opaque\n", p->gp);
+    figure_begin(p->gp, o, path);
+    return 0;
+}
+
+int cli_plot_next(cli_plot *p, const char *path)
+{
+    struct cli_output *o = figure_target(path), **end = &p->o->next;
+    if (!o)
+        return -1;
+    while (*end)
+        end = &(*end)->next;
+    *end = o;
+    fputs("\nunset multiplot\nunset output\nprint '" FIGURE_DONE "'\n",
+          p->gp);
+    figure_begin(p->gp, o, path);
     return 0;
 }
 
@@ -916,9 +955,12 @@ static void gnuplot_reason(FILE *err, char *buf, size_t len)
     while (getline(&line, &cap, err) > 0) {
         line[strcspn(line, "\r\n")] = '\0';
         char *s = line + strspn(line, " \t");
-        if (*s == '\0' || strstr(s, "warning:") || strcmp(s, "^") == 0)
+        if (*s == '\0' || strstr(s, "warning:") || strcmp(s, "^") == 0 ||
+            strcmp(s, FIGURE_DONE) == 0)
             continue;
         int n = 0;
+        if (*s == '"' && strchr(s + 1, '"'))
+            s = strchr(s + 1, '"') + 1 + strspn(strchr(s + 1, '"') + 1, " ");
         if (sscanf(s, "line %*d: %n", &n) == 0 && n > 0)
             s += n;
         snprintf(buf, len, "%s", s);
@@ -926,41 +968,66 @@ static void gnuplot_reason(FILE *err, char *buf, size_t len)
     free(line);
 }
 
+/* How many figures gnuplot said it finished (FIGURE_DONE lines). */
+static size_t figures_done(FILE *err)
+{
+    size_t n = 0;
+    rewind(err);
+    char *line = NULL;
+    size_t cap = 0;
+    while (getline(&line, &cap, err) > 0)
+        n += strncmp(line, FIGURE_DONE "\n", sizeof FIGURE_DONE) == 0;
+    free(line);
+    return n;
+}
+
 int cli_plot_close(cli_plot *p)
 {
     struct cli_output *o = p->o;
-    fputs("\nunset output\nexit\n", p->gp);
+    fputs("\nunset multiplot\nunset output\nexit\n", p->gp);
     fclose(p->gp); /* EPIPE when gnuplot died: its status says why */
     p->gp = NULL;
     int status = 0;
     while (waitpid(o->pid, &status, 0) < 0 && errno == EINTR)
         ;
     sigaction(SIGPIPE, &o->old_pipe, NULL);
-    struct stat sb;
-    int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-             (o->how == HOW_DIRECT ||
-              (stat(o->tmp, &sb) == 0 && sb.st_size > 0));
-    /* Warnings of a figure that was drawn are gnuplot talking to itself
-     * (an empty range it widened): not shown. */
-    if (!ok) {
-        char why[256];
-        gnuplot_reason(o->err, why, sizeof why);
-        if (*why)
-            cli_error("gnuplot could not draw '%s': %s", o->shown, why);
-        else if (WIFSIGNALED(status))
-            cli_error("gnuplot could not draw '%s': killed by signal %d",
-                      o->shown, WTERMSIG(status));
-        else
-            cli_error("gnuplot could not draw '%s' (exit status %d, no "
-                      "figure written)",
-                      o->shown, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    int exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    /* The figures before a failure are complete: they are kept. */
+    size_t complete = exited_ok ? (size_t)-1 : figures_done(o->err);
+    size_t drawn = 0, k = 0;
+    int all = 1;
+    for (struct cli_output *f = o, *next; f; f = next, k++) {
+        next = f->next;
+        struct stat sb;
+        int ok = k < complete && all &&
+                 (f->how == HOW_DIRECT ||
+                  (stat(f->tmp, &sb) == 0 && sb.st_size > 0));
+        /* Warnings of a figure that was drawn are gnuplot talking to
+         * itself (an empty range it widened): not shown. */
+        if (!ok && all) {
+            char why[256];
+            gnuplot_reason(o->err, why, sizeof why);
+            if (*why)
+                cli_error("gnuplot could not draw '%s': %s", f->shown, why);
+            else if (WIFSIGNALED(status))
+                cli_error("gnuplot could not draw '%s': killed by signal %d",
+                          f->shown, WTERMSIG(status));
+            else
+                cli_error("gnuplot could not draw '%s' (exit status %d, no "
+                          "figure written)",
+                          f->shown,
+                          WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+        }
+        if (ok && target_commit(f) != 0)
+            ok = 0;
+        if (!ok)
+            target_discard(f);
+        all &= ok;
+        drawn += ok;
+        output_free(f);
     }
     fclose(o->err);
-    if (ok && target_commit(o) != 0)
-        ok = 0;
-    if (!ok)
-        target_discard(o);
-    output_free(o);
     memset(p, 0, sizeof *p);
-    return ok ? 0 : -1;
+    p->drawn = drawn;
+    return all ? 0 : -1;
 }

@@ -561,6 +561,45 @@ void slew_time_response_free(slew_time_response **r);
 slew_status slew_write_time(FILE *fp, const slew_time_response *r,
                             slew_format fmt);
 
+/* ------------------------------------------------------------------------ */
+/** @name Figures of merit (the report's statements about results)          */
+/* ------------------------------------------------------------------------ */
+
+/** The row of c with `modes` basis modes whose responses are closest to
+ *  the exact ones (smallest max(hub_error, tip_error)) among the built
+ *  closed-loop rows with finite response errors and, when static_ok, with
+ *  static hub and tip errors (hub_dc_error, tip_dc_error) within
+ *  verdict_tol (s NULL: defaults); -1 when there is none. */
+long slew_compare_best(const slew_compare *c, size_t modes, int static_ok,
+                       const slew_analysis_settings *s);
+
+/** The largest magnitude of a frequency response series. */
+typedef struct {
+    size_t index;   /**< on the grid */
+    double w;       /**< there [rad/s] */
+    double mag_db;  /**< the value */
+    int interior;   /**< 1: a maximum inside the band (a resonance peak);
+                         0: at an end of the band, where it was cut */
+} slew_freqresp_extreme;
+
+/** The maximum of series `series` of r; SLEW_ERR_ARG for a bad index. */
+slew_status slew_freqresp_max(const slew_freqresp *r, size_t series,
+                              slew_freqresp_extreme *out);
+
+/** What an output of a time series does from t0 on. */
+typedef struct {
+    double max_abs;      /**< largest |y| for t >= t0 (0 without samples) */
+    double at;           /**< where [s] (NAN without samples) */
+    size_t sign_changes; /**< sign changes of y for t >= t0: 0 or 1 for a
+                              quasi-static lag that creeps back, several
+                              for a vibration */
+} slew_time_extent;
+
+/** The extent of output `out` of series `series` of r from t0 [s] on
+ *  (-INFINITY: the whole window); SLEW_ERR_ARG for a bad index. */
+slew_status slew_time_after(const slew_time_response *r, size_t series,
+                            slew_output out, double t0, slew_time_extent *e);
+
 #ifdef __cplusplus
 }
 #endif

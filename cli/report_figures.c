@@ -1,0 +1,384 @@
+/* The figures of slew report: drawn by ONE gnuplot process from the
+ * results in memory (inline data blocks, never re-read files), each curve
+ * thinned to what a figure can show. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "report.h"
+#include "work_limits.h"
+
+const char *const report_fig_name[NFIG] = {"modes",    "poles",
+                                           "bode-hub", "bode-tip",
+                                           "maneuver", "compare",
+                                           "compare-map"};
+
+/* Columns of a figure a curve is thinned to: each keeps its lowest and
+ * highest point (in their order), so the curve looks the same; with the
+ * first and last points that is at most 2 COLUMNS + 2 per curve. */
+#define COLUMNS ((size_t)600)
+
+static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c",
+                                     "#9467bd", "#ff7f0e", "#8c564b",
+                                     "#e377c2", "#7f7f7f"};
+
+/* x[i * xs], y[i * ys] for i < n as the data block $name, thinned over
+ * columns of x (of log10 x when logx); points with a non-finite y break
+ * the curve (an empty line). */
+static void block(FILE *gp, const char *name, size_t n, const double *x,
+                  size_t xs, const double *y, size_t ys, double yscale,
+                  int logx)
+{
+    fprintf(gp, "$%s << EOD\n", name);
+    double x0 = x[0], x1 = x[(n - 1) * xs];
+    if (logx) {
+        x0 = log10(x0);
+        x1 = log10(x1);
+    }
+    double width = (x1 - x0) / (double)COLUMNS;
+    size_t i = 0;
+    while (i < n) {
+        double yi = y[i * ys];
+        if (!isfinite(yi)) {
+            fputs("\n", gp);
+            i++;
+            continue;
+        }
+        /* One column: the points with x in it (always at least one). */
+        double xi = logx ? log10(x[i * xs]) : x[i * xs];
+        size_t end = i + 1;
+        while (end < n && isfinite(y[end * ys]) && width > 0 &&
+               (logx ? log10(x[end * xs]) : x[end * xs]) < xi + width)
+            end++;
+        size_t lo = i, hi = i;
+        for (size_t k = i; k < end; k++) {
+            if (y[k * ys] < y[lo * ys])
+                lo = k;
+            if (y[k * ys] > y[hi * ys])
+                hi = k;
+        }
+        size_t keep[4] = {i, lo < hi ? lo : hi, lo < hi ? hi : lo, end - 1};
+        for (int k = 0; k < 4; k++)
+            if (k == 0 || keep[k] != keep[k - 1])
+                fprintf(gp, "%.9g %.9g\n", x[keep[k] * xs],
+                        yscale * y[keep[k] * ys]);
+        i = end;
+    }
+    fputs("EOD\n", gp);
+}
+
+static void draw_modes(const report *r, FILE *gp)
+{
+    const slew_mode_grid *g = r->shapes;
+    fprintf(gp, "set title 'Mode shapes of the beam on the servo spring "
+                "(kL/EI = %.4g, j = %.4g)'\n"
+                "set xlabel 'ξ = x/L'\nset ylabel 'φ_i (mass-normalized)'\n"
+                "set key outside right top\n",
+            r->der.ratio, r->der.hub_inertia_nd);
+    for (size_t i = 0; i < g->n; i++) {
+        char name[48];
+        snprintf(name, sizeof name, "m%zu", i + 1);
+        block(gp, name, g->points, g->xi, 1, g->phi + i * g->points, 1, 1, 0);
+    }
+    fputs("plot ", gp);
+    for (size_t i = 0; i < g->n; i++)
+        fprintf(gp, "%s$m%zu using 1:2 with lines lw 2 lc rgb '%s' title "
+                    "'mode %zu (β = %.4g)'",
+                i ? ", " : "", i + 1, colour[i % 8], i + 1,
+                g->modes[i].beta);
+    fputc('\n', gp);
+}
+
+static void draw_poles(report *r, FILE *gp)
+{
+    const slew_poles *sets[NMODELS + 1];
+    size_t ns = 0;
+    if (r->exact)
+        sets[ns++] = r->exact;
+    for (int m = 0; m < NMODELS; m++)
+        if (r->poles[m])
+            sets[ns++] = r->poles[m];
+    double zmin = INFINITY, zmax = 0;
+    for (size_t s = 0; s < ns; s++)
+        for (size_t i = 0; i < sets[s]->n; i++) {
+            zmin = fmin(zmin, sets[s]->p[i].zeta);
+            zmax = fmax(zmax, sets[s]->p[i].zeta);
+        }
+    /* Damping spans decades, so log ζ; a pole with (next to) no damping
+     * sits on a floor line instead of vanishing from the plot. */
+    double floor_z = zmin < 1e-6 ? 1e-6 : zmin / 2;
+    r->pole_floor = zmin < 1e-6 ? floor_z : 0;
+    fprintf(gp,
+            "set title 'Closed-loop poles: exact and truncated models'\n"
+            "set xlabel 'natural frequency f_n = |p|/2π [Hz]'\n"
+            "set ylabel 'damping ratio ζ (1: overdamped, real pole)'\n"
+            "set logscale xy\nset format y '10^{%%T}'\n"
+            "set yrange [%.9g:%.9g]\nset key outside right top\n",
+            floor_z / 1.5, zmax > 1 ? 1.5 * zmax : 1.5);
+    if (r->pole_floor > 0)
+        fprintf(gp,
+                "set arrow from graph 0, first %.9g to graph 1, first %.9g "
+                "nohead dt 3 lc rgb 'gray'\n"
+                "set label 'ζ ≤ 10^{-6}' at graph 0.99, first %.9g right "
+                "offset 0,0.7 textcolor rgb 'gray40'\n",
+                floor_z, floor_z, floor_z);
+    for (size_t s = 0; s < ns; s++) {
+        fprintf(gp, "$p%zu << EOD\n", s);
+        for (size_t i = 0; i < sets[s]->n; i++)
+            fprintf(gp, "%.9g %.9g\n", SLEW_HZ(sets[s]->p[i].wn),
+                    fmax(sets[s]->p[i].zeta, floor_z));
+        fputs("EOD\n", gp);
+    }
+    static const char *const style[] = {
+        "pt 6 ps 2.6 lw 2", "pt 2 ps 1.6 lw 2", "pt 1 ps 1.8 lw 2",
+        "pt 8 ps 1.4 lw 2", "pt 4 ps 1.3 lw 2"};
+    fputs("plot ", gp);
+    for (size_t s = 0; s < ns; s++)
+        fprintf(gp, "%s$p%zu using 1:2 with points %s lc rgb '%s' title "
+                    "'%s'",
+                s ? ", " : "", s, style[s % 5],
+                sets[s]->exact ? "black" : colour[s % 8], sets[s]->model);
+    fputc('\n', gp);
+}
+
+static void draw_bode(const report *r, int k, FILE *gp)
+{
+    const slew_freqresp *b = r->bode[k];
+    double *hz = malloc(b->n * sizeof *hz);
+    if (!hz) {
+        fputs("print 'out of memory'\nexit status 1\n", gp);
+        return;
+    }
+    for (size_t i = 0; i < b->n; i++)
+        hz[i] = SLEW_HZ(b->w[i]);
+    fprintf(gp,
+            "set multiplot layout 2,1 title '%s per commanded angle θ_{ref}: "
+            "exact closed loop and %zu-mode models'\n"
+            "set logscale x\nset key outside right top\nset lmargin 12\n"
+            "set rmargin 22\n",
+            k == 0 ? "Hub angle" : "Tip angle", r->modes);
+    for (size_t s = 0; s < b->nseries; s++) {
+        char name[48];
+        snprintf(name, sizeof name, "g%zu", s);
+        block(gp, name, b->n, hz, 1, b->series[s].mag_db, 1, 1, 1);
+        snprintf(name, sizeof name, "f%zu", s);
+        block(gp, name, b->n, hz, 1, b->series[s].phase_deg, 1, 1, 1);
+    }
+    free(hz);
+    for (int panel = 0; panel < 2; panel++) {
+        fprintf(gp, "set ylabel '%s'\n%s", panel ? "phase [deg]" : "gain [dB]",
+                panel ? "set xlabel 'frequency [Hz]'\nunset key\n"
+                      : "unset xlabel\n");
+        fputs("plot ", gp);
+        for (size_t s = 0; s < b->nseries; s++) {
+            int ex = b->series[s].choice.exact;
+            fprintf(gp, "%s$%c%zu using 1:2 with lines %s lc rgb '%s' title "
+                        "'%s'",
+                    s ? ", " : "", panel ? 'f' : 'g', s,
+                    ex ? "lw 4" : "lw 2 dt 2", ex ? "black" : colour[s % 8],
+                    b->series[s].label);
+        }
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+}
+
+static void draw_maneuver(const report *r, FILE *gp)
+{
+    const slew_time_response *t = r->step;
+    fprintf(gp,
+            "set multiplot layout 3,1 title 'Cycloidal slew of %.3g rad in "
+            "%.3g s'\nset lmargin 12\nset rmargin 18\n"
+            "set key outside right top\nset xrange [0:%.9g]\n",
+            t->profile.angle, t->profile.duration, t->t[t->samples - 1]);
+    static const slew_output out[3] = {SLEW_OUT_HUB_ANGLE,
+                                       SLEW_OUT_TIP_DEFLECTION,
+                                       SLEW_OUT_VOLTAGE};
+    static const double scale[3] = {1, 1000, 1};
+    for (size_t s = 0; s < t->nseries; s++)
+        for (int p = 0; p < 3; p++) {
+            char name[48];
+            snprintf(name, sizeof name, "s%zu_%d", s, p);
+            block(gp, name, t->samples, t->t, 1,
+                  t->series[s].y + out[p], SLEW_OUT_COUNT, scale[p], 0);
+        }
+    block(gp, "ref", t->samples, t->t, 1, t->series[0].u, 1, 1, 0);
+    static const char *const ylab[] = {"hub angle [rad]",
+                                       "tip deflection [mm]", "voltage [V]"};
+    /* The first model thick and solid, the others dashed on top of it:
+     * where they agree, both stay visible. */
+    static const char *const dash[] = {"lw 4", "lw 2 dt 2", "lw 2 dt 4"};
+    for (int p = 0; p < 3; p++) {
+        fprintf(gp, "set ylabel '%s'\n%s%s", ylab[p],
+                p == 1 ? "unset key\n" : "",
+                p == 2 ? "set xlabel 'time [s]'\nset format x '%g'\n"
+                       : "unset xlabel\nset format x ''\n");
+        fputs("plot ", gp);
+        for (size_t s = 0; s < t->nseries; s++)
+            fprintf(gp, "%s$s%zu_%d using 1:2 with lines %s lc rgb '%s' "
+                        "title '%s'",
+                    s ? ", " : "", s, p, dash[s % 3], colour[s % 8],
+                    t->series[s].name);
+        if (p == 0)
+            fputs(", $ref using 1:2 with lines lw 1.5 dt 2 lc rgb 'black' "
+                  "title 'reference θ_{ref}'",
+                  gp);
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+}
+
+/* Relative errors on a log axis: exact zeros sit on a floor. */
+static double error_floor(const double *e, size_t n)
+{
+    double lo = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (e[i] > 0 && e[i] < lo)
+            lo = e[i];
+    return isfinite(lo) ? fmax(lo / 3, 1e-17) : 1e-17;
+}
+
+static void draw_compare(const report *r, FILE *gp)
+{
+    const slew_compare *c = r->compare;
+    /* One curve per model: worst pole error against the mode count. */
+    slew_model_kind kinds[16];
+    size_t nk = 0;
+    double *worst = malloc((c->nrows + 1) * sizeof *worst);
+    if (!worst) {
+        fputs("print 'out of memory'\nexit status 1\n", gp);
+        return;
+    }
+    for (size_t i = 0; i < c->nrows; i++) {
+        slew_verdict v;
+        slew_compare_verdict(&c->rows[i], &r->set, &v);
+        worst[i] = c->rows[i].status == SLEW_OK ? v.worst : NAN;
+        size_t k = 0;
+        while (k < nk && kinds[k] != c->rows[i].kind)
+            k++;
+        if (k == nk && nk < 16)
+            kinds[nk++] = c->rows[i].kind;
+    }
+    double fl = error_floor(worst, c->nrows);
+    fprintf(gp,
+            "set title 'Worst pole error of each model against the exact "
+            "solution'\nset xlabel 'basis modes N'\n"
+            "set ylabel 'worst relative pole error'\nset logscale y\n"
+            "set format y '10^{%%T}'\nset xtics 1\nset key outside right "
+            "top\nset arrow from graph 0, first %.9g to graph 1, first %.9g "
+            "nohead dt 2 lc rgb 'gray40'\n",
+            r->set.verdict_tol, r->set.verdict_tol);
+    for (size_t k = 0; k < nk; k++) {
+        fprintf(gp, "$c%zu << EOD\n", k);
+        for (size_t i = 0; i < c->nrows; i++)
+            if (c->rows[i].kind == kinds[k] && isfinite(worst[i]))
+                fprintf(gp, "%zu %.9g\n", c->rows[i].modes,
+                        fmax(worst[i], fl));
+        fputs("EOD\n", gp);
+    }
+    free(worst);
+    fputs("plot ", gp);
+    for (size_t k = 0; k < nk; k++) {
+        int open = kinds[k] == SLEW_MODEL_OPEN_CLAMPED ||
+                   kinds[k] == SLEW_MODEL_OPEN_PINNED;
+        fprintf(gp, "%s$c%zu using 1:2 with linespoints lw 2 %s lc rgb '%s' "
+                    "title '%s%s'",
+                k ? ", " : "", k, open ? "dt 3" : "", colour[k % 8],
+                slew_model_name(kinds[k]),
+                open ? " (open loop, vs the exact open loop)" : "");
+    }
+    fputc('\n', gp);
+}
+
+static void draw_map(const report *r, FILE *gp)
+{
+    const slew_map *m = r->map;
+    double fl = error_floor(m->err, m->nk * m->np);
+    fprintf(gp,
+            "set title 'First-two-pole error over kL/EI (%zu modes; j = "
+            "%.3g, b = %.3g)'\nset xlabel 'kL/EI'\n"
+            "set ylabel 'worst relative error of poles 1 and 2'\n"
+            "set logscale xy\nset format y '10^{%%T}'\n"
+            "set key outside right top\n"
+            "set arrow from graph 0, first %.9g to graph 1, first %.9g "
+            "nohead dt 2 lc rgb 'gray40'\n"
+            "set arrow from first %.9g, graph 0 to first %.9g, graph 1 "
+            "nohead dt 3 lc rgb 'black'\n",
+            m->modes, m->hub_inertia_nd, m->damping_nd, m->tol, m->tol,
+            r->der.ratio, r->der.ratio);
+    for (size_t k = 0; k < m->nk; k++) {
+        fprintf(gp, "$e%zu << EOD\n", k);
+        for (size_t i = 0; i < m->np; i++) {
+            double e = m->err[k * m->np + i];
+            if (isfinite(e))
+                fprintf(gp, "%.9g %.9g\n", m->ratio[i], fmax(e, fl));
+            else
+                fputs("\n", gp); /* cannot be built here: a gap */
+        }
+        fputs("EOD\n", gp);
+    }
+    fputs("plot ", gp);
+    for (size_t k = 0; k < m->nk; k++)
+        fprintf(gp, "%s$e%zu using 1:2 with linespoints lw 2 lc rgb '%s' "
+                    "title '%s'",
+                k ? ", " : "", k, colour[k % 8], slew_model_name(m->kinds[k]));
+    fputc('\n', gp);
+}
+
+void report_figures(report *r)
+{
+    int have[NFIG] = {r->shapes != NULL,
+                      r->exact != NULL || r->poles[0] || r->poles[1] ||
+                          r->poles[2] || r->poles[3],
+                      r->bode[0] != NULL,
+                      r->bode[1] != NULL,
+                      r->step != NULL,
+                      r->compare != NULL,
+                      r->map != NULL};
+    cli_plot p;
+    int open = 0, order[NFIG];
+    size_t n = 0;
+    char why[300];
+    /* gnuplot's messages go into the figures' sections, not stderr. */
+    cli_errors_keep(why, sizeof why);
+    for (int k = 0; k < NFIG; k++) {
+        if (!have[k]) {
+            snprintf(r->fig[k].why, sizeof r->fig[k].why,
+                     "its data could not be computed");
+            continue;
+        }
+        char name[32];
+        snprintf(name, sizeof name, "%s%s", report_fig_name[k], r->fig_ext);
+        char *path = report_dir_path(&r->d, name);
+        int rc = !path ? -1
+                 : open ? cli_plot_next(&p, path)
+                        : cli_plot_open(&p, path);
+        free(path);
+        if (rc != 0)
+            break; /* the error line is out: the rest cannot be drawn */
+        open = 1;
+        order[n++] = k;
+        fputs("set encoding utf8\n", p.gp);
+        switch (k) {
+        case FIG_MODES: draw_modes(r, p.gp); break;
+        case FIG_POLES: draw_poles(r, p.gp); break;
+        case FIG_BODE_HUB: draw_bode(r, 0, p.gp); break;
+        case FIG_BODE_TIP: draw_bode(r, 1, p.gp); break;
+        case FIG_MANEUVER: draw_maneuver(r, p.gp); break;
+        case FIG_COMPARE: draw_compare(r, p.gp); break;
+        case FIG_MAP: draw_map(r, p.gp); break;
+        }
+    }
+    size_t drawn = 0;
+    if (open) {
+        cli_plot_close(&p);
+        drawn = p.drawn;
+    }
+    cli_errors_keep(NULL, 0);
+    for (size_t i = 0; i < n; i++)
+        r->fig[order[i]].ok = i < drawn;
+    for (int k = 0; k < NFIG; k++)
+        if (have[k] && !r->fig[k].ok)
+            snprintf(r->fig[k].why, sizeof r->fig[k].why, "%s",
+                     *why ? why : "gnuplot did not draw it");
+}
