@@ -13,10 +13,17 @@ const char *const report_fig_name[NFIG] = {"modes",    "poles",
                                            "maneuver", "compare",
                                            "compare-map"};
 
-/* Columns of a figure a curve is thinned to: each keeps its lowest and
- * highest point (in their order), so the curve looks the same; with the
- * first and last points that is at most 2 COLUMNS + 2 per curve. */
+/* Columns of a figure a curve is thinned to: each keeps its first,
+ * lowest, highest and last point (in their order), so the curve looks the
+ * same at the figure's resolution (about 600 columns of pixels); fewer
+ * when a figure has so many curves that together they would exceed
+ * CLI_PLOT_MAX_POINTS. */
 #define COLUMNS ((size_t)600)
+static size_t columns_for(size_t ncurves)
+{
+    size_t c = CLI_PLOT_MAX_POINTS / (4 * (ncurves ? ncurves : 1));
+    return c < COLUMNS ? c : COLUMNS;
+}
 
 static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c",
                                      "#9467bd", "#ff7f0e", "#8c564b",
@@ -27,7 +34,7 @@ static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c",
  * the curve (an empty line). */
 static void block(FILE *gp, const char *name, size_t n, const double *x,
                   size_t xs, const double *y, size_t ys, double yscale,
-                  int logx)
+                  int logx, size_t columns)
 {
     fprintf(gp, "$%s << EOD\n", name);
     double x0 = x[0], x1 = x[(n - 1) * xs];
@@ -35,7 +42,7 @@ static void block(FILE *gp, const char *name, size_t n, const double *x,
         x0 = log10(x0);
         x1 = log10(x1);
     }
-    double width = (x1 - x0) / (double)COLUMNS;
+    double width = (x1 - x0) / (double)columns;
     size_t i = 0;
     while (i < n) {
         double yi = y[i * ys];
@@ -78,7 +85,8 @@ static void draw_modes(const report *r, FILE *gp)
     for (size_t i = 0; i < g->n; i++) {
         char name[48];
         snprintf(name, sizeof name, "m%zu", i + 1);
-        block(gp, name, g->points, g->xi, 1, g->phi + i * g->points, 1, 1, 0);
+        block(gp, name, g->points, g->xi, 1, g->phi + i * g->points, 1, 1, 0,
+              columns_for(g->n));
     }
     fputs("plot ", gp);
     for (size_t i = 0; i < g->n; i++)
@@ -160,9 +168,11 @@ static void draw_bode(const report *r, int k, FILE *gp)
     for (size_t s = 0; s < b->nseries; s++) {
         char name[48];
         snprintf(name, sizeof name, "g%zu", s);
-        block(gp, name, b->n, hz, 1, b->series[s].mag_db, 1, 1, 1);
+        block(gp, name, b->n, hz, 1, b->series[s].mag_db, 1, 1, 1,
+              columns_for(2 * b->nseries));
         snprintf(name, sizeof name, "f%zu", s);
-        block(gp, name, b->n, hz, 1, b->series[s].phase_deg, 1, 1, 1);
+        block(gp, name, b->n, hz, 1, b->series[s].phase_deg, 1, 1, 1,
+              columns_for(2 * b->nseries));
     }
     free(hz);
     for (int panel = 0; panel < 2; panel++) {
@@ -200,9 +210,11 @@ static void draw_maneuver(const report *r, FILE *gp)
             char name[48];
             snprintf(name, sizeof name, "s%zu_%d", s, p);
             block(gp, name, t->samples, t->t, 1,
-                  t->series[s].y + out[p], SLEW_OUT_COUNT, scale[p], 0);
+                  t->series[s].y + out[p], SLEW_OUT_COUNT, scale[p], 0,
+                  columns_for(3 * t->nseries + 1));
         }
-    block(gp, "ref", t->samples, t->t, 1, t->series[0].u, 1, 1, 0);
+    block(gp, "ref", t->samples, t->t, 1, t->series[0].u, 1, 1, 0,
+          columns_for(3 * t->nseries + 1));
     static const char *const ylab[] = {"hub angle [rad]",
                                        "tip deflection [mm]", "voltage [V]"};
     /* The first model thick and solid, the others dashed on top of it:
