@@ -104,6 +104,7 @@ static int write_data(report *r, report_part *p, const char *name,
         }
     }
     cli_errors_keep(NULL, 0);
+    report_dir_untmp(&r->d, why, sizeof why);
     if (rc != 0)
         part_failed(r, p, name, why);
     else
@@ -1135,6 +1136,7 @@ static int write_markdown(report *r, char *const *argv, int argc)
     int rc = path ? cli_file_open(&f, path) : -1;
     free(path);
     cli_errors_keep(NULL, 0);
+    report_dir_untmp(&r->d, why, sizeof why);
     if (rc != 0) {
         cli_error("report: %s", why);
         return -1;

@@ -27,6 +27,9 @@ void report_dir_abandon(report_dir *d);
 void report_dir_free(report_dir *d);
 /* name inside the temporary directory (malloc'ed). */
 char *report_dir_path(const report_dir *d, const char *name);
+/* A message naming the temporary directory names DIR instead (the reader
+ * never sees the temporary). */
+void report_dir_untmp(const report_dir *d, char *buf, size_t len);
 char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* The closed-loop models whose poles and responses the report shows (the

@@ -41,6 +41,18 @@ char *xasprintf(const char *fmt, ...)
     return s;
 }
 
+void report_dir_untmp(const report_dir *r, char *buf, size_t len)
+{
+    char *hit = r->tmp ? strstr(buf, r->tmp) : NULL;
+    if (!hit)
+        return;
+    char *rest = strdup(hit + strlen(r->tmp));
+    if (!rest)
+        return;
+    snprintf(hit, len - (size_t)(hit - buf), "%s%s", r->dir, rest);
+    free(rest);
+}
+
 char *report_dir_path(const report_dir *r, const char *name)
 {
     return xasprintf("%s/%s", r->tmp, name);

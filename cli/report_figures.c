@@ -387,6 +387,7 @@ void report_figures(report *r)
         drawn = p.drawn;
     }
     cli_errors_keep(NULL, 0);
+    report_dir_untmp(&r->d, why, sizeof why);
     for (size_t i = 0; i < n; i++)
         r->fig[order[i]].ok = i < drawn;
     for (int k = 0; k < NFIG; k++)
