@@ -350,7 +350,7 @@ void report_figures(report *r)
     cli_plot p;
     int open = 0, order[NFIG];
     size_t n = 0;
-    char why[300];
+    char why[200];
     /* gnuplot's messages go into the figures' sections, not stderr. */
     cli_errors_keep(why, sizeof why);
     for (int k = 0; k < NFIG; k++) {
@@ -390,8 +390,12 @@ void report_figures(report *r)
     report_dir_untmp(&r->d, why, sizeof why);
     for (size_t i = 0; i < n; i++)
         r->fig[order[i]].ok = i < drawn;
+    /* One cause for all: it names the figure gnuplot stopped at. */
     for (int k = 0; k < NFIG; k++)
         if (have[k] && !r->fig[k].ok)
-            snprintf(r->fig[k].why, sizeof r->fig[k].why, "%s",
+            snprintf(r->fig[k].why, sizeof r->fig[k].why, "%s%s",
+                     *why && !strstr(why, report_fig_name[k])
+                         ? "not drawn, the figures stopped at: "
+                         : "",
                      *why ? why : "gnuplot did not draw it");
 }
