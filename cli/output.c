@@ -992,8 +992,9 @@ int cli_plot_close(cli_plot *p)
         ;
     sigaction(SIGPIPE, &o->old_pipe, NULL);
     int exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    FILE *err = o->err; /* o is freed with its figure */
     /* The figures before a failure are complete: they are kept. */
-    size_t complete = exited_ok ? (size_t)-1 : figures_done(o->err);
+    size_t complete = exited_ok ? (size_t)-1 : figures_done(err);
     size_t drawn = 0, k = 0;
     int all = 1;
     for (struct cli_output *f = o, *next; f; f = next, k++) {
@@ -1006,7 +1007,7 @@ int cli_plot_close(cli_plot *p)
          * itself (an empty range it widened): not shown. */
         if (!ok && all) {
             char why[256];
-            gnuplot_reason(o->err, why, sizeof why);
+            gnuplot_reason(err, why, sizeof why);
             if (*why)
                 cli_error("gnuplot could not draw '%s': %s", f->shown, why);
             else if (WIFSIGNALED(status))
@@ -1026,7 +1027,7 @@ int cli_plot_close(cli_plot *p)
         drawn += ok;
         output_free(f);
     }
-    fclose(o->err);
+    fclose(err);
     memset(p, 0, sizeof *p);
     p->drawn = drawn;
     return all ? 0 : -1;
