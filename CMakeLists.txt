@@ -68,6 +68,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/freq.c
   src/analysis/map.c
   src/analysis/modes.c
+  src/analysis/paper.c
   src/analysis/poles.c
   src/analysis/settings.c
   src/analysis/time.c
@@ -84,6 +85,7 @@ set(SLEW_IO_SOURCES
   src/io/write_json.c
   src/io/write_model.c
   src/io/write_modes.c
+  src/io/write_paper.c
   src/io/write_poles.c
   src/io/write_time.c
 )

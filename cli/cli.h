@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "slew.h"
+#include "slew_analysis.h"
 #include "slew_io.h"
 
 /* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
@@ -137,6 +138,18 @@ void cli_file_discard(cli_file *f);
  * to write (it may be replaced by rename), then cli_file_close or
  * cli_file_discard as above; f->fp stays NULL. */
 int cli_file_open_named(cli_file *f, const char *path, const char **tmp);
+
+/* The library's format for a CLI format (table for anything else). */
+slew_format cli_slew_format(cli_format fmt);
+/* Ends an output a library writer (slew_write_*) wrote into f->fp with
+ * status st: on success closes it into place (cli_file_close), otherwise
+ * discards it with one line naming cmd (SLEW_ERR_RANGE: a non-finite
+ * number). CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_write_finish(cli_file *f, slew_status st, const char *cmd);
+/* One line "slew: <cmd>: <detail>" (or the status text) for a failed
+ * compute; returns CLI_EXIT_FAIL. */
+int cli_analysis_fail(const char *cmd, slew_status st,
+                      const slew_detail *detail);
 
 /* Two outputs of one command naming the same file, or an output naming
  * the input, are refused before anything is written. cli_getopt claims

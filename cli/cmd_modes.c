@@ -1,9 +1,7 @@
-/* slew modes: mass-normalized mode shapes on a grid; the plot reproduces
- * the paper's Fig. 4 unless a hub condition is given. */
-#include <float.h>
-#include <math.h>
+/* slew modes: mass-normalized mode shapes on a grid (slew_analysis_modes,
+ * slew_write_modes); the plot reproduces the paper's Fig. 4 unless a hub
+ * condition or a SYSTEM is given. */
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
 #include "work_limits.h"
@@ -12,11 +10,13 @@ static const char *help =
     "usage: slew modes [--bc clamped|pinned|spring] [--ratio K] [--hub-inertia J]\n"
     "                  [--modes N] [--points P] [--plot FILE]\n"
     "                  [--format table|csv|json] [-o FILE]\n"
+    "       slew modes SYSTEM [--si] [--modes N] [--points P] [--plot FILE] ...\n"
     "\n"
     "Mass-normalized mode shapes phi_i(xi) (int phi^2 + j phi'(0)^2 = 1,\n"
     "phi(1) > 0) on P equally spaced points xi_k = k/(P-1) of [0, 1], xi =\n"
     "x/L, nondimensional. Stable for any mode number (decaying exponentials,\n"
-    "no cosh/sinh cancellation).\n"
+    "no cosh/sinh cancellation). With a SYSTEM file, the beam on its servo\n"
+    "spring (kL/EI and j from the file).\n"
     "\n"
     "  --bc KIND            clamped, pinned or spring (default spring)\n"
     "  --ratio K            kappa = kL/EI for spring: 0, 1e-300..1e308 or inf\n"
@@ -24,226 +24,104 @@ static const char *help =
     "  --hub-inertia J      j = J/(rho L^3) for spring, 0..1e12 (default 0)\n"
     "  --modes N            modes 1..N, 1 <= N <= 10000 (default 3)\n"
     "  --points P           grid points, 2..1000000 (default 101); N P <= 1e7\n"
+    "  --si                 with SYSTEM: x [m], phi_i(x) = phi_i / sqrt(rho L)\n"
+    "                       [1/sqrt(kg)] and the frequencies f_i [Hz]\n"
     "  --plot FILE          plot (.svg or .png). Without --bc/--ratio/\n"
-    "                       --hub-inertia it is the paper's Fig. 4: modes 1-3\n"
-    "                       for kL/EI = 1e3, 10, 1, 1e-2; otherwise the\n"
-    "                       first min(N, 10) modes listed\n" CLI_FORMAT_HELP
+    "                       --hub-inertia/SYSTEM it is the paper's Fig. 4:\n"
+    "                       modes 1-3 for kL/EI = 1e3, 10, 1, 1e-2; otherwise\n"
+    "                       the first min(N, 10) modes listed\n" CLI_FORMAT_HELP
     "  -o, --output FILE    write the data to FILE instead of standard output\n"
     "  -h, --help           this text\n"
     "JSON: {\"bc\", \"ratio\", \"hub_inertia\", \"xi\": [...], \"modes\": [{\"index\",\n"
-    "\"beta\", \"phi\": [...]}, ...]}.\n";
-
-static const char *bc_name(slew_bc_kind k)
-{
-    return k == SLEW_BC_CLAMPED ? "clamped"
-           : k == SLEW_BC_PINNED ? "pinned"
-                                 : "spring";
-}
-
-/* Shapes of modes[0..n-1] at xi[0..np-1] into phi (row i = mode i). */
-static void shapes(const slew_mode *m, size_t n, const double *xi, size_t np,
-                   double *phi)
-{
-    for (size_t i = 0; i < n; i++)
-        slew_mode_eval_many(&m[i], xi, np, phi + i * np);
-}
+    "\"beta\", \"phi\": [...]}, ...]}; with --si also \"si\": {\"length\", \"EI\",\n"
+    "\"rho\"}, \"x\" and per mode \"freq_hz\" and \"phi_si\".\n";
 
 /* Curves of a plot: more are unreadable (the data keeps all modes). */
 #define PLOT_MAX_CURVES ((size_t)10)
 
-/* The grid points a plot of `curves` curves shows: every stride-th, and
- * the last (xi = 1), so that the plot sends gnuplot at most
+/* One curve's points: every stride-th of the grid and the last (xi = 1),
+ * so that a plot of `curves` curves sends gnuplot at most
  * CLI_PLOT_MAX_POINTS points. */
-static size_t plot_stride(size_t np, size_t curves)
+static void plot_curve(FILE *gp, const slew_mode_grid *g, size_t mode,
+                       size_t curves)
 {
-    size_t per = CLI_PLOT_MAX_POINTS / curves;
-    return (np + per - 3) / (per - 1); /* ceil((np - 1) / (per - 1)) */
-}
-
-static size_t plot_next(size_t k, size_t np, size_t stride)
-{
-    return k + 1 == np ? np : (k + stride < np ? k + stride : np - 1);
+    const size_t np = g->points, per = CLI_PLOT_MAX_POINTS / curves;
+    const size_t stride = (np + per - 3) / (per - 1); /* ceil((np-1)/(per-1)) */
+    const double *x = g->has_si ? g->x : g->xi;
+    const double *phi = (g->has_si ? g->phi_si : g->phi) + mode * np;
+    for (size_t k = 0; k < np;
+         k = k + 1 == np ? np : (k + stride < np ? k + stride : np - 1))
+        fprintf(gp, "%.10g %.10g\n", x[k], phi[k]);
+    fputs("e\n", gp);
 }
 
 /* Fig. 4: modes 1..3 for four ratios, one panel per mode. */
-static int plot_fig4(const char *path, const double *xi, size_t np)
+static int plot_fig4(const char *path, size_t np)
 {
-    static const double ratios[4] = {1e3, 10.0, 1.0, 1e-2};
-    slew_mode m[4][3];
-    for (int r = 0; r < 4; r++) {
-        slew_bc bc = {SLEW_BC_SPRING, ratios[r], 0.0};
-        slew_status st = slew_modes(&bc, 3, m[r]);
-        if (st != SLEW_OK)
-            return cli_fail(st, "modes: Fig. 4 modes for kL/EI = %g",
-                            ratios[r]),
-                   -1;
-    }
-    double *phi = malloc(np * sizeof *phi);
-    if (!phi)
-        return cli_fail(SLEW_ERR_NOMEM, "modes"), -1;
+    slew_mode_grid *g[SLEW_FIG4_RATIOS];
+    slew_detail d;
+    slew_status st = slew_analysis_fig4(np, g, &d);
+    if (st != SLEW_OK)
+        return cli_analysis_fail("modes: Fig. 4", st, &d);
     cli_plot p;
-    if (cli_plot_open(&p, path) != 0) {
-        free(phi);
-        return -1;
-    }
-    for (int i = 0; i < 3; i++) {
-        for (int r = 0; r < 4; r++) {
-            fprintf(p.gp, "$m%d_%d << EOD\n", i + 1, r);
-            slew_mode_eval_many(&m[r][i], xi, np, phi);
-            for (size_t k = 0, st = plot_stride(np, 3 * 4); k < np;
-                 k = plot_next(k, np, st))
-                fprintf(p.gp, "%.10g %.10g\n", xi[k], phi[k]);
-            fputs("EOD\n", p.gp);
+    int rc = CLI_EXIT_FAIL;
+    if (cli_plot_open(&p, path) == 0) {
+        fputs("set multiplot layout 3,1 title 'Mass-normalized modes of the "
+              "pinned/spring-free beam for varying compliance ratio kL/EI "
+              "(paper Fig. 4)'\nset key outside right top\nset xrange [0:1]\n",
+              p.gp);
+        for (size_t i = 0; i < 3; i++) {
+            fprintf(p.gp, "set title 'mode %zu'\nset ylabel 'phi_%zu(x/L) "
+                          "(nondimensional)'\n%s\nplot ",
+                    i + 1, i + 1,
+                    i == 2 ? "set xlabel 'x/L, position along the beam "
+                             "(nondimensional)'"
+                           : "unset xlabel");
+            for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
+                fprintf(p.gp, "%s'-' with lines lw 2 title 'kL/EI = %g, "
+                              "a_%zuL = %.4f'",
+                        r ? ", " : "", g[r]->bc.ratio, i + 1,
+                        g[r]->modes[i].beta);
+            fputc('\n', p.gp);
+            for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
+                plot_curve(p.gp, g[r], i, 3 * SLEW_FIG4_RATIOS);
         }
+        fputs("unset multiplot\n", p.gp);
+        rc = cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     }
-    fputs("set multiplot layout 3,1 title 'Mass-normalized modes of the "
-          "pinned/spring-free beam for varying compliance ratio kL/EI "
-          "(paper Fig. 4)'\n"
-          "set key outside right top\n"
-          "set xrange [0:1]\n",
-          p.gp);
-    for (int i = 0; i < 3; i++) {
-        fprintf(p.gp,
-                "set title 'mode %d'\n"
-                "set ylabel 'phi_%d(x/L) (nondimensional)'\n"
-                "%s\n",
-                i + 1, i + 1,
-                i == 2 ? "set xlabel 'x/L, position along the beam "
-                         "(nondimensional)'"
-                       : "unset xlabel");
-        fputs("plot ", p.gp);
-        for (int r = 0; r < 4; r++)
-            fprintf(p.gp,
-                    "%s$m%d_%d with lines lw 2 title 'kL/EI = %g, a_%dL = "
-                    "%.4f'",
-                    r ? ", " : "", i + 1, r, ratios[r], i + 1, m[r][i].beta);
-        fputc('\n', p.gp);
-    }
-    fputs("unset multiplot\n", p.gp);
-    free(phi);
-    return cli_plot_close(&p);
-}
-
-static int plot_modes(const char *path, const slew_bc *bc, const slew_mode *m,
-                      size_t n, const double *xi, size_t np,
-                      const double *phi)
-{
-    cli_plot p;
-    if (cli_plot_open(&p, path) != 0)
-        return -1;
-    if (n > PLOT_MAX_CURVES)
-        n = PLOT_MAX_CURVES; /* and only their columns go to gnuplot */
-    fputs("$d << EOD\n", p.gp);
-    for (size_t k = 0, st = plot_stride(np, n); k < np; k = plot_next(k, np, st)) {
-        fprintf(p.gp, "%.10g", xi[k]);
-        for (size_t i = 0; i < n; i++)
-            fprintf(p.gp, " %.10g", phi[i * np + k]);
-        fputc('\n', p.gp);
-    }
-    fputs("EOD\n", p.gp);
-    char what[96];
-    if (bc->kind == SLEW_BC_SPRING)
-        snprintf(what, sizeof what, "spring hub, kL/EI = %g, j = %g",
-                 bc->ratio, bc->hub_inertia);
-    else
-        snprintf(what, sizeof what, "%s hub", bc_name(bc->kind));
-    fprintf(p.gp,
-            "set title 'Mass-normalized mode shapes, %s'\n"
-            "set xlabel 'x/L, position along the beam (nondimensional)'\n"
-            "set ylabel 'phi_i(x/L) (nondimensional)'\n"
-            "set xrange [0:1]\nset key outside right top\n",
-            what);
-    fputs("plot ", p.gp);
-    for (size_t i = 0; i < n; i++)
-        fprintf(p.gp, "%s$d using 1:%zu with lines lw 2 title 'mode %zu, "
-                      "a_{%zu}L = %.4f'",
-                i ? ", " : "", i + 2, i + 1, i + 1, m[i].beta);
-    fputc('\n', p.gp);
-    return cli_plot_close(&p);
-}
-
-static int emit_json(const char *out, const slew_bc *bc, const slew_mode *m,
-                     size_t n, const double *xi, size_t np, const double *phi)
-{
-    json_t *root = json_object(), *arr = json_array();
-    json_t *jx = cli_json_array(xi, np, 1);
-    int bad = !root || !arr || !jx;
-    double ratio = bc->kind == SLEW_BC_CLAMPED  ? INFINITY
-                   : bc->kind == SLEW_BC_PINNED ? 0.0
-                                                : bc->ratio;
-    bad = bad || json_object_set_new(root, "bc", json_string(bc_name(bc->kind)));
-    bad = bad || json_object_set_new(root, "ratio", isinf(ratio)
-                                                        ? json_string("inf")
-                                                        : json_real(ratio));
-    bad = bad ||
-          json_object_set_new(root, "hub_inertia",
-                              json_real(bc->kind == SLEW_BC_SPRING
-                                            ? bc->hub_inertia
-                                            : 0.0));
-    bad = bad || json_object_set(root, "xi", jx) != 0;
-    for (size_t i = 0; i < n && !bad; i++) {
-        json_t *o = json_object(), *jp = cli_json_array(phi + i * np, np, 1);
-        bad = !o || !jp || json_array_append_new(arr, o) != 0;
-        bad = bad || json_object_set_new(o, "index", json_integer((json_int_t)(i + 1)));
-        bad = bad || json_object_set_new(o, "beta", cli_json_real(m[i].beta));
-        bad = bad || json_object_set(o, "phi", jp) != 0;
-        json_decref(jp);
-        if (!o)
-            break;
-    }
-    bad = bad || json_object_set(root, "modes", arr) != 0;
-    int rc = cli_json_emit(root, bad, "modes", out);
-    json_decref(jx);
-    json_decref(arr);
+    for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
+        slew_mode_grid_free(&g[r]);
     return rc;
 }
 
-static int emit_text(const char *out, cli_format fmt, const slew_bc *bc,
-                     const slew_mode *m, size_t n, const double *xi,
-                     size_t np, const double *phi)
+static int plot_modes(const char *path, const slew_mode_grid *g)
 {
-    cli_file f;
-    if (cli_file_open(&f, out) != 0)
-        return -1;
-    int csv = fmt == CLI_FMT_CSV;
-    if (!csv) {
-        if (bc->kind == SLEW_BC_SPRING)
-            fprintf(f.fp, "Hub: spring, kL/EI = %.10g, j = %.10g\n", bc->ratio,
-                    bc->hub_inertia);
-        else
-            fprintf(f.fp, "Hub: %s\n", bc_name(bc->kind));
-        fputs("Mass-normalized mode shapes phi_i(xi), xi = x/L "
-              "(nondimensional)\n\n",
-              f.fp);
-        fprintf(f.fp, "%12s", "beta:");
-        for (size_t i = 0; i < n; i++)
-            fprintf(f.fp, " %20.15g", m[i].beta);
-        fputc('\n', f.fp);
-        fprintf(f.fp, "%12s", "xi");
-        for (size_t i = 0; i < n; i++) {
-            char h[32];
-            snprintf(h, sizeof h, "phi_%zu", i + 1);
-            fprintf(f.fp, " %20s", h);
-        }
-        fputc('\n', f.fp);
-    } else {
-        fputs("xi", f.fp);
-        for (size_t i = 0; i < n; i++)
-            fprintf(f.fp, ",phi_%zu", i + 1);
-        fputc('\n', f.fp);
-    }
-    const int slow = n * np > 1000000; /* about a second of text */
-    for (size_t k = 0; k < np; k++) {
-        if (slow && k % 1024 == 0)
-            cli_progress("slew modes", (double)k / (double)np);
-        fprintf(f.fp, csv ? "%.17g" : "%12.8f", xi[k]);
-        for (size_t i = 0; i < n; i++)
-            fprintf(f.fp, csv ? ",%.17g" : " %20.15g", phi[i * np + k]);
-        fputc('\n', f.fp);
-    }
-    if (slow)
-        cli_progress("slew modes", 1.0);
-    return cli_file_close(&f);
+    cli_plot p;
+    if (cli_plot_open(&p, path) != 0)
+        return CLI_EXIT_FAIL;
+    const size_t n = g->n < PLOT_MAX_CURVES ? g->n : PLOT_MAX_CURVES;
+    const slew_bc *bc = &g->bc;
+    fputs("set title 'Mass-normalized mode shapes, ", p.gp);
+    if (bc->kind == SLEW_BC_SPRING)
+        fprintf(p.gp, "spring hub, kL/EI = %g, j = %g'\n", bc->ratio,
+                bc->hub_inertia);
+    else
+        fprintf(p.gp, "%s hub'\n",
+                bc->kind == SLEW_BC_CLAMPED ? "clamped" : "pinned");
+    fprintf(p.gp, "%s\nset key outside right top\nplot ",
+            g->has_si ? "set xlabel 'x, position along the beam [m]'\n"
+                        "set ylabel 'phi_i(x) [1/sqrt(kg)]'"
+                      : "set xlabel 'x/L, position along the beam "
+                        "(nondimensional)'\nset ylabel 'phi_i(x/L) "
+                        "(nondimensional)'\nset xrange [0:1]");
+    for (size_t i = 0; i < n; i++)
+        fprintf(p.gp, "%s'-' with lines lw 2 title 'mode %zu, a_{%zu}L = "
+                      "%.4f'",
+                i ? ", " : "", i + 1, i + 1, g->modes[i].beta);
+    fputc('\n', p.gp);
+    for (size_t i = 0; i < n; i++)
+        plot_curve(p.gp, g, i, n);
+    return cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
 int cmd_modes(int argc, char **argv)
@@ -254,6 +132,7 @@ int cmd_modes(int argc, char **argv)
         {"hub-inertia", required_argument, NULL, 'j'},
         {"modes", required_argument, NULL, 'n'},
         {"points", required_argument, NULL, 'p'},
+        {"si", no_argument, NULL, 'S'},
         {"plot", required_argument, NULL, 'P'},
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, 'o'},
@@ -263,7 +142,8 @@ int cmd_modes(int argc, char **argv)
     slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
     int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
     size_t n = 3, np = 101;
-    const char *out = NULL, *plot = NULL;
+    int si = 0;
+    const char *out = NULL, *plot = NULL, *path = NULL;
     cli_format fmt = CLI_FMT_TABLE;
     int c;
     while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
@@ -275,6 +155,9 @@ int cmd_modes(int argc, char **argv)
         case 'p':
             if (cli_size("--points", optarg, 2, MODES_MAX_POINTS, &np) != 0)
                 return CLI_EXIT_USAGE;
+            break;
+        case 'S':
+            si = 1;
             break;
         case 'P':
             plot = optarg;
@@ -289,51 +172,43 @@ int cmd_modes(int argc, char **argv)
         }
         }
     }
-    if (optind < argc)
-        return cli_error("modes: unexpected argument '%s' (see 'slew modes "
-                         "--help')",
-                         argv[optind]);
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
+    const int hub_given = have[0] || have[1] || have[2];
+    if (path && hub_given)
+        return cli_error("modes: a SYSTEM file sets kL/EI and j: drop --bc, "
+                         "--ratio and --hub-inertia");
+    if (si && !path)
+        return cli_error("modes: --si needs a SYSTEM file (the beam's length, "
+                         "EI and rho)");
     int bad = cli_bc_finish(argv[0], &bc, have);
     if (bad)
         return bad;
     if (n * np > MODES_MAX_VALUES)
         return cli_error("modes: --modes x --points = %zu exceeds %zu", n * np,
                          MODES_MAX_VALUES);
+    if (plot && cli_plot_check(plot) != 0)
+        return CLI_EXIT_USAGE;
+    slew_system sys;
+    if (path && cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
 
-    slew_mode *m = malloc(n * sizeof *m);
-    double *xi = malloc(np * sizeof *xi);
-    double *phi = malloc(n * np * sizeof *phi);
+    slew_mode_grid *g = NULL;
+    slew_detail d;
+    slew_status st = path ? slew_analysis_modes_system(&sys, n, np, si, &g, &d)
+                          : slew_analysis_modes(&bc, n, np, &g, &d);
+    if (st != SLEW_OK)
+        return cli_analysis_fail("modes", st, &d);
     int rc = CLI_EXIT_OK;
-    if (!m || !xi || !phi) {
-        rc = cli_fail(SLEW_ERR_NOMEM, "modes");
-        goto done;
-    }
-    for (size_t k = 0; k < np; k++)
-        xi[k] = (double)k / (double)(np - 1);
-    slew_status st = slew_modes(&bc, n, m);
-    if (st != SLEW_OK) {
-        rc = cli_fail(st, "modes: cannot compute the modes");
-        goto done;
-    }
-    shapes(m, n, xi, np, phi);
-    if (plot) {
-        int prc = (have[0] || have[1] || have[2])
-                      ? plot_modes(plot, &bc, m, n, xi, np, phi)
-                      : plot_fig4(plot, xi, np);
-        if (prc != 0) {
-            rc = CLI_EXIT_FAIL;
-            goto done;
-        }
-    }
-    if (fmt == CLI_FMT_JSON)
-        rc = emit_json(out, &bc, m, n, xi, np, phi) == 0 ? CLI_EXIT_OK
-                                                          : CLI_EXIT_FAIL;
-    else
-        rc = emit_text(out, fmt, &bc, m, n, xi, np, phi) == 0 ? CLI_EXIT_OK
-                                                               : CLI_EXIT_FAIL;
-done:
-    free(m);
-    free(xi);
-    free(phi);
+    if (plot)
+        rc = hub_given || path ? plot_modes(plot, g) : plot_fig4(plot, np);
+    cli_file f;
+    if (rc == CLI_EXIT_OK)
+        rc = cli_file_open(&f, out) != 0
+                 ? CLI_EXIT_FAIL
+                 : cli_write_finish(&f, slew_write_modes(f.fp, g,
+                                                         cli_slew_format(fmt)),
+                                    "modes");
+    slew_mode_grid_free(&g);
     return rc;
 }

@@ -1,9 +1,6 @@
 /* slew slope: the hub slope of the first mode against kL/EI (paper
- * Fig. 6), mass-normalized and normalized to unit tip deflection. */
-#include <math.h>
-#include <stdlib.h>
-#include <string.h>
-
+ * Fig. 6), mass-normalized and normalized to unit tip deflection
+ * (slew_analysis_slope, slew_write_slope). */
 #include "cli.h"
 #include "work_limits.h"
 
@@ -25,6 +22,32 @@ static const char *help =
     "  -h, --help        this text\n"
     "JSON: {\"ratio\": [...], \"slope0\": [...], \"tip\": [...],\n"
     "\"slope0_unit_tip\": [...]}.\n";
+
+static int plot_slope(const char *path, const slew_slope *s)
+{
+    cli_plot p;
+    if (cli_plot_open(&p, path) != 0)
+        return CLI_EXIT_FAIL;
+    fputs("set encoding utf8\n$d << EOD\n", p.gp);
+    for (size_t k = 0; k < s->n; k++)
+        fprintf(p.gp, "%.10g %.10g %.10g\n", s->ratio[k], s->slope0[k],
+                s->unit_tip[k]);
+    fputs("EOD\n"
+          "set title 'Hub slope of the first pinned/spring-free mode "
+          "against the compliance ratio (paper Fig. 6)'\n"
+          "set logscale x\nset format x '10^{%L}'\n"
+          "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
+          "set ylabel 'hub slope φ_1''(0) (nondimensional)'\n"
+          "set key top right\nset yrange [0:*]\n"
+          "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
+          "(∫ φ_1^2 dx/L = 1)', "
+          "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
+          "(φ_1(L) = 1)', "
+          "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
+          "sqrt(3)'\n",
+          p.gp);
+    return cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+}
 
 int cmd_slope(int argc, char **argv)
 {
@@ -76,91 +99,19 @@ int cmd_slope(int argc, char **argv)
         return cli_error("slope: --to (%g) must be larger than --from (%g)", to,
                          from);
 
-    double *v = malloc(4 * np * sizeof *v);
-    if (!v)
-        return cli_fail(SLEW_ERR_NOMEM, "slope");
-    double *ratio = v, *slope = v + np, *tip = v + 2 * np, *unit = v + 3 * np;
-    double la = log10(from), lb = log10(to);
-    int rc = CLI_EXIT_OK;
-    for (size_t k = 0; k < np; k++) {
-        ratio[k] = k == 0        ? from
-                   : k == np - 1 ? to
-                                 : pow(10.0, la + (lb - la) * (double)k /
-                                                      (double)(np - 1));
-        slew_bc bc = {SLEW_BC_SPRING, ratio[k], 0.0};
-        slew_mode m;
-        slew_status st = slew_modes(&bc, 1, &m);
-        if (st != SLEW_OK) {
-            rc = cli_fail(st, "slope: first mode for kL/EI = %g", ratio[k]);
-            goto done;
-        }
-        slope[k] = m.slope0;
-        tip[k] = m.tip;
-        unit[k] = m.slope0 / m.tip;
-    }
-    if (plot) {
-        cli_plot p;
-        if (cli_plot_open(&p, plot) != 0) {
-            rc = CLI_EXIT_FAIL;
-            goto done;
-        }
-        fputs("set encoding utf8\n$d << EOD\n", p.gp);
-        for (size_t k = 0; k < np; k++)
-            fprintf(p.gp, "%.10g %.10g %.10g\n", ratio[k], slope[k], unit[k]);
-        fputs("EOD\n"
-              "set title 'Hub slope of the first pinned/spring-free mode "
-              "against the compliance ratio (paper Fig. 6)'\n"
-              "set logscale x\nset format x '10^{%L}'\n"
-              "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
-              "set ylabel 'hub slope φ_1''(0) (nondimensional)'\n"
-              "set key top right\nset yrange [0:*]\n"
-              "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
-              "(∫ φ_1^2 dx/L = 1)', "
-              "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
-              "(φ_1(L) = 1)', "
-              "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
-              "sqrt(3)'\n",
-              p.gp);
-        if (cli_plot_close(&p) != 0) {
-            rc = CLI_EXIT_FAIL;
-            goto done;
-        }
-    }
-    if (fmt == CLI_FMT_JSON) {
-        json_t *root = json_object();
-        const char *keys[] = {"ratio", "slope0", "tip", "slope0_unit_tip"};
-        int bad = !root;
-        for (int q = 0; q < 4 && !bad; q++) {
-            json_t *a = cli_json_array(v + (size_t)q * np, np, 1);
-            bad = !a || json_object_set_new(root, keys[q], a) != 0;
-        }
-        int wrc = cli_json_emit(root, bad, "slope", out);
-        rc = wrc == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-        goto done;
-    }
+    slew_slope *s = NULL;
+    slew_detail d;
+    slew_status st = slew_analysis_slope(from, to, np, &s, &d);
+    if (st != SLEW_OK)
+        return cli_analysis_fail("slope", st, &d);
+    int rc = plot ? plot_slope(plot, s) : CLI_EXIT_OK;
     cli_file f;
-    if (cli_file_open(&f, out) != 0) {
-        rc = CLI_EXIT_FAIL;
-        goto done;
-    }
-    if (fmt == CLI_FMT_CSV) {
-        fputs("ratio,slope0,tip,slope0_unit_tip\n", f.fp);
-        for (size_t k = 0; k < np; k++)
-            fprintf(f.fp, "%.17g,%.17g,%.17g,%.17g\n", ratio[k], slope[k],
-                    tip[k], unit[k]);
-    } else {
-        fputs("Hub slope of mode 1 against kL/EI (nondimensional): "
-              "mass-normalized phi'(0),\ntip phi(1), and phi'(0)/phi(1) "
-              "(unit tip deflection)\n\n",
-              f.fp);
-        fprintf(f.fp, "%14s %20s %20s %20s\n", "kL/EI", "phi'(0)", "phi(1)",
-                "phi'(0)/phi(1)");
-        for (size_t k = 0; k < np; k++)
-            fprintf(f.fp, "%14.6g %20.15g %20.15g %20.15g\n", ratio[k],
-                    slope[k], tip[k], unit[k]);
-    }
-    rc = cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-done:
-    free(v);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_file_open(&f, out) != 0
+                 ? CLI_EXIT_FAIL
+                 : cli_write_finish(&f, slew_write_slope(f.fp, s,
+                                                         cli_slew_format(fmt)),
+                                    "slope");
+    slew_slope_free(&s);
     return rc;
 }

@@ -458,6 +458,31 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
     return rc;
 }
 
+slew_format cli_slew_format(cli_format fmt)
+{
+    return fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
+           : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV
+                                : SLEW_FORMAT_TABLE;
+}
+
+int cli_write_finish(cli_file *f, slew_status st, const char *cmd)
+{
+    if (st == SLEW_OK || st == SLEW_ERR_IO) /* close names the I/O error */
+        return cli_file_close(f) == 0 && st == SLEW_OK ? CLI_EXIT_OK
+                                                       : CLI_EXIT_FAIL;
+    cli_file_discard(f);
+    cli_error("%s: cannot build the output: %s", cmd, slew_status_str(st));
+    return CLI_EXIT_FAIL;
+}
+
+int cli_analysis_fail(const char *cmd, slew_status st,
+                      const slew_detail *detail)
+{
+    cli_error("%s: %s", cmd,
+              detail && detail->text[0] ? detail->text : slew_status_str(st));
+    return CLI_EXIT_FAIL;
+}
+
 void cli_progress(const char *what, double frac)
 {
     static int tty = -1;

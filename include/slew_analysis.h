@@ -214,17 +214,84 @@ typedef struct {
     size_t points;       /**< grid points (>= 2) */
     double *xi;          /**< points values of x / L */
     double *phi;         /**< n x points, row i = mode i + 1 */
+    int has_si;          /**< 1: the SI fields below are set */
+    double length, EI, rho; /**< the beam [m], [N m^2], [kg/m] */
+    double *x;           /**< points positions xi L [m] */
+    double *phi_si;      /**< n x points, phi / sqrt(rho L) [1/sqrt(kg)]
+                              (int rho phi_si^2 dx + J phi_si'(0)^2 = 1) */
+    double *freq_hz;     /**< n natural frequencies beta^2 / (2 pi tau0) */
 } slew_mode_grid;
 
 /** Modes 1..n of bc on `points` points (n points <= 1e7). */
 slew_status slew_analysis_modes(const slew_bc *bc, size_t n, size_t points,
                                 slew_mode_grid **out, slew_detail *detail);
+
+/** The same for a system's beam on its servo spring (slew_system_bc) and,
+ *  with si != 0, the shapes in SI (x, phi_si, freq_hz). */
+slew_status slew_analysis_modes_system(const slew_system *sys, size_t n,
+                                       size_t points, int si,
+                                       slew_mode_grid **out,
+                                       slew_detail *detail);
 void slew_mode_grid_free(slew_mode_grid **g);
 
-/** Table (beta row, then xi and phi_i columns), CSV (xi,phi_1,...) or
- *  JSON {bc, ratio, hub_inertia, xi, modes: [{index, beta, phi}]}. */
+/** Table (beta row, then xi and phi_i columns; in SI: f row, x [m] and
+ *  phi_i [1/sqrt(kg)] columns), CSV (xi,phi_1,...; in SI x_m,phi_1_si,...)
+ *  or JSON {bc, ratio, hub_inertia, [si: {length, EI, rho}, x,] xi, modes:
+ *  [{index, beta, [freq_hz, phi_si,] phi}]}. */
 slew_status slew_write_modes(FILE *fp, const slew_mode_grid *g,
                              slew_format fmt);
+
+/** The paper's Fig. 4: modes 1..3 (j = 0) for kL/EI = 1e3, 10, 1, 1e-2. */
+#define SLEW_FIG4_RATIOS 4
+
+/** grids[r]: modes 1..3 for the r-th ratio on `points` points (each
+ *  grid's bc holds its ratio); on failure every grids[r] is NULL. */
+slew_status slew_analysis_fig4(size_t points,
+                               slew_mode_grid *grids[SLEW_FIG4_RATIOS],
+                               slew_detail *detail);
+
+/** The hub slope of the first pinned/spring-free mode against kL/EI (the
+ *  paper's Gamma_1, Fig. 6), j = 0. */
+typedef struct {
+    size_t n;          /**< ratios */
+    double *ratio;     /**< n kL/EI values, log-spaced, ends exact */
+    double *slope0;    /**< phi_1'(0), mass-normalized (-> sqrt 3 at 0) */
+    double *tip;       /**< phi_1(1) */
+    double *unit_tip;  /**< phi_1'(0) / phi_1(1) (unit tip deflection) */
+} slew_slope;
+
+/** The slope at `points` (>= 2) ratios from..to (0 < from < to, finite). */
+slew_status slew_analysis_slope(double from, double to, size_t points,
+                                slew_slope **out, slew_detail *detail);
+void slew_slope_free(slew_slope **s);
+
+/** Table, CSV (ratio,slope0,tip,slope0_unit_tip) or JSON {ratio, slope0,
+ *  tip, slope0_unit_tip} (arrays). */
+slew_status slew_write_slope(FILE *fp, const slew_slope *s, slew_format fmt);
+
+/** The paper's Table 2 recomputed: a_iL, i = 1..4, for the pinned-free
+ *  limit, kL/EI = 1e-3 .. 1e3 and the clamped-free limit. */
+#define SLEW_TABLE2_ROWS 9
+#define SLEW_TABLE2_COLS 4
+typedef struct {
+    double ratio[SLEW_TABLE2_ROWS]; /**< 0 (pinned) .. INFINITY (clamped) */
+    double computed[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS]; /**< full double */
+    double printed[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS];  /**< the paper's */
+    double rounded[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS];  /**< computed,
+                                                             4 decimals */
+    int mismatch[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS]; /**< printed !=
+                                                          rounded */
+    size_t mismatches;
+} slew_table2;
+
+/** Computes the table into *t (no allocation). */
+slew_status slew_analysis_table2(slew_table2 *t, slew_detail *detail);
+
+/** Table (computed (printed), '*' on a mismatch, the misprints listed),
+ *  CSV (ratio,computed1..4,printed1..4,mismatch1..4) or JSON {rows:
+ *  [{ratio ("inf" for the clamp), computed, printed, mismatch}]}. */
+slew_status slew_write_table2(FILE *fp, const slew_table2 *t,
+                              slew_format fmt);
 
 /* ------------------------------------------------------------------------ */
 /** @name Poles                                                              */

@@ -70,17 +70,31 @@ slew_status slew_system_bc(const slew_system *sys, slew_bc *bc)
     return st;
 }
 
+/* slew_system_bc with the system's problem (which field, which derived
+ * quantity) in detail. */
+static slew_status system_bc(const slew_system *sys, slew_bc *bc,
+                             slew_detail *detail)
+{
+    const char *why = NULL;
+    slew_status st = slew_system_check(sys, &why);
+    if (st == SLEW_OK)
+        st = slew_system_bc(sys, bc);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "bad system: %s",
+                                why ? why : slew_status_str(st));
+    return SLEW_OK;
+}
+
 slew_status slew_analysis_eigen_system(const slew_system *sys, size_t n,
                                        slew_eigen_table **out,
                                        slew_detail *detail)
 {
     slew_bc bc;
-    slew_status st = slew_system_bc(sys, &bc);
-    if (st != SLEW_OK) {
-        if (out)
-            *out = NULL;
-        return slew_detail_set_(detail, st, "bad system");
-    }
+    if (out)
+        *out = NULL;
+    slew_status st = system_bc(sys, &bc, detail);
+    if (st != SLEW_OK)
+        return st;
     const double beam[3] = {sys->length, sys->EI, sys->rho};
     return slew_analysis_eigen(&bc, n, beam, out, detail);
 }
@@ -92,6 +106,9 @@ void slew_mode_grid_free(slew_mode_grid **g)
     free((*g)->modes);
     free((*g)->xi);
     free((*g)->phi);
+    free((*g)->x);
+    free((*g)->phi_si);
+    free((*g)->freq_hz);
     free(*g);
     *g = NULL;
 }
@@ -137,4 +154,60 @@ slew_status slew_analysis_modes(const slew_bc *bc, size_t n, size_t points,
         slew_mode_eval_many(&g->modes[i], g->xi, points, g->phi + i * points);
     *out = g;
     return SLEW_OK;
+}
+
+/* The SI fields of g for a beam {length, EI, rho}: x = xi L, phi_si =
+ * phi / sqrt(rho L) (docs/physics.md, SI scaling) and f = beta^2 / (2 pi
+ * tau0). */
+static slew_status grid_si(slew_mode_grid *g, double length, double EI,
+                           double rho, slew_detail *detail)
+{
+    const size_t n = g->n, np = g->points;
+    g->x = malloc(np * sizeof *g->x);
+    g->phi_si = malloc(n * np * sizeof *g->phi_si);
+    g->freq_hz = malloc(n * sizeof *g->freq_hz);
+    if (!g->x || !g->phi_si || !g->freq_hz)
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    g->has_si = 1;
+    g->length = length;
+    g->EI = EI;
+    g->rho = rho;
+    const double scale = sqrt(rho * length);
+    for (size_t k = 0; k < np; k++)
+        g->x[k] = g->xi[k] * length;
+    for (size_t q = 0; q < n * np; q++)
+        g->phi_si[q] = g->phi[q] / scale;
+    for (size_t i = 0; i < n; i++) {
+        slew_mode_dim d;
+        slew_status st = slew_mode_si(&g->modes[i], length, EI, rho, &d);
+        if (st != SLEW_OK)
+            return slew_detail_set_(detail, st, "mode %zu in SI: %s", i + 1,
+                                    slew_status_str(st));
+        g->freq_hz[i] = d.freq;
+    }
+    for (size_t q = 0; q < n * np; q++)
+        if (!isfinite(g->phi_si[q]))
+            return slew_detail_set_(detail, SLEW_ERR_RANGE, "a mode shape "
+                                    "in SI is not a representable number");
+    return SLEW_OK;
+}
+
+slew_status slew_analysis_modes_system(const slew_system *sys, size_t n,
+                                       size_t points, int si,
+                                       slew_mode_grid **out,
+                                       slew_detail *detail)
+{
+    slew_bc bc;
+    if (out)
+        *out = NULL;
+    slew_status st = system_bc(sys, &bc, detail);
+    if (st != SLEW_OK)
+        return st;
+    st = slew_analysis_modes(&bc, n, points, out, detail);
+    if (st == SLEW_OK && si) {
+        st = grid_si(*out, sys->length, sys->EI, sys->rho, detail);
+        if (st != SLEW_OK)
+            slew_mode_grid_free(out);
+    }
+    return st;
 }

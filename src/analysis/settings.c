@@ -127,6 +127,12 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
                                 "conditioned (not positive definite); use "
                                 "case3 or servo");
     }
+    if (st == SLEW_ERR_UNSUPPORTED && kind == SLEW_MODEL_SERVO)
+        return slew_detail_set_(detail, st, "Kp = 0: the servo model is "
+                                "built on the closed-loop modes, which need "
+                                "a position gain (without one the beam has a "
+                                "rigid-body mode and theta_ref does not "
+                                "act); use open-pinned, case3 or a Kp > 0");
     slew_derived d;
     if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
         d.ratio > SLEW_MODEL_RATIO_MAX)
@@ -134,6 +140,12 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
                                 "where the paper's case models lose their "
                                 "flexible poles to rounding; use servo or "
                                 "exact", d.ratio, SLEW_MODEL_RATIO_MAX);
+    if (st == SLEW_ERR_RANGE && modes <= SLEW_MODEL_MAX_MODES)
+        return slew_detail_set_(detail, st, "cannot build model %s with %zu "
+                                "modes: its matrices would hold inf or NaN "
+                                "(the system's scales combine beyond double "
+                                "range); check the units",
+                                slew_model_name(kind), modes);
     return slew_detail_set_(detail, st, "cannot build model %s with %zu "
                             "modes: %s", slew_model_name(kind), modes,
                             slew_status_str(st));

@@ -123,12 +123,28 @@ static slew_status modes_json(FILE *fp, const slew_mode_grid *g)
     json_t *root = json_object(), *arr = json_array();
     json_t *jx = slew_json_array_(g->xi, g->points, 1);
     int bad = !root || !arr || !jx || bc_json(root, &g->bc);
+    if (g->has_si && !bad) {
+        json_t *s = json_object();
+        bad = !s || json_object_set_new(root, "si", s) != 0;
+        bad = bad || json_object_set_new(s, "length", slew_json_real_(g->length));
+        bad = bad || json_object_set_new(s, "EI", slew_json_real_(g->EI));
+        bad = bad || json_object_set_new(s, "rho", slew_json_real_(g->rho));
+        bad = bad || json_object_set_new(root, "x", slew_json_array_(
+                                                        g->x, g->points, 1));
+    }
     bad = bad || json_object_set(root, "xi", jx) != 0;
     for (size_t i = 0; i < g->n && !bad; i++) {
         json_t *o = json_object();
         bad = !o || json_array_append_new(arr, o) != 0;
         bad = bad || json_object_set_new(o, "index", json_integer((json_int_t)(i + 1)));
         bad = bad || json_object_set_new(o, "beta", slew_json_real_(g->modes[i].beta));
+        if (g->has_si) {
+            bad = bad || json_object_set_new(o, "freq_hz",
+                                             slew_json_real_(g->freq_hz[i]));
+            bad = bad || json_object_set_new(o, "phi_si", slew_json_array_(
+                                                              g->phi_si + i * g->points,
+                                                              g->points, 1));
+        }
         bad = bad || json_object_set_new(o, "phi", slew_json_array_(
                                                        g->phi + i * g->points,
                                                        g->points, 1)) != 0;
@@ -146,17 +162,30 @@ slew_status slew_write_modes(FILE *fp, const slew_mode_grid *g,
         return SLEW_ERR_ARG;
     if (fmt == SLEW_FORMAT_JSON)
         return modes_json(fp, g);
-    const int csv = fmt == SLEW_FORMAT_CSV;
+    const int csv = fmt == SLEW_FORMAT_CSV, si = g->has_si;
     const size_t n = g->n, np = g->points;
+    const double *pos = si ? g->x : g->xi, *phi = si ? g->phi_si : g->phi;
     if (!csv) {
         bc_line(fp, &g->bc);
-        fputs("Mass-normalized mode shapes phi_i(xi), xi = x/L "
-              "(nondimensional)\n\n", fp);
+        if (si)
+            fprintf(fp, "Mass-normalized mode shapes phi_i(x) [1/sqrt(kg)] "
+                        "(int rho phi^2 dx + J phi'(0)^2 = 1), beam L = %.9g m, "
+                        "EI = %.9g N m^2, rho = %.9g kg/m\n\n",
+                    g->length, g->EI, g->rho);
+        else
+            fputs("Mass-normalized mode shapes phi_i(xi), xi = x/L "
+                  "(nondimensional)\n\n", fp);
         fprintf(fp, "%12s", "beta:");
         for (size_t i = 0; i < n; i++)
             fprintf(fp, " %20.15g", g->modes[i].beta);
         fputc('\n', fp);
-        fprintf(fp, "%12s", "xi");
+        if (si) {
+            fprintf(fp, "%12s", "f [Hz]:");
+            for (size_t i = 0; i < n; i++)
+                fprintf(fp, " %20.9g", g->freq_hz[i]);
+            fputc('\n', fp);
+        }
+        fprintf(fp, "%12s", si ? "x [m]" : "xi");
         for (size_t i = 0; i < n; i++) {
             char h[32];
             snprintf(h, sizeof h, "phi_%zu", i + 1);
@@ -164,15 +193,15 @@ slew_status slew_write_modes(FILE *fp, const slew_mode_grid *g,
         }
         fputc('\n', fp);
     } else {
-        fputs("xi", fp);
+        fputs(si ? "x_m" : "xi", fp);
         for (size_t i = 0; i < n; i++)
-            fprintf(fp, ",phi_%zu", i + 1);
+            fprintf(fp, si ? ",phi_%zu_si" : ",phi_%zu", i + 1);
         fputc('\n', fp);
     }
     for (size_t k = 0; k < np; k++) {
-        fprintf(fp, csv ? "%.17g" : "%12.8f", g->xi[k]);
+        fprintf(fp, csv ? "%.17g" : si ? "%12.8g" : "%12.8f", pos[k]);
         for (size_t i = 0; i < n; i++)
-            fprintf(fp, csv ? ",%.17g" : " %20.15g", g->phi[i * np + k]);
+            fprintf(fp, csv ? ",%.17g" : " %20.15g", phi[i * np + k]);
         fputc('\n', fp);
     }
     return slew_write_status_(fp);

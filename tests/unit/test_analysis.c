@@ -589,6 +589,42 @@ static void writers_eigen_modes(void **state)
     assert_null(g);
 }
 
+/* The paper's Table 2 and Fig. 6 data: the writers print what `slew
+ * table2` and `slew slope` printed; the four known misprints. */
+static void writers_paper(void **state)
+{
+    (void)state;
+    slew_table2 t2;
+    assert_int_equal(slew_analysis_table2(&t2, NULL), SLEW_OK);
+    assert_int_equal(t2.mismatches, 4);
+    slew_slope *s = NULL;
+    assert_int_equal(slew_analysis_slope(1e-2, 10, 5, &s, NULL), SLEW_OK);
+    assert_close(s->ratio[0], 1e-2, 0, 0);
+    assert_close(s->ratio[4], 10, 0, 0);
+    for (int f = 0; f < 3; f++) {
+        capture c;
+        capture_open(&c);
+        assert_int_equal(slew_write_table2(c.fp, &t2, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "table2", fmt_of(f));
+        capture_open(&c);
+        assert_int_equal(slew_write_slope(c.fp, s, fmt_of(f)), SLEW_OK);
+        capture_check(&c, "slope_5", fmt_of(f));
+    }
+    slew_slope_free(&s);
+    assert_null(s);
+    slew_detail d;
+    assert_int_equal(slew_analysis_slope(10, 1, 5, &s, &d), SLEW_ERR_ARG);
+    assert_null(s);
+    assert_true(d.text[0] != '\0');
+    slew_mode_grid *g[SLEW_FIG4_RATIOS];
+    assert_int_equal(slew_analysis_fig4(11, g, NULL), SLEW_OK);
+    for (int r = 0; r < SLEW_FIG4_RATIOS; r++) {
+        assert_int_equal(g[r]->n, 3);
+        assert_int_equal(g[r]->points, 11);
+        slew_mode_grid_free(&g[r]);
+    }
+}
+
 /* Eigen tables against tests/ref/eigen_roots.json (mpmath), and a system's
  * table: its kL/EI and j, SI frequencies beta^2 / tau0. */
 static void eigen_matches_ref(void **state)
@@ -656,6 +692,7 @@ int main(void)
         cmocka_unit_test(writers_time),
         cmocka_unit_test(writers_eigen_modes),
         cmocka_unit_test(writers_model),
+        cmocka_unit_test(writers_paper),
         cmocka_unit_test(eigen_matches_ref),
         cmocka_unit_test(computes_match_models_ref),
         cmocka_unit_test(computes_match_exact_ref),
