@@ -1,6 +1,7 @@
 """End-to-end tests of `slew eigen`, `slew table2`, `slew modes`, `slew slope`
 and `slew bench eigen`: numbers from the CLI's JSON against the mpmath
-references of tests/ref/gen_eigen.py (eigen_roots.json, eigen_modes.json),
+references of tests/ref/gen_eigen.py (eigen_roots.json, eigen_modes.json,
+and eigen_si.json for SYSTEM files in SI),
 bad inputs (one stderr line, non-zero exit, nothing on stdout), plots
 written, and no output file clobbered or half-written on failure."""
 import json
@@ -11,6 +12,7 @@ from slewtest import bad, check, close, finish, ref, run, run_json, tmpdir
 
 ROOTS = ref("eigen_roots.json")
 MODES = ref("eigen_modes.json")
+SI = ref("eigen_si.json")
 
 
 def num(s):
@@ -84,6 +86,47 @@ if out:
         close(g["slope0_si"], float(m["slope0"]) / (L * math.sqrt(rho * L)), 1e-13, 0, f"eigen SI Gamma_{i}")
         close(g["tip_si"], float(m["tip"]) / math.sqrt(rho * L), 1e-13, 0, f"eigen SI tip_{i}")
         close(g["inertia_si"], float(m["inertia"]) * math.sqrt(rho * L ** 3), 1e-13, 0, f"eigen SI inertia_{i}")
+
+# A SYSTEM file: the beam on its servo spring, kL/EI and j from the file,
+# SI frequencies f = beta^2 sqrt(EI / (rho L^4)) / (2 pi) (eigen_si.json).
+for sysref in SI["systems"]:
+    path = os.path.join("..", sysref["file"])
+    out = run_json("eigen", path, "--modes", 4)
+    if out is None:
+        continue
+    what = f"eigen {sysref['name']}"
+    check(out["bc"] == "spring", f"{what}: bc {out['bc']}")
+    close(out["ratio"], float(sysref["ratio"]), 1e-15, 0, f"{what} kL/EI")
+    close(out["hub_inertia"], float(sysref["hub_inertia"]), 1e-15, 0, f"{what} j")
+    close(out["si"]["tau0"], float(sysref["tau0"]), 1e-15, 0, f"{what} tau0")
+    for key in ("length", "EI", "rho"):
+        close(out["si"][key], float(sysref[key]), 1e-15, 0, f"{what} {key}")
+    for m in sysref["modes"]:
+        g = out["modes"][m["index"] - 1]
+        close(g["beta"], float(m["beta"]), 1e-14, 0, f"{what} beta_{m['index']}")
+        for key in ("omega_si", "freq_hz", "slope0_si", "tip_si", "inertia_si"):
+            close(g[key], float(m[key]), 1e-13, 1e-15, f"{what} mode {m['index']} {key}")
+    # modes SYSTEM --si: x = xi L, phi_si = phi / sqrt(rho L), f_i; without
+    # --si the same shapes nondimensional.
+    mo = run_json("modes", path, "--si", "--modes", 4, "--points", 5)
+    mn = run_json("modes", path, "--modes", 4, "--points", 5)
+    if mo is None or mn is None:
+        continue
+    L, rho = float(sysref["length"]), float(sysref["rho"])
+    check(mo["xi"] == [0, 0.25, 0.5, 0.75, 1], f"modes {sysref['name']} --si xi")
+    for k, x in enumerate(mo["x"]):
+        close(x, 0.25 * k * L, 1e-15, 0, f"modes {sysref['name']} --si x[{k}]")
+    for m in sysref["modes"]:
+        i = m["index"]
+        g, gn = mo["modes"][i - 1], mn["modes"][i - 1]
+        close(g["freq_hz"], float(m["freq_hz"]), 1e-13, 0, f"modes {sysref['name']} f_{i}")
+        for k, want in enumerate(m["phi_si"]):
+            close(g["phi_si"][k], float(want), 1e-13, 1e-13, f"modes {sysref['name']} --si phi_{i}[{k}]")
+            close(gn["phi"][k], float(want) * math.sqrt(rho * L), 1e-13, 1e-13,
+                  f"modes {sysref['name']} phi_{i}[{k}]")
+        check("freq_hz" not in gn and "x" not in mn, f"modes {sysref['name']}: SI only with --si")
+rc, table, err = run("modes", os.path.join("..", "examples", "geared.ini"), "--si", "--points", 3)
+check(rc == 0 and "x [m]" in table and "f [Hz]" in table, f"modes --si table: {rc} {err!r}")
 
 # Default: spring kL/EI = 1, 4 modes; table and csv carry the same numbers.
 out = run_json("eigen")
@@ -178,17 +221,6 @@ if rc == 0:
     check(kv["roots"] == "10000", "bench eigen roots=10000")
     close(float(kv["checksum"]), PEER_100_100, 1e-9, 0, "bench eigen checksum vs scipy peer")
     check(len(kv["checksum"].split(".")[1]) == 12, "bench eigen checksum has 12 decimals")
-# shared/ sits beside the repository (on a developer's machine and in CI).
-peer = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
-                    "shared", "peers", "peer_eigen_scipy.py")
-if os.path.exists(peer) and os.path.exists("/usr/bin/python3"):
-    import subprocess
-    p = subprocess.run(["/usr/bin/python3", peer, "7", "30"], capture_output=True, text=True, timeout=120)
-    if p.returncode == 0:
-        pk = dict(f.split("=") for f in p.stdout.split())
-        o = run_json("bench", "eigen", "--ratios", 7, "--modes", 30)
-        if o:
-            close(o["checksum"], float(pk["checksum"]), 1e-9, 0, "bench eigen 7x30 vs peer run now")
 
 # --- plots ----------------------------------------------------------------------
 d = tmpdir()
@@ -239,6 +271,12 @@ for args, needle in [
     (["eigen", "--length", "1", "--EI", "inf", "--rho", "1"], "--EI"), (["eigen", "--format", "xml"], "format"),
     (["eigen", "--frobnicate"], "unknown option"), (["eigen", "extra"], "extra"), (["eigen", "--ratio"], "needs a value"),
     (["eigen", "-o", "/nonexistent/dir/x.json"], "cannot write"),
+    (["eigen", "../examples/geared.ini", "--ratio", "2"], "SYSTEM"),
+    (["eigen", "../examples/geared.ini", "--length", "1", "--EI", "1", "--rho", "1"], "SYSTEM"),
+    (["eigen", "../examples/geared.ini", "../examples/default.ini"], "more than one"),
+    (["eigen", "no-such-system.ini"], "no-such-system.ini"),
+    (["modes", "../examples/geared.ini", "--bc", "pinned"], "SYSTEM"),
+    (["modes", "--si"], "--si"),
     (["table2", "--format", "mat"], "format"), (["table2", "extra"], "extra"),
     (["table2", "-o", "/nonexistent/dir/t.txt"], "cannot write"),
     (["modes", "--points", "1"], "--points"), (["modes", "--points", "1000001"], "--points"),

@@ -15,6 +15,12 @@ Independent of the C code on purpose:
   integrals of products of sin, cos, sinh, cosh (not the eigenfunction
   identities the C code uses), cross-checked against mpmath.quad for the
   low modes.
+- SI (--si, eigen_si.json alone, seconds): the example systems' beams on
+  their servo springs, kL/EI = N_g Kt Kp L / (Ra EI) and j = J / (rho L^3)
+  from gen_models.py's re-derivation, omega_i = beta_i^2 sqrt(EI / (rho
+  L^4)), f_i = omega_i / (2 pi), phi_si(x) = phi(x / L) / sqrt(rho L),
+  Gamma_si = Gamma / (L sqrt(rho L)), tip_si = phi(1) / sqrt(rho L),
+  inertia_si = sqrt(rho L^3) int xi phi dxi (physics.md, SI scaling).
 Writes eigen_roots.json and eigen_modes.json beside this script (about
 15 minutes; --modes-only rewrites eigen_modes.json alone in ~3 minutes).
 Run with /usr/bin/python3 (Debian's python3-mpmath)."""
@@ -183,7 +189,40 @@ def case_name(kappa, j):
     return f"spring kappa={kappa} j={j}"
 
 
+def main_si():
+    """eigen_si.json: the examples' beams on their servo springs, in SI."""
+    from gen_models import derived, load_ini
+    xis = ["0", "0.25", "0.5", "0.75", "1"]
+    out = {"generator": "tests/ref/gen_eigen.py --si", "systems": []}
+    for name in ("default", "direct-drive", "geared", "hub-inertia"):
+        f, d = derived(load_ini(os.path.join(HERE, "..", "..", "examples", name + ".ini")))
+        mp.dps = 50
+        L, EI, rho = f["length"], f["EI"], f["rho"]
+        kappa, j = d["ratio"], d["hub_inertia_nd"]
+        w0 = sqrt(EI / (rho * L**4))  # 1 / tau0
+        modes = []
+        for i, b in enumerate(roots(kappa, j, 4), start=1):
+            m = mode_ref(kappa, j, b, xis)
+            mp.dps = 50
+            beta = mpf(m["beta"])
+            modes.append({"index": i, "beta": s(beta), "omega_si": s(beta**2 * w0),
+                          "freq_hz": s(beta**2 * w0 / (2 * pi)),
+                          "slope0_si": s(mpf(m["slope0"]) / (L * sqrt(rho * L))),
+                          "tip_si": s(mpf(m["tip"]) / sqrt(rho * L)),
+                          "inertia_si": s(mpf(m["inertia"]) * sqrt(rho * L**3)),
+                          "xi": xis, "phi_si": [s(mpf(v[0]) / sqrt(rho * L)) for v in m["d"]]})
+        out["systems"].append({"name": name, "file": f"examples/{name}.ini", "length": s(L), "EI": s(EI),
+                               "rho": s(rho), "ratio": s(kappa), "hub_inertia": s(j),
+                               "tau0": s(1 / w0), "modes": modes})
+        print("si", name, file=sys.stderr)
+    with open(os.path.join(HERE, "eigen_si.json"), "w") as fp:
+        json.dump(out, fp, indent=1)
+        fp.write("\n")
+
+
 def main():
+    if "--si" in sys.argv:
+        return main_si()
     quick = "--quick" in sys.argv
     modes_only = "--modes-only" in sys.argv  # rewrite eigen_modes.json only
     # (kind, kappa, j, number of roots scanned)

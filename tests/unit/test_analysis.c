@@ -663,6 +663,41 @@ static void eigen_matches_ref(void **state)
     slew_eigen_table_free(&t);
 }
 
+/* A system's mode shapes in SI against tests/ref/eigen_si.json (mpmath):
+ * the examples' beams on their servo springs (the unit tests run in
+ * tests/, the examples are ../examples). */
+static void modes_system_si_matches_ref(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("eigen_si.json");
+    size_t is;
+    json_t *sj;
+    json_array_foreach(json_object_get(ref, "systems"), is, sj) {
+        char path[256], msg[256];
+        snprintf(path, sizeof path, "../%s",
+                 json_string_value(json_object_get(sj, "file")));
+        slew_system sys;
+        assert_int_equal(slew_system_load(path, &sys, msg, sizeof msg), SLEW_OK);
+        slew_mode_grid *g = NULL;
+        assert_int_equal(slew_analysis_modes_system(&sys, 4, 5, 1, &g, NULL),
+                         SLEW_OK);
+        assert_true(g->has_si);
+        assert_close(g->bc.ratio, ref_num(json_object_get(sj, "ratio")), 1e-15, 0);
+        size_t im;
+        json_t *mj;
+        json_array_foreach(json_object_get(sj, "modes"), im, mj) {
+            assert_close(g->freq_hz[im], ref_num(json_object_get(mj, "freq_hz")),
+                         1e-13, 0);
+            const json_t *phi = json_object_get(mj, "phi_si");
+            for (size_t k = 0; k < 5; k++)
+                assert_close(g->phi_si[im * 5 + k], ref_num(json_array_get(phi, k)),
+                             1e-13, 1e-13);
+        }
+        slew_mode_grid_free(&g);
+    }
+    json_decref(ref);
+}
+
 static void writers_model(void **state)
 {
     (void)state;
@@ -693,6 +728,7 @@ int main(void)
         cmocka_unit_test(writers_eigen_modes),
         cmocka_unit_test(writers_model),
         cmocka_unit_test(writers_paper),
+        cmocka_unit_test(modes_system_si_matches_ref),
         cmocka_unit_test(eigen_matches_ref),
         cmocka_unit_test(computes_match_models_ref),
         cmocka_unit_test(computes_match_exact_ref),
