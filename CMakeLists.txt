@@ -174,13 +174,13 @@ if(SLEW_BUILD_CLI)
   install(TARGETS slew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Benchmarks (run by `make bench`, never by the tests).
+# Benchmarks (run by `make bench`, never by the tests). The root and
+# simulation benchmarks are `slew bench eigen|step` (one implementation,
+# checked end to end); bench/ holds those without a subcommand.
 if(SLEW_BUILD_BENCH)
   set(SLEW_BENCH_SOURCES
-    bench/bench_eigen.c
     bench/bench_exact.c
     bench/bench_modes.c
-    bench/bench_step.c
   )
   foreach(src ${SLEW_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)

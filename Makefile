@@ -96,6 +96,9 @@ fuzz: build-fuzz
 test: test-release test-asan test-fuzz
 
 bench: build
+	@echo "== slew bench eigen"; $(BUILD)/slew bench eigen
+	@for f in modal dense; do echo "== slew bench step --form $$f"; \
+	  $(BUILD)/slew bench step --form $$f; done
 	@for b in $(BUILD)/bench_*; do echo "== $$b"; $$b; done
 
 clean:
