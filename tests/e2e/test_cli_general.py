@@ -1,17 +1,11 @@
 """CLI-wide checks of `slew`: --version, --help, unknown commands, `slew
 bench` dispatch, and for every subcommand: --help on stdout with exit 0, an
 unknown option rejected with one stderr line, --format checked, -o FILE
-writing the data atomically (nothing on stdout, no file on failure).
-
-ALLOW_STUBS: while some subcommands are still placeholders ("not implemented
-yet"), they are skipped; once all have landed this is False and a stub is a
-failure."""
+writing the data atomically (nothing on stdout, no file on failure)."""
 import os
 import re
 
 from slewtest import bad, check, finish, run, tmpdir
-
-ALLOW_STUBS = False  # every subcommand has landed: a stub is now a regression
 
 # Each subcommand with the smallest valid invocation (besides -o/--format).
 SUBCOMMANDS = {
@@ -28,15 +22,6 @@ SUBCOMMANDS = {
     "report": None,  # writes a directory: see test_report.py
 }
 BENCH = {"eigen": ["--ratios", "3", "--modes", "10"], "step": ["--modes", "2", "--steps", "1000"]}
-
-
-def stub(args):
-    rc, out, err = run(*args, "--help")
-    if rc != 0 and "not implemented yet" in err:
-        check(ALLOW_STUBS, f"slew {' '.join(args)} is still a stub")
-        print(f"skip (stub): slew {' '.join(args)}")
-        return True
-    return False
 
 
 def help_ok(args):
@@ -70,16 +55,12 @@ def main():
 
     for name, args in BENCH.items():
         cmd = ["bench", name]
-        if stub(cmd):
-            continue
         help_ok(cmd)
         bad(cmd + ["--no-such-option"], "unknown option")
         rc, out, err = run(*cmd, *args, timeout=300)
         check(rc == 0 and re.search(r"seconds=", out) is not None, f"slew bench {name} {args}: {rc} {out!r} {err!r}")
 
     for name, args in SUBCOMMANDS.items():
-        if stub([name]):
-            continue
         help_ok([name])
         bad([name, "--no-such-option"], "unknown option")
         bad([name, "-Q"], "unknown option")
