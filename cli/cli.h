@@ -141,11 +141,15 @@ int cli_file_open_named(cli_file *f, const char *path, const char **tmp);
 
 /* The library's format for a CLI format (table for anything else). */
 slew_format cli_slew_format(cli_format fmt);
-/* Ends an output a library writer (slew_write_*) wrote into f->fp with
- * status st: on success closes it into place (cli_file_close), otherwise
- * discards it with one line naming cmd (SLEW_ERR_RANGE: a non-finite
- * number). CLI_EXIT_OK or CLI_EXIT_FAIL. */
-int cli_write_finish(cli_file *f, slew_status st, const char *cmd);
+/* A library writer (slew_write_*) behind a common signature. */
+typedef slew_status (*cli_writer)(FILE *fp, const void *result,
+                                  slew_format fmt);
+/* Writes result with write into out (path, NULL or "-" for stdout) as
+ * cli_file_open does, in fmt: on success the file is put in place; on a
+ * failure it is discarded, after one line naming cmd (SLEW_ERR_RANGE: a
+ * non-finite number). CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_write(const char *out, cli_writer write, const void *result,
+              cli_format fmt, const char *cmd);
 /* One line "slew: <cmd>: <detail>" (or the status text) for a failed
  * compute; returns CLI_EXIT_FAIL. */
 int cli_analysis_fail(const char *cmd, slew_status st,

@@ -37,6 +37,11 @@ static const char *help =
     "  -o, --output FILE     write to FILE instead of standard output\n"
     "  -h, --help            this text\n";
 
+static slew_status write_eigen(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_eigen(fp, (const slew_eigen_table *)r, fmt);
+}
+
 /* A SYSTEM file sets the hub and the beam: no option may set them too. */
 static int system_conflict(const int have[3], int nphys)
 {
@@ -125,11 +130,7 @@ int cmd_eigen(int argc, char **argv)
                          phys[0], phys[1], phys[2]);
     if (st != SLEW_OK)
         return cli_analysis_fail("eigen", st, &d);
-    cli_file f;
-    int rc = CLI_EXIT_FAIL;
-    if (cli_file_open(&f, out) == 0)
-        rc = cli_write_finish(&f, slew_write_eigen(f.fp, t, cli_slew_format(fmt)),
-                              "eigen");
+    int rc = cli_write(out, write_eigen, t, fmt, "eigen");
     slew_eigen_table_free(&t);
     return rc;
 }

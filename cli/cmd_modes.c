@@ -124,6 +124,11 @@ static int plot_modes(const char *path, const slew_mode_grid *g)
     return cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
+static slew_status write_modes(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_modes(fp, (const slew_mode_grid *)r, fmt);
+}
+
 int cmd_modes(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -202,13 +207,8 @@ int cmd_modes(int argc, char **argv)
     int rc = CLI_EXIT_OK;
     if (plot)
         rc = hub_given || path ? plot_modes(plot, g) : plot_fig4(plot, np);
-    cli_file f;
     if (rc == CLI_EXIT_OK)
-        rc = cli_file_open(&f, out) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write_finish(&f, slew_write_modes(f.fp, g,
-                                                         cli_slew_format(fmt)),
-                                    "modes");
+        rc = cli_write(out, write_modes, g, fmt, "modes");
     slew_mode_grid_free(&g);
     return rc;
 }

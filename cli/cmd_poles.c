@@ -19,6 +19,11 @@ static const char *help =
     "  --plot FILE    pole map (.svg or .png)\n"
     "  -h, --help     this text\n";
 
+static slew_status write_poles(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_poles(fp, (const slew_poles *)r, fmt);
+}
+
 static int plot(const char *path, const slew_poles *poles)
 {
     const slew_pole *p = poles->p;
@@ -101,12 +106,7 @@ int cmd_poles(int argc, char **argv)
     slew_status st = slew_analysis_poles(&sys, choice, modes, NULL, &p, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);
-    cli_file f;
-    int rc = cli_file_open(&f, out) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write_finish(&f, slew_write_poles(f.fp, p,
-                                                         cli_slew_format(fmt)),
-                                    "poles");
+    int rc = cli_write(out, write_poles, p, fmt, "poles");
     if (rc == CLI_EXIT_OK && plotfile)
         rc = plot(plotfile, p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     slew_poles_free(&p);

@@ -23,6 +23,11 @@ static const char *help =
     "JSON: {\"ratio\": [...], \"slope0\": [...], \"tip\": [...],\n"
     "\"slope0_unit_tip\": [...]}.\n";
 
+static slew_status write_slope(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_slope(fp, (const slew_slope *)r, fmt);
+}
+
 static int plot_slope(const char *path, const slew_slope *s)
 {
     cli_plot p;
@@ -105,13 +110,8 @@ int cmd_slope(int argc, char **argv)
     if (st != SLEW_OK)
         return cli_analysis_fail("slope", st, &d);
     int rc = plot ? plot_slope(plot, s) : CLI_EXIT_OK;
-    cli_file f;
     if (rc == CLI_EXIT_OK)
-        rc = cli_file_open(&f, out) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write_finish(&f, slew_write_slope(f.fp, s,
-                                                         cli_slew_format(fmt)),
-                                    "slope");
+        rc = cli_write(out, write_slope, s, fmt, "slope");
     slew_slope_free(&s);
     return rc;
 }

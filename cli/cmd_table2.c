@@ -17,6 +17,11 @@ static const char *help =
     "  -o, --output FILE         write to FILE instead of standard output\n"
     "  -h, --help                this text\n";
 
+static slew_status write_table2(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_table2(fp, (const slew_table2 *)r, fmt);
+}
+
 int cmd_table2(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -48,9 +53,5 @@ int cmd_table2(int argc, char **argv)
     slew_status st = slew_analysis_table2(&t, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail("table2", st, &d);
-    cli_file f;
-    if (cli_file_open(&f, out) != 0)
-        return CLI_EXIT_FAIL;
-    return cli_write_finish(&f, slew_write_table2(f.fp, &t, cli_slew_format(fmt)),
-                            "table2");
+    return cli_write(out, write_table2, &t, fmt, "table2");
 }

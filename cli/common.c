@@ -465,12 +465,17 @@ slew_format cli_slew_format(cli_format fmt)
                                 : SLEW_FORMAT_TABLE;
 }
 
-int cli_write_finish(cli_file *f, slew_status st, const char *cmd)
+int cli_write(const char *out, cli_writer write, const void *result,
+              cli_format fmt, const char *cmd)
 {
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    slew_status st = write(f.fp, result, cli_slew_format(fmt));
     if (st == SLEW_OK || st == SLEW_ERR_IO) /* close names the I/O error */
-        return cli_file_close(f) == 0 && st == SLEW_OK ? CLI_EXIT_OK
-                                                       : CLI_EXIT_FAIL;
-    cli_file_discard(f);
+        return cli_file_close(&f) == 0 && st == SLEW_OK ? CLI_EXIT_OK
+                                                        : CLI_EXIT_FAIL;
+    cli_file_discard(&f);
     cli_error("%s: cannot build the output: %s", cmd, slew_status_str(st));
     return CLI_EXIT_FAIL;
 }

@@ -201,9 +201,8 @@ slew_status slew_analysis_modes_system(const slew_system *sys, size_t n,
     if (out)
         *out = NULL;
     slew_status st = system_bc(sys, &bc, detail);
-    if (st != SLEW_OK)
-        return st;
-    st = slew_analysis_modes(&bc, n, points, out, detail);
+    if (st == SLEW_OK)
+        st = slew_analysis_modes(&bc, n, points, out, detail);
     if (st == SLEW_OK && si) {
         st = grid_si(*out, sys->length, sys->EI, sys->rho, detail);
         if (st != SLEW_OK)

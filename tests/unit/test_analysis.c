@@ -602,13 +602,14 @@ static void writers_paper(void **state)
     assert_close(s->ratio[0], 1e-2, 0, 0);
     assert_close(s->ratio[4], 10, 0, 0);
     for (int f = 0; f < 3; f++) {
-        capture c;
-        capture_open(&c);
-        assert_int_equal(slew_write_table2(c.fp, &t2, fmt_of(f)), SLEW_OK);
-        capture_check(&c, "table2", fmt_of(f));
-        capture_open(&c);
-        assert_int_equal(slew_write_slope(c.fp, s, fmt_of(f)), SLEW_OK);
-        capture_check(&c, "slope_5", fmt_of(f));
+        capture t2c, sc;
+        capture_open(&t2c);
+        capture_open(&sc);
+        assert_int_equal(slew_write_table2(t2c.fp, &t2, fmt_of(f)) |
+                             slew_write_slope(sc.fp, s, fmt_of(f)),
+                         SLEW_OK);
+        capture_check(&t2c, "table2", fmt_of(f));
+        capture_check(&sc, "slope_5", fmt_of(f));
     }
     slew_slope_free(&s);
     assert_null(s);
