@@ -70,6 +70,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/map.c
   src/analysis/modes.c
   src/analysis/plausibility.c
+  src/analysis/paper.c
   src/analysis/poles.c
   src/analysis/report.c
   src/analysis/settings.c
@@ -87,6 +88,7 @@ set(SLEW_IO_SOURCES
   src/io/write_json.c
   src/io/write_model.c
   src/io/write_modes.c
+  src/io/write_paper.c
   src/io/write_poles.c
   src/io/write_time.c
 )
@@ -181,14 +183,14 @@ if(SLEW_BUILD_CLI)
   install(TARGETS slew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Benchmarks (run by `make bench`, never by the tests).
+# Benchmarks (run by `make bench`, never by the tests). The root and
+# simulation benchmarks are `slew bench eigen|step` (one implementation,
+# checked end to end); bench/ holds those without a subcommand.
 if(SLEW_BUILD_BENCH)
   set(SLEW_BENCH_SOURCES
     bench/bench_roots.c
-    bench/bench_eigen.c
     bench/bench_exact.c
     bench/bench_modes.c
-    bench/bench_step.c
   )
   foreach(src ${SLEW_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)

@@ -622,6 +622,43 @@ static void writers_eigen_modes(void **state)
     assert_null(g);
 }
 
+/* The paper's Table 2 and Fig. 6 data: the writers print what `slew
+ * table2` and `slew slope` printed; the four known misprints. */
+static void writers_paper(void **state)
+{
+    (void)state;
+    slew_table2 t2;
+    assert_int_equal(slew_analysis_table2(&t2, NULL), SLEW_OK);
+    assert_int_equal(t2.mismatches, 4);
+    slew_slope *s = NULL;
+    assert_int_equal(slew_analysis_slope(1e-2, 10, 5, &s, NULL), SLEW_OK);
+    assert_close(s->ratio[0], 1e-2, 0, 0);
+    assert_close(s->ratio[4], 10, 0, 0);
+    for (int f = 0; f < 3; f++) {
+        capture t2c, sc;
+        capture_open(&t2c);
+        capture_open(&sc);
+        assert_int_equal(slew_write_table2(t2c.fp, &t2, fmt_of(f)) |
+                             slew_write_slope(sc.fp, s, fmt_of(f)),
+                         SLEW_OK);
+        capture_check(&t2c, "table2", fmt_of(f));
+        capture_check(&sc, "slope_5", fmt_of(f));
+    }
+    slew_slope_free(&s);
+    assert_null(s);
+    slew_detail d;
+    assert_int_equal(slew_analysis_slope(10, 1, 5, &s, &d), SLEW_ERR_ARG);
+    assert_null(s);
+    assert_true(d.text[0] != '\0');
+    slew_mode_grid *g[SLEW_FIG4_RATIOS];
+    assert_int_equal(slew_analysis_fig4(11, g, NULL), SLEW_OK);
+    for (int r = 0; r < SLEW_FIG4_RATIOS; r++) {
+        assert_int_equal(g[r]->n, 3);
+        assert_int_equal(g[r]->points, 11);
+        slew_mode_grid_free(&g[r]);
+    }
+}
+
 /* Eigen tables against tests/ref/eigen_roots.json (mpmath), and a system's
  * table: its kL/EI and j, SI frequencies beta^2 / tau0. */
 static void eigen_matches_ref(void **state)
@@ -658,6 +695,41 @@ static void eigen_matches_ref(void **state)
         assert_close(t->si[i].omega, t->modes[i].beta * t->modes[i].beta / d.tau0,
                      1e-14, 0);
     slew_eigen_table_free(&t);
+}
+
+/* A system's mode shapes in SI against tests/ref/eigen_si.json (mpmath):
+ * the examples' beams on their servo springs (the unit tests run in
+ * tests/, the examples are ../examples). */
+static void modes_system_si_matches_ref(void **state)
+{
+    (void)state;
+    json_t *ref = load_ref("eigen_si.json");
+    size_t is;
+    json_t *sj;
+    json_array_foreach(json_object_get(ref, "systems"), is, sj) {
+        char path[256], msg[256];
+        snprintf(path, sizeof path, "../%s",
+                 json_string_value(json_object_get(sj, "file")));
+        slew_system sys;
+        assert_int_equal(slew_system_load(path, &sys, msg, sizeof msg), SLEW_OK);
+        slew_mode_grid *g = NULL;
+        assert_int_equal(slew_analysis_modes_system(&sys, 4, 5, 1, &g, NULL),
+                         SLEW_OK);
+        assert_true(g->has_si);
+        assert_close(g->bc.ratio, ref_num(json_object_get(sj, "ratio")), 1e-15, 0);
+        size_t im;
+        json_t *mj;
+        json_array_foreach(json_object_get(sj, "modes"), im, mj) {
+            assert_close(g->freq_hz[im], ref_num(json_object_get(mj, "freq_hz")),
+                         1e-13, 0);
+            const json_t *phi = json_object_get(mj, "phi_si");
+            for (size_t k = 0; k < 5; k++)
+                assert_close(g->phi_si[im * 5 + k], ref_num(json_array_get(phi, k)),
+                             1e-13, 1e-13);
+        }
+        slew_mode_grid_free(&g);
+    }
+    json_decref(ref);
 }
 
 static void writers_model(void **state)
@@ -748,6 +820,8 @@ int main(void)
         cmocka_unit_test(writers_time),
         cmocka_unit_test(writers_eigen_modes),
         cmocka_unit_test(writers_model),
+        cmocka_unit_test(writers_paper),
+        cmocka_unit_test(modes_system_si_matches_ref),
         cmocka_unit_test(eigen_matches_ref),
         cmocka_unit_test(computes_match_models_ref),
         cmocka_unit_test(computes_match_exact_ref),
