@@ -472,14 +472,15 @@ int cmd_bode(int argc, char **argv)
             double wz = zw[i] * zw[i] / d.tau0;
             nz_band += wz >= lo && wz <= hi;
         }
-        if ((double)(np + 13 * nz_band) * (double)nm >
-            (double)BODE_MAX_POINTS) {
+        if (13 * nz_band > BODE_MAX_CLUSTER_POINTS ||
+            (double)(np + 13 * nz_band) * (double)nm >
+                (double)BODE_MAX_POINTS) {
             free(zw);
             cli_error("%s: the band holds %zu hub zeros, about %zu "
-                      "frequencies x %zu models, above the limit of %zu "
+                      "frequencies around them, above the limit of %zu "
                       "points: use a narrower --from/--to, or --at",
-                      argv[0], nz_band, np + 13 * nz_band, nm,
-                      BODE_MAX_POINTS);
+                      argv[0], nz_band, 13 * nz_band,
+                      BODE_MAX_CLUSTER_POINTS);
             rc = CLI_EXIT_USAGE;
             goto done;
         }

@@ -30,6 +30,10 @@
 
 /* slew bode: frequencies of --points or --at, models of --model. */
 #define BODE_MAX_POINTS ((size_t)1000000)
+/* The points bode adds around the resonances of the band (about 13 for
+ * each exact pole and hub zero): 1e5, about 7700 resonances. A wider band
+ * is refused: nobody asked for those points, and --at can give more. */
+#define BODE_MAX_CLUSTER_POINTS ((size_t)100000)
 #define BODE_MAX_MODELS 8
 
 /* slew compare: models of --model, mode counts of --modes A..B, --map

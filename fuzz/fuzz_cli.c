@@ -165,11 +165,13 @@ static void check_stderr(const char *err, size_t len, int rc)
 }
 
 /* A NaN printed: "nan" (any case) as a word of its own ("-nan" too; not
- * the letters inside "dominant"). */
+ * the letters inside "dominant"). Compared by hand: libFuzzer hooks
+ * strncasecmp, which made scanning a long output take seconds. */
 static int has_nan(const char *text, size_t len)
 {
     for (size_t i = 0; i + 3 <= len; i++)
-        if (strncasecmp(text + i, "nan", 3) == 0 &&
+        if ((text[i] | 0x20) == 'n' && (text[i + 1] | 0x20) == 'a' &&
+            (text[i + 2] | 0x20) == 'n' &&
             (i == 0 || !isalpha((unsigned char)text[i - 1])) &&
             (i + 3 == len || !isalpha((unsigned char)text[i + 3])))
             return 1;

@@ -79,6 +79,7 @@ refused_quickly(["bode", "--modes", "400", "--model", "servo", "--points", "5"],
 # the hub zeros (found by fuzz_cli: bode --from 1.556e9 wrote 2e6 lines).
 refused_quickly(["bode", "--from", "1556082420."], "limit")
 refused_quickly(["bode", "--from", "15560820000"], "limit")
+refused_quickly(["bode", "--from", "15202595"], "limit")  # 13 x 7800 hub zeros
 refused_quickly(["compare", "--modes", "300..310"], "limit")
 refused_quickly(["compare", "--map", "--modes", "400"], "limit")
 refused_quickly(["step", "--model", "case1,case2,case3,servo,auto,case1,case2,servo",
