@@ -920,8 +920,8 @@ static void write_summary(report *r)
 {
     static const char *const case_words[] = {
         "stiff servo: the beam root acts nearly clamped",
-        "moderate: the root turns with the vibration, neither clamped nor "
-        "pinned",
+        ("moderate: the root turns with the vibration, neither clamped nor "
+         "pinned"),
         "soft servo: the beam swings almost rigidly on the servo"};
     int pc = r->der.paper_case;
     md("## Summary\n\n");

@@ -154,7 +154,8 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
             st = slew_model_freqresp(m, o[k], &w0, 1, &h0m);
             if (st == SLEW_OK)
                 st = slew_exact_freqresp(sys, o[k], &w0, 1, &h0e);
-            *dc[k] = cabs(h0m - h0e);
+            if (st == SLEW_OK)
+                *dc[k] = cabs(h0m - h0e);
         }
         if (st != SLEW_OK)
             goto done;
