@@ -51,8 +51,9 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_analysis.h
 )
 
-# libslew: the numerics (slew.h); links LAPACK, SLICOT and libm only.
+# libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
 set(SLEW_CORE_SOURCES
+  src/blas.c
   src/compare.c
   src/eigen.c
   src/exact.c
@@ -69,7 +70,10 @@ set(SLEW_CORE_SOURCES
   src/analysis/freq.c
   src/analysis/map.c
   src/analysis/modes.c
+  src/analysis/plausibility.c
+  src/analysis/paper.c
   src/analysis/poles.c
+  src/analysis/report.c
   src/analysis/settings.c
   src/analysis/time.c
   src/analysis/verdict.c
@@ -85,6 +89,7 @@ set(SLEW_IO_SOURCES
   src/io/write_json.c
   src/io/write_model.c
   src/io/write_modes.c
+  src/io/write_paper.c
   src/io/write_poles.c
   src/io/write_time.c
 )
@@ -137,6 +142,10 @@ endfunction()
 
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
   LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot m)
+# src/blas.c's constructor (OpenBLAS on one thread by default) is referenced
+# by nothing, so a static link must ask for it; slew.pc says the same.
+set(SLEW_STATIC_LINK_OPTION "-Wl,--undefined=slew_blas_threads_default_")
+target_link_options(slew_static INTERFACE ${SLEW_STATIC_LINK_OPTION})
 slew_add_library(slew_io SOURCES ${SLEW_IO_SOURCES} USES slew
   LINKS PkgConfig::SLEW_IO_DEPS m)
 
@@ -159,6 +168,8 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
+    cli/report_dir.c
+    cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
     cli/cmd_table2.c
@@ -174,13 +185,14 @@ if(SLEW_BUILD_CLI)
   install(TARGETS slew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Benchmarks (run by `make bench`, never by the tests).
+# Benchmarks (run by `make bench`, never by the tests). The root and
+# simulation benchmarks are `slew bench eigen|step` (one implementation,
+# checked end to end); bench/ holds those without a subcommand.
 if(SLEW_BUILD_BENCH)
   set(SLEW_BENCH_SOURCES
-    bench/bench_eigen.c
+    bench/bench_roots.c
     bench/bench_exact.c
     bench/bench_modes.c
-    bench/bench_step.c
   )
   foreach(src ${SLEW_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
@@ -248,8 +260,11 @@ if(SLEW_BUILD_TESTS)
   # the libraries' own dependencies, whose headers some of them use).
   set(SLEW_UNIT_TESTS
     tests/unit/test_analysis.c
+    tests/unit/test_analysis_report.c
+    tests/unit/test_blas.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
+    tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
@@ -283,8 +298,10 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_eigen_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
+      tests/e2e/test_info_cli.py
       tests/e2e/test_models_cli.py
       tests/e2e/test_output_safety.py
+      tests/e2e/test_output_format.py
       tests/e2e/test_report.py
       tests/e2e/test_step_cli.py
     )

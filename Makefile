@@ -20,8 +20,8 @@ SLEW       := $(BUILD)/slew
 # exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
 # clang and libclang-rt-dev: libFuzzer and clang's sanitizers for fuzz/.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
-	liblapacke-dev liblapack-dev libblas-dev libinih-dev libjansson-dev \
-	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave \
+	liblapacke-dev libopenblas-pthread-dev libinih-dev libjansson-dev \
+	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave octave-control \
 	clang libclang-rt-dev
 
 .PHONY: all deps build build-asan build-fuzz run test test-release test-asan test-fuzz \
@@ -96,6 +96,9 @@ fuzz: build-fuzz
 test: test-release test-asan test-fuzz
 
 bench: build
+	@echo "== slew bench eigen"; $(BUILD)/slew bench eigen
+	@for f in modal dense; do echo "== slew bench step --form $$f"; \
+	  $(BUILD)/slew bench step --form $$f; done
 	@for b in $(BUILD)/bench_*; do echo "== $$b"; $$b; done
 
 clean:

@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "slew.h"
+#include "slew_analysis.h"
 #include "slew_io.h"
 #include "slew_analysis.h"
 
@@ -36,6 +37,11 @@ int cmd_report(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* While buf is set (not NULL), the first message of cli_error and
+ * cli_fail goes into buf[0..len-1] (without "slew: ") instead of stderr,
+ * and later ones are dropped: for a command that reports a failed part
+ * in its own words (the report). NULL restores stderr. */
+void cli_errors_keep(char *buf, size_t len);
 /* The same with the status text appended; returns CLI_EXIT_FAIL. */
 int cli_fail(slew_status st, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
@@ -68,7 +74,12 @@ int cli_list_split(const char *opt, const char *text, char ***items,
 int cli_double_list(const char *opt, const char *text, double lo, double hi,
                     unsigned flags, double **out, size_t *n);
 
+/* The extension of the file name in path (".svg", with the dot), or ""
+ * when its last component has none. */
+const char *cli_extension(const char *path);
+
 typedef enum {
+    CLI_FMT_DEFAULT = 0, /* no --format: from -o's extension, else table */
     CLI_FMT_TABLE = 1,
     CLI_FMT_CSV = 2,
     CLI_FMT_JSON = 4,
@@ -79,6 +90,16 @@ typedef enum {
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
 /* The library's format of a text format (table, csv, json). */
 slew_format cli_format_slew(cli_format fmt);
+
+/* After option parsing, with fmt starting as CLI_FMT_DEFAULT: settles the
+ * format from --format and the extension of -o FILE (case-insensitive):
+ * .txt table, .csv, .json, .mat. No --format: the extension's format, or
+ * table for no or an unknown extension (-o out.dat is a table). Refused,
+ * one line and -1: an extension naming another format than --format, a
+ * format the command does not write (.mat outside `model`), and .svg/.png
+ * (figures come from --plot FILE; has_plot says whether cmd has it). */
+int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
+                       unsigned allowed, int has_plot);
 
 /* The options every subcommand shares, for the default branch of its
  * option switch: --format F ('f', one of `formats`), -o/--output FILE
@@ -150,6 +171,22 @@ int cli_file_finish(cli_file *f, const char *cmd, slew_status written);
  * cli_file_discard as above; f->fp stays NULL. */
 int cli_file_open_named(cli_file *f, const char *path, const char **tmp);
 
+/* The library's format for a CLI format (table for anything else). */
+slew_format cli_slew_format(cli_format fmt);
+/* A library writer (slew_write_*) behind a common signature. */
+typedef slew_status (*cli_writer)(FILE *fp, const void *result,
+                                  slew_format fmt);
+/* Writes result with write into out (path, NULL or "-" for stdout) as
+ * cli_file_open does, in fmt: on success the file is put in place; on a
+ * failure it is discarded, after one line naming cmd (SLEW_ERR_RANGE: a
+ * non-finite number). CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_write(const char *out, cli_writer write, const void *result,
+              cli_format fmt, const char *cmd);
+/* One line "slew: <cmd>: <detail>" (or the status text) for a failed
+ * compute; returns CLI_EXIT_FAIL. */
+int cli_analysis_fail(const char *cmd, slew_status st,
+                      const slew_detail *detail);
+
 /* Two outputs of one command naming the same file, or an output naming
  * the input, are refused before anything is written. cli_getopt claims
  * the value of every --output/-o and --plot option, cli_load_system the
@@ -202,8 +239,16 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 typedef struct {
     FILE *gp;
     struct cli_output *o;
+    size_t drawn; /* after cli_plot_close: figures put in place */
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);
+/* Ends the current figure and starts the next one, FILE, in the same
+ * gnuplot (one process for many figures; settings start afresh). 0, or -1
+ * after one line (the figures so far stay open: close them). On
+ * cli_plot_close the figures gnuplot finished before a failure are put in
+ * place (the first `drawn`, in order), the others discarded; the one
+ * error line names the first figure lost. */
+int cli_plot_next(cli_plot *p, const char *path);
 /* The check cli_plot_open makes first (.svg or .png), for commands that
  * must refuse a bad --plot before writing any other output. 0 or -1. */
 int cli_plot_check(const char *path);
@@ -226,6 +271,8 @@ int cli_plot_time(const char *path, const slew_time_response *r);
 void cli_progress(const char *what, double frac);
 
 /* Shared help text fragments. */
-#define CLI_FORMAT_HELP "  --format table|csv|json   output format (default table)\n"
+#define CLI_FORMAT_HELP                                                        \
+    "  --format table|csv|json   output format (default: from -o FILE's\n"      \
+    "                            .txt, .csv or .json, else table)\n"
 
 #endif

@@ -118,7 +118,7 @@ int cmd_bode(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_choice models[BODE_MAX_MODELS] = {{1, SLEW_MODEL_AUTO}};
     size_t nm = 1, modes = 4;
     slew_output sig = SLEW_OUT_HUB_ANGLE;
@@ -191,6 +191,8 @@ int cmd_bode(int argc, char **argv)
         }
         }
     }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        goto done;
     if (cli_system_operand(argc, argv, &path) != 0)
         goto done;
     if (at && (!isnan(where.from) || !isnan(where.to) || where.points)) {

@@ -48,7 +48,8 @@ static const char *help =
     "                  samples (they stay exact): a warning says so\n"
     "  --x0 LIST       initial state, nstates values in the order of 'slew\n"
     "                  model' (one model only)\n"
-    "  --format F      table (default), csv, or json\n"
+    "  --format F      table, csv, or json (default: from -o FILE's .txt,\n"
+    "                  .csv or .json, else table)\n"
     "  --plot FILE     hub angle, tip deflection and voltage against time\n"
     "                  (.svg or .png)\n"
     "  -o, --output FILE   write to FILE instead of standard output\n"
@@ -120,7 +121,7 @@ int cmd_step(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL;
-    cli_format fmt = CLI_FMT_TABLE;
+    cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kinds[STEP_MAX_MODELS];
     slew_time_spec spec = {NULL, 0, 5, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN,
                            NAN, NULL, 0};
@@ -187,6 +188,8 @@ int cmd_step(int argc, char **argv)
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
     const size_t nm = spec.kinds ? spec.nkinds : 1;
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        goto done;
     if (cli_system_operand(argc, argv, &path) != 0)
         goto done;
     if (x0 && pk != SLEW_PROFILE_FREE) {

@@ -6,12 +6,26 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "cli.h"
 
 static void vmessage(const char *fmt, va_list ap)
     __attribute__((format(printf, 1, 0)));
+
+/* cli_errors_keep: messages go here instead of stderr. */
+static char *kept;
+static size_t kept_len;
+static int kept_now; /* the last message was the one kept */
+
+void cli_errors_keep(char *buf, size_t len)
+{
+    kept = buf;
+    kept_len = len;
+    if (buf && len)
+        buf[0] = '\0';
+}
 
 static void vmessage(const char *fmt, va_list ap)
 {
@@ -22,6 +36,12 @@ static void vmessage(const char *fmt, va_list ap)
     for (char *c = text; *c; c++)
         if (iscntrl((unsigned char)*c))
             *c = '?';
+    if (kept) {
+        kept_now = !kept[0]; /* the first message is the cause */
+        if (kept_now)
+            snprintf(kept, kept_len, "%s", text);
+        return;
+    }
     fputs("slew: ", stderr);
     fputs(text, stderr);
 }
@@ -32,7 +52,8 @@ int cli_error(const char *fmt, ...)
     va_start(ap, fmt);
     vmessage(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
+    if (!kept)
+        fputc('\n', stderr);
     return CLI_EXIT_USAGE;
 }
 
@@ -42,7 +63,13 @@ int cli_fail(slew_status st, const char *fmt, ...)
     va_start(ap, fmt);
     vmessage(fmt, ap);
     va_end(ap);
-    fprintf(stderr, ": %s\n", slew_status_str(st));
+    if (kept) {
+        size_t n = kept_now ? strlen(kept) : kept_len;
+        if (n + 1 < kept_len)
+            snprintf(kept + n, kept_len - n, ": %s", slew_status_str(st));
+    } else {
+        fprintf(stderr, ": %s\n", slew_status_str(st));
+    }
     return CLI_EXIT_FAIL;
 }
 
@@ -232,31 +259,88 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
     return 0;
 }
 
+const char *cli_extension(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    const char *dot = strrchr(path, '.');
+    return (dot && (!slash || dot > slash)) ? dot : "";
+}
+
+/* The formats by --format name and by -o extension. */
+static const struct {
+    const char *name, *ext;
+    cli_format fmt;
+} format_names[] = {{"table", ".txt", CLI_FMT_TABLE},
+                    {"csv", ".csv", CLI_FMT_CSV},
+                    {"json", ".json", CLI_FMT_JSON},
+                    {"mat", ".mat", CLI_FMT_MAT}};
+#define NFORMATS (sizeof format_names / sizeof format_names[0])
+
+static const char *format_name(cli_format fmt)
+{
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (format_names[i].fmt == fmt)
+            return format_names[i].name;
+    return "?";
+}
+
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
 {
-    static const struct {
-        const char *name;
-        cli_format fmt;
-    } names[] = {{"table", CLI_FMT_TABLE},
-                 {"csv", CLI_FMT_CSV},
-                 {"json", CLI_FMT_JSON},
-                 {"mat", CLI_FMT_MAT}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (strcmp(text, names[i].name) == 0 && (allowed & names[i].fmt)) {
-            *out = names[i].fmt;
+    for (size_t i = 0; i < NFORMATS; i++) {
+        if (strcmp(text, format_names[i].name) == 0 &&
+            (allowed & format_names[i].fmt)) {
+            *out = format_names[i].fmt;
             return 0;
         }
     }
     char list[64] = "";
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (allowed & names[i].fmt) {
+    for (size_t i = 0; i < NFORMATS; i++) {
+        if (allowed & format_names[i].fmt) {
             if (*list)
                 strcat(list, "|");
-            strcat(list, names[i].name);
+            strcat(list, format_names[i].name);
         }
     }
     cli_error("--format: unknown format '%s' (expected %s)", text, list);
     return -1;
+}
+
+int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
+                       unsigned allowed, int has_plot)
+{
+    const char *ext = out ? cli_extension(out) : "";
+    if (strcasecmp(ext, ".svg") == 0 || strcasecmp(ext, ".png") == 0) {
+        if (has_plot)
+            cli_error("%s: -o '%s' writes data, not a figure: use --plot "
+                      "'%s' (and -o for a .txt, .csv or .json file)",
+                      cmd, out, out);
+        else
+            cli_error("%s: -o '%s': %s draws no figures (write a .txt, .csv "
+                      "or .json file)",
+                      cmd, out, cmd);
+        return -1;
+    }
+    cli_format from_ext = CLI_FMT_DEFAULT;
+    for (size_t i = 0; i < NFORMATS; i++)
+        if (strcasecmp(ext, format_names[i].ext) == 0)
+            from_ext = format_names[i].fmt;
+    if (from_ext != CLI_FMT_DEFAULT && !(allowed & from_ext)) {
+        cli_error("%s: -o '%s': %s does not write %s files", cmd, out, cmd,
+                  format_name(from_ext));
+        return -1;
+    }
+    if (from_ext != CLI_FMT_DEFAULT && *fmt != CLI_FMT_DEFAULT &&
+        *fmt != from_ext) {
+        cli_error("%s: --format %s contradicts -o '%s' (a %s file): give "
+                  "one of them",
+                  cmd, format_name(*fmt), out, format_name(from_ext));
+        return -1;
+    }
+    /* An unknown or no extension (out.dat, results) keeps --format, or the
+     * terminal's table as without -o. */
+    if (*fmt == CLI_FMT_DEFAULT)
+        *fmt = from_ext != CLI_FMT_DEFAULT ? from_ext : CLI_FMT_TABLE;
+    return 0;
 }
 
 int cli_shared_option(int c, const char *help, unsigned formats,
@@ -456,6 +540,36 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
                  : cli_json_write(root, path);
     json_decref(root);
     return rc;
+}
+
+slew_format cli_slew_format(cli_format fmt)
+{
+    return fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
+           : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV
+                                : SLEW_FORMAT_TABLE;
+}
+
+int cli_write(const char *out, cli_writer write, const void *result,
+              cli_format fmt, const char *cmd)
+{
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    slew_status st = write(f.fp, result, cli_slew_format(fmt));
+    if (st == SLEW_OK || st == SLEW_ERR_IO) /* close names the I/O error */
+        return cli_file_close(&f) == 0 && st == SLEW_OK ? CLI_EXIT_OK
+                                                        : CLI_EXIT_FAIL;
+    cli_file_discard(&f);
+    cli_error("%s: cannot build the output: %s", cmd, slew_status_str(st));
+    return CLI_EXIT_FAIL;
+}
+
+int cli_analysis_fail(const char *cmd, slew_status st,
+                      const slew_detail *detail)
+{
+    cli_error("%s: %s", cmd,
+              detail && detail->text[0] ? detail->text : slew_status_str(st));
+    return CLI_EXIT_FAIL;
 }
 
 void cli_progress(const char *what, double frac)

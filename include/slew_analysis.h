@@ -161,13 +161,76 @@ typedef enum {
 } slew_format;
 
 /* ------------------------------------------------------------------------ */
+/** @name Systems: what `slew info` echoes, and unit slips                   */
+/* ------------------------------------------------------------------------ */
+
+/** Above this per-length density [kg/m] rho is taken for a material
+ *  density in kg/m^3 (steel 7850, aluminium 2700, wood 500): 100 kg/m is
+ *  a solid steel bar 11 cm square, no flexible slewing beam. */
+#define SLEW_PLAUSIBLE_RHO_MAX 100.0
+/** Above this length [m] L is taken for millimetres (a 0.42 m beam as
+ *  420): the longest slewed booms of space structures are tens of
+ *  metres. */
+#define SLEW_PLAUSIBLE_LENGTH_MAX 100.0
+/** Largest specific modulus E/rho_v [m^2/s^2] of a structural material
+ *  (beryllium 1.6e8; CFRP about 1.2e8; steel and aluminium 2.6e7). */
+#define SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX 1.6e8
+/** A beam whose EI and rho need a solid rectangular strip thinner than
+ *  this [m] even of the stiffest material has E in GPa rather than Pa
+ *  (EI 1e9 too small; the default beam needs 1.2 mm, a 0.1 mm steel shim
+ *  40 um). */
+#define SLEW_PLAUSIBLE_THICKNESS_MIN 1e-5
+
+/** The unit slips slew_system_plausibility finds (bit flags). */
+typedef enum {
+    SLEW_IMPLAUSIBLE_RHO = 1,    /**< rho > SLEW_PLAUSIBLE_RHO_MAX: a
+                                      volumetric density? */
+    SLEW_IMPLAUSIBLE_EI = 2,     /**< thinnest_strip <
+                                      SLEW_PLAUSIBLE_THICKNESS_MIN: E in
+                                      GPa? (not raised with
+                                      SLEW_IMPLAUSIBLE_RHO, which explains
+                                      a thin strip by itself) */
+    SLEW_IMPLAUSIBLE_LENGTH = 4  /**< L > SLEW_PLAUSIBLE_LENGTH_MAX: mm? */
+} slew_implausible;
+
+/** A system's physical summary and the unit slips it suggests. */
+typedef struct {
+    double beam_mass;         /**< rho L [kg] */
+    double rotating_inertia;  /**< I_b + J about the slewing axis [kg m^2]
+                                   (beam, motor through the gear, hub) */
+    double f1_clamped;        /**< first clamped-free frequency of the beam
+                                   alone, beta_1^2 / (2 pi tau0) [Hz],
+                                   beta_1 = 1.8751... (1 + cos b cosh b =
+                                   0): the scale of every flexible mode */
+    double thinnest_strip;    /**< sqrt(12 EI / rho) /
+                                   sqrt(SLEW_PLAUSIBLE_SPECIFIC_MODULUS_MAX)
+                                   [m]: the thickness of a solid strip of
+                                   the stiffest material with this EI and
+                                   rho (any other section or material is
+                                   thicker) */
+    unsigned flags;           /**< slew_implausible bits; 0 if plausible */
+} slew_plausibility;
+
+/** The summary of a valid system (slew_system_check) and its plausibility
+ *  flags. The flags are advice: such a system is still computed. */
+slew_status slew_system_plausibility(const slew_system *sys,
+                                     slew_plausibility *out);
+
+/* ------------------------------------------------------------------------ */
 /** @name Models                                                             */
 /* ------------------------------------------------------------------------ */
 
 /** The matrices of a model (built with slew_analysis_model): table (each
  *  matrix with its row and column names), CSV (matrix,row,col,value) or
- *  JSON {model, modes, ndof, input, rcond_M, M, D, K, B, A, Bu, C, Du (rows
- *  of each matrix), outputs, states}. MAT files: slew_model_write_mat. */
+ *  JSON {model, modes, ndof, input, rcond_M, M, Dmp, K, F, A, B, C, D (rows
+ *  of each matrix), outputs, states}. MAT files: slew_model_write_mat.
+ *
+ *  Exported names (the same in every format, MAT included):
+ *  - state space x' = A x + B u, y = C x + D u, as MATLAB/Octave
+ *    (ss(S.A, S.B, S.C, S.D)), python-control and scipy.signal name it:
+ *    A, B, C, D are the fields A, Bu, C, Du of slew_model;
+ *  - second-order form M q'' + Dmp q' + K q = F u: M, Dmp (damping), K,
+ *    F (input vector) are the fields M, D, K, B of slew_model. */
 slew_status slew_write_model(FILE *fp, const slew_model *m, slew_format fmt);
 
 /* ------------------------------------------------------------------------ */
@@ -215,17 +278,84 @@ typedef struct {
     size_t points;       /**< grid points (>= 2) */
     double *xi;          /**< points values of x / L */
     double *phi;         /**< n x points, row i = mode i + 1 */
+    int has_si;          /**< 1: the SI fields below are set */
+    double length, EI, rho; /**< the beam [m], [N m^2], [kg/m] */
+    double *x;           /**< points positions xi L [m] */
+    double *phi_si;      /**< n x points, phi / sqrt(rho L) [1/sqrt(kg)]
+                              (int rho phi_si^2 dx + J phi_si'(0)^2 = 1) */
+    double *freq_hz;     /**< n natural frequencies beta^2 / (2 pi tau0) */
 } slew_mode_grid;
 
 /** Modes 1..n of bc on `points` points (n points <= 1e7). */
 slew_status slew_analysis_modes(const slew_bc *bc, size_t n, size_t points,
                                 slew_mode_grid **out, slew_detail *detail);
+
+/** The same for a system's beam on its servo spring (slew_system_bc) and,
+ *  with si != 0, the shapes in SI (x, phi_si, freq_hz). */
+slew_status slew_analysis_modes_system(const slew_system *sys, size_t n,
+                                       size_t points, int si,
+                                       slew_mode_grid **out,
+                                       slew_detail *detail);
 void slew_mode_grid_free(slew_mode_grid **g);
 
-/** Table (beta row, then xi and phi_i columns), CSV (xi,phi_1,...) or
- *  JSON {bc, ratio, hub_inertia, xi, modes: [{index, beta, phi}]}. */
+/** Table (beta row, then xi and phi_i columns; in SI: f row, x [m] and
+ *  phi_i [1/sqrt(kg)] columns), CSV (xi,phi_1,...; in SI x_m,phi_1_si,...)
+ *  or JSON {bc, ratio, hub_inertia, [si: {length, EI, rho}, x,] xi, modes:
+ *  [{index, beta, [freq_hz, phi_si,] phi}]}. */
 slew_status slew_write_modes(FILE *fp, const slew_mode_grid *g,
                              slew_format fmt);
+
+/** The paper's Fig. 4: modes 1..3 (j = 0) for kL/EI = 1e3, 10, 1, 1e-2. */
+#define SLEW_FIG4_RATIOS 4
+
+/** grids[r]: modes 1..3 for the r-th ratio on `points` points (each
+ *  grid's bc holds its ratio); on failure every grids[r] is NULL. */
+slew_status slew_analysis_fig4(size_t points,
+                               slew_mode_grid *grids[SLEW_FIG4_RATIOS],
+                               slew_detail *detail);
+
+/** The hub slope of the first pinned/spring-free mode against kL/EI (the
+ *  paper's Gamma_1, Fig. 6), j = 0. */
+typedef struct {
+    size_t n;          /**< ratios */
+    double *ratio;     /**< n kL/EI values, log-spaced, ends exact */
+    double *slope0;    /**< phi_1'(0), mass-normalized (-> sqrt 3 at 0) */
+    double *tip;       /**< phi_1(1) */
+    double *unit_tip;  /**< phi_1'(0) / phi_1(1) (unit tip deflection) */
+} slew_slope;
+
+/** The slope at `points` (>= 2) ratios from..to (0 < from < to, finite). */
+slew_status slew_analysis_slope(double from, double to, size_t points,
+                                slew_slope **out, slew_detail *detail);
+void slew_slope_free(slew_slope **s);
+
+/** Table, CSV (ratio,slope0,tip,slope0_unit_tip) or JSON {ratio, slope0,
+ *  tip, slope0_unit_tip} (arrays). */
+slew_status slew_write_slope(FILE *fp, const slew_slope *s, slew_format fmt);
+
+/** The paper's Table 2 recomputed: a_iL, i = 1..4, for the pinned-free
+ *  limit, kL/EI = 1e-3 .. 1e3 and the clamped-free limit. */
+#define SLEW_TABLE2_ROWS 9
+#define SLEW_TABLE2_COLS 4
+typedef struct {
+    double ratio[SLEW_TABLE2_ROWS]; /**< 0 (pinned) .. INFINITY (clamped) */
+    double computed[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS]; /**< full double */
+    double printed[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS];  /**< the paper's */
+    double rounded[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS];  /**< computed,
+                                                             4 decimals */
+    int mismatch[SLEW_TABLE2_ROWS][SLEW_TABLE2_COLS]; /**< printed !=
+                                                          rounded */
+    size_t mismatches;
+} slew_table2;
+
+/** Computes the table into *t (no allocation). */
+slew_status slew_analysis_table2(slew_table2 *t, slew_detail *detail);
+
+/** Table (computed (printed), '*' on a mismatch, the misprints listed),
+ *  CSV (ratio,computed1..4,printed1..4,mismatch1..4) or JSON {rows:
+ *  [{ratio ("inf" for the clamp), computed, printed, mismatch}]}. */
+slew_status slew_write_table2(FILE *fp, const slew_table2 *t,
+                              slew_format fmt);
 
 /* ------------------------------------------------------------------------ */
 /** @name Poles                                                              */
@@ -623,6 +753,45 @@ slew_status slew_analysis_time_plan(const slew_system *sys,
                                     const slew_analysis_settings *s,
                                     slew_time_window *win,
                                     slew_detail *detail);
+
+/* ------------------------------------------------------------------------ */
+/** @name Figures of merit (the report's statements about results)          */
+/* ------------------------------------------------------------------------ */
+
+/** The row of c with `modes` basis modes whose responses are closest to
+ *  the exact ones (smallest max(hub_error, tip_error)) among the built
+ *  closed-loop rows with finite response errors and, when static_ok, with
+ *  static hub and tip errors (hub_dc_error, tip_dc_error) within
+ *  verdict_tol (s NULL: defaults); -1 when there is none. */
+long slew_compare_best(const slew_compare *c, size_t modes, int static_ok,
+                       const slew_analysis_settings *s);
+
+/** The largest magnitude of a frequency response series. */
+typedef struct {
+    size_t index;   /**< on the grid */
+    double w;       /**< there [rad/s] */
+    double mag_db;  /**< the value */
+    int interior;   /**< 1: a maximum inside the band (a resonance peak);
+                         0: at an end of the band, where it was cut */
+} slew_freqresp_extreme;
+
+/** The maximum of series `series` of r; SLEW_ERR_ARG for a bad index. */
+slew_status slew_freqresp_max(const slew_freqresp *r, size_t series,
+                              slew_freqresp_extreme *out);
+
+/** What an output of a time series does from t0 on. */
+typedef struct {
+    double max_abs;      /**< largest |y| for t >= t0 (0 without samples) */
+    double at;           /**< where [s] (NAN without samples) */
+    size_t sign_changes; /**< sign changes of y for t >= t0: 0 or 1 for a
+                              quasi-static lag that creeps back, several
+                              for a vibration */
+} slew_time_extent;
+
+/** The extent of output `out` of series `series` of r from t0 [s] on
+ *  (-INFINITY: the whole window); SLEW_ERR_ARG for a bad index. */
+slew_status slew_time_after(const slew_time_response *r, size_t series,
+                            slew_output out, double t0, slew_time_extent *e);
 
 #ifdef __cplusplus
 }
