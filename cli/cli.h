@@ -88,8 +88,6 @@ typedef enum {
 /* The formats of every data-printing subcommand. */
 #define CLI_FMTS_TEXT (CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON)
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
-/* The library's format of a text format (table, csv, json). */
-slew_format cli_format_slew(cli_format fmt);
 
 /* After option parsing, with fmt starting as CLI_FMT_DEFAULT: settles the
  * format from --format and the extension of -o FILE (case-insensitive):
@@ -162,10 +160,6 @@ int cli_file_open(cli_file *f, const char *path);
 int cli_file_close(cli_file *f);
 /* Abandons the output: removes the temporary file. */
 void cli_file_discard(cli_file *f);
-/* After a library writer (its status `written`): cli_file_close, or on a
- * write error one line "cmd: cannot write the output" and
- * cli_file_discard. CLI_EXIT_OK or CLI_EXIT_FAIL. */
-int cli_file_finish(cli_file *f, const char *cmd, slew_status written);
 /* For a writer that takes a file name (the MAT writer): *tmp is the name
  * to write (it may be replaced by rename), then cli_file_close or
  * cli_file_discard as above; f->fp stays NULL. */

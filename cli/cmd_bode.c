@@ -70,6 +70,18 @@ static int parse_models(const char *text, slew_model_choice *m, size_t *n)
     return rc;
 }
 
+/* A response and its frequency unit, for cli_write. */
+typedef struct {
+    const slew_freqresp *r;
+    int hz;
+} bode_result;
+
+static slew_status write_bode(FILE *fp, const void *b, slew_format fmt)
+{
+    const bode_result *br = b;
+    return slew_write_freqresp(fp, br->r, fmt, br->hz);
+}
+
 /* Refuses (one line, 0 otherwise) a run above the work or plot limits. */
 static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
                   const char *plotfile)
@@ -244,13 +256,10 @@ int cmd_bode(int argc, char **argv)
         goto done;
     }
     /* plot first: if gnuplot fails, nothing has reached stdout */
-    rc = CLI_EXIT_FAIL;
-    cli_file f;
-    if ((!plotfile || cli_plot_freqresp(plotfile, res, hz) == 0) &&
-        cli_file_open(&f, out) == 0)
-        rc = cli_file_finish(&f, argv[0],
-                             slew_write_freqresp(f.fp, res,
-                                                 cli_format_slew(fmt), hz));
+    const bode_result br = {res, hz};
+    rc = plotfile && cli_plot_freqresp(plotfile, res, hz) != 0
+             ? CLI_EXIT_FAIL
+             : cli_write(out, write_bode, &br, fmt, argv[0]);
     slew_freqresp_free(&res);
 done:
     free(at);

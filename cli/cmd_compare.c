@@ -92,6 +92,18 @@ static int parse_modes(const char *text, size_t *lo, size_t *hi)
     return 0;
 }
 
+/* The writers behind cli_write's signature (default verdict thresholds:
+ * the settings here only change the map). */
+static slew_status write_compare(FILE *fp, const void *c, slew_format fmt)
+{
+    return slew_write_compare(fp, (const slew_compare *)c, NULL, fmt);
+}
+
+static slew_status write_map(FILE *fp, const void *m, slew_format fmt)
+{
+    return slew_write_map(fp, (const slew_map *)m, fmt);
+}
+
 /* One line when the work is above CLI_MAX_WORK; 0 otherwise. */
 static int refuse_work(double work, const char *cmd, int map)
 {
@@ -113,10 +125,9 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
     slew_status st = slew_analysis_map(sys, k, nk, modes, set, &m, &detail);
     if (st != SLEW_OK)
         return cli_fail_detail("compare", st, detail.text);
-    int rc = CLI_EXIT_FAIL;
-    cli_file f;
-    if ((!plotfile || cli_plot_map(plotfile, m) == 0) && cli_file_open(&f, out) == 0)
-        rc = cli_file_finish(&f, "compare", slew_write_map(f.fp, m, cli_format_slew(fmt)));
+    int rc = plotfile && cli_plot_map(plotfile, m) != 0
+                 ? CLI_EXIT_FAIL
+                 : cli_write(out, write_map, m, fmt, "compare");
     slew_map_free(&m);
     return rc;
 }
@@ -227,12 +238,9 @@ int cmd_compare(int argc, char **argv)
     if (st != SLEW_OK)
         return cli_fail(st, "%s: comparison failed", argv[0]);
     /* plot first: if gnuplot fails, nothing has reached stdout */
-    int rc = CLI_EXIT_FAIL;
-    cli_file f;
-    if ((!plotfile || cli_plot_compare(plotfile, cmp) == 0) &&
-        cli_file_open(&f, out) == 0)
-        rc = cli_file_finish(&f, "compare", slew_write_compare(f.fp, cmp, &set,
-                                                 cli_format_slew(fmt)));
+    int rc = plotfile && cli_plot_compare(plotfile, cmp) != 0
+                 ? CLI_EXIT_FAIL
+                 : cli_write(out, write_compare, cmp, fmt, argv[0]);
     slew_compare_free(&cmp);
     return rc;
 }

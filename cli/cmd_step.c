@@ -80,6 +80,11 @@ static int parse_models(const char *list, slew_model_kind *kinds, size_t *nk)
     return rc;
 }
 
+static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_time(fp, (const slew_time_response *)r, fmt);
+}
+
 /* One line per model whose fastest mode the samples alias. */
 static void warn_aliasing(const slew_time_response *r,
                           const slew_analysis_settings *set)
@@ -242,11 +247,9 @@ int cmd_step(int argc, char **argv)
     warn_aliasing(res, &set);
     /* The plot first: it is a file of its own, and a failure there must
      * not leave data already written to standard output. */
-    rc = CLI_EXIT_FAIL;
-    cli_file f;
-    if ((!plot || cli_plot_time(plot, res) == 0) && cli_file_open(&f, out) == 0)
-        rc = cli_file_finish(&f, argv[0],
-                             slew_write_time(f.fp, res, cli_format_slew(fmt)));
+    rc = plot && cli_plot_time(plot, res) != 0
+             ? CLI_EXIT_FAIL
+             : cli_write(out, write_time, res, fmt, argv[0]);
     slew_time_response_free(&res);
 done:
     free(x0);

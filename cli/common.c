@@ -594,10 +594,3 @@ int cli_fail_detail(const char *cmd, slew_status st, const char *detail)
         cli_error("%s: %s", cmd, slew_status_str(st));
     return st == SLEW_ERR_ARG ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
 }
-
-slew_format cli_format_slew(cli_format fmt)
-{
-    return fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
-           : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV
-                                : SLEW_FORMAT_TABLE;
-}

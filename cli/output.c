@@ -822,16 +822,6 @@ void cli_plot_quote(FILE *gp, const char *s)
     fputc('"', gp);
 }
 
-int cli_file_finish(cli_file *f, const char *cmd, slew_status written)
-{
-    if (written != SLEW_OK) {
-        cli_error("%s: cannot write the output", cmd);
-        cli_file_discard(f);
-        return CLI_EXIT_FAIL;
-    }
-    return cli_file_close(f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-}
-
 const char *cli_plot_colour(slew_model_kind k)
 {
     static const char *c[] = {"#66a61e", "#e6ab02", "#1b9e77", "#d95f02",
