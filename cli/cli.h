@@ -130,10 +130,6 @@ int cli_system_operand(int argc, char **argv, const char **path);
 slew_model *cli_model_create(const char *cmd, const slew_system *sys,
                              slew_model_kind kind, size_t modes);
 
-/* One line "slew: cmd: detail" for a failed library call (detail: the
- * text of its slew_detail; empty: the status text); returns CLI_EXIT_USAGE
- * for SLEW_ERR_ARG (the input was wrong), CLI_EXIT_FAIL otherwise. */
-int cli_fail_detail(const char *cmd, slew_status st, const char *detail);
 
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
@@ -177,7 +173,8 @@ typedef slew_status (*cli_writer)(FILE *fp, const void *result,
 int cli_write(const char *out, cli_writer write, const void *result,
               cli_format fmt, const char *cmd);
 /* One line "slew: <cmd>: <detail>" (or the status text) for a failed
- * compute; returns CLI_EXIT_FAIL. */
+ * compute; returns CLI_EXIT_USAGE for SLEW_ERR_ARG (the input was wrong),
+ * CLI_EXIT_FAIL otherwise. */
 int cli_analysis_fail(const char *cmd, slew_status st,
                       const slew_detail *detail);
 

@@ -244,7 +244,7 @@ int cmd_bode(int argc, char **argv)
     slew_status st = slew_analysis_freqresp_cost(&sys, models, nm, modes, sig,
                                                  &where, &set, &cost, &detail);
     if (st != SLEW_OK) {
-        rc = cli_fail_detail(argv[0], st, detail.text);
+        rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     if (refuse(argv[0], &cost, nm, plotfile) != 0)
@@ -252,7 +252,7 @@ int cmd_bode(int argc, char **argv)
     st = slew_analysis_freqresp(&sys, models, nm, modes, sig, &where, &set,
                                 &res, &detail);
     if (st != SLEW_OK) {
-        rc = cli_fail_detail(argv[0], st, detail.text);
+        rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     /* plot first: if gnuplot fails, nothing has reached stdout */

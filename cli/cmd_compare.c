@@ -124,7 +124,7 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
     slew_detail detail;
     slew_status st = slew_analysis_map(sys, k, nk, modes, set, &m, &detail);
     if (st != SLEW_OK)
-        return cli_fail_detail("compare", st, detail.text);
+        return cli_analysis_fail("compare", st, &detail);
     int rc = plotfile && cli_plot_map(plotfile, m) != 0
                  ? CLI_EXIT_FAIL
                  : cli_write(out, write_map, m, fmt, "compare");

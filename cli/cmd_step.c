@@ -227,7 +227,7 @@ int cmd_step(int argc, char **argv)
     slew_time_window win;
     slew_status st = slew_analysis_time_plan(&sys, &spec, &set, &win, &detail);
     if (st != SLEW_OK) {
-        rc = cli_fail_detail(argv[0], st, detail.text);
+        rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     if (!((double)win.samples * (double)nm <= STEP_MAX_SAMPLES)) {
@@ -241,7 +241,7 @@ int cmd_step(int argc, char **argv)
     slew_time_response *res = NULL;
     st = slew_analysis_time(&sys, &spec, &set, &res, &detail);
     if (st != SLEW_OK) {
-        rc = cli_fail_detail(argv[0], st, detail.text);
+        rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     warn_aliasing(res, &set);

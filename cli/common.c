@@ -569,7 +569,7 @@ int cli_analysis_fail(const char *cmd, slew_status st,
 {
     cli_error("%s: %s", cmd,
               detail && detail->text[0] ? detail->text : slew_status_str(st));
-    return CLI_EXIT_FAIL;
+    return st == SLEW_ERR_ARG ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
 }
 
 void cli_progress(const char *what, double frac)
@@ -584,13 +584,4 @@ void cli_progress(const char *what, double frac)
     else
         fprintf(stderr, "\r%s: %3.0f%%", what, 100.0 * frac);
     fflush(stderr);
-}
-
-int cli_fail_detail(const char *cmd, slew_status st, const char *detail)
-{
-    if (detail && detail[0])
-        cli_error("%s: %s", cmd, detail);
-    else
-        cli_error("%s: %s", cmd, slew_status_str(st));
-    return st == SLEW_ERR_ARG ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
 }
