@@ -303,8 +303,15 @@ static void gather_step(report *r)
     slew_time_spec spec = {kinds, nk, r->modes,
                            {SLEW_PROFILE_CYCLOIDAL, r->angle, r->duration},
                            NAN, NAN, NULL, 0};
+    /* The maneuver is shown for tail_periods after the profile: waiting
+     * for a lightly damped mode to settle (slew step's default, up to
+     * settle_max_periods) would leave the figure a flat line of hundreds of
+     * seconds and coarsen its step. The window policy stays the one of
+     * slew_analysis_time_window, with its settling wait capped there. */
+    slew_analysis_settings shown = r->set;
+    shown.settle_max_periods = shown.tail_periods;
     slew_detail d;
-    if (slew_analysis_time(&r->sys, &spec, &r->set, &r->step, &d) != SLEW_OK)
+    if (slew_analysis_time(&r->sys, &spec, &shown, &r->step, &d) != SLEW_OK)
         part_failed(r, &r->step_part, "step.json", d.text);
     else if (write_data(r, &r->step_part, "step.json", w_time, r->step) != 0)
         slew_time_response_free(&r->step);
@@ -728,16 +735,18 @@ static void write_step(report *r)
     md("The hub is commanded through a cycloidal rest-to-rest profile: "
        "θ_ref(t) = A (t/T − sin(2πt/T)/(2π)) for A = %s rad in T = %s s, "
        "then held (velocity and acceleration start and end at zero, so only "
-       "the beam's flexibility makes it vibrate). The time window is the "
-       "one `slew step` chooses: T is %s periods of the slowest oscillating "
-       "pole (%s Hz), and the simulation goes on to %s s, until the slow "
-       "poles have decayed to %s%% or for at most %s periods. Each model is "
+       "the beam's flexibility makes it vibrate). T is %s periods of the "
+       "slowest oscillating pole (%s Hz), and the simulation goes on to %s "
+       "s, %s periods after the profile (`slew step` without `--time` waits "
+       "longer, until the slow poles have decayed to %s%%, for at most %s "
+       "periods). Each model is "
        "discretized exactly (matrix exponential) at an output step of %s s, "
        "so no integration error builds up; the error of holding the profile "
        "between samples is estimated at %s rad.",
        N4(t->profile.angle), N4(t->profile.duration),
        N4(r->set.maneuver_periods), N4(SLEW_HZ(w->w_slow)), N4(w->tend),
-       N4(100 * r->set.settle_tol), N4(r->set.settle_max_periods),
+       N4(r->set.tail_periods), N4(100 * r->set.settle_tol),
+       N4(r->set.settle_max_periods),
        N4(w->dt), N4(t->series[0].info.hold_error));
     for (size_t s = 0; s < t->nseries; s++)
         if (t->series[s].info.nyquist_ratio > 1)
