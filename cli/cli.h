@@ -124,13 +124,6 @@ int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3]);
  * when there is none). More than one: one error line and -1. */
 int cli_system_operand(int argc, char **argv, const char **path);
 
-/* slew_model_create with the CLI's messages: a singular or badly
- * conditioned M (with its condition number and a hint), a kL/EI beyond the
- * case models' range, any other failure. NULL after printing one line. */
-slew_model *cli_model_create(const char *cmd, const slew_system *sys,
-                             slew_model_kind kind, size_t modes);
-
-
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);
@@ -211,8 +204,6 @@ int cli_mkdirs(const char *dir);
 
 /* JSON numbers: NULL for non-finite values, so callers can refuse them. */
 json_t *cli_json_real(double x);
-/* Array of n doubles; NULL if any is non-finite. */
-json_t *cli_json_array(const double *x, size_t n, size_t stride);
 /* Writes root with %.17g reals (round-trip) to path or stdout ("-"/NULL),
  * atomically. Does not take ownership. 0 or -1 (message printed). */
 int cli_json_write(json_t *root, const char *path);

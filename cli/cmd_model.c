@@ -76,9 +76,11 @@ int cmd_model(int argc, char **argv)
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
-    slew_model *m = cli_model_create(argv[0], &sys, kind, modes);
-    if (!m)
-        return CLI_EXIT_FAIL;
+    slew_model *m = NULL;
+    slew_detail why;
+    slew_status built = slew_analysis_model(&sys, kind, modes, &m, &why);
+    if (built != SLEW_OK)
+        return cli_analysis_fail(argv[0], built, &why);
     int rc;
     if (fmt == CLI_FMT_MAT) {
         cli_file f;

@@ -428,55 +428,6 @@ int cli_system_operand(int argc, char **argv, const char **path)
     return 0;
 }
 
-slew_model *cli_model_create(const char *cmd, const slew_system *sys,
-                             slew_model_kind kind, size_t modes)
-{
-    slew_model *m = NULL;
-    double rc = NAN;
-    slew_status st = slew_model_create(sys, kind, modes, &m, &rc);
-    if (st == SLEW_ERR_ILLCOND) {
-        if (rc > 0)
-            cli_error("%s: M is singular or badly conditioned (condition "
-                      "number %.2g); use case3 or servo",
-                      cmd, 1.0 / rc);
-        else
-            cli_error("%s: M is singular or badly conditioned (not positive "
-                      "definite); use case3 or servo",
-                      cmd);
-        return NULL;
-    }
-    if (st == SLEW_ERR_UNSUPPORTED && kind == SLEW_MODEL_SERVO) {
-        cli_error("%s: Kp = 0: the servo model is built on the closed-loop "
-                  "modes, which need a position gain (without one the beam "
-                  "has a rigid-body mode and theta_ref does not act); use "
-                  "open-pinned, case3 or a Kp > 0",
-                  cmd);
-        return NULL;
-    }
-    slew_derived d;
-    if (st == SLEW_ERR_RANGE && slew_system_derive(sys, &d) == SLEW_OK &&
-        d.ratio > SLEW_MODEL_RATIO_MAX) {
-        cli_error("%s: kL/EI = %.3g is above %.0e, where the paper's case "
-                  "models lose their flexible poles to rounding; use servo "
-                  "or exact",
-                  cmd, d.ratio, SLEW_MODEL_RATIO_MAX);
-        return NULL;
-    }
-    if (st == SLEW_ERR_RANGE && modes <= SLEW_MODEL_MAX_MODES) {
-        cli_error("%s: cannot build model %s with %zu modes: its matrices "
-                  "would hold inf or NaN (the system's scales combine beyond "
-                  "double range); check the units",
-                  cmd, slew_model_name(kind), modes);
-        return NULL;
-    }
-    if (st != SLEW_OK) {
-        cli_fail(st, "%s: cannot build model %s with %zu modes", cmd,
-                 slew_model_name(kind), modes);
-        return NULL;
-    }
-    return m;
-}
-
 int cli_load_system(const char *path, slew_system *sys)
 {
     if (!path) {
@@ -498,21 +449,6 @@ json_t *cli_json_real(double x)
 {
     /* -0.0 prints as "-0.0": a zero is a zero (k Gamma_i with k = 0). */
     return isfinite(x) ? json_real(x == 0.0 ? 0.0 : x) : NULL;
-}
-
-json_t *cli_json_array(const double *x, size_t n, size_t stride)
-{
-    json_t *a = json_array();
-    if (!a)
-        return NULL;
-    for (size_t i = 0; i < n; i++) {
-        json_t *v = cli_json_real(x[i * stride]);
-        if (!v || json_array_append_new(a, v) != 0) {
-            json_decref(a);
-            return NULL;
-        }
-    }
-    return a;
 }
 
 int cli_json_write(json_t *root, const char *path)
