@@ -78,6 +78,11 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
  * when its last component has none. */
 const char *cli_extension(const char *path);
 
+/* --model LIST of the truncated models (cli_list_split, slew_model_parse):
+ * at most max kinds into k[0..*n-1]. 0, or -1 after one line. */
+int cli_model_list(const char *text, size_t max, slew_model_kind *k,
+                   size_t *n);
+
 typedef enum {
     CLI_FMT_DEFAULT = 0, /* no --format: from -o's extension, else table */
     CLI_FMT_TABLE = 1,

@@ -41,30 +41,6 @@ static const char *help =
     "                 or with --map first-two-pole error against kL/EI\n"
     "  -h, --help     this text\n";
 
-static int parse_models(const char *text, slew_model_kind *k, size_t *n)
-{
-    char **items;
-    size_t ni;
-    if (cli_list_split("--model", text, &items, &ni) != 0)
-        return -1;
-    int rc = 0;
-    *n = 0;
-    for (size_t i = 0; i < ni && rc == 0; i++) {
-        if (*n == COMPARE_MAX_MODELS)
-            rc = (cli_error("--model: at most %d models", COMPARE_MAX_MODELS), -1);
-        else if (slew_model_parse(items[i], &k[*n]) != SLEW_OK)
-            rc = (cli_error("--model: unknown model '%s' (expected "
-                            "open-clamped, open-pinned, case1, case2, "
-                            "case3, servo or auto)",
-                            items[i]),
-                  -1);
-        else
-            (*n)++;
-    }
-    free(items);
-    return rc;
-}
-
 static int parse_modes(const char *text, size_t *lo, size_t *hi)
 {
     const char *dots = strstr(text, "..");
@@ -161,7 +137,7 @@ int cmd_compare(int argc, char **argv)
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
         switch (c) {
         case 'm':
-            if (parse_models(optarg, kinds, &nk))
+            if (cli_model_list(optarg, COMPARE_MAX_MODELS, kinds, &nk))
                 return CLI_EXIT_USAGE;
             have_models = 1;
             break;

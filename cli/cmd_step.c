@@ -57,29 +57,6 @@ static const char *help =
     "\n"
     "At most 10000000 samples in all (models x samples).\n";
 
-static int parse_models(const char *list, slew_model_kind *kinds, size_t *nk)
-{
-    char **items;
-    size_t n;
-    if (cli_list_split("--model", list, &items, &n) != 0)
-        return -1;
-    int rc = 0;
-    for (size_t i = 0; i < n && rc == 0; i++) {
-        if (*nk == STEP_MAX_MODELS)
-            rc = (cli_error("--model: at most %d models", STEP_MAX_MODELS), -1);
-        else if (slew_model_parse(items[i], &kinds[*nk]) != SLEW_OK)
-            rc = (cli_error("--model: unknown model '%s' (expected "
-                            "open-clamped, open-pinned, case1, case2, "
-                            "case3, servo or auto)",
-                            items[i]),
-                  -1);
-        else
-            (*nk)++;
-    }
-    free(items);
-    return rc;
-}
-
 static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
 {
     return slew_write_time(fp, (const slew_time_response *)r, fmt);
@@ -137,7 +114,7 @@ int cmd_step(int argc, char **argv)
         switch (c) {
         case 'm':
             spec.nkinds = 0;
-            if (parse_models(optarg, kinds, &spec.nkinds) != 0)
+            if (cli_model_list(optarg, STEP_MAX_MODELS, kinds, &spec.nkinds) != 0)
                 goto done;
             spec.kinds = kinds;
             break;

@@ -284,6 +284,31 @@ static const char *format_name(cli_format fmt)
     return "?";
 }
 
+int cli_model_list(const char *text, size_t max, slew_model_kind *k,
+                   size_t *n)
+{
+    char **items;
+    size_t ni;
+    if (cli_list_split("--model", text, &items, &ni) != 0)
+        return -1;
+    int rc = 0;
+    *n = 0;
+    for (size_t i = 0; i < ni && rc == 0; i++) {
+        if (*n == max)
+            rc = (cli_error("--model: at most %zu models", max), -1);
+        else if (slew_model_parse(items[i], &k[*n]) != SLEW_OK)
+            rc = (cli_error("--model: unknown model '%s' (expected "
+                            "open-clamped, open-pinned, case1, case2, "
+                            "case3, servo or auto)",
+                            items[i]),
+                  -1);
+        else
+            (*n)++;
+    }
+    free(items);
+    return rc;
+}
+
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
 {
     for (size_t i = 0; i < NFORMATS; i++) {
