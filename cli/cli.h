@@ -256,6 +256,9 @@ int cli_plot_time(const char *path, const slew_time_response *r);
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */
 void cli_progress(const char *what, double frac);
+/* The same from a library compute: sets set->progress to cli_progress
+ * with what (a string that outlives the compute). */
+void cli_progress_attach(slew_analysis_settings *set, const char *what);
 
 /* Shared help text fragments. */
 #define CLI_FORMAT_HELP                                                        \

@@ -238,6 +238,7 @@ int cmd_bode(int argc, char **argv)
     where.to *= unit;
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
+    cli_progress_attach(&set, "bode");
     slew_detail detail;
     slew_freqresp_cost cost;
     slew_freqresp *res = NULL;

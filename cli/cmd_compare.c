@@ -133,6 +133,7 @@ int cmd_compare(int argc, char **argv)
     int map = 0, have_range = 0, have_points = 0, have_models = 0, have_to = 0;
     slew_analysis_settings set; /* the map's range and points */
     slew_analysis_defaults(&set);
+    cli_progress_attach(&set, "compare");
     int c;
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
         switch (c) {

@@ -199,6 +199,7 @@ int cmd_step(int argc, char **argv)
         goto done;
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
+    cli_progress_attach(&set, "step");
     set.max_samples = SIZE_MAX; /* bounded below for all models together */
     slew_detail detail;
     slew_time_window win;

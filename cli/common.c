@@ -546,3 +546,14 @@ void cli_progress(const char *what, double frac)
         fprintf(stderr, "\r%s: %3.0f%%", what, 100.0 * frac);
     fflush(stderr);
 }
+
+static void progress_of_settings(double fraction, void *what)
+{
+    cli_progress((const char *)what, fraction);
+}
+
+void cli_progress_attach(slew_analysis_settings *set, const char *what)
+{
+    set->progress = progress_of_settings;
+    set->progress_ctx = (void *)what;
+}

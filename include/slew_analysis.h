@@ -109,7 +109,20 @@ typedef struct {
     slew_model_kind step_model; /**< SLEW_MODEL_SERVO: the model a time
                                      response uses when none is chosen (the
                                      most accurate one) */
+
+    /* Progress (NULL: none) */
+    void (*progress)(double fraction, void *ctx); /**< NULL: called by the
+                                  long computes (time responses and
+                                  frequency responses after each model, the
+                                  map after each kL/EI) with the fraction
+                                  done, 0 < fraction <= 1; it must not call
+                                  back into the library */
+    void *progress_ctx;        /**< passed to progress */
 } slew_analysis_settings;
+
+/** progress(fraction, ctx) of the settings s when there is one. */
+void slew_analysis_report_progress(const slew_analysis_settings *s,
+                                   double fraction);
 
 /** The defaults above into *s. */
 void slew_analysis_defaults(slew_analysis_settings *s);

@@ -412,6 +412,7 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
         st = polar(r, j, detail);
         if (st != SLEW_OK)
             goto done;
+        slew_analysis_report_progress(s, (double)(j + 1) / (double)nc);
     }
 done:
     for (size_t j = 0; j < SLEW_FREQRESP_MAX_SERIES; j++)

@@ -78,6 +78,7 @@ slew_status slew_analysis_map(const slew_system *sys,
             }
             m->err[j * np + i] = st == SLEW_OK ? e : NAN;
         }
+        slew_analysis_report_progress(s, (double)(i + 1) / (double)np);
     }
     *out = m;
     return SLEW_OK;

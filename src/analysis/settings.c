@@ -151,3 +151,10 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
                             "modes: %s", slew_model_name(kind), modes,
                             slew_status_str(st));
 }
+
+void slew_analysis_report_progress(const slew_analysis_settings *s,
+                                   double fraction)
+{
+    if (s && s->progress)
+        s->progress(fraction, s->progress_ctx);
+}

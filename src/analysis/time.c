@@ -315,6 +315,7 @@ slew_status slew_analysis_time(const slew_system *sys,
         st = simulate(m[i], r, spec->x0, sr, detail);
         if (st != SLEW_OK)
             goto done;
+        slew_analysis_report_progress(s, (double)(i + 1) / (double)nk);
     }
 done:
     for (size_t i = 0; i < SLEW_TIME_MAX_MODELS; i++)

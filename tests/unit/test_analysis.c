@@ -811,6 +811,51 @@ static void system_plausibility(void **state)
     assert_int_equal(slew_system_plausibility(&sys, &p), SLEW_ERR_ARG);
 }
 
+/* The progress callback of the settings: called after each model with the
+ * fraction done, ending at 1. */
+typedef struct {
+    double seen[8];
+    int n;
+} progress_log;
+
+static void log_progress(double fraction, void *ctx)
+{
+    progress_log *l = ctx;
+    if (l->n < 8)
+        l->seen[l->n] = fraction;
+    l->n++;
+}
+
+static void progress_callback(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    const slew_model_kind two[2] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
+    slew_time_spec spec = {two, 2, 2, {SLEW_PROFILE_STEP, 1.0, NAN}, 0.05,
+                           0.01, NULL, 0};
+    slew_analysis_settings set;
+    slew_analysis_defaults(&set);
+    progress_log log = {{0}, 0};
+    set.progress = log_progress;
+    set.progress_ctx = &log;
+    slew_time_response *r = NULL;
+    assert_int_equal(slew_analysis_time(&sys, &spec, &set, &r, NULL), SLEW_OK);
+    assert_int_equal(log.n, 2);
+    assert_true(log.seen[0] > 0 && log.seen[0] < 1);
+    assert_true(log.seen[1] == 1.0);
+    slew_time_response_free(&r);
+    log.n = 0;
+    set.map_points = 3;
+    slew_map *m = NULL;
+    const slew_model_kind one[1] = {SLEW_MODEL_CASE1};
+    assert_int_equal(slew_analysis_map(&sys, one, 1, 2, &set, &m, NULL),
+                     SLEW_OK);
+    assert_int_equal(log.n, 3);
+    assert_true(log.seen[2] == 1.0);
+    slew_map_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -831,6 +876,7 @@ int main(void)
         cmocka_unit_test(default_step_settles),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(system_plausibility),
+        cmocka_unit_test(progress_callback),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
