@@ -86,24 +86,26 @@ static slew_status write_bode(FILE *fp, const void *b, slew_format fmt)
 static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
                   const char *plotfile)
 {
-    if (13 * cost->hub_zeros > BODE_MAX_CLUSTER_POINTS)
+    if (SLEW_FREQ_CLUSTER_POINTS * cost->hub_zeros > BODE_MAX_CLUSTER_POINTS)
         return cli_error("%s: the band holds %zu hub zeros, about %zu "
                          "frequencies around them, above the limit of %zu "
                          "points: use a narrower --from/--to, or --at",
-                         cmd, cost->hub_zeros, 13 * cost->hub_zeros,
+                         cmd, cost->hub_zeros,
+                         SLEW_FREQ_CLUSTER_POINTS * cost->hub_zeros,
                          BODE_MAX_CLUSTER_POINTS);
     if ((double)cost->points * (double)nm > (double)BODE_MAX_POINTS)
         return cli_error("%s: %zu frequencies x %zu models is above the "
                          "limit of %zu points (each pole and hub zero in the "
-                         "band adds about 13): use a narrower --from/--to, "
-                         "or --at", cmd, cost->points, nm, BODE_MAX_POINTS);
+                         "band adds up to %d): use a narrower --from/--to, "
+                         "or --at", cmd, cost->points, nm, BODE_MAX_POINTS,
+                         SLEW_FREQ_CLUSTER_POINTS);
     if (cost->ops > CLI_MAX_WORK)
         return cli_error("%s: %zu frequencies x %s (%zu states) is about "
                          "%.2g operations, above the limit %.0e: use fewer "
                          "--modes, --points or a narrower --from/--to (each "
-                         "pole adds 13 points), or --at",
+                         "pole adds up to %d points), or --at",
                          cmd, cost->points, cost->label, cost->states,
-                         cost->ops, CLI_MAX_WORK);
+                         cost->ops, CLI_MAX_WORK, SLEW_FREQ_CLUSTER_POINTS);
     if (plotfile && cost->points * nm > CLI_PLOT_MAX_POINTS)
         return cli_error("%s: --plot: %zu frequencies x %zu models is more "
                          "than a plot takes (%zu points): use fewer --points, "

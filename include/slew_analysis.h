@@ -413,6 +413,10 @@ slew_status slew_write_poles(FILE *fp, const slew_poles *p, slew_format fmt);
 /** @name Frequency grids and responses                                     */
 /* ------------------------------------------------------------------------ */
 
+/** The most points slew_freq_grid clusters around one pole or zero (the
+ *  work estimates and the CLI's limits count with it). */
+#define SLEW_FREQ_CLUSTER_POINTS 13
+
 /**
  * THE frequency grid of every response and response error: `points`
  * log-spaced frequencies from lo to hi (0 < lo < hi, points >= 2), plus
@@ -729,7 +733,8 @@ typedef struct {
     size_t states;   /**< its states (0: none) */
     char label[32];  /**< its series label ("" : none) */
     size_t hub_zeros; /**< hub zeros in a band of the hub angle, each
-                           clustered with about 13 points (0 for --at) */
+                           clustered with up to SLEW_FREQ_CLUSTER_POINTS
+                           points (0 for --at) */
 } slew_freqresp_cost;
 
 /** The cost of slew_analysis_freqresp with the same arguments: builds the

@@ -31,10 +31,11 @@ double slew_analysis_compare_cost(const slew_model_kind *kinds, size_t nkinds,
 {
     slew_analysis_settings tmp;
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
-    /* a band grid: compare_points plus 13 around each of about N exact
-     * and N model poles, for the hub and the tip */
+    /* a band grid: compare_points plus a cluster around each of about N
+     * exact and N model poles, for the hub and the tip */
     double grid = (double)s->compare_points;
-    return sum_cost(kinds, nkinds, modes_lo, modes_hi, 2 * 26.0,
+    return sum_cost(kinds, nkinds, modes_lo, modes_hi,
+                    2 * 2.0 * SLEW_FREQ_CLUSTER_POINTS,
                     SLEW_COST_EIG + 2 * grid, SLEW_COST_EIG);
 }
 

@@ -15,7 +15,6 @@ static const double width_off[] = {-8, -4, -2, -1, -0.5, -0.25, 0,
  * or a zero on the axis: never exactly on it. */
 static const double rel_off[] = {-1e-1, -1e-2, -1e-3, -1e-4, -1e-5, -1e-6,
                                  1e-6,  1e-5,  1e-4,  1e-3,  1e-2,  1e-1};
-#define CLUSTER_MAX 13
 
 static size_t cluster(double *w, size_t n, double im, double re, double lo,
                       double hi)
@@ -54,7 +53,7 @@ slew_status slew_freq_grid(double lo, double hi, size_t points,
         return SLEW_ERR_ARG;
     *w = NULL;
     *n = 0;
-    size_t cap = points + CLUSTER_MAX * (npoles + nzeros);
+    size_t cap = points + SLEW_FREQ_CLUSTER_POINTS * (npoles + nzeros);
     double *g = malloc(cap * sizeof *g);
     if (!g)
         return SLEW_ERR_NOMEM;
