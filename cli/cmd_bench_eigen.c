@@ -94,7 +94,7 @@ int cmd_bench_eigen(int argc, char **argv)
             if (slow && i % every == 0)
                 cli_progress("bench eigen", (double)i / (double)M);
             double e = M > 1 ? -3.0 + 6.0 * (double)i / (double)(M - 1) : -3.0;
-            slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e), 0.0};
+            slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = pow(10.0, e)};
             slew_status st = slew_eigen_roots(&bc, N, beta);
             if (st != SLEW_OK) {
                 free(beta);

@@ -67,7 +67,7 @@ int cmd_eigen(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
-    slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
     int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
     int nphys = 0;
     double phys[3] = {0, 0, 0};

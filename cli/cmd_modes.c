@@ -144,7 +144,7 @@ int cmd_modes(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
-    slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
     int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
     size_t n = 3, np = 101;
     int si = 0;

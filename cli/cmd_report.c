@@ -150,10 +150,10 @@ static void gather_eigen(report *r)
 {
     const double beam[3] = {r->sys.length, r->sys.EI, r->sys.rho};
     const double j = r->der.hub_inertia_nd;
-    const slew_bc bc[NEIG] = {{SLEW_BC_PINNED, 0, 0},
-                              {SLEW_BC_SPRING, r->der.ratio, 0},
-                              {SLEW_BC_SPRING, r->der.ratio, j},
-                              {SLEW_BC_CLAMPED, 0, 0}};
+    const slew_bc bc[NEIG] = {{.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0},
+                              {.kind = SLEW_BC_SPRING, .ratio = r->der.ratio, .hub_inertia = 0},
+                              {.kind = SLEW_BC_SPRING, .ratio = r->der.ratio, .hub_inertia = j},
+                              {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0}};
     size_t n = r->modes > REPORT_EIGEN_ROWS ? r->modes : REPORT_EIGEN_ROWS;
     for (int e = 0; e < NEIG; e++) {
         if (e == EIG_SPRING_J && !(j > 0))

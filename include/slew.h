@@ -98,6 +98,14 @@ typedef struct {
     /** j = J / (rho L^3) >= 0, finite; SPRING only (paper Eq. 20b without
      *  the damper). */
     double hub_inertia;
+    /** Tip payload (any kind; 0: a free tip): MU = m / (rho L) >= 0,
+     *  IOTA = J_p / (rho L^3) >= 0 (about the payload's centre of mass),
+     *  C = c / L > -1 (centre of mass beyond the tip), all finite. The tip
+     *  conditions are u''' = -MU beta^4 (u + C u') and u'' = beta^4 (IOTA
+     *  u' + MU C (u + C u')) at xi = 1 (docs/physics.md §15). */
+    double tip_mass;
+    double tip_inertia;
+    double tip_offset;
 } slew_bc;
 
 /** Largest number of modes any call accepts. */
@@ -231,8 +239,57 @@ typedef struct {
     double hub_inertia; /**< inertia added at the slewing axis [kg m^2],
                              >= 0 */
     double Kp;          /**< position gain [V/rad], >= 0 */
-    double Kv;          /**< velocity gain [V s/rad], >= 0 */
+    double Kv;          /**< velocity gain [V s/rad], finite, either sign
+                             (negative gains give an unstable loop, which
+                             is reported, not refused) */
+    /* Rig extensions (docs/physics.md §15). 0 means absent: a system with
+     * all of them 0 is the paper's. */
+    double payload_mass;    /**< tip payload m [kg], >= 0 */
+    double payload_inertia; /**< payload's inertia J_p about its own centre
+                                 of mass [kg m^2], >= 0 */
+    double payload_offset;  /**< c: payload's centre of mass beyond the tip
+                                 along the beam [m], finite, > -length */
+    double shaft_stiffness; /**< k_s of a compliant shaft or clamp between
+                                 the gear output (encoder) and the beam's
+                                 hub [N m/rad], >= 0; 0: rigid coupling */
+    double kelvin_voigt;    /**< T of the beam's structural damping
+                                 EI (1 + T d/dt) [s], >= 0 */
+    double modal_damping;   /**< constant modal damping ratio in [0, 1) of
+                                 truncated models only (not in the exact
+                                 solution) */
+    double La;              /**< armature inductance [H], >= 0 */
+    double gauge_at;        /**< strain gauge station x_g [m], in [0, L] */
+    double thickness;       /**< beam thickness h for the strain output
+                                 [m], >= 0; 0: no strain output */
 } slew_system;
+
+/** Rig extensions present in a system (bits of slew_system_features). */
+typedef enum {
+    SLEW_FEATURE_PAYLOAD = 1 << 0,       /**< payload mass or inertia > 0 */
+    SLEW_FEATURE_SHAFT = 1 << 1,         /**< shaft_stiffness > 0 */
+    SLEW_FEATURE_KELVIN_VOIGT = 1 << 2,  /**< kelvin_voigt > 0 */
+    SLEW_FEATURE_MODAL_DAMPING = 1 << 3, /**< modal_damping > 0 */
+    SLEW_FEATURE_INDUCTANCE = 1 << 4,    /**< La > 0 */
+    SLEW_FEATURE_STRAIN = 1 << 5         /**< thickness > 0 */
+} slew_feature;
+
+/** The features slew_model_create builds into truncated models; any other
+ *  bit of slew_system_features gives SLEW_ERR_UNSUPPORTED. */
+#define SLEW_MODEL_FEATURES (SLEW_FEATURE_STRAIN)
+
+/** The features the exact solution (slew_exact_*) handles, besides modal
+ *  damping (which it ignores: it belongs to truncated models only) and
+ *  the strain gauge; any other gives SLEW_ERR_UNSUPPORTED. */
+#define SLEW_EXACT_FEATURES (SLEW_FEATURE_STRAIN)
+
+/** The SLEW_FEATURE_ bits of sys (0 for the paper's system or NULL). */
+unsigned slew_system_features(const slew_system *sys);
+
+/** The section.key a system file gives a feature in ("payload.mass",
+ *  "shaft.stiffness", "beam.kelvin_voigt", "beam.modal_damping",
+ *  "motor.La", "sensor.thickness"), for the lowest bit set in features;
+ *  "" for 0. Messages that refuse a feature name it this way. */
+const char *slew_feature_name(unsigned features);
 
 /** The embedded default system: a direct-drive rig with kL/EI = 1
  *  (documented in the README): L = 1 m, EI = 7.875 N m^2, rho = 0.405 kg/m
@@ -269,6 +326,20 @@ typedef struct {
     double hub_inertia_nd; /**< j = J / (rho L^3) (nondimensional) */
     double damping_nd;     /**< b = b_v L / (EI tau0) (nondimensional) */
     double tau0;           /**< time unit L^2 sqrt(rho/EI) [s] */
+    /* Rig extensions (all 0 for the paper's system). */
+    double I_payload;      /**< payload's inertia about the hub
+                                m (L + c)^2 + J_p [kg m^2] (not in I_b) */
+    double tip_mass_nd;    /**< MU = m / (rho L) */
+    double tip_inertia_nd; /**< IOTA = J_p / (rho L^3) */
+    double tip_offset_nd;  /**< C = c / L */
+    double J_motor;        /**< motor-side inertia Im N_g^2 [kg m^2] */
+    double b_electrical;   /**< the part of b_v through the armature,
+                                N_g Kt (Kv + Kb N_g) / Ra [N m s/rad] (it
+                                is divided by 1 + La s / Ra) */
+    double shaft_nd;       /**< k_s L / EI (0: rigid) */
+    double kelvin_voigt_nd; /**< T / tau0 */
+    double inductance_nd;  /**< La / (Ra tau0): the electrical time
+                                constant in units of tau0 */
     int paper_case;        /**< the paper's region: 1 for kappa > 10, 2 for
                                 1 <= kappa <= 10, 3 for kappa < 1 */
 } slew_derived;

@@ -700,6 +700,15 @@ static void to_pole(double complex s, double tau0, slew_pole *pl)
     *pl = slew_pole_make(creal(s) / tau0, fabs(cimag(s)) / tau0);
 }
 
+/* The rig extensions the exact solution handles (modal damping belongs
+ * to the truncated models only and the strain gauge is an output). */
+static slew_status exact_supports(const slew_system *sys)
+{
+    unsigned f = slew_system_features(sys) &
+                 ~(unsigned)(SLEW_FEATURE_MODAL_DAMPING | SLEW_FEATURE_STRAIN);
+    return f & ~SLEW_EXACT_FEATURES ? SLEW_ERR_UNSUPPORTED : SLEW_OK;
+}
+
 static slew_status poles_common(const slew_system *sys, size_t n,
                                 double wmax, slew_pole *poles, size_t cap,
                                 size_t *nout, size_t *counted)
@@ -707,6 +716,8 @@ static slew_status poles_common(const slew_system *sys, size_t n,
     slew_derived d;
     slew_status st = slew_system_derive(sys, &d);
     if (st != SLEW_OK)
+        return st;
+    if ((st = exact_supports(sys)) != SLEW_OK)
         return st;
     slew_exact_nd p = {d.ratio, d.hub_inertia_nd, d.damping_nd};
     double complex local[256];
@@ -869,6 +880,8 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
         return SLEW_ERR_ARG;
     slew_status st = slew_system_derive(sys, &d);
     if (st != SLEW_OK)
+        return st;
+    if ((st = exact_supports(sys)) != SLEW_OK)
         return st;
     series_tab ct;
     series_init(&ct);

@@ -308,6 +308,10 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     slew_status st = slew_system_derive(sys, &d);
     if (st != SLEW_OK)
         return st;
+    /* Rig extensions the truncated models do not build yet are refused,
+     * never ignored (docs/physics.md §15). */
+    if (slew_system_features(sys) & ~SLEW_MODEL_FEATURES)
+        return SLEW_ERR_UNSUPPORTED;
     if (kind == SLEW_MODEL_AUTO)
         kind = d.paper_case == 1   ? SLEW_MODEL_CASE1
                : d.paper_case == 2 ? SLEW_MODEL_CASE2

@@ -25,15 +25,45 @@ void slew_system_default(slew_system *sys)
     sys->hub_inertia = 0.0;
     sys->Kp = 157.5;
     sys->Kv = 0.0;
+    sys->payload_mass = sys->payload_inertia = sys->payload_offset = 0.0;
+    sys->shaft_stiffness = sys->kelvin_voigt = sys->modal_damping = 0.0;
+    sys->La = sys->gauge_at = sys->thickness = 0.0;
+}
+
+unsigned slew_system_features(const slew_system *s)
+{
+    if (!s)
+        return 0;
+    return (s->payload_mass > 0 || s->payload_inertia > 0
+                ? SLEW_FEATURE_PAYLOAD
+                : 0u) |
+           (s->shaft_stiffness > 0 ? SLEW_FEATURE_SHAFT : 0u) |
+           (s->kelvin_voigt > 0 ? SLEW_FEATURE_KELVIN_VOIGT : 0u) |
+           (s->modal_damping > 0 ? SLEW_FEATURE_MODAL_DAMPING : 0u) |
+           (s->La > 0 ? SLEW_FEATURE_INDUCTANCE : 0u) |
+           (s->thickness > 0 ? SLEW_FEATURE_STRAIN : 0u);
+}
+
+const char *slew_feature_name(unsigned f)
+{
+    static const char *const names[] = {
+        "payload.mass",      "shaft.stiffness", "beam.kelvin_voigt",
+        "beam.modal_damping", "motor.La",       "sensor.thickness"};
+    for (unsigned b = 0; b < sizeof names / sizeof names[0]; b++)
+        if (f & (1u << b))
+            return names[b];
+    return "";
 }
 
 /* A field is checked by name so that the message can say which one. */
 typedef struct {
     const char *name;
     size_t offset;
-    int strictly_positive;
+    int sign; /* POSITIVE, NONNEGATIVE or ANY (finite) */
     const char *subnormal; /* the message for 0 < |v| < DBL_MIN */
 } field_rule;
+
+enum { ANY = -1, NONNEGATIVE = 0, POSITIVE = 1 };
 
 #define SLEW_FIELD_(name, pos)                                                \
     {#name, offsetof(slew_system, name), pos,                                 \
@@ -45,7 +75,11 @@ static const field_rule rules[] = {
     SLEW_FIELD_(Kb, 0),     SLEW_FIELD_(Ra, 1),
     SLEW_FIELD_(Im, 0),     SLEW_FIELD_(cv, 0),
     SLEW_FIELD_(gear_ratio, 1), SLEW_FIELD_(hub_inertia, 0),
-    SLEW_FIELD_(Kp, 0),     SLEW_FIELD_(Kv, 0),
+    SLEW_FIELD_(Kp, 0),     SLEW_FIELD_(Kv, ANY),
+    SLEW_FIELD_(payload_mass, 0), SLEW_FIELD_(payload_inertia, 0),
+    SLEW_FIELD_(payload_offset, ANY), SLEW_FIELD_(shaft_stiffness, 0),
+    SLEW_FIELD_(kelvin_voigt, 0), SLEW_FIELD_(modal_damping, 0),
+    SLEW_FIELD_(La, 0), SLEW_FIELD_(gauge_at, 0), SLEW_FIELD_(thickness, 0),
 };
 
 static void derive_unchecked(const slew_system *s, slew_derived *d)
@@ -60,6 +94,17 @@ static void derive_unchecked(const slew_system *s, slew_derived *d)
     d->ratio = d->k * s->length / s->EI;
     d->hub_inertia_nd = d->J / (s->rho * s->length * s->length * s->length);
     d->damping_nd = d->b_v * s->length / (s->EI * d->tau0);
+    double rl3 = s->rho * s->length * s->length * s->length;
+    double arm = s->length + s->payload_offset;
+    d->I_payload = s->payload_mass * arm * arm + s->payload_inertia;
+    d->tip_mass_nd = s->payload_mass / (s->rho * s->length);
+    d->tip_inertia_nd = s->payload_inertia / rl3;
+    d->tip_offset_nd = s->payload_offset / s->length;
+    d->J_motor = s->Im * ng * ng;
+    d->b_electrical = ng * s->Kt * (s->Kv + s->Kb * ng) / s->Ra;
+    d->shaft_nd = s->shaft_stiffness * s->length / s->EI;
+    d->kelvin_voigt_nd = s->kelvin_voigt / d->tau0;
+    d->inductance_nd = s->La / (s->Ra * d->tau0);
     d->paper_case = slew_paper_case(d->ratio);
 }
 
@@ -91,6 +136,21 @@ static const char *derived_problem(const slew_system *s, const slew_derived *d)
          "derived quantity j = J / (rho L^3) overflows"},
         {offsetof(slew_derived, damping_nd),
          "derived quantity b = b_v L / (EI tau0) overflows"},
+        {offsetof(slew_derived, I_payload),
+         "derived quantity m (L + c)^2 + J_p (the payload about the hub) "
+         "overflows"},
+        {offsetof(slew_derived, tip_mass_nd),
+         "derived quantity m / (rho L) overflows"},
+        {offsetof(slew_derived, tip_inertia_nd),
+         "derived quantity J_p / (rho L^3) overflows"},
+        {offsetof(slew_derived, b_electrical),
+         "derived quantity N_g Kt (Kv + Kb N_g) / Ra overflows"},
+        {offsetof(slew_derived, shaft_nd),
+         "derived quantity k_s L / EI overflows"},
+        {offsetof(slew_derived, kelvin_voigt_nd),
+         "derived quantity kelvin_voigt / tau0 overflows"},
+        {offsetof(slew_derived, inductance_nd),
+         "derived quantity La / (Ra tau0) overflows"},
     };
     for (size_t i = 0; i < sizeof finite_rules / sizeof finite_rules[0];
          i++) {
@@ -123,7 +183,9 @@ slew_status slew_system_check(const slew_system *sys, const char **bad_field)
         return SLEW_ERR_ARG;
     for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++) {
         double v = *(const double *)((const char *)sys + rules[i].offset);
-        int ok = isfinite(v) && (rules[i].strictly_positive ? v > 0 : v >= 0);
+        int ok = isfinite(v) && (rules[i].sign == POSITIVE      ? v > 0
+                                 : rules[i].sign == NONNEGATIVE ? v >= 0
+                                                                : 1);
         if (!ok) {
             if (bad_field)
                 *bad_field = rules[i].name;
@@ -134,11 +196,25 @@ slew_status slew_system_check(const slew_system *sys, const char **bad_field)
      * one (Ra = 1.6e-318) overflows what follows. */
     for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++) {
         double v = *(const double *)((const char *)sys + rules[i].offset);
-        if (v != 0 && v < DBL_MIN) {
+        if (v != 0 && fabs(v) < DBL_MIN) {
             if (bad_field)
                 *bad_field = rules[i].subnormal;
             return SLEW_ERR_RANGE;
         }
+    }
+    /* Bounds that involve a second field or a limit other than 0. */
+    const char *bound = !(sys->payload_offset > -sys->length)
+                            ? "payload_offset (must be > -length: the "
+                              "payload's centre beyond the hub)"
+                        : !(sys->modal_damping < 1.0)
+                            ? "modal_damping (must be below 1)"
+                        : !(sys->gauge_at <= sys->length)
+                            ? "gauge_at (must lie on the beam, <= length)"
+                            : NULL;
+    if (bound) {
+        if (bad_field)
+            *bad_field = bound;
+        return SLEW_ERR_ARG;
     }
     slew_derived d;
     derive_unchecked(sys, &d);

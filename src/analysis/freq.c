@@ -93,7 +93,7 @@ slew_status slew_hub_zeros(const slew_system *sys, double wmax, double **zeros,
     double *z = malloc(nz * sizeof *z);
     if (!z)
         return SLEW_ERR_NOMEM;
-    slew_bc clamped = {SLEW_BC_CLAMPED, 0, 0};
+    slew_bc clamped = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
     st = slew_eigen_roots(&clamped, nz, z);
     if (st != SLEW_OK) {
         free(z);
@@ -278,8 +278,7 @@ static slew_status prepare(const slew_system *sys,
     r->nseries = nc;
     st = slew_exact_poles(sys, nex, ex, NULL);
     if (st != SLEW_OK) {
-        slew_detail_set_(detail, st, "cannot compute the exact poles: %s",
-                         slew_status_str(st));
+        slew_exact_fail_(sys, st, detail, "the exact poles");
         goto done;
     }
     for (size_t j = 0; j < nc; j++) {
@@ -404,8 +403,11 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
                               : slew_model_freqresp(mdl[j], out, r->w, r->n,
                                                     sr->H);
         if (st != SLEW_OK) {
-            slew_detail_set_(detail, st, "cannot evaluate the response of "
-                             "%s: %s", sr->label, slew_status_str(st));
+            if (choices[j].exact)
+                slew_exact_fail_(sys, st, detail, "the exact response");
+            else
+                slew_detail_set_(detail, st, "cannot evaluate the response "
+                                 "of %s: %s", sr->label, slew_status_str(st));
             goto done;
         }
         st = polar(r, j, detail);

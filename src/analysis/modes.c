@@ -66,7 +66,7 @@ slew_status slew_system_bc(const slew_system *sys, slew_bc *bc)
         return SLEW_ERR_ARG;
     slew_status st = slew_system_derive(sys, &d);
     if (st == SLEW_OK)
-        *bc = (slew_bc){SLEW_BC_SPRING, d.ratio, d.hub_inertia_nd};
+        *bc = (slew_bc){.kind = SLEW_BC_SPRING, .ratio = d.ratio, .hub_inertia = d.hub_inertia_nd};
     return st;
 }
 

@@ -17,7 +17,7 @@ slew_status slew_analysis_fig4(size_t points,
     for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
         grids[r] = NULL;
     for (int r = 0; r < SLEW_FIG4_RATIOS && st == SLEW_OK; r++) {
-        const slew_bc bc = {SLEW_BC_SPRING, ratios[r], 0.0};
+        const slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = ratios[r], .hub_inertia = 0.0};
         st = slew_analysis_modes(&bc, 3, points, &grids[r], detail);
     }
     if (st != SLEW_OK)
@@ -61,7 +61,7 @@ slew_status slew_analysis_slope(double from, double to, size_t points,
                       : k == points - 1 ? to
                                         : pow(10.0, la + (lb - la) * (double)k /
                                                              (double)(points - 1));
-        const slew_bc bc = {SLEW_BC_SPRING, s->ratio[k], 0.0};
+        const slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = s->ratio[k], .hub_inertia = 0.0};
         slew_mode m;
         slew_status st = slew_modes(&bc, 1, &m);
         if (st != SLEW_OK) {
@@ -102,7 +102,7 @@ slew_status slew_analysis_table2(slew_table2 *t, slew_detail *detail)
     memcpy(t->ratio, table2_ratio, sizeof t->ratio);
     memcpy(t->printed, table2_printed, sizeof t->printed);
     for (int r = 0; r < SLEW_TABLE2_ROWS; r++) {
-        slew_bc bc = {SLEW_BC_SPRING, t->ratio[r], 0.0};
+        slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = t->ratio[r], .hub_inertia = 0.0};
         if (t->ratio[r] == 0.0)
             bc.kind = SLEW_BC_PINNED;
         else if (isinf(t->ratio[r]))

@@ -57,8 +57,7 @@ slew_status slew_analysis_poles(const slew_system *sys,
         st = r->p ? slew_exact_poles(sys, modes, r->p, &r->counted)
                   : SLEW_ERR_ARG;
         if (st != SLEW_OK)
-            slew_detail_set_(detail, st, "cannot compute the exact poles: %s",
-                             slew_status_str(st));
+            slew_exact_fail_(sys, st, detail, "the exact poles");
         r->n = modes;
     } else {
         slew_model *m = NULL;

@@ -128,6 +128,11 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
                                 "conditioned (not positive definite); use "
                                 "case3 or servo");
     }
+    unsigned extra = slew_system_features(sys) & ~SLEW_MODEL_FEATURES;
+    if (st == SLEW_ERR_UNSUPPORTED && extra)
+        return slew_detail_set_(detail, st, "%s: the truncated models do not "
+                                "build this rig feature yet",
+                                slew_feature_name(extra));
     if (st == SLEW_ERR_UNSUPPORTED && kind == SLEW_MODEL_SERVO)
         return slew_detail_set_(detail, st, "Kp = 0: the servo model is "
                                 "built on the closed-loop modes, which need "
@@ -157,4 +162,17 @@ void slew_analysis_report_progress(const slew_analysis_settings *s,
 {
     if (s && s->progress)
         s->progress(fraction, s->progress_ctx);
+}
+
+slew_status slew_exact_fail_(const slew_system *sys, slew_status st,
+                             slew_detail *detail, const char *what)
+{
+    unsigned extra = slew_system_features(sys) & ~SLEW_EXACT_FEATURES &
+                     ~(unsigned)(SLEW_FEATURE_MODAL_DAMPING);
+    if (st == SLEW_ERR_UNSUPPORTED && extra)
+        return slew_detail_set_(detail, st, "%s: the exact solution does not "
+                                "handle this rig feature yet",
+                                slew_feature_name(extra));
+    return slew_detail_set_(detail, st, "cannot compute %s: %s", what,
+                            slew_status_str(st));
 }

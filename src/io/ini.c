@@ -20,9 +20,12 @@
 
 #include "slew_io.h"
 
-enum { SEC_BEAM, SEC_MOTOR, SEC_GEAR, SEC_HUB, SEC_SERVO, SEC_COUNT };
-static const char *const section_names[SEC_COUNT] = {"beam", "motor", "gear",
-                                                     "hub", "servo"};
+enum {
+    SEC_BEAM, SEC_MOTOR, SEC_GEAR, SEC_HUB, SEC_SERVO,
+    SEC_PAYLOAD, SEC_SHAFT, SEC_SENSOR, SEC_COUNT
+};
+static const char *const section_names[SEC_COUNT] = {
+    "beam", "motor", "gear", "hub", "servo", "payload", "shaft", "sensor"};
 
 enum {
     K_LENGTH, K_EI, K_E, K_I, K_RHO, K_DENSITY, K_AREA,
@@ -30,13 +33,16 @@ enum {
     K_RATIO,
     K_INERTIA,
     K_KP, K_KV,
+    K_KELVIN_VOIGT, K_MODAL_DAMPING, K_LA,
+    K_PAYLOAD_MASS, K_PAYLOAD_INERTIA, K_PAYLOAD_OFFSET,
+    K_SHAFT_STIFFNESS, K_GAUGE_AT, K_THICKNESS,
     K_COUNT
 };
 
 typedef struct {
     int section;
     const char *name;
-    int positive; /* 1: must be > 0; 0: must be >= 0 */
+    int positive; /* 1: must be > 0; 0: must be >= 0; -1: any sign */
 } key_spec;
 
 static const key_spec keys[K_COUNT] = {
@@ -55,7 +61,16 @@ static const key_spec keys[K_COUNT] = {
     [K_RATIO] = {SEC_GEAR, "ratio", 1},
     [K_INERTIA] = {SEC_HUB, "inertia", 0},
     [K_KP] = {SEC_SERVO, "Kp", 0},
-    [K_KV] = {SEC_SERVO, "Kv", 0},
+    [K_KV] = {SEC_SERVO, "Kv", -1},
+    [K_KELVIN_VOIGT] = {SEC_BEAM, "kelvin_voigt", 0},
+    [K_MODAL_DAMPING] = {SEC_BEAM, "modal_damping", 0},
+    [K_LA] = {SEC_MOTOR, "La", 0},
+    [K_PAYLOAD_MASS] = {SEC_PAYLOAD, "mass", 0},
+    [K_PAYLOAD_INERTIA] = {SEC_PAYLOAD, "inertia", 0},
+    [K_PAYLOAD_OFFSET] = {SEC_PAYLOAD, "offset", -1},
+    [K_SHAFT_STIFFNESS] = {SEC_SHAFT, "stiffness", 0},
+    [K_GAUGE_AT] = {SEC_SENSOR, "gauge_at", 0},
+    [K_THICKNESS] = {SEC_SENSOR, "thickness", 0},
 };
 
 /* Longest line handed to inih: its buffer is INI_MAX_LINE (200) bytes and
@@ -270,7 +285,7 @@ static int handler(void *user, const char *section, const char *name,
         fail(p, p->line, "[%s] %s: %s is out of range", sec, kn, value);
         return 0;
     }
-    if (keys[k].positive ? !(v > 0) : !(v >= 0)) {
+    if (keys[k].positive >= 0 && (keys[k].positive ? !(v > 0) : !(v >= 0))) {
         fail(p, p->line, "[%s] %s: must be %s (got %s)", sec, kn,
              keys[k].positive ? "> 0" : ">= 0", value);
         return 0;
@@ -363,7 +378,7 @@ static slew_status load_stream(FILE *fp, const char *name, slew_system *sys,
         require(&p, K_KP, ""))
         return SLEW_ERR_PARSE;
 
-    slew_system s;
+    slew_system s = {0};
     s.length = p.val[K_LENGTH];
     s.EI = p.key_line[K_EI] ? p.val[K_EI] : p.val[K_E] * p.val[K_I];
     s.rho = p.key_line[K_RHO] ? p.val[K_RHO]
@@ -379,6 +394,15 @@ static slew_status load_stream(FILE *fp, const char *name, slew_system *sys,
     s.hub_inertia = opt(&p, K_INERTIA, 0.0);
     s.Kp = p.val[K_KP];
     s.Kv = opt(&p, K_KV, 0.0);
+    s.kelvin_voigt = opt(&p, K_KELVIN_VOIGT, 0.0);
+    s.modal_damping = opt(&p, K_MODAL_DAMPING, 0.0);
+    s.La = opt(&p, K_LA, 0.0);
+    s.payload_mass = opt(&p, K_PAYLOAD_MASS, 0.0);
+    s.payload_inertia = opt(&p, K_PAYLOAD_INERTIA, 0.0);
+    s.payload_offset = opt(&p, K_PAYLOAD_OFFSET, 0.0);
+    s.shaft_stiffness = opt(&p, K_SHAFT_STIFFNESS, 0.0);
+    s.gauge_at = opt(&p, K_GAUGE_AT, 0.0);
+    s.thickness = opt(&p, K_THICKNESS, 0.0);
 
     const char *bad = NULL;
     slew_status st = slew_system_check(&s, &bad);

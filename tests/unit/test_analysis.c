@@ -256,7 +256,7 @@ static void writers_time(void **state)
  * and frequency responses of every closed-loop model of every system. */
 static slew_system system_from_json(const json_t *o)
 {
-    slew_system s;
+    slew_system s = {0};
 #define F_(name) s.name = json_number_value(json_object_get(o, #name))
     F_(length); F_(EI); F_(rho); F_(Kt); F_(Kb); F_(Ra); F_(Im); F_(cv);
     F_(gear_ratio); F_(hub_inertia); F_(Kp); F_(Kv);
@@ -581,10 +581,10 @@ static void bad_input(void **state)
 static void writers_eigen_modes(void **state)
 {
     (void)state;
-    const slew_bc spring = {SLEW_BC_SPRING, 1.0, 0.0};
-    const slew_bc clamped = {SLEW_BC_CLAMPED, 0, 0};
-    const slew_bc hub = {SLEW_BC_SPRING, 10.0, 0.1};
-    const slew_bc pinned = {SLEW_BC_PINNED, 0, 0};
+    const slew_bc spring = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
+    const slew_bc clamped = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
+    const slew_bc hub = {.kind = SLEW_BC_SPRING, .ratio = 10.0, .hub_inertia = 0.1};
+    const slew_bc pinned = {.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0};
     const double beam[3] = {0.5, 3, 0.2};
     for (int f = 0; f < 3; f++) {
         slew_eigen_table *t = NULL;

@@ -168,7 +168,7 @@ static void short_profiles_overflow_cleanly(void **state)
 static void mode_scales_must_be_representable(void **state)
 {
     (void)state;
-    slew_bc bc = {SLEW_BC_CLAMPED, 0, 0};
+    slew_bc bc = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
     slew_mode mode;
     assert_int_equal(slew_modes(&bc, 1, &mode), SLEW_OK);
     slew_mode_dim d, untouched;

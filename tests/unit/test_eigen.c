@@ -85,7 +85,7 @@ static void test_count_sweep(void **state)
     double beta[N];
     for (size_t jj = 0; jj < sizeof js / sizeof js[0]; jj++) {
         for (int e = -100; e <= 120; e += 3) {
-            slew_bc bc = {SLEW_BC_SPRING, pow(10.0, e / 10.0), js[jj]};
+            slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = pow(10.0, e / 10.0), .hub_inertia = js[jj]};
             assert_int_equal(slew_eigen_roots(&bc, N, beta), SLEW_OK);
             for (size_t i = 0; i < N; i++) {
                 size_t cnt;
@@ -115,7 +115,7 @@ static void test_residual(void **state)
     static const double js[] = {0.0, 1.0};
     for (size_t a = 0; a < 5; a++) {
         for (size_t b = 0; b < 2; b++) {
-            slew_bc bc = {SLEW_BC_SPRING, ks[a], js[b]};
+            slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = ks[a], .hub_inertia = js[b]};
             assert_int_equal(slew_eigen_roots(&bc, N, beta), SLEW_OK);
             for (size_t i = 1; i < N; i += 7) {
                 double x = beta[i];
@@ -138,11 +138,11 @@ static void test_limits(void **state)
     (void)state;
     enum { N = 50 };
     double p[N], c[N], s0[N], sinf_[N], a[N];
-    slew_bc pinned = {SLEW_BC_PINNED, 0, 0}, clamped = {SLEW_BC_CLAMPED, 0, 0};
+    slew_bc pinned = {.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0}, clamped = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
     assert_int_equal(slew_eigen_roots(&pinned, N, p), SLEW_OK);
     assert_int_equal(slew_eigen_roots(&clamped, N, c), SLEW_OK);
-    slew_bc sp0 = {SLEW_BC_SPRING, 0.0, 0.0};
-    slew_bc spi = {SLEW_BC_SPRING, INFINITY, 3.0};
+    slew_bc sp0 = {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 0.0};
+    slew_bc spi = {.kind = SLEW_BC_SPRING, .ratio = INFINITY, .hub_inertia = 3.0};
     assert_int_equal(slew_eigen_roots(&sp0, N, s0), SLEW_OK);
     assert_int_equal(slew_eigen_roots(&spi, N, sinf_), SLEW_OK);
     assert_true(p[0] == 0.0);
@@ -151,17 +151,17 @@ static void test_limits(void **state)
         assert_true(c[i] == sinf_[i]);
     }
     /* kappa -> 0 and kappa -> inf approach the limits continuously. */
-    slew_bc soft = {SLEW_BC_SPRING, 1e-200, 0.0};
+    slew_bc soft = {.kind = SLEW_BC_SPRING, .ratio = 1e-200, .hub_inertia = 0.0};
     assert_int_equal(slew_eigen_roots(&soft, N, a), SLEW_OK);
     assert_close(a[0], pow(3e-200, 0.25), 1e-14, 0);
     for (size_t i = 1; i < N; i++)
         assert_close(a[i], p[i], 1e-15, 0);
-    slew_bc stiff = {SLEW_BC_SPRING, 1e300, 0.0};
+    slew_bc stiff = {.kind = SLEW_BC_SPRING, .ratio = 1e300, .hub_inertia = 0.0};
     assert_int_equal(slew_eigen_roots(&stiff, N, a), SLEW_OK);
     for (size_t i = 0; i < N; i++)
         assert_close(a[i], c[i], 1e-15, 0);
     /* Bracketing: pinned-free < spring < clamped-free (j = 0, Table 2). */
-    slew_bc mid = {SLEW_BC_SPRING, 5.0, 0.0};
+    slew_bc mid = {.kind = SLEW_BC_SPRING, .ratio = 5.0, .hub_inertia = 0.0};
     assert_int_equal(slew_eigen_roots(&mid, N, a), SLEW_OK);
     for (size_t i = 0; i < N; i++) {
         assert_true(a[i] > p[i]);
@@ -169,7 +169,7 @@ static void test_limits(void **state)
     }
     /* A large hub inertia locks the hub: roots 2.. approach clamped-free
      * roots from above, root 1 -> (kappa / j)^(1/4). */
-    slew_bc heavy = {SLEW_BC_SPRING, 1.0, 1e9};
+    slew_bc heavy = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 1e9};
     assert_int_equal(slew_eigen_roots(&heavy, N, a), SLEW_OK);
     assert_close(a[0], pow(1.0 / (1e9 + 1.0 / 3.0), 0.25), 1e-6, 0);
     for (size_t i = 1; i < N; i++) {
@@ -185,7 +185,7 @@ static void test_asymptote(void **state)
     enum { N = 100000 };
     double *beta = malloc(N * sizeof *beta);
     assert_non_null(beta);
-    slew_bc bc = {SLEW_BC_SPRING, 7.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 7.0, .hub_inertia = 0.0};
     assert_int_equal(slew_eigen_roots(&bc, N, beta), SLEW_OK);
     for (size_t i = 1000; i < N; i += 997) {
         double x = beta[i];
@@ -201,26 +201,26 @@ static void test_errors(void **state)
     (void)state;
     double b[4];
     size_t cnt;
-    slew_bc ok = {SLEW_BC_SPRING, 1.0, 0.0};
+    slew_bc ok = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
     assert_int_equal(slew_eigen_roots(NULL, 4, b), SLEW_ERR_ARG);
     assert_int_equal(slew_eigen_roots(&ok, 4, NULL), SLEW_ERR_ARG);
     assert_int_equal(slew_eigen_roots(&ok, 0, b), SLEW_ERR_ARG);
     assert_int_equal(slew_eigen_roots(&ok, SLEW_MAX_MODES + 1, b),
                      SLEW_ERR_RANGE);
     slew_bc bad[] = {
-        {SLEW_BC_SPRING, -1.0, 0.0},     {SLEW_BC_SPRING, NAN, 0.0},
-        {SLEW_BC_SPRING, 1.0, NAN},      {SLEW_BC_SPRING, 1.0, -0.5},
-        {SLEW_BC_SPRING, 1.0, INFINITY}, {SLEW_BC_SPRING, -INFINITY, 0.0},
-        {(slew_bc_kind)42, 1.0, 0.0},
+        {.kind = SLEW_BC_SPRING, .ratio = -1.0, .hub_inertia = 0.0},     {.kind = SLEW_BC_SPRING, .ratio = NAN, .hub_inertia = 0.0},
+        {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = NAN},      {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = -0.5},
+        {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = INFINITY}, {.kind = SLEW_BC_SPRING, .ratio = -INFINITY, .hub_inertia = 0.0},
+        {.kind = (slew_bc_kind)42, .ratio = 1.0},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         assert_int_equal(slew_bc_check(&bad[i]), SLEW_ERR_ARG);
         assert_int_equal(slew_eigen_roots(&bad[i], 4, b), SLEW_ERR_ARG);
         assert_int_equal(slew_eigen_count(&bad[i], 1.0, &cnt), SLEW_ERR_ARG);
     }
-    slew_bc range[] = {{SLEW_BC_SPRING, 1e-310, 0.0},
-                       {SLEW_BC_SPRING, 1.0, 2 * SLEW_HUB_INERTIA_MAX},
-                       {SLEW_BC_SPRING, 1e-299, 1e3}};
+    slew_bc range[] = {{.kind = SLEW_BC_SPRING, .ratio = 1e-310, .hub_inertia = 0.0},
+                       {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 2 * SLEW_HUB_INERTIA_MAX},
+                       {.kind = SLEW_BC_SPRING, .ratio = 1e-299, .hub_inertia = 1e3}};
     for (size_t i = 0; i < 3; i++) {
         assert_int_equal(slew_bc_check(&range[i]), SLEW_ERR_RANGE);
         assert_int_equal(slew_eigen_roots(&range[i], 4, b), SLEW_ERR_RANGE);
@@ -234,13 +234,13 @@ static void test_errors(void **state)
     assert_int_equal(slew_eigen_count(&ok, 1e12, &cnt), SLEW_OK);
     assert_true(cnt == (size_t)(1e12 / 3.14159265358979323846 + 0.25));
     /* Valid edge values. */
-    slew_bc edge[] = {{SLEW_BC_SPRING, 0.0, 0.0},
-                      {SLEW_BC_SPRING, INFINITY, 0.0},
-                      {SLEW_BC_SPRING, SLEW_RATIO_MIN, 0.0},
-                      {SLEW_BC_SPRING, 2e-288, SLEW_HUB_INERTIA_MAX},
-                      {SLEW_BC_SPRING, DBL_MAX, SLEW_HUB_INERTIA_MAX},
-                      {SLEW_BC_SPRING, 0.0, SLEW_HUB_INERTIA_MAX},
-                      {SLEW_BC_CLAMPED, NAN, NAN}};
+    slew_bc edge[] = {{.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 0.0},
+                      {.kind = SLEW_BC_SPRING, .ratio = INFINITY, .hub_inertia = 0.0},
+                      {.kind = SLEW_BC_SPRING, .ratio = SLEW_RATIO_MIN, .hub_inertia = 0.0},
+                      {.kind = SLEW_BC_SPRING, .ratio = 2e-288, .hub_inertia = SLEW_HUB_INERTIA_MAX},
+                      {.kind = SLEW_BC_SPRING, .ratio = DBL_MAX, .hub_inertia = SLEW_HUB_INERTIA_MAX},
+                      {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = SLEW_HUB_INERTIA_MAX},
+                      {.kind = SLEW_BC_CLAMPED, .ratio = NAN, .hub_inertia = NAN}};
     for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
         assert_int_equal(slew_bc_check(&edge[i]), SLEW_OK);
         assert_int_equal(slew_eigen_roots(&edge[i], 4, b), SLEW_OK);

@@ -58,7 +58,7 @@ static int f_sign(long double b, double kappa, double j)
 static void check_pair(double kappa, double j, const double *clamped,
                        size_t *n_fast_compared)
 {
-    slew_bc bc = {SLEW_BC_SPRING, kappa, j};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = kappa, .hub_inertia = j};
     double beta[NROOTS];
     slew_status st = slew_eigen_roots(&bc, NROOTS, beta);
     if (st != SLEW_OK) {
@@ -90,7 +90,7 @@ static void check_pair(double kappa, double j, const double *clamped,
         }
     }
     if (j == 0.0 && kappa >= 1e-290) {
-        slew_bc general = {SLEW_BC_SPRING, kappa, 1e-300};
+        slew_bc general = {.kind = SLEW_BC_SPRING, .ratio = kappa, .hub_inertia = 1e-300};
         double ref[NROOTS];
         assert_int_equal(slew_eigen_roots(&general, NROOTS, ref), SLEW_OK);
         for (size_t i = 0; i < NROOTS; i++)
@@ -106,7 +106,7 @@ static void test_random_pairs(void **state)
     const char *env = getenv("SLEW_RANDOM_PAIRS");
     if (env && atol(env) > 0)
         npairs = atol(env);
-    slew_bc cl = {SLEW_BC_CLAMPED, 0.0, 0.0};
+    slew_bc cl = {.kind = SLEW_BC_CLAMPED, .ratio = 0.0, .hub_inertia = 0.0};
     double clamped[NROOTS + 1];
     clamped[0] = 0.0;
     assert_int_equal(slew_eigen_roots(&cl, NROOTS, clamped + 1), SLEW_OK);

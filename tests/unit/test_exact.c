@@ -262,7 +262,8 @@ static void test_undamped_equals_spring_free(void **state)
         size_t found;
         assert_int_equal(slew_exact_roots_nd(&p, 30, 0, s, 40, &found, NULL),
                          SLEW_OK);
-        slew_bc bc = {kap[c] == 0 ? SLEW_BC_PINNED : SLEW_BC_SPRING, kap[c], 0};
+        slew_bc bc = {.kind = kap[c] == 0 ? SLEW_BC_PINNED : SLEW_BC_SPRING,
+                      .ratio = kap[c]};
         double beta[31];
         assert_int_equal(slew_eigen_roots(&bc, 30, beta), SLEW_OK);
         for (int i = 0; i < 30; i++) {

@@ -30,6 +30,7 @@ static json_t *REF;
 
 static void system_from(const json_t *o, slew_system *s)
 {
+    *s = (slew_system){0};
     s->length = ref_num(json_object_get(o, "length"));
     s->EI = ref_num(json_object_get(o, "EI"));
     s->rho = ref_num(json_object_get(o, "rho"));
@@ -306,7 +307,7 @@ static void case2_flexible_modes_are_undamped(void **state)
     slew_derived d;
     assert_int_equal(slew_system_derive(&s, &d), SLEW_OK);
     assert_true(d.b_v > 0.1);
-    slew_bc bc = {SLEW_BC_SPRING, d.ratio, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = d.ratio, .hub_inertia = 0.0};
     slew_mode md[5];
     assert_int_equal(slew_modes(&bc, 5, md), SLEW_OK);
     slew_model *m = NULL;

@@ -123,17 +123,17 @@ static void test_orthonormal(void **state)
     assert_non_null(w);
     assert_non_null(phi);
     gl_nodes(x, w);
-    slew_bc bcs[] = {{SLEW_BC_CLAMPED, 0, 0},        {SLEW_BC_PINNED, 0, 0},
-                     {SLEW_BC_SPRING, 1e-10, 0},     {SLEW_BC_SPRING, 1.0, 0},
-                     {SLEW_BC_SPRING, 1e3, 0},       {SLEW_BC_SPRING, 1e12, 0},
-                     {SLEW_BC_SPRING, 1.0, 0.01},    {SLEW_BC_SPRING, 1.0, 1.0},
-                     {SLEW_BC_SPRING, 10.0, 10.0},   {SLEW_BC_SPRING, 0.0, 1.0},
-                     {SLEW_BC_SPRING, 1e-3, 10.0},
+    slew_bc bcs[] = {{.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0},        {.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e-10, .hub_inertia = 0},     {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e3, .hub_inertia = 0},       {.kind = SLEW_BC_SPRING, .ratio = 1e12, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.01},    {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 1.0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 10.0, .hub_inertia = 10.0},   {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 1.0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e-3, .hub_inertia = 10.0},
                      /* heavy hub on a soft spring: kappa - j beta^4
                       * cancels for mode 1 */
-                     {SLEW_BC_SPRING, 1e-6, 1e6},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e-6, .hub_inertia = 1e6},
                      /* kappa_eff changes sign near mode 17 (beta ~ 50) */
-                     {SLEW_BC_SPRING, 6.309573444801943e9, 1e3}};
+                     {.kind = SLEW_BC_SPRING, .ratio = 6.309573444801943e9, .hub_inertia = 1e3}};
     slew_mode md[NM];
     for (size_t b = 0; b < sizeof bcs / sizeof bcs[0]; b++) {
         double j = bcs[b].kind == SLEW_BC_SPRING ? bcs[b].hub_inertia : 0.0;
@@ -166,10 +166,10 @@ static void test_boundary_conditions(void **state)
     enum { N = 10000 };
     slew_mode *md = malloc(N * sizeof *md);
     assert_non_null(md);
-    slew_bc bcs[] = {{SLEW_BC_CLAMPED, 0, 0},     {SLEW_BC_PINNED, 0, 0},
-                     {SLEW_BC_SPRING, 1e-10, 0},  {SLEW_BC_SPRING, 1.0, 0},
-                     {SLEW_BC_SPRING, 1e12, 0},   {SLEW_BC_SPRING, 1.0, 1.0},
-                     {SLEW_BC_SPRING, 1e6, 1e-3}, {SLEW_BC_SPRING, 0.0, 0.5}};
+    slew_bc bcs[] = {{.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0},     {.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e-10, .hub_inertia = 0},  {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e12, .hub_inertia = 0},   {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 1.0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 1e6, .hub_inertia = 1e-3}, {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 0.5}};
     for (size_t b = 0; b < sizeof bcs / sizeof bcs[0]; b++) {
         assert_int_equal(slew_modes(&bcs[b], N, md), SLEW_OK);
         double kappa = bcs[b].kind == SLEW_BC_SPRING ? bcs[b].ratio : 0.0;
@@ -217,7 +217,7 @@ static void test_pinned_and_rigid(void **state)
     (void)state;
     enum { N = 200 };
     slew_mode md[N];
-    slew_bc pinned = {SLEW_BC_PINNED, 0, 0};
+    slew_bc pinned = {.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0};
     assert_int_equal(slew_modes(&pinned, N, md), SLEW_OK);
     double s3 = sqrt(3.0);
     assert_true(md[0].beta == 0.0 && md[0].omega == 0.0);
@@ -239,17 +239,17 @@ static void test_pinned_and_rigid(void **state)
         assert_close(md[i].tip, 2.0, 1e-14, 0);
     }
     /* Clamped-free tips are 2 too. */
-    slew_bc clamped = {SLEW_BC_CLAMPED, 0, 0};
+    slew_bc clamped = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
     assert_int_equal(slew_modes(&clamped, N, md), SLEW_OK);
     for (size_t i = 0; i < N; i++)
         assert_close(md[i].tip, 2.0, 1e-14, 0);
     /* Rigid mode with hub inertia: phi = xi / sqrt(1/3 + j). */
-    slew_bc hub = {SLEW_BC_SPRING, 0.0, 2.0};
+    slew_bc hub = {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 2.0};
     assert_int_equal(slew_modes(&hub, 3, md), SLEW_OK);
     assert_true(md[0].beta == 0.0);
     assert_close(md[0].slope0, 1 / sqrt(1.0 / 3.0 + 2.0), 2.3e-16, 0);
     /* A soft spring's first mode tends to the rigid one. */
-    slew_bc soft = {SLEW_BC_SPRING, 1e-12, 0.0};
+    slew_bc soft = {.kind = SLEW_BC_SPRING, .ratio = 1e-12, .hub_inertia = 0.0};
     assert_int_equal(slew_modes(&soft, 3, md), SLEW_OK);
     assert_close(md[0].slope0, s3, 1e-6, 0);
     assert_close(md[0].inertia, 1 / s3, 1e-6, 0);
@@ -259,7 +259,7 @@ static void test_si(void **state)
 {
     (void)state;
     slew_mode md[3];
-    slew_bc bc = {SLEW_BC_SPRING, 2.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 2.0, .hub_inertia = 0.0};
     assert_int_equal(slew_modes(&bc, 3, md), SLEW_OK);
     /* L = 0.8 m, EI = 12 N m^2, rho = 0.45 kg/m. */
     double L = 0.8, EI = 12.0, rho = 0.45;
@@ -285,8 +285,8 @@ static void test_errors(void **state)
 {
     (void)state;
     slew_mode md[2];
-    slew_bc ok = {SLEW_BC_SPRING, 1.0, 0.0};
-    slew_bc bad = {SLEW_BC_SPRING, NAN, 0.0};
+    slew_bc ok = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
+    slew_bc bad = {.kind = SLEW_BC_SPRING, .ratio = NAN, .hub_inertia = 0.0};
     assert_int_equal(slew_modes(NULL, 2, md), SLEW_ERR_ARG);
     assert_int_equal(slew_modes(&ok, 2, NULL), SLEW_ERR_ARG);
     assert_int_equal(slew_modes(&ok, 0, md), SLEW_ERR_ARG);
@@ -317,8 +317,8 @@ static void test_eval_grid(void **state)
     assert_non_null(xi);
     assert_non_null(a);
     assert_non_null(g);
-    slew_bc bcs[] = {{SLEW_BC_PINNED, 0, 0}, {SLEW_BC_SPRING, 1e-3, 0},
-                     {SLEW_BC_SPRING, 3.0, 0.5}, {SLEW_BC_CLAMPED, 0, 0}};
+    slew_bc bcs[] = {{.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0}, {.kind = SLEW_BC_SPRING, .ratio = 1e-3, .hub_inertia = 0},
+                     {.kind = SLEW_BC_SPRING, .ratio = 3.0, .hub_inertia = 0.5}, {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0}};
     static const size_t nps[] = {1, 2, 3, 17, 1001, 10001};
     double worst = 0;
     for (size_t b = 0; b < 4; b++) {

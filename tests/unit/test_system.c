@@ -68,7 +68,7 @@ static void every_field_is_checked(void **state)
     static const struct {
         const char *name;
         size_t off;
-        int zero_ok;
+        int zero_ok; /* 2: any finite value is fine (the first is -1) */
     } f[] = {
         {"length", offsetof(slew_system, length), 0},
         {"EI", offsetof(slew_system, EI), 0},
@@ -81,7 +81,17 @@ static void every_field_is_checked(void **state)
         {"gear_ratio", offsetof(slew_system, gear_ratio), 0},
         {"hub_inertia", offsetof(slew_system, hub_inertia), 1},
         {"Kp", offsetof(slew_system, Kp), 1},
-        {"Kv", offsetof(slew_system, Kv), 1},
+        {"Kv", offsetof(slew_system, Kv), 2},
+        {"payload_mass", offsetof(slew_system, payload_mass), 1},
+        {"payload_inertia", offsetof(slew_system, payload_inertia), 1},
+        /* -1 = -length: refused by the bound, which names the field */
+        {"payload_offset", offsetof(slew_system, payload_offset), 1},
+        {"shaft_stiffness", offsetof(slew_system, shaft_stiffness), 1},
+        {"kelvin_voigt", offsetof(slew_system, kelvin_voigt), 1},
+        {"modal_damping", offsetof(slew_system, modal_damping), 1},
+        {"La", offsetof(slew_system, La), 1},
+        {"gauge_at", offsetof(slew_system, gauge_at), 1},
+        {"thickness", offsetof(slew_system, thickness), 1},
     };
     const double bad[] = {-1.0, NAN, INFINITY, -INFINITY};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
@@ -92,12 +102,13 @@ static void every_field_is_checked(void **state)
             memcpy((char *)&s + f[i].off, &v, sizeof v);
             const char *which = NULL;
             slew_status st = slew_system_check(&s, &which);
-            if (b == 4 && f[i].zero_ok) {
+            if ((b == 4 && f[i].zero_ok) || (b == 0 && f[i].zero_ok == 2)) {
                 assert_int_equal(st, SLEW_OK);
                 continue;
             }
             assert_int_equal(st, SLEW_ERR_ARG);
-            assert_string_equal(which, f[i].name);
+            assert_non_null(which);
+            assert_int_equal(strncmp(which, f[i].name, strlen(f[i].name)), 0);
             slew_derived d;
             assert_int_equal(slew_system_derive(&s, &d), SLEW_ERR_ARG);
         }

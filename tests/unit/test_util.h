@@ -69,7 +69,7 @@ static inline double ref_num(const json_t *v)
 /* The hub condition of a reference case {"bc", "ratio", "hub_inertia"}. */
 static inline slew_bc bc_from_ref(const json_t *c)
 {
-    slew_bc bc = {SLEW_BC_SPRING, 0.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 0.0, .hub_inertia = 0.0};
     const char *kind = json_string_value(json_object_get(c, "bc"));
     if (strcmp(kind, "clamped") == 0)
         bc.kind = SLEW_BC_CLAMPED;
