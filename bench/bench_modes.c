@@ -29,7 +29,7 @@ int main(int argc, char **argv)
     double *phi = malloc((size_t)P * sizeof *phi);
     if (!m || !xi || !phi)
         return 1;
-    slew_bc bc = {SLEW_BC_SPRING, 1.0, 0.0};
+    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
     if (slew_modes(&bc, (size_t)N, m) != SLEW_OK)
         return 1;
     for (long k = 0; k < P; k++)

@@ -53,7 +53,7 @@ int main(int argc, char **argv)
             sum = 0.0;
             double t0 = cpu_now();
             for (long i = 0; i < M; i++) {
-                slew_bc bc = {SLEW_BC_SPRING, kappa[i], with_j ? inertia[i] : 0.0};
+                slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = kappa[i], .hub_inertia = with_j ? inertia[i] : 0.0};
                 slew_status st = slew_eigen_roots(&bc, (size_t)N, beta);
                 if (st != SLEW_OK) {
                     fprintf(stderr, "bench_roots: %s\n", slew_status_str(st));
