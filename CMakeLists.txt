@@ -57,6 +57,7 @@ set(SLEW_CORE_SOURCES
   src/compare.c
   src/eigen.c
   src/exact.c
+  src/exact_rig.c
   src/freqresp.c
   src/models.c
   src/modes.c
@@ -266,6 +267,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_eigen.c
     tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
+    tests/unit/test_exact_rig.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c

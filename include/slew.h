@@ -280,7 +280,9 @@ typedef enum {
 /** The features the exact solution (slew_exact_*) handles, besides modal
  *  damping (which it ignores: it belongs to truncated models only) and
  *  the strain gauge; any other gives SLEW_ERR_UNSUPPORTED. */
-#define SLEW_EXACT_FEATURES (SLEW_FEATURE_STRAIN)
+#define SLEW_EXACT_FEATURES                                                   \
+    (SLEW_FEATURE_PAYLOAD | SLEW_FEATURE_SHAFT | SLEW_FEATURE_KELVIN_VOIGT |  \
+     SLEW_FEATURE_INDUCTANCE | SLEW_FEATURE_STRAIN)
 
 /** The SLEW_FEATURE_ bits of sys (0 for the paper's system or NULL). */
 unsigned slew_system_features(const slew_system *sys);

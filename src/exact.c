@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "exact_rig.h"
 #include "numcheck.h"
 #include "slew.h"
 
@@ -727,10 +728,17 @@ static slew_status poles_common(const slew_system *sys, size_t n,
         return SLEW_ERR_NOMEM;
     size_t found = 0;
     slew_exact_count c = {0};
-    st = slew_exact_roots_nd(&p, n, wmax * d.tau0, s, room, &found, &c);
+    /* a rig's roots come in rad/s; the paper's system's in units of
+     * 1/tau0 */
+    int rig = slew_rig_needed_(sys, &d);
+    double unit = rig ? 1.0 : d.tau0;
+    if (rig)
+        st = slew_rig_poles_(sys, n, wmax, s, room, &found, &c.entries);
+    else
+        st = slew_exact_roots_nd(&p, n, wmax * d.tau0, s, room, &found, &c);
     if (st == SLEW_OK) {
         for (size_t i = 0; i < found; i++) {
-            to_pole(s[i], d.tau0, &poles[i]);
+            to_pole(s[i], unit, &poles[i]);
             if (!isfinite(poles[i].wn) || !isfinite(poles[i].zeta))
                 st = SLEW_ERR_RANGE;
         }
@@ -883,6 +891,17 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
         return st;
     if ((st = exact_supports(sys)) != SLEW_OK)
         return st;
+    if (slew_rig_needed_(sys, &d)) {
+        for (size_t i = 0; i < n; i++) {
+            double complex all[SLEW_OUT_COUNT];
+            if (!isfinite(w[i]))
+                return SLEW_ERR_ARG;
+            if ((st = slew_rig_response_(sys, w[i], all)) != SLEW_OK)
+                return st;
+            H[i] = all[out];
+        }
+        return SLEW_OK;
+    }
     series_tab ct;
     series_init(&ct);
     nd p = {d.ratio, d.hub_inertia_nd, d.damping_nd};

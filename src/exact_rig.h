@@ -1,0 +1,30 @@
+/* Private: the exact closed loop of a rig (docs/physics.md §15), the
+ * general path that src/exact.c hands a system to when it carries a tip
+ * payload, a compliant shaft, Kelvin-Voigt damping, an armature
+ * inductance or a negative hub damping (the paper's system keeps its
+ * closed-form fast path). */
+#ifndef SLEW_EXACT_RIG_H
+#define SLEW_EXACT_RIG_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "slew.h"
+
+/* 1 if sys needs the general path. */
+int slew_rig_needed_(const slew_system *sys, const slew_derived *d);
+
+/* The first n exact poles (n > 0), or those with |s| < wmax [rad/s]
+ * (n == 0, at most cap), sorted by modulus, one per conjugate pair and per
+ * real pole, into s[] in rad/s (Im >= 0); *found how many; *counted the
+ * certified count of entries inside the contour. */
+slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
+                            double complex *s, size_t cap, size_t *found,
+                            size_t *counted);
+
+/* Every output's exact response per unit theta_ref at w [rad/s] into
+ * H[0..SLEW_OUT_COUNT-1]. SLEW_ERR_RANGE exactly on a pole. */
+slew_status slew_rig_response_(const slew_system *sys, double w,
+                               double complex *H);
+
+#endif
