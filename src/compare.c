@@ -88,28 +88,18 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
         goto done;
     ex = (slew_pole *)ex_closed;
     if (!m->closed_loop) {
-        /* open loop: the exact system with kappa = 0 and the model's own
-         * hub damper (whatever motor model produced it) */
-        slew_exact_nd p;
-        st = slew_exact_params(sys, &p);
-        if (st != SLEW_OK)
-            goto done;
-        p.ratio = 0;
-        p.damping = m->D[0] * sys->length / (sys->EI * m->derived.tau0);
+        /* open loop: the exact system driven by the torque itself (no
+         * position or velocity feedback, no back-emf, no inductance), so
+         * that its hub damper is the model's own, cv N_g^2 */
+        slew_system open = *sys;
+        open.Kp = open.Kv = open.Kb = open.La = 0;
         exbuf = malloc((modes + 2) * sizeof *exbuf);
-        double complex *s = malloc((modes + 2) * sizeof *s);
-        size_t found = 0;
-        if (!exbuf || !s) {
-            free(s);
+        if (!exbuf) {
             st = SLEW_ERR_NOMEM;
             goto done;
         }
-        st = slew_exact_roots_nd(&p, modes + 2, 0, s, modes + 2, &found, NULL);
-        for (size_t i = 0; st == SLEW_OK && i < found; i++) {
-            double t0 = m->derived.tau0;
-            exbuf[i] = slew_pole_make(creal(s[i]) / t0, cimag(s[i]) / t0);
-        }
-        free(s);
+        size_t found = modes + 2;
+        st = slew_exact_poles(&open, found, exbuf, NULL);
         if (st != SLEW_OK)
             goto done;
         ex = exbuf;
