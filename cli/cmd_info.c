@@ -129,6 +129,24 @@ int cmd_info(int argc, char **argv)
         {"Kv", "V s/rad", "velocity gain", sys.Kv},
     };
     const size_t ninputs = sizeof inputs / sizeof inputs[0];
+    /* The rig's extensions: always in JSON, in the tables when present. */
+    const row rig[] = {
+        {"payload_mass", "kg", "tip payload mass", sys.payload_mass},
+        {"payload_inertia", "kg m^2", "payload inertia (own centre)",
+         sys.payload_inertia},
+        {"payload_offset", "m", "payload centre beyond the tip",
+         sys.payload_offset},
+        {"shaft_stiffness", "N m/rad", "shaft/clamp stiffness",
+         sys.shaft_stiffness},
+        {"kelvin_voigt", "s", "structural damping time T", sys.kelvin_voigt},
+        {"modal_damping", "-", "modal damping (models only)",
+         sys.modal_damping},
+        {"La", "H", "armature inductance", sys.La},
+        {"gauge_at", "m", "strain gauge station", sys.gauge_at},
+        {"thickness", "m", "beam thickness (strain)", sys.thickness},
+        {"I_payload", "kg m^2", "payload about the hub", d.I_payload},
+    };
+    const size_t nrig = sizeof rig / sizeof rig[0];
 
     if (fmt == CLI_FMT_JSON) {
         json_t *root = json_object(), *js = json_object();
@@ -148,6 +166,9 @@ int cmd_info(int argc, char **argv)
         for (size_t i = 0; i < ninputs && !bad; i++)
             bad = json_object_set_new(js, inputs[i].key,
                                       cli_json_real(inputs[i].value)) != 0;
+        for (size_t i = 0; i < nrig && !bad; i++)
+            bad = json_object_set_new(i + 1 < nrig ? js : root, rig[i].key,
+                                      cli_json_real(rig[i].value)) != 0;
         bad = bad || json_object_set(root, "system", js) != 0;
         int rc = cli_json_emit(root, bad, argv[0], out);
         json_decref(js);
@@ -162,9 +183,16 @@ int cmd_info(int argc, char **argv)
         for (size_t i = 0; i < ninputs; i++)
             fprintf(f.fp, "%s,%.17g,%s\n", inputs[i].key, inputs[i].value,
                     inputs[i].unit);
+        for (size_t i = 0; i + 1 < nrig; i++)
+            if (rig[i].value != 0)
+                fprintf(f.fp, "%s,%.17g,%s\n", rig[i].key, rig[i].value,
+                        rig[i].unit);
         for (size_t i = 0; i < nrows; i++)
             fprintf(f.fp, "%s,%.17g,%s\n", rows[i].key, rows[i].value,
                     rows[i].unit);
+        if (d.I_payload != 0)
+            fprintf(f.fp, "%s,%.17g,%s\n", rig[nrig - 1].key, d.I_payload,
+                    rig[nrig - 1].unit);
         fprintf(f.fp, "case,%d,-\n", d.paper_case);
     } else {
         fprintf(f.fp, "System: %s\n\n", path ? path : "(embedded default)");
@@ -173,11 +201,18 @@ int cmd_info(int argc, char **argv)
         for (size_t i = 0; i < ninputs; i++)
             fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", inputs[i].key,
                     inputs[i].what, inputs[i].value, inputs[i].unit);
+        for (size_t i = 0; i + 1 < nrig; i++)
+            if (rig[i].value != 0)
+                fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rig[i].key,
+                        rig[i].what, rig[i].value, rig[i].unit);
         fprintf(f.fp, "\n%-16s %-28s %14s  %s\n", "derived", "meaning",
                 "value", "unit");
         for (size_t i = 0; i < nrows; i++)
             fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rows[i].key,
                     rows[i].what, rows[i].value, rows[i].unit);
+        if (d.I_payload != 0)
+            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rig[nrig - 1].key,
+                    rig[nrig - 1].what, d.I_payload, rig[nrig - 1].unit);
         static const char *const region[] = {"", "kL/EI > 10",
                                               "1 <= kL/EI <= 10", "kL/EI < 1"};
         fprintf(f.fp, "%-16s %-28s %14d  (%s)\n", "case", "the paper's case",

@@ -3,7 +3,8 @@
  * struct's order: length, EI, rho, Kt, Kb, Ra, Im, cv, gear_ratio,
  * hub_inertia, Kp, Kv), then one byte each for the mode count (1..4), the
  * model kinds (a bit mask over slew_model_kind, 0 meaning all) and the
- * profile. Every double is possible here (NaN, inf, subnormal, negative
+ * profile; an input of at least 72 more bytes sets the rig's 9 fields as
+ * well (payload_mass .. thickness, the struct's order). Every double is possible here (NaN, inf, subnormal, negative
  * zero): slew_system_check must refuse what the numerics cannot take. */
 #include <stdint.h>
 #include <string.h>
@@ -12,7 +13,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-enum { NFIELDS = 12, NEED = NFIELDS * sizeof(double) + 3 };
+enum { NFIELDS = 12, NRIG = 9, NEED = NFIELDS * sizeof(double) + 3 };
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -26,6 +27,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         .hub_inertia = f[9], .Kp = f[10], .Kv = f[11],
     };
     const uint8_t *tail = data + sizeof f;
+    if (size >= NEED + NRIG * sizeof(double)) {
+        double r[NRIG];
+        memcpy(r, data + NEED, sizeof r);
+        sys.payload_mass = r[0];
+        sys.payload_inertia = r[1];
+        sys.payload_offset = r[2];
+        sys.shaft_stiffness = r[3];
+        sys.kelvin_voigt = r[4];
+        sys.modal_damping = r[5];
+        sys.La = r[6];
+        sys.gauge_at = r[7];
+        sys.thickness = r[8];
+    }
     size_t modes = 1 + tail[0] % 4;
     unsigned kinds = tail[1] & ((1u << SLEW_MODEL_COUNT_) - 1);
     if (!kinds)

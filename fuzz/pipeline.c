@@ -151,7 +151,12 @@ void fuzz_pipeline(const slew_system *sys, size_t modes, unsigned kinds,
     REQUIRE(d.paper_case >= 1 && d.paper_case <= 3);
 
     /* The modes of the system's own hub condition. */
-    slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = d.ratio, .hub_inertia = d.hub_inertia_nd};
+    slew_bc bc = {.kind = SLEW_BC_SPRING,
+                  .ratio = d.ratio,
+                  .hub_inertia = d.hub_inertia_nd,
+                  .tip_mass = d.tip_mass_nd,
+                  .tip_inertia = d.tip_inertia_nd,
+                  .tip_offset = d.tip_offset_nd};
     slew_mode mode[8];
     size_t nm = modes < 8 ? modes : 8;
     st = slew_modes(&bc, nm, mode);
