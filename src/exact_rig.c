@@ -593,22 +593,22 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
         double R;
         size_t take;
         if (n > 0) {
-            if (rs.n < n + 1) {
-                /* the n-th root lies beyond what may be counted */
+            /* a circle between the n-th root and the next, inside the
+             * Kelvin-Voigt limit */
+            if (rs.n < n || cabs(rs.r[n - 1]) >= rlim) {
                 if (rlim < INFINITY && thorough) {
                     st = SLEW_ERR_RANGE;
                     break;
                 }
                 continue;
             }
-            double a = cabs(rs.r[n - 1]), c = cabs(rs.r[n]);
+            double a = cabs(rs.r[n - 1]);
+            double c = rs.n > n ? fmin(cabs(rs.r[n]), rlim) : rlim;
+            if (rs.n == n && rlim == INFINITY)
+                continue;
             if (!(c > a * (1 + 1e-9)))
                 continue;
             R = 0.5 * (a + c);
-            if (R >= rlim) {
-                st = SLEW_ERR_RANGE;
-                break;
-            }
             take = n;
         } else {
             R = bound;
@@ -621,7 +621,9 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
             expect += mult(&r, rs.r[i]);
         long z = count_zeros(&r, R);
         if (z < 0 && n > 0) {
-            R = cabs(rs.r[n - 1]) + 0.37 * (cabs(rs.r[n]) - cabs(rs.r[n - 1]));
+            double a = cabs(rs.r[n - 1]);
+            double c = rs.n > n ? fmin(cabs(rs.r[n]), rlim) : rlim;
+            R = a + 0.37 * (c - a);
             z = count_zeros(&r, R);
         }
         if (z < 0) {

@@ -142,10 +142,11 @@ static void test_kelvin_voigt_damping(void **state)
     assert_int_equal(slew_exact_poles(&s, 400, big, NULL), SLEW_ERR_RANGE);
 }
 
-static double complex ref_c(const json_t *o)
+/* [re, im] */
+static double complex ref_c(const json_t *pair)
 {
-    return ref_num(json_object_get(o, "re")) +
-           I * ref_num(json_object_get(o, "im"));
+    return ref_num(json_array_get(pair, 0)) +
+           I * ref_num(json_array_get(pair, 1));
 }
 
 /* The independent mpmath reference: poles 1e-10, responses 1e-9. */
@@ -158,17 +159,21 @@ static void test_rig_reference(void **state)
     size_t checked = 0;
     json_object_foreach(json_object_get(ref, "systems"), key, sj) {
         char path[256], msg[256];
-        snprintf(path, sizeof path, "ref/rig/%s",
+        snprintf(path, sizeof path, "ref/%s",
                  json_string_value(json_object_get(sj, "file")));
         slew_system s;
         if (slew_system_load(path, &s, msg, sizeof msg) != SLEW_OK) {
             print_error("%s\n", msg);
             fail();
         }
-        json_t *rp = json_object_get(sj, "poles");
+        json_t *rp = json_object_get(sj, "poles_rad_s");
         size_t n = json_array_size(rp);
         slew_pole *p = calloc(n, sizeof *p);
-        assert_int_equal(slew_exact_poles(&s, n, p, NULL), SLEW_OK);
+        slew_status st = slew_exact_poles(&s, n, p, NULL);
+        if (st != SLEW_OK) {
+            print_error("%s: %s\n", key, slew_status_str(st));
+            fail();
+        }
         for (size_t i = 0; i < n; i++) {
             double complex want = ref_c(json_array_get(rp, i));
             if (!(cabs(pole_c(&p[i]) - want) <= 1e-10 * cabs(want))) {
@@ -176,6 +181,7 @@ static void test_rig_reference(void **state)
                             key, i, p[i].re, p[i].im, creal(want), cimag(want));
                 fail();
             }
+            checked++;
         }
         free(p);
         size_t k;
@@ -185,8 +191,7 @@ static void test_rig_reference(void **state)
             double complex all[SLEW_OUT_COUNT];
             assert_int_equal(slew_rig_response_(&s, w, all), SLEW_OK);
             for (int o = 0; o < SLEW_OUT_COUNT; o++) {
-                json_t *v = json_object_get(json_object_get(fr, "H"),
-                                            slew_output_name(o));
+                json_t *v = json_object_get(fr, slew_output_name(o));
                 if (!v)
                     continue;
                 double complex want = ref_c(v);
