@@ -49,6 +49,7 @@ set(SLEW_PUBLIC_HEADERS
   include/slew.h
   include/slew_io.h
   include/slew_analysis.h
+  include/slew_sweep.h
 )
 
 # libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
@@ -76,6 +77,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/poles.c
   src/analysis/report.c
   src/analysis/settings.c
+  src/analysis/sweep.c
   src/analysis/time.c
   src/analysis/verdict.c
 )
@@ -92,6 +94,7 @@ set(SLEW_IO_SOURCES
   src/io/write_modes.c
   src/io/write_paper.c
   src/io/write_poles.c
+  src/io/write_sweep.c
   src/io/write_time.c
 )
 
@@ -142,7 +145,7 @@ function(slew_add_library name)
 endfunction()
 
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
-  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot m)
+  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot OpenMP::OpenMP_C m)
 # src/blas.c's constructor (OpenBLAS on one thread by default) is referenced
 # by nothing, so a static link must ask for it; slew.pc says the same.
 set(SLEW_STATIC_LINK_OPTION "-Wl,--undefined=slew_blas_threads_default_")
@@ -173,6 +176,7 @@ if(SLEW_BUILD_CLI)
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
+    cli/cmd_sweep.c
     cli/cmd_table2.c
     cli/common.c
     cli/entry.c
@@ -279,6 +283,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_profile.c
     tests/unit/test_sim.c
     tests/unit/test_status.c
+    tests/unit/test_sweep.c
     tests/unit/test_system.c
   )
   foreach(src ${SLEW_UNIT_TESTS})
@@ -306,6 +311,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_output_format.py
       tests/e2e/test_report.py
       tests/e2e/test_step_cli.py
+      tests/e2e/test_sweep_cli.py
     )
     foreach(src ${SLEW_E2E_TESTS})
       get_filename_component(name ${src} NAME_WE)

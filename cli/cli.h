@@ -34,6 +34,8 @@ int cmd_bode(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_step(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_sweep_merge(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

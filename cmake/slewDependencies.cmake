@@ -1,8 +1,9 @@
 # What the slew libraries link, found the same way by the build
 # (CMakeLists.txt) and by an installed package (slewConfig.cmake, whose
 # static targets name these imported targets):
-#   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, OpenBLAS (pkg-config)
+#   PkgConfig::SLEW_CORE_DEPS  libslew:    LAPACKE, OpenBLAS, GSL (pkg-config)
 #   slew_deps::slicot          libslew:    SLICOT (MB05OD; no pkg-config file)
+#   OpenMP::OpenMP_C           libslew:    the sweep's threads
 #   PkgConfig::SLEW_IO_DEPS    libslew_io: inih, matio, jansson (pkg-config)
 # The module lists also fill Requires.private of slew.pc and slew_io.pc.
 # libm is linked by name.
@@ -13,7 +14,9 @@
 # libopenblas.so.0 is then a direct dependency, found before the
 # liblapack.so.3 that liblapacke (and libslicot) name, so that their LAPACK
 # and BLAS calls bind to OpenBLAS whatever the alternatives select.
-set(SLEW_CORE_PKG_MODULES lapacke openblas)
+# GSL: the random number generators and distributions of Monte Carlo
+# sweeps (src/analysis/sweep.c).
+set(SLEW_CORE_PKG_MODULES lapacke openblas gsl)
 set(SLEW_IO_PKG_MODULES inih matio jansson)
 
 find_package(PkgConfig QUIET)
@@ -34,6 +37,12 @@ function(slew_find_dependencies found_var missing_var)
         endif()
       endif()
     endforeach()
+  endif()
+  if(NOT TARGET OpenMP::OpenMP_C)
+    find_package(OpenMP QUIET COMPONENTS C)
+    if(NOT OpenMP_C_FOUND)
+      list(APPEND missing OpenMP)
+    endif()
   endif()
   if(NOT TARGET slew_deps::slicot)
     find_library(SLEW_SLICOT_LIBRARY slicot)

@@ -154,7 +154,7 @@ def main():
     ok, _ = must([a.cmake, "--install", a.build, "--prefix", stage], "cmake --install")
     if not ok:
         finish()
-    for f in ["include/slew.h", "include/slew_io.h", "include/slew_analysis.h",
+    for f in ["include/slew.h", "include/slew_io.h", "include/slew_analysis.h", "include/slew_sweep.h",
               f"{a.libdir}/libslew.a", f"{a.libdir}/libslew_io.a",
               f"{a.libdir}/pkgconfig/slew.pc", f"{a.libdir}/pkgconfig/slew_io.pc",
               f"{a.libdir}/cmake/slew/slewConfig.cmake",
@@ -167,7 +167,7 @@ def main():
 
     # --- exported symbols, dependencies of the core ---------------------------
     declared = set()
-    for h in ("slew.h", "slew_io.h", "slew_analysis.h"):
+    for h in ("slew.h", "slew_io.h", "slew_analysis.h", "slew_sweep.h"):
         with open(os.path.join(stage, "include", h)) as f:
             declared |= set(re.findall(r"\b(slew_\w+)\(", f.read()))
     exported = set()

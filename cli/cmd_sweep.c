@@ -1,0 +1,524 @@
+/* slew sweep: parameter studies (grid, sample table, Monte Carlo) on
+ * threads and shards; slew sweep-merge: shards joined in order. The
+ * numerics are slew_sweep.h's; here are the options, the sample table's
+ * CSV and the streaming of blocks of rows. */
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "slew_sweep.h"
+
+static const char *help =
+    "usage: slew sweep [SYSTEM] (--vary KEY=FROM:TO:N[:log] ... |\n"
+    "                  --samples FILE.csv | --monte-carlo N --dist KEY=DIST ...\n"
+    "                  [--seed S]) --compute LIST [--modes N] [--threads T]\n"
+    "                  [--shard I/N] [--format csv|jsonl] [-o FILE]\n"
+    "\n"
+    "One row per point of a parameter study, in point order whatever the\n"
+    "threads or shards (the rows are identical bit for bit). KEY is a system\n"
+    "file key, section.key or the bare key where unique (beam.EI, Kp,\n"
+    "payload.mass, hub.inertia, ...).\n"
+    "  --vary KEY=FROM:TO:N[:log] a grid axis (N values; log: evenly in the\n"
+    "                            logarithm); several make the product, the\n"
+    "                            last varying fastest\n"
+    "  --samples FILE.csv        points from a table whose header names keys\n"
+    "  --monte-carlo N           N random points, each KEY drawn from\n"
+    "  --dist KEY=DIST           normal(MU,SD), uniform(A,B) or\n"
+    "                            lognormal(MU,SD) (of the logarithm)\n"
+    "  --seed S                  the generator's seed (default 1)\n"
+    "  --compute LIST            derived, poles (the exact first N: wn,\n"
+    "                            zeta), compare (case1..3, servo: worst\n"
+    "                            relative pole error against exact)\n"
+    "  --modes N                 poles per point / basis modes (default 5)\n"
+    "  --threads T               OpenMP threads (default: OMP_NUM_THREADS or\n"
+    "                            every core)\n"
+    "  --shard I/N               only the I-th of N contiguous parts of the\n"
+    "                            points (join with slew sweep-merge)\n"
+    "  --format csv|jsonl        CSV with a '#' comment head (default), or\n"
+    "                            JSON Lines\n"
+    "  -o, --output FILE         write to FILE instead of standard output\n"
+    "  -h, --help                this text\n";
+
+static const char *merge_help =
+    "usage: slew sweep-merge FILE... [-o FILE]\n"
+    "\n"
+    "Joins the CSV outputs of the shards of one sweep in point order and\n"
+    "checks that they belong together and that no point is missing or\n"
+    "repeated.\n"
+    "  -o, --output FILE         write to FILE instead of standard output\n"
+    "  -h, --help                this text\n";
+
+/* Points computed and written per block: bounds the memory (rows are
+ * small) and lets progress show. */
+#define BLOCK 2048
+
+static int find_key(const char *name, size_t *k)
+{
+    slew_status st = slew_system_key_find(name, k);
+    if (st == SLEW_ERR_RANGE)
+        return cli_error("sweep: '%s' names more than one key; give "
+                         "section.key (e.g. hub.inertia or "
+                         "payload.inertia)", name);
+    if (st != SLEW_OK)
+        return cli_error("sweep: '%s' is not a system key (beam.length, "
+                         "beam.EI, servo.Kp, payload.mass, ...)", name);
+    return 0;
+}
+
+/* KEY=FROM:TO:N[:log] */
+static int parse_vary(slew_sweep *sw, const char *arg)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", arg);
+    char *eq = strchr(buf, '=');
+    if (!eq)
+        return cli_error("sweep: --vary %s: expected KEY=FROM:TO:N[:log]", arg);
+    *eq = '\0';
+    size_t k;
+    if (find_key(buf, &k) != 0)
+        return -1;
+    char *f[5] = {0};
+    int nf = 0;
+    for (char *p = eq + 1, *save = NULL; nf < 5 && (f[nf] = strtok_r(p, ":", &save));
+         p = NULL)
+        nf++;
+    double from, to;
+    size_t n;
+    int lg = nf == 4 && strcmp(f[3], "log") == 0;
+    if ((nf != 3 && !lg) || cli_double("--vary FROM", f[0], -1e308, 1e308, 0, &from) ||
+        cli_double("--vary TO", f[1], -1e308, 1e308, 0, &to) ||
+        cli_size("--vary N", f[2], 1, SLEW_SWEEP_MAX_POINTS, &n))
+        return cli_error("sweep: --vary %s: expected KEY=FROM:TO:N[:log]", arg);
+    slew_status st = slew_sweep_grid(sw, k, from, to, n, lg);
+    if (st == SLEW_ERR_RANGE)
+        return cli_error("sweep: --vary: more than %zu points in all",
+                         (size_t)SLEW_SWEEP_MAX_POINTS);
+    if (st != SLEW_OK)
+        return cli_error("sweep: --vary %s: %s", arg,
+                         lg && !(from > 0 && to > 0)
+                             ? "a log axis needs FROM, TO > 0"
+                             : "key given twice, or mixed with --samples or "
+                               "--monte-carlo");
+    return 0;
+}
+
+/* KEY=normal(MU,SD) | uniform(A,B) | lognormal(MU,SD) */
+static int parse_dist(slew_sweep *sw, const char *arg)
+{
+    char key[64], name[16];
+    double a, b;
+    int used = 0;
+    if (sscanf(arg, "%63[^=]=%15[a-z](%lf,%lf)%n", key, name, &a, &b, &used) != 4 ||
+        arg[used] != '\0')
+        return cli_error("sweep: --dist %s: expected KEY=normal(MU,SD), "
+                         "uniform(A,B) or lognormal(MU,SD)", arg);
+    size_t k;
+    if (find_key(key, &k) != 0)
+        return -1;
+    slew_dist_kind kind;
+    if (strcmp(name, "normal") == 0)
+        kind = SLEW_DIST_NORMAL;
+    else if (strcmp(name, "uniform") == 0)
+        kind = SLEW_DIST_UNIFORM;
+    else if (strcmp(name, "lognormal") == 0)
+        kind = SLEW_DIST_LOGNORMAL;
+    else
+        return cli_error("sweep: --dist %s: unknown distribution '%s' "
+                         "(normal, uniform, lognormal)", arg, name);
+    if (slew_sweep_dist(sw, k, kind, a, b) != SLEW_OK)
+        return cli_error("sweep: --dist %s: %s", arg,
+                         kind == SLEW_DIST_UNIFORM ? "needs A < B, finite"
+                                                   : "needs SD > 0, finite, "
+                                                     "and a key given once");
+    return 0;
+}
+
+/* The sample table: a header row of keys, then one row of numbers per
+ * point ('#' lines and blank lines skipped). */
+static int read_samples(slew_sweep *sw, const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return cli_error("sweep: %s: %s", path, strerror(errno));
+    char line[4096];
+    size_t keys[SLEW_SWEEP_MAX_KEYS], nk = 0, np = 0, cap = 0;
+    double *v = NULL;
+    int rc = 0, lineno = 0;
+    while (rc == 0 && fgets(line, sizeof line, fp)) {
+        lineno++;
+        if (!strchr(line, '\n') && !feof(fp)) {
+            rc = cli_error("sweep: %s:%d: line too long", path, lineno);
+            break;
+        }
+        line[strcspn(line, "\r\n")] = '\0';
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        int header = nk == 0;
+        if (!header && np == cap) {
+            cap = cap ? 2 * cap : 256;
+            double *nv = realloc(v, cap * nk * sizeof *v);
+            if (!nv) {
+                rc = cli_error("sweep: out of memory");
+                break;
+            }
+            v = nv;
+        }
+        size_t nf = 0;
+        char *save = NULL;
+        for (char *t = strtok_r(line, ",", &save); t && rc == 0;
+             t = strtok_r(NULL, ",", &save)) {
+            while (isspace((unsigned char)*t))
+                t++;
+            if (header) {
+                if (nf == SLEW_SWEEP_MAX_KEYS)
+                    rc = cli_error("sweep: %s: more than %d keys", path,
+                                   SLEW_SWEEP_MAX_KEYS);
+                else if (find_key(t, &keys[nf]) != 0)
+                    rc = -1;
+            } else if (nf >= nk) {
+                rc = cli_error("sweep: %s:%d: more values than keys", path,
+                               lineno);
+            } else if (slew_number_parse(t, &v[np * nk + nf]) != SLEW_OK) {
+                rc = cli_error("sweep: %s:%d: '%s' is not a number", path,
+                               lineno, t);
+            }
+            nf++;
+        }
+        if (rc != 0)
+            break;
+        if (header)
+            nk = nf;
+        else if (nf != nk)
+            rc = cli_error("sweep: %s:%d: %zu values for %zu keys", path,
+                           lineno, nf, nk);
+        else
+            np++;
+    }
+    fclose(fp);
+    if (rc == 0 && np == 0)
+        rc = cli_error("sweep: %s: no points (a header row of keys, then one "
+                       "row of numbers per point)", path);
+    if (rc == 0 && slew_sweep_samples(sw, keys, nk, v, np) != SLEW_OK)
+        rc = cli_error("sweep: %s: a key repeated in the header", path);
+    free(v);
+    return rc;
+}
+
+static int parse_compute(const char *text, unsigned *what)
+{
+    char **items = NULL;
+    size_t n = 0;
+    if (cli_list_split("--compute", text, &items, &n) != 0)
+        return -1;
+    int rc = 0;
+    *what = 0;
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        if (strcmp(items[i], "derived") == 0)
+            *what |= SLEW_SWEEP_DERIVED;
+        else if (strcmp(items[i], "poles") == 0)
+            *what |= SLEW_SWEEP_POLES;
+        else if (strcmp(items[i], "compare") == 0)
+            *what |= SLEW_SWEEP_COMPARE;
+        else if (strcmp(items[i], "metrics") == 0)
+            rc = cli_error("sweep: --compute metrics: step metrics are not "
+                           "computed by slew yet");
+        else
+            rc = cli_error("sweep: --compute: unknown item '%s' (derived, "
+                           "poles, compare)", items[i]);
+    }
+    free(items);
+    return rc;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"vary", required_argument, NULL, 'v'},
+        {"samples", required_argument, NULL, 'S'},
+        {"monte-carlo", required_argument, NULL, 'M'},
+        {"dist", required_argument, NULL, 'D'},
+        {"seed", required_argument, NULL, 'e'},
+        {"compute", required_argument, NULL, 'c'},
+        {"modes", required_argument, NULL, 'n'},
+        {"threads", required_argument, NULL, 't'},
+        {"shard", required_argument, NULL, 'x'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    /* a first pass for the SYSTEM operand: the sweep is built on it */
+    const char *path = NULL, *out = NULL, *samples = NULL, *compute = NULL;
+    const char *fmt_text = "csv";
+    size_t modes = 5, mc = 0, shard_i = 1, shard_n = 1, threads = 0;
+    double seed = 1;
+    int nvary = 0, ndist = 0;
+    const char *vary[SLEW_SWEEP_MAX_KEYS + 1], *dists[SLEW_SWEEP_MAX_KEYS + 1];
+    cli_getopt_reset();
+    int c;
+    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
+        switch (c) {
+        case 'v':
+            if (nvary > SLEW_SWEEP_MAX_KEYS)
+                return cli_error("sweep: more than %d keys varied",
+                                 SLEW_SWEEP_MAX_KEYS), CLI_EXIT_USAGE;
+            vary[nvary++] = optarg;
+            break;
+        case 'D':
+            if (ndist > SLEW_SWEEP_MAX_KEYS)
+                return cli_error("sweep: more than %d keys drawn",
+                                 SLEW_SWEEP_MAX_KEYS), CLI_EXIT_USAGE;
+            dists[ndist++] = optarg;
+            break;
+        case 'S': samples = optarg; break;
+        case 'c': compute = optarg; break;
+        case 'f': fmt_text = optarg; break;
+        case 'o': out = optarg; break;
+        case 'M':
+            if (cli_size("--monte-carlo", optarg, 1, SLEW_SWEEP_MAX_POINTS, &mc))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'e':
+            if (cli_double("--seed", optarg, 0, 4294967295.0, 0, &seed))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, 1000, &modes))
+                return CLI_EXIT_USAGE;
+            break;
+        case 't':
+            if (cli_size("--threads", optarg, 1, 1024, &threads))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'x': {
+            int used = 0;
+            if (sscanf(optarg, "%zu/%zu%n", &shard_i, &shard_n, &used) != 2 ||
+                optarg[used] != '\0' || shard_n < 1 || shard_i < 1 ||
+                shard_i > shard_n || shard_n > 1000000)
+                return cli_error("sweep: --shard %s: expected I/N with "
+                                 "1 <= I <= N", optarg), CLI_EXIT_USAGE;
+            break;
+        }
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
+    slew_sweep_format fmt;
+    if (strcmp(fmt_text, "csv") == 0)
+        fmt = SLEW_SWEEP_CSV;
+    else if (strcmp(fmt_text, "jsonl") == 0)
+        fmt = SLEW_SWEEP_JSONL;
+    else
+        return cli_error("sweep: --format %s: expected csv or jsonl",
+                         fmt_text), CLI_EXIT_USAGE;
+    int modes_of_points = (nvary > 0) + (samples != NULL) + (mc > 0);
+    if (modes_of_points != 1)
+        return cli_error("sweep: give exactly one of --vary, --samples or "
+                         "--monte-carlo"), CLI_EXIT_USAGE;
+    if ((ndist > 0) != (mc > 0))
+        return cli_error("sweep: --monte-carlo and --dist go together"),
+               CLI_EXIT_USAGE;
+    if (!compute)
+        return cli_error("sweep: --compute is required (derived, poles, "
+                         "compare)"), CLI_EXIT_USAGE;
+    unsigned what;
+    if (parse_compute(compute, &what) != 0)
+        return CLI_EXIT_USAGE;
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
+    if (samples && cli_claim("sweep", "--samples", samples) != 0)
+        return CLI_EXIT_USAGE;
+
+    slew_sweep *sw = NULL;
+    if (slew_sweep_create(&sys, &sw) != SLEW_OK)
+        return cli_error("sweep: cannot use the system"), CLI_EXIT_USAGE;
+    int rc = 0;
+    for (int i = 0; i < nvary && rc == 0; i++)
+        rc = parse_vary(sw, vary[i]);
+    if (rc == 0 && samples)
+        rc = read_samples(sw, samples);
+    if (rc == 0 && mc) {
+        rc = slew_sweep_monte_carlo(sw, mc, (unsigned long)seed) == SLEW_OK
+                 ? 0
+                 : cli_error("sweep: --monte-carlo: bad count");
+        for (int i = 0; i < ndist && rc == 0; i++)
+            rc = parse_dist(sw, dists[i]);
+    }
+    if (rc == 0 && slew_sweep_columns(sw, what, modes) != SLEW_OK)
+        rc = cli_error("sweep: cannot lay out the columns");
+    if (rc != 0) {
+        slew_sweep_free(&sw);
+        return CLI_EXIT_USAGE;
+    }
+
+    size_t first, count;
+    slew_sweep_shard(sw, shard_i, shard_n, &first, &count);
+    slew_sweep_row *rows = NULL;
+    size_t block = count < BLOCK ? (count ? count : 1) : BLOCK;
+    cli_file f;
+    if (slew_sweep_rows_alloc(sw, block, &rows) != SLEW_OK) {
+        slew_sweep_free(&sw);
+        return cli_fail(SLEW_ERR_NOMEM, "sweep: cannot allocate the rows");
+    }
+    if (cli_file_open(&f, out) != 0) {
+        slew_sweep_rows_free(&rows, block);
+        slew_sweep_free(&sw);
+        return CLI_EXIT_FAIL;
+    }
+    slew_status st = slew_write_sweep_head(f.fp, sw, fmt, first, count,
+                                           shard_i, shard_n);
+    for (size_t done = 0; st == SLEW_OK && done < count;) {
+        size_t m = count - done < block ? count - done : block;
+        st = slew_sweep_run(sw, first + done, m, (int)threads, rows);
+        if (st == SLEW_OK)
+            st = slew_write_sweep_rows(f.fp, sw, fmt, rows, m);
+        done += m;
+        cli_progress("sweep", (double)done / (double)count);
+    }
+    slew_sweep_rows_free(&rows, block);
+    slew_sweep_free(&sw);
+    if (st != SLEW_OK) {
+        cli_file_discard(&f);
+        return cli_fail(st, "sweep: cannot write the rows");
+    }
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+}
+
+/* ---------------------------------------------------------------------- */
+/* sweep-merge                                                             */
+
+typedef struct {
+    const char *path;
+    FILE *fp;
+    size_t points, first, count, si, sn;
+    char header[8192];
+} shard;
+
+static int open_shard(shard *s)
+{
+    s->fp = fopen(s->path, "r");
+    if (!s->fp)
+        return cli_error("sweep-merge: %s: %s", s->path, strerror(errno));
+    char line[512];
+    if (!fgets(line, sizeof line, s->fp) ||
+        sscanf(line, "# slew sweep: points=%zu first=%zu count=%zu shard=%zu/%zu",
+               &s->points, &s->first, &s->count, &s->si, &s->sn) != 5)
+        return cli_error("sweep-merge: %s: not the CSV output of slew sweep "
+                         "(no '# slew sweep:' head)", s->path);
+    if (!fgets(s->header, sizeof s->header, s->fp) ||
+        strncmp(s->header, "point,", 6) != 0 || !strchr(s->header, '\n'))
+        return cli_error("sweep-merge: %s: no header row (or one longer "
+                         "than %zu characters)", s->path, sizeof s->header);
+    return 0;
+}
+
+static int cmp_first(const void *a, const void *b)
+{
+    const shard *x = a, *y = b;
+    return (x->first > y->first) - (x->first < y->first);
+}
+
+int cmd_sweep_merge(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *out = NULL;
+    cli_getopt_reset();
+    int c;
+    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
+        if (c == 'o')
+            out = optarg;
+        else if (c == 'h') {
+            fputs(merge_help, stdout);
+            return CLI_EXIT_OK;
+        } else
+            return CLI_EXIT_USAGE;
+    }
+    int n = argc - optind;
+    if (n < 1)
+        return cli_error("sweep-merge: no files given"), CLI_EXIT_USAGE;
+    shard *sh = calloc((size_t)n, sizeof *sh);
+    if (!sh)
+        return cli_fail(SLEW_ERR_NOMEM, "sweep-merge");
+    int rc = 0;
+    for (int i = 0; i < n && rc == 0; i++) {
+        sh[i].path = argv[optind + i];
+        rc = cli_claim("sweep-merge", "FILE", sh[i].path) != 0 ||
+             open_shard(&sh[i]);
+    }
+    if (rc == 0) {
+        qsort(sh, (size_t)n, sizeof *sh, cmp_first);
+        size_t next = 0;
+        for (int i = 0; i < n && rc == 0; i++) {
+            if (sh[i].points != sh[0].points || strcmp(sh[i].header, sh[0].header))
+                rc = cli_error("sweep-merge: %s: a different sweep (points or "
+                               "columns differ from %s)", sh[i].path, sh[0].path);
+            else if (sh[i].first != next)
+                rc = cli_error("sweep-merge: points %zu..%zu %s",
+                               next < sh[i].first ? next : sh[i].first,
+                               (next < sh[i].first ? sh[i].first : next) - 1,
+                               next < sh[i].first ? "are missing"
+                                                  : "appear twice");
+            next = sh[i].first + sh[i].count;
+        }
+        if (rc == 0 && next != sh[0].points)
+            rc = cli_error("sweep-merge: points %zu..%zu are missing", next,
+                           sh[0].points - 1);
+    }
+    /* every row checked before anything is written: a bad shard leaves no
+     * half-merged output behind, not even on standard output */
+    char *line = NULL;
+    size_t cap = 0;
+    for (int i = 0; i < n && rc == 0; i++) {
+        size_t rows = 0, expect = sh[i].first;
+        while (rc == 0 && getline(&line, &cap, sh[i].fp) > 0) {
+            char *end;
+            errno = 0;
+            unsigned long long p = strtoull(line, &end, 10);
+            if (errno || *end != ',' || p != expect || !strchr(line, '\n'))
+                rc = cli_error("sweep-merge: %s: row %zu is not point %zu "
+                               "(a cut or edited file?)", sh[i].path,
+                               rows + 1, expect);
+            rows++;
+            expect++;
+        }
+        if (rc == 0 && rows != sh[i].count)
+            rc = cli_error("sweep-merge: %s: %zu rows, its head says %zu "
+                           "(an unfinished shard?)", sh[i].path, rows,
+                           sh[i].count);
+    }
+    cli_file f;
+    if (rc == 0 && cli_file_open(&f, out) != 0)
+        rc = -1;
+    if (rc == 0) {
+        fprintf(f.fp, "# slew sweep: points=%zu first=0 count=%zu shard=1/1\n",
+                sh[0].points, sh[0].points);
+        fputs(sh[0].header, f.fp);
+        for (int i = 0; i < n; i++) {
+            rewind(sh[i].fp);
+            for (int skip = 0; skip < 2; skip++)
+                if (getline(&line, &cap, sh[i].fp) <= 0)
+                    break;
+            while (getline(&line, &cap, sh[i].fp) > 0)
+                fputs(line, f.fp);
+        }
+        rc = cli_file_close(&f);
+    }
+    free(line);
+    for (int i = 0; i < n; i++)
+        if (sh[i].fp)
+            fclose(sh[i].fp);
+    free(sh);
+    return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+}

@@ -1,0 +1,187 @@
+/**
+ * @file slew_sweep.h
+ * @brief Parameter studies: grids, sample tables and Monte Carlo over a
+ *        system's keys, computed on threads, deterministic to the bit.
+ *
+ * A sweep is a list of points, each a copy of a base system with some of
+ * its keys (the system file's `section.key` names) replaced. Point p's
+ * values depend on p alone (for Monte Carlo: on the seed and p, through a
+ * generator seeded per point), so a sweep gives the same rows, bit for
+ * bit, whatever the thread count and however it is split into shards.
+ *
+ *   slew_sweep_create(base, &sw)
+ *   slew_sweep_grid(sw, key, from, to, n, log)   one axis of a grid, or
+ *   slew_sweep_samples(sw, keys, nkeys, values, npoints), or
+ *   slew_sweep_monte_carlo(sw, npoints, seed) + slew_sweep_dist(...)
+ *   slew_sweep_columns(sw, what, modes, ...)     what each row holds
+ *   slew_sweep_run(sw, first, count, threads, rows)
+ *
+ * In libslew (with OpenMP for the threads and GSL's generators for Monte
+ * Carlo); the CSV/JSON Lines writers are slew_write_sweep_* in libslew_io.
+ */
+#ifndef SLEW_SWEEP_H
+#define SLEW_SWEEP_H
+
+#include <stdio.h>
+
+#include "slew.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/** @name System keys                                                        */
+/* ------------------------------------------------------------------------ */
+
+/** The system file's keys that are fields of slew_system, in file order:
+ *  "beam.length", "beam.EI", "beam.rho", ..., "sensor.thickness". */
+size_t slew_system_key_count(void);
+
+/** Name ("section.key") and unit of key i < slew_system_key_count(). */
+const char *slew_system_key_name(size_t i);
+const char *slew_system_key_unit(size_t i);
+
+/** Finds a key by "section.key" or by the bare key where that is unique
+ *  (case-insensitive): *i receives its index. SLEW_ERR_ARG if unknown,
+ *  SLEW_ERR_RANGE if the bare key is ambiguous ("inertia": hub or
+ *  payload). */
+slew_status slew_system_key_find(const char *name, size_t *i);
+
+/** The value of key i in sys; and setting it. */
+double slew_system_key_get(const slew_system *sys, size_t i);
+void slew_system_key_set(slew_system *sys, size_t i, double value);
+
+/* ------------------------------------------------------------------------ */
+/** @name Sweeps                                                             */
+/* ------------------------------------------------------------------------ */
+
+/** Largest number of points, varied keys and columns. */
+#define SLEW_SWEEP_MAX_POINTS ((size_t)1 << 40)
+#define SLEW_SWEEP_MAX_KEYS 16
+
+/** What a row holds besides the varied keys (bits of `what`). */
+typedef enum {
+    SLEW_SWEEP_DERIVED = 1 << 0, /**< k, b_v, J, I_b, kL/EI, j, b, tau0 */
+    SLEW_SWEEP_POLES = 1 << 1,   /**< the exact first `modes` poles: wn
+                                      [rad/s] and zeta of each */
+    SLEW_SWEEP_COMPARE = 1 << 2  /**< the worst relative error of the first
+                                      `modes` poles of case1, case2, case3
+                                      and servo with `modes` basis modes
+                                      against the exact ones; -1 for a
+                                      model that cannot be built (left
+                                      empty by the writers) */
+} slew_sweep_what;
+
+/** Distributions of Monte Carlo keys. */
+typedef enum {
+    SLEW_DIST_NORMAL,    /**< mean a, standard deviation b > 0 */
+    SLEW_DIST_UNIFORM,   /**< on [a, b), a < b */
+    SLEW_DIST_LOGNORMAL  /**< exp of a normal with mean a and standard
+                              deviation b > 0 (of the logarithm) */
+} slew_dist_kind;
+
+/** A sweep (opaque). */
+typedef struct slew_sweep slew_sweep;
+
+/** A sweep of base (checked: slew_system_check), with no points yet. */
+slew_status slew_sweep_create(const slew_system *base, slew_sweep **out);
+void slew_sweep_free(slew_sweep **sw);
+
+/** Adds a grid axis: key varies over n >= 1 values from `from` to `to`
+ *  (evenly, or evenly in the logarithm when log != 0; then both > 0).
+ *  The points are the Cartesian product of the axes, the last one added
+ *  varying fastest. SLEW_ERR_ARG for a bad range, a key given twice, a
+ *  sweep that is already samples or Monte Carlo; SLEW_ERR_RANGE if the
+ *  product exceeds SLEW_SWEEP_MAX_POINTS. */
+slew_status slew_sweep_grid(slew_sweep *sw, size_t key, double from,
+                            double to, size_t n, int log);
+
+/** Points from a table: values[p * nkeys + k] is key keys[k] at point p
+ *  (copied). Not combinable with grids or Monte Carlo. */
+slew_status slew_sweep_samples(slew_sweep *sw, const size_t *keys,
+                               size_t nkeys, const double *values,
+                               size_t npoints);
+
+/** Monte Carlo: npoints points; each key given a distribution by
+ *  slew_sweep_dist is drawn per point from a generator seeded with (seed,
+ *  point). */
+slew_status slew_sweep_monte_carlo(slew_sweep *sw, size_t npoints,
+                                   unsigned long seed);
+slew_status slew_sweep_dist(slew_sweep *sw, size_t key, slew_dist_kind kind,
+                            double a, double b);
+
+/** Chooses the computed columns (what: slew_sweep_what bits, nonzero;
+ *  modes >= 1 for POLES and COMPARE, <= 1000). */
+slew_status slew_sweep_columns(slew_sweep *sw, unsigned what, size_t modes);
+
+/** Number of points. */
+size_t slew_sweep_points(const slew_sweep *sw);
+
+/** Columns of a row: the varied keys first, then the computed ones;
+ *  names ("beam.EI", "wn1", "zeta1", "servo_pole_error", ...) by index. */
+size_t slew_sweep_ncols(const slew_sweep *sw);
+size_t slew_sweep_nkeys(const slew_sweep *sw);
+const char *slew_sweep_col_name(const slew_sweep *sw, size_t col);
+
+/** One computed point. */
+typedef struct {
+    size_t point;       /**< its index in the sweep */
+    slew_status status; /**< SLEW_OK, or why the point has no results */
+    char why[160];      /**< one line when status != SLEW_OK */
+    double *values;     /**< ncols values (the keys always; the computed
+                             ones only when status is SLEW_OK, and then
+                             all finite) */
+} slew_sweep_row;
+
+/** Rows for a block of points (allocated by the caller: count rows, each
+ *  with room for ncols values). */
+slew_status slew_sweep_rows_alloc(const slew_sweep *sw, size_t count,
+                                  slew_sweep_row **rows);
+void slew_sweep_rows_free(slew_sweep_row **rows, size_t count);
+
+/**
+ * Computes points first .. first + count - 1 into rows[0..count-1] on up
+ * to `threads` threads (0: OpenMP's default). A point that cannot be
+ * computed (an unphysical combination, a model that cannot be built) is a
+ * row with its status, not an error of the call.
+ */
+slew_status slew_sweep_run(const slew_sweep *sw, size_t first, size_t count,
+                           int threads, slew_sweep_row *rows);
+
+/** The points of shard i of n (1 <= i <= n): a contiguous range
+ *  [*first, *first + *count), the n ranges in order covering every point
+ *  once. */
+void slew_sweep_shard(const slew_sweep *sw, size_t i, size_t n, size_t *first,
+                      size_t *count);
+
+/* ------------------------------------------------------------------------ */
+/** @name Writers (libslew_io)                                               */
+/* ------------------------------------------------------------------------ */
+
+/** Output formats of a sweep. */
+typedef enum { SLEW_SWEEP_CSV, SLEW_SWEEP_JSONL } slew_sweep_format;
+
+/** The head of a sweep's output for the points [first, first + count) of
+ *  shard i of n (1 of 1 for a whole sweep). CSV: a comment line
+ *  "# slew sweep: points=P first=F count=C shard=I/N" and the header row
+ *  "point,<columns>,status"; JSON Lines: one object {"sweep": {"points",
+ *  "first", "count", "shard": [I, N], "columns": [...]}}. */
+slew_status slew_write_sweep_head(FILE *fp, const slew_sweep *sw,
+                                  slew_sweep_format fmt, size_t first,
+                                  size_t count, size_t shard_i,
+                                  size_t shard_n);
+
+/** Rows, one line each: CSV "point,values...,status" (status "ok" or the
+ *  reason; the computed fields of a failed point empty); JSON Lines
+ *  {"point": p, "status": "...", "<column>": value, ...} (failed points
+ *  carry the keys only). */
+slew_status slew_write_sweep_rows(FILE *fp, const slew_sweep *sw,
+                                  slew_sweep_format fmt,
+                                  const slew_sweep_row *rows, size_t count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLEW_SWEEP_H */
