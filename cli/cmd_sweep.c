@@ -400,7 +400,7 @@ typedef struct {
     const char *path;
     FILE *fp;
     size_t points, first, count, si, sn;
-    char header[8192];
+    char header[65536]; /* 2 x 1000 pole columns fit */
 } shard;
 
 static int open_shard(shard *s)
