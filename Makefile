@@ -102,6 +102,7 @@ bench: build
 	@for f in modal dense; do echo "== slew bench step --form $$f"; \
 	  $(BUILD)/slew bench step --form $$f; done
 	@for b in $(BUILD)/bench_*; do echo "== $$b"; $$b; done
+	@echo "== bench/sweep.sh"; bench/sweep.sh $(BUILD)/slew
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
