@@ -322,17 +322,17 @@ int slew_rig_needed_(const slew_system *sys, const slew_derived *d)
 /* ---------------------------------------------------------------------- */
 /* Roots                                                                   */
 
-/* F'(s) / F(s) by central differences, the three values of F taken
- * relative to the same factor (so that nothing is wrapped or overflows,
- * also right next to a root). *f0 receives F(s) / exp(lconv(s)). */
+/* F'(s) / F(s) by a forward difference (relative error ~1e-8: Newton
+ * then still gains eight digits a step), the two values of F taken
+ * relative to the same factor so that nothing wraps or overflows, also
+ * right next to a root. *f0 receives F(s) / exp(lconv(s)). */
 static double complex dlog(const rig *r, double complex s, double complex *f0)
 {
-    double h = 1e-7 * (cabs(s) + 1e-3);
-    double complex l0, lp, lm;
+    double h = 1e-8 * (cabs(s) + 1e-3);
+    double complex l0, lp;
     *f0 = charfn(r, s, &l0);
-    double complex fp = charfn(r, s + h, &lp), fm = charfn(r, s - h, &lm);
-    double complex d = fp * cexp(lp - l0) - fm * cexp(lm - l0);
-    return d / (2 * h * *f0);
+    double complex fp = charfn(r, s + h, &lp);
+    return (fp * cexp(lp - l0) - *f0) / (h * *f0);
 }
 
 /* Newton on log F from s0; the root into *s, 1 on convergence. */
@@ -425,7 +425,7 @@ static void real_scan(const rig *r, rootset *rs, double smax)
 {
     for (int side = -1; side <= 1; side += 2) {
         double lo = 1e-9, hi = smax;
-        size_t np = (size_t)(24.0 * log10(hi / lo)) + 8;
+        size_t np = (size_t)(12.0 * log10(hi / lo)) + 8;
         double a = side * lo;
         int sa = real_sign(r, a);
         for (size_t i = 1; i <= np; i++) {

@@ -149,7 +149,8 @@ static double complex ref_c(const json_t *pair)
            I * ref_num(json_array_get(pair, 1));
 }
 
-/* The independent mpmath reference: poles 1e-10, responses 1e-9. */
+/* The independent mpmath reference: poles and responses to 1e-12 (the
+ * issue asks 1e-10 and 1e-9; 1e-13 holds today). */
 static void test_rig_reference(void **state)
 {
     (void)state;
@@ -176,7 +177,7 @@ static void test_rig_reference(void **state)
         }
         for (size_t i = 0; i < n; i++) {
             double complex want = ref_c(json_array_get(rp, i));
-            if (!(cabs(pole_c(&p[i]) - want) <= 1e-10 * cabs(want))) {
+            if (!(cabs(pole_c(&p[i]) - want) <= 1e-12 * cabs(want))) {
                 print_error("%s pole %zu: %.17g%+.17gi, want %.17g%+.17gi\n",
                             key, i, p[i].re, p[i].im, creal(want), cimag(want));
                 fail();
@@ -195,7 +196,7 @@ static void test_rig_reference(void **state)
                 if (!v)
                     continue;
                 double complex want = ref_c(v);
-                if (!(cabs(all[o] - want) <= 1e-9 * cabs(want) + 1e-300)) {
+                if (!(cabs(all[o] - want) <= 1e-12 * cabs(want) + 1e-300)) {
                     print_error("%s %s at w = %g: %.17g%+.17gi, want "
                                 "%.17g%+.17gi\n", key, slew_output_name(o), w,
                                 creal(all[o]), cimag(all[o]), creal(want),
