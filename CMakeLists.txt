@@ -71,6 +71,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/cost.c
   src/analysis/freq.c
   src/analysis/map.c
+  src/analysis/metrics.c
   src/analysis/modes.c
   src/analysis/plausibility.c
   src/analysis/paper.c
@@ -275,6 +276,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
+    tests/unit/test_metrics.c
     tests/unit/test_models.c
     tests/unit/test_modes.c
     tests/unit/test_number.c

@@ -110,6 +110,13 @@ typedef struct {
                                      response uses when none is chosen (the
                                      most accurate one) */
 
+    /* Step metrics (slew_time_metrics_compute) */
+    double rise_from;    /**< 0.1: the rise time runs from this fraction of
+                              the commanded angle ... */
+    double rise_to;      /**< 0.9: ... to this one */
+    double settle_band;  /**< 0.02: settled once the hub angle stays within
+                              this fraction of the commanded angle */
+
     /* Progress (NULL: none) */
     void (*progress)(double fraction, void *ctx); /**< NULL: called by the
                                   long computes (time responses and
@@ -639,13 +646,53 @@ slew_status slew_analysis_time_window(const slew_pole *p, size_t n,
                                       slew_time_window *win,
                                       slew_detail *detail);
 
-/** Figures of merit of one simulated series (NAN until computed). */
+/** Which step metrics a series has (bits of slew_time_metrics.have). */
+typedef enum {
+    SLEW_METRIC_RISE = 1 << 0,      /**< the hub reached rise_to */
+    SLEW_METRIC_SETTLING = 1 << 1,  /**< and stayed in the band to the end */
+    SLEW_METRIC_OVERSHOOT = 1 << 2, /**< a commanded angle to compare with */
+    SLEW_METRIC_RESIDUAL = 1 << 3   /**< the profile ends inside the window */
+} slew_metric;
+
+/**
+ * Figures of merit of one time series (README "Step metrics"). The angle
+ * metrics are those of the hub (encoder) angle against the commanded
+ * angle a of a closed loop; a metric whose bit is clear in `have` does
+ * not apply (open loops, sine profiles) or was not reached within the
+ * window, and is 0. Times are interpolated linearly between samples.
+ */
 typedef struct {
-    double final_hub;      /**< hub angle at the last sample [rad] */
-    double peak_tip_defl;  /**< max |tip deflection| [m] */
-    double overshoot;      /**< placeholder: (max hub - target) / target */
-    double settling_time;  /**< placeholder: [s] */
+    unsigned have;          /**< SLEW_METRIC_ bits */
+    double final_hub;       /**< hub angle at the last sample [rad] */
+    double rise_time;       /**< from the first crossing of rise_from a to
+                                 the first of rise_to a [s] */
+    double settling_time;   /**< from t = 0 until the hub angle stays within
+                                 settle_band |a| of a, but not before the
+                                 profile ends [s] */
+    double overshoot;       /**< max(0, (max hub - a) / a) (a fraction) */
+    double peak_tip_defl;   /**< max |tip deflection| over the window [m] */
+    double residual_tip;    /**< after the profile ends: the largest
+                                 |e_j - (e_(j-1) + e_(j+1)) / 2| / 2 over
+                                 successive extrema e of the tip deflection
+                                 [m]: the envelope of the oscillation about
+                                 the slowly varying (quasi-static) part,
+                                 which alone gives 0 */
+    double peak_voltage;    /**< max |armature voltage| [V] */
+    double peak_current;    /**< max |armature current| [A] */
 } slew_time_metrics;
+
+/**
+ * Metrics of n samples t[k], outputs y[k * stride + SLEW_OUT_...] (the
+ * layout of slew_sim_run), for a commanded angle `angle` whose profile
+ * ends at t_end (0 for a step, INFINITY for a sine), closed_loop 0 for a
+ * torque input (angle metrics then clear). SLEW_ERR_ARG for n < 2 or
+ * NULL arguments.
+ */
+slew_status slew_time_metrics_compute(const double *t, const double *y,
+                                      size_t n, size_t stride, double angle,
+                                      double t_end, int closed_loop,
+                                      const slew_analysis_settings *s,
+                                      slew_time_metrics *m);
 
 /** One model's simulated samples. */
 typedef struct {

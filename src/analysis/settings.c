@@ -27,6 +27,9 @@ void slew_analysis_defaults(slew_analysis_settings *s)
         .rest_periods = 5,
         .settle_tol = 0.02,
         .settle_max_periods = 500,
+        .rise_from = 0.1,
+        .rise_to = 0.9,
+        .settle_band = 0.02,
         .period_samples = 20,
         .maneuver_samples = 400,
         .default_samples = 200000,
@@ -87,6 +90,9 @@ slew_status slew_analysis_check(const slew_analysis_settings *s,
     BAD_(positive(s->rest_periods), "rest_periods");
     BAD_(fraction(s->settle_tol), "settle_tol");
     BAD_(positive(s->settle_max_periods), "settle_max_periods");
+    BAD_(fraction(s->rise_from), "rise_from");
+    BAD_(fraction(s->rise_to) && s->rise_to > s->rise_from, "rise_to");
+    BAD_(fraction(s->settle_band), "settle_band");
     BAD_(s->period_samples >= 2, "period_samples");
     BAD_(s->maneuver_samples >= 2, "maneuver_samples");
     BAD_(s->default_samples >= 2 && s->max_samples >= s->default_samples,

@@ -128,8 +128,8 @@ static slew_status all_poles(slew_model *const *m, size_t nm, slew_pole **p,
 
 /* Discretizes and runs model m into series sr (r->samples rows). */
 static slew_status simulate(const slew_model *m, const slew_time_response *r,
-                            const double *x0, slew_time_series *sr,
-                            slew_detail *detail)
+                            const double *x0, const slew_analysis_settings *s,
+                            slew_time_series *sr, slew_detail *detail)
 {
     const slew_profile *prof = &r->profile;
     const double dt = r->window.dt;
@@ -172,7 +172,6 @@ static slew_status simulate(const slew_model *m, const slew_time_response *r,
     if (st != SLEW_OK)
         return slew_detail_set_(detail, st, "model %s: the response "
                                 "overflows", sr->name);
-    double peak = 0;
     for (size_t k = 0; k < r->samples; k++) {
         const double *y = sr->y + k * SLEW_OUT_COUNT;
         int ok = isfinite(sr->u[k]);
@@ -182,12 +181,18 @@ static slew_status simulate(const slew_model *m, const slew_time_response *r,
             return slew_detail_set_(detail, SLEW_ERR_RANGE, "model %s: the "
                                     "response overflows at sample %zu",
                                     sr->name, k);
-        peak = fmax(peak, fabs(y[SLEW_OUT_TIP_DEFLECTION]));
     }
-    sr->metrics = (slew_time_metrics){
-        sr->y[(r->samples - 1) * SLEW_OUT_COUNT + SLEW_OUT_HUB_ANGLE], peak,
-        NAN, NAN};
-    return SLEW_OK;
+    /* where the profile ends: a step at once, a sine never */
+    double t_end = prof->kind == SLEW_PROFILE_SINE ? INFINITY
+                   : prof->kind == SLEW_PROFILE_STEP ||
+                           prof->kind == SLEW_PROFILE_FREE
+                       ? 0.0
+                       : prof->duration;
+    if (r->samples < 2)
+        return SLEW_OK;
+    return slew_time_metrics_compute(r->t, sr->y, r->samples, SLEW_OUT_COUNT,
+                                     prof->angle, t_end, sr->closed_loop, s,
+                                     &sr->metrics);
 }
 
 /* The checks, models (into m, nk of them) and window of spec: everything
@@ -312,7 +317,7 @@ slew_status slew_analysis_time(const slew_system *sys,
         sr->modes = m[i]->modes;
         sr->nstates = m[i]->nstates;
         sr->closed_loop = m[i]->closed_loop;
-        st = simulate(m[i], r, spec->x0, sr, detail);
+        st = simulate(m[i], r, spec->x0, s, sr, detail);
         if (st != SLEW_OK)
             goto done;
         slew_analysis_report_progress(s, (double)(i + 1) / (double)nk);

@@ -28,6 +28,53 @@ static int has_duration(const slew_profile *p)
     return p->kind != SLEW_PROFILE_STEP && p->kind != SLEW_PROFILE_FREE;
 }
 
+/* A metric that is there as a number, else null (JSON) or "-" (table). */
+static void json_metric(FILE *fp, const char *name, int have, double v)
+{
+    if (have)
+        fprintf(fp, ", \"%s\": %.17g", name, v);
+    else
+        fprintf(fp, ", \"%s\": null", name);
+}
+
+static void json_metrics(FILE *fp, const slew_time_metrics *m)
+{
+    fprintf(fp, "\"metrics\": {\"final_hub\": %.17g", m->final_hub);
+    json_metric(fp, "rise_time", m->have & SLEW_METRIC_RISE, m->rise_time);
+    json_metric(fp, "settling_time", m->have & SLEW_METRIC_SETTLING,
+                m->settling_time);
+    json_metric(fp, "overshoot", m->have & SLEW_METRIC_OVERSHOOT,
+                m->overshoot);
+    json_metric(fp, "peak_tip_deflection", 1, m->peak_tip_defl);
+    json_metric(fp, "residual_tip_vibration", m->have & SLEW_METRIC_RESIDUAL,
+                m->residual_tip);
+    json_metric(fp, "peak_voltage", 1, m->peak_voltage);
+    json_metric(fp, "peak_current", 1, m->peak_current);
+    fputs("},\n ", fp);
+}
+
+/* The table's summary line of one series. */
+static void table_metrics(FILE *fp, const slew_time_series *sr)
+{
+    const slew_time_metrics *m = &sr->metrics;
+    fprintf(fp, "# %s metrics:", sr->name);
+    if (m->have & SLEW_METRIC_RISE)
+        fprintf(fp, " rise %.4g s,", m->rise_time);
+    else if (m->have & SLEW_METRIC_OVERSHOOT)
+        fputs(" rise -,", fp);
+    if (m->have & SLEW_METRIC_SETTLING)
+        fprintf(fp, " settling %.4g s,", m->settling_time);
+    else if (m->have & SLEW_METRIC_OVERSHOOT)
+        fputs(" not settled in the window,", fp);
+    if (m->have & SLEW_METRIC_OVERSHOOT)
+        fprintf(fp, " overshoot %.3g %%,", 100 * m->overshoot);
+    fprintf(fp, " peak tip deflection %.4g m,", m->peak_tip_defl);
+    if (m->have & SLEW_METRIC_RESIDUAL)
+        fprintf(fp, " residual tip vibration %.3g m,", m->residual_tip);
+    fprintf(fp, " peak voltage %.4g V, peak current %.4g A\n",
+            m->peak_voltage, m->peak_current);
+}
+
 static slew_status write_json(FILE *fp, const slew_time_response *r)
 {
     const int several = r->nseries > 1;
@@ -44,9 +91,11 @@ static slew_status write_json(FILE *fp, const slew_time_response *r)
             fprintf(fp, "\"duration\": %.17g, ", p->duration);
         fprintf(fp,
                 "\"dt\": %.17g, \"samples\": %zu, \"modal\": %s, "
-                "\"hold_error\": %.17g,\n \"t\": [",
+                "\"hold_error\": %.17g,\n ",
                 r->window.dt, r->samples, sr->info.modal ? "true" : "false",
                 sr->info.hold_error);
+        json_metrics(fp, &sr->metrics);
+        fputs("\"t\": [", fp);
         for (size_t k = 0; k < r->samples; k++)
             fprintf(fp, "%s%.17g", k ? ", " : "", r->t[k]);
         fputs("],\n \"series\": {", fp);
@@ -85,6 +134,7 @@ static void header(FILE *fp, const slew_time_response *r, int csv)
         fprintf(fp, "# %s: %zu states, %s stepping, input hold error <= %.2g\n",
                 sr->name, sr->nstates, sr->info.modal ? "modal" : "dense",
                 sr->info.hold_error);
+        table_metrics(fp, sr);
     }
     static const char *const heads[NCOL] = {
         "theta_ref [rad]", "hub [rad]",   "tip defl [m]", "tip ang [rad]",

@@ -216,6 +216,29 @@ if d:
     check(all(v == 0.1 for v in d["series"]["torque_in"]), "torque step of 0.1 N m")
 check(sorted(os.listdir(tmp)) == ["s.json", "s.png"], "errors left no files")
 
+# --- step metrics: the JSON's metrics are those of its own series ------------
+HUBX = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                    "examples", "hub-inertia.ini")
+d = run_json("step", HUBX, "--profile", "cycloidal", "--angle", "0.5", "--duration", "1",
+             "--time", "40")
+if d:
+    m, sr, t = d["metrics"], d["series"], d["t"]
+    close(m["peak_tip_deflection"], max(abs(v) for v in sr["tip_deflection"]), 1e-15,
+          what="metrics peak tip deflection")
+    close(m["peak_voltage"], max(abs(v) for v in sr["voltage"]), 1e-15,
+          what="metrics peak voltage")
+    close(m["overshoot"], max(0, max(sr["hub_angle"]) / 0.5 - 1), 1e-12, 1e-15,
+          what="metrics overshoot")
+    ts = m["settling_time"]
+    check(ts is not None and ts >= 1.0, f"settled after the profile's end: {ts}")
+    if ts is not None:
+        after = [abs(h / 0.5 - 1) for tk, h in zip(t, sr["hub_angle"]) if tk > ts + 1e-9]
+        check(max(after) <= 0.02, "in the 2 % band after the settling time")
+    check(m["rise_time"] is not None and 0 < m["rise_time"] < 1, "rise time")
+rc, out, err = run("step", "--profile", "quintic", "--duration", "1", "--time", "3")
+check(rc == 0 and re.search(r"^# servo metrics: rise \S+ s, .*peak current \S+ A$", out, re.M)
+      is not None, "the table's metrics line")
+
 # --- help and bench ----------------------------------------------------------
 rc, out, err = run("step", "--help")
 check(rc == 0 and "usage: slew step" in out and err == "", "step --help")

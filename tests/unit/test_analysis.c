@@ -68,6 +68,17 @@ static int number_at(const char *p)
  * On a difference: the line where it starts. */
 static void capture_check(capture *c, const char *name, slew_format fmt)
 {
+    /* SLEW_RECAPTURE=1 rewrites the captures (after a deliberate change of
+     * a writer's output; review the diff before committing it) */
+    if (getenv("SLEW_RECAPTURE")) {
+        char out[256];
+        snprintf(out, sizeof out, "ref/analysis/%s.%s", name, ext[fmt]);
+        fflush(c->fp);
+        FILE *fo = fopen(out, "w");
+        assert_non_null(fo);
+        fwrite(c->buf, 1, c->len, fo);
+        fclose(fo);
+    }
     assert_int_equal(fclose(c->fp), 0);
     char path[256];
     snprintf(path, sizeof path, "ref/analysis/%s.%s", name, ext[fmt]);
