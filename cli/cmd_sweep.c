@@ -4,6 +4,7 @@
  * CSV and the streaming of blocks of rows. */
 #include <ctype.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,7 @@ static const char *help =
     "usage: slew sweep [SYSTEM] (--vary KEY=FROM:TO:N[:log] ... |\n"
     "                  --samples FILE.csv | --monte-carlo N --dist KEY=DIST ...\n"
     "                  [--seed S]) --compute LIST [--modes N] [--threads T]\n"
+    "                  [--profile NAME] [--angle RAD] [--duration T]\n"
     "                  [--shard I/N] [--format csv|jsonl] [-o FILE]\n"
     "\n"
     "One row per point of a parameter study, in point order whatever the\n"
@@ -32,7 +34,11 @@ static const char *help =
     "  --seed S                  the generator's seed (default 1)\n"
     "  --compute LIST            derived, poles (the exact first N: wn,\n"
     "                            zeta), compare (case1..3, servo: worst\n"
-    "                            relative pole error against exact)\n"
+    "                            relative pole error against exact),\n"
+    "                            metrics (step metrics of servo, N modes)\n"
+    "  --profile NAME, --angle RAD, --duration T\n"
+    "                            the maneuver of metrics (default a 1 rad\n"
+    "                            step; duration: the default window's)\n"
     "  --modes N                 poles per point / basis modes (default 5)\n"
     "  --threads T               OpenMP threads (default: OMP_NUM_THREADS or\n"
     "                            every core)\n"
@@ -224,11 +230,10 @@ static int parse_compute(const char *text, unsigned *what)
         else if (strcmp(items[i], "compare") == 0)
             *what |= SLEW_SWEEP_COMPARE;
         else if (strcmp(items[i], "metrics") == 0)
-            rc = cli_error("sweep: --compute metrics: step metrics are not "
-                           "computed by slew yet");
+            *what |= SLEW_SWEEP_METRICS;
         else
             rc = cli_error("sweep: --compute: unknown item '%s' (derived, "
-                           "poles, compare)", items[i]);
+                           "poles, compare, metrics)", items[i]);
     }
     free(items);
     return rc;
@@ -246,6 +251,9 @@ int cmd_sweep(int argc, char **argv)
         {"modes", required_argument, NULL, 'n'},
         {"threads", required_argument, NULL, 't'},
         {"shard", required_argument, NULL, 'x'},
+        {"profile", required_argument, NULL, 'P'},
+        {"angle", required_argument, NULL, 'a'},
+        {"duration", required_argument, NULL, 'd'},
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, 'o'},
         {"help", no_argument, NULL, 'h'},
@@ -255,6 +263,7 @@ int cmd_sweep(int argc, char **argv)
     const char *fmt_text = "csv";
     size_t modes = 5, mc = 0, shard_i = 1, shard_n = 1, threads = 0;
     double seed = 1;
+    slew_profile prof = {SLEW_PROFILE_STEP, 1.0, NAN};
     int nvary = 0, ndist = 0;
     const char *vary[SLEW_SWEEP_MAX_KEYS + 1], *dists[SLEW_SWEEP_MAX_KEYS + 1];
     cli_getopt_reset();
@@ -274,6 +283,21 @@ int cmd_sweep(int argc, char **argv)
             dists[ndist++] = optarg;
             break;
         case 'S': samples = optarg; break;
+        case 'P':
+            if (slew_profile_parse(optarg, &prof.kind) != SLEW_OK)
+                return cli_error("sweep: --profile %s: unknown (step, ramp, "
+                                 "cycloidal, quintic, sine)", optarg),
+                       CLI_EXIT_USAGE;
+            break;
+        case 'a':
+            if (cli_double("--angle", optarg, -1e300, 1e300, 0, &prof.angle))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'd':
+            if (cli_double("--duration", optarg, 0, 1e300, CLI_LO_OPEN,
+                           &prof.duration))
+                return CLI_EXIT_USAGE;
+            break;
         case 'c': compute = optarg; break;
         case 'f': fmt_text = optarg; break;
         case 'o': out = optarg; break;
@@ -353,6 +377,9 @@ int cmd_sweep(int argc, char **argv)
         for (int i = 0; i < ndist && rc == 0; i++)
             rc = parse_dist(sw, dists[i]);
     }
+    if (rc == 0 && slew_sweep_profile(sw, &prof) != SLEW_OK)
+        rc = cli_error("sweep: the profile's duration is too short for its "
+                       "rates");
     if (rc == 0 && slew_sweep_columns(sw, what, modes) != SLEW_OK)
         rc = cli_error("sweep: cannot lay out the columns");
     if (rc != 0) {

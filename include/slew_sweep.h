@@ -65,12 +65,18 @@ typedef enum {
     SLEW_SWEEP_DERIVED = 1 << 0, /**< k, b_v, J, I_b, kL/EI, j, b, tau0 */
     SLEW_SWEEP_POLES = 1 << 1,   /**< the exact first `modes` poles: wn
                                       [rad/s] and zeta of each */
-    SLEW_SWEEP_COMPARE = 1 << 2  /**< the worst relative error of the first
+    SLEW_SWEEP_COMPARE = 1 << 2, /**< the worst relative error of the first
                                       `modes` poles of case1, case2, case3
                                       and servo with `modes` basis modes
-                                      against the exact ones; -1 for a
-                                      model that cannot be built (left
-                                      empty by the writers) */
+                                      against the exact ones (absent for a
+                                      model that cannot be built) */
+    SLEW_SWEEP_METRICS = 1 << 3  /**< the step metrics (slew_time_metrics)
+                                      of the default time-response model
+                                      with `modes` basis modes for the
+                                      sweep's profile (slew_sweep_profile;
+                                      default a 1 rad step), in the default
+                                      time window (absent where a metric
+                                      is) */
 } slew_sweep_what;
 
 /** Distributions of Monte Carlo keys. */
@@ -111,8 +117,12 @@ slew_status slew_sweep_monte_carlo(slew_sweep *sw, size_t npoints,
 slew_status slew_sweep_dist(slew_sweep *sw, size_t key, slew_dist_kind kind,
                             double a, double b);
 
+/** The maneuver of SLEW_SWEEP_METRICS (checked: slew_profile_check; the
+ *  duration NAN for the default window's). */
+slew_status slew_sweep_profile(slew_sweep *sw, const slew_profile *p);
+
 /** Chooses the computed columns (what: slew_sweep_what bits, nonzero;
- *  modes >= 1 for POLES and COMPARE, <= 1000). */
+ *  modes >= 1 for POLES, COMPARE and METRICS, <= 1000). */
 slew_status slew_sweep_columns(slew_sweep *sw, unsigned what, size_t modes);
 
 /** Number of points. */
@@ -129,9 +139,10 @@ typedef struct {
     size_t point;       /**< its index in the sweep */
     slew_status status; /**< SLEW_OK, or why the point has no results */
     char why[160];      /**< one line when status != SLEW_OK */
-    double *values;     /**< ncols values (the keys always; the computed
-                             ones only when status is SLEW_OK, and then
-                             all finite) */
+    double *values;     /**< ncols values, finite where have[c] is 1 */
+    unsigned char *have; /**< ncols flags: the keys always, the computed
+                              ones when status is SLEW_OK and the quantity
+                              exists (a buildable model, a reached metric) */
 } slew_sweep_row;
 
 /** Rows for a block of points (allocated by the caller: count rows, each

@@ -17,6 +17,7 @@
 #include <omp.h>
 #endif
 
+#include "slew_analysis.h"
 #include "slew_sweep.h"
 
 /* ---------------------------------------------------------------------- */
@@ -124,6 +125,10 @@ static const char *const derived_names[] = {
 static const slew_model_kind compare_kinds[] = {
     SLEW_MODEL_CASE1, SLEW_MODEL_CASE2, SLEW_MODEL_CASE3, SLEW_MODEL_SERVO};
 #define NCOMPARE (sizeof compare_kinds / sizeof compare_kinds[0])
+static const char *const metric_names[] = {
+    "rise_time", "settling_time", "overshoot", "peak_tip_deflection",
+    "residual_tip_vibration", "peak_voltage", "peak_current"};
+#define NMETRICS (sizeof metric_names / sizeof metric_names[0])
 
 struct slew_sweep {
     slew_system base;
@@ -136,6 +141,7 @@ struct slew_sweep {
     unsigned long seed;
     unsigned what;
     size_t modes;
+    slew_profile profile; /* METRICS */
     size_t ncols;
     char (*names)[32];
 };
@@ -152,6 +158,7 @@ slew_status slew_sweep_create(const slew_system *base, slew_sweep **out)
     if (!sw)
         return SLEW_ERR_NOMEM;
     sw->base = *base;
+    sw->profile = (slew_profile){SLEW_PROFILE_STEP, 1.0, NAN};
     *out = sw;
     return SLEW_OK;
 }
@@ -255,17 +262,32 @@ slew_status slew_sweep_dist(slew_sweep *sw, size_t key, slew_dist_kind kind,
     return SLEW_OK;
 }
 
+slew_status slew_sweep_profile(slew_sweep *sw, const slew_profile *p)
+{
+    if (!sw || !p)
+        return SLEW_ERR_ARG;
+    slew_profile q = *p;
+    if (isnan(q.duration))
+        q.duration = 1.0; /* only to check the rest */
+    slew_status st = slew_profile_check(&q);
+    if (st != SLEW_OK)
+        return st;
+    sw->profile = *p;
+    return SLEW_OK;
+}
+
 slew_status slew_sweep_columns(slew_sweep *sw, unsigned what, size_t modes)
 {
-    unsigned all = SLEW_SWEEP_DERIVED | SLEW_SWEEP_POLES | SLEW_SWEEP_COMPARE;
+    unsigned all = SLEW_SWEEP_DERIVED | SLEW_SWEEP_POLES | SLEW_SWEEP_COMPARE |
+                   SLEW_SWEEP_METRICS;
     if (!sw || what == 0 || (what & ~all))
         return SLEW_ERR_ARG;
-    if ((what & (SLEW_SWEEP_POLES | SLEW_SWEEP_COMPARE)) &&
-        !(modes >= 1 && modes <= 1000))
+    if ((what & ~(unsigned)SLEW_SWEEP_DERIVED) && !(modes >= 1 && modes <= 1000))
         return SLEW_ERR_ARG;
     size_t nc = sw->nkeys + (what & SLEW_SWEEP_DERIVED ? NDERIVED : 0) +
                 (what & SLEW_SWEEP_POLES ? 2 * modes : 0) +
-                (what & SLEW_SWEEP_COMPARE ? NCOMPARE : 0);
+                (what & SLEW_SWEEP_COMPARE ? NCOMPARE : 0) +
+                (what & SLEW_SWEEP_METRICS ? NMETRICS : 0);
     char(*names)[32] = calloc(nc, sizeof *names);
     if (!names)
         return SLEW_ERR_NOMEM;
@@ -284,6 +306,9 @@ slew_status slew_sweep_columns(slew_sweep *sw, unsigned what, size_t modes)
         for (size_t k = 0; k < NCOMPARE; k++)
             snprintf(names[c++], 32, "%s_pole_error",
                      slew_model_name(compare_kinds[k]));
+    if (what & SLEW_SWEEP_METRICS)
+        for (size_t k = 0; k < NMETRICS; k++)
+            snprintf(names[c++], 32, "%s", metric_names[k]);
     free(sw->names);
     sw->names = names;
     sw->what = what;
@@ -381,7 +406,7 @@ static void fail_row(slew_sweep_row *row, slew_status st, const char *stage,
                      const char *why)
 {
     row->status = st;
-    snprintf(row->why, sizeof row->why, "%s: %s", stage, why);
+    snprintf(row->why, sizeof row->why, "%s: %.140s", stage, why);
 }
 
 /* One point; rng is the thread's generator. */
@@ -392,7 +417,10 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
     row->status = SLEW_OK;
     row->why[0] = '\0';
     double *v = row->values;
+    unsigned char *have = row->have;
+    memset(have, 0, sw->ncols);
     point_values(sw, p, rng, v);
+    memset(have, 1, sw->nkeys);
     slew_system sys = sw->base;
     for (size_t k = 0; k < sw->nkeys; k++)
         slew_system_key_set(&sys, sw->key[k], v[k]);
@@ -410,6 +438,7 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
                                      d.I_b,   d.ratio,         d.hub_inertia_nd,
                                      d.damping_nd, d.tau0};
         memcpy(v + c, dv, sizeof dv);
+        memset(have + c, 1, NDERIVED);
         c += NDERIVED;
     }
     if (sw->what & SLEW_SWEEP_POLES) {
@@ -419,8 +448,10 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
             return;
         }
         for (size_t i = 0; i < sw->modes; i++) {
-            v[c++] = poles[i].wn;
-            v[c++] = poles[i].zeta;
+            v[c] = poles[i].wn;
+            v[c + 1] = poles[i].zeta;
+            have[c] = have[c + 1] = 1;
+            c += 2;
         }
     }
     if (sw->what & SLEW_SWEEP_COMPARE) {
@@ -431,16 +462,42 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
             fail_row(row, st, "compare", slew_status_str(st));
             return;
         }
-        for (size_t k = 0; k < NCOMPARE; k++) {
+        for (size_t k = 0; k < NCOMPARE; k++, c++) {
             const slew_compare_row *r = &cmp->rows[k];
-            double worst = -1; /* a model that cannot be built (the
-                                  writers leave the field empty) */
-            if (r->status == SLEW_OK)
-                for (size_t i = 0; i < r->npoles; i++)
-                    worst = fmax(worst, r->pole_rel_errors[i]);
-            v[c++] = worst;
+            if (r->status != SLEW_OK)
+                continue; /* a model that cannot be built: absent */
+            double worst = 0;
+            for (size_t i = 0; i < r->npoles; i++)
+                worst = fmax(worst, r->pole_rel_errors[i]);
+            v[c] = worst;
+            have[c] = 1;
         }
         slew_compare_free(&cmp);
+    }
+    if (sw->what & SLEW_SWEEP_METRICS) {
+        slew_time_spec spec = {NULL, 0, sw->modes, sw->profile, NAN, NAN,
+                               NULL, 0};
+        slew_time_response *tr = NULL;
+        slew_detail det;
+        st = slew_analysis_time(&sys, &spec, NULL, &tr, &det);
+        if (st != SLEW_OK) {
+            fail_row(row, st, "metrics", det.text);
+            return;
+        }
+        const slew_time_metrics *m = &tr->series[0].metrics;
+        const double mv[NMETRICS] = {m->rise_time,     m->settling_time,
+                                     m->overshoot,     m->peak_tip_defl,
+                                     m->residual_tip,  m->peak_voltage,
+                                     m->peak_current};
+        const int mh[NMETRICS] = {(m->have & SLEW_METRIC_RISE) != 0,
+                                  (m->have & SLEW_METRIC_SETTLING) != 0,
+                                  (m->have & SLEW_METRIC_OVERSHOOT) != 0, 1,
+                                  (m->have & SLEW_METRIC_RESIDUAL) != 0, 1, 1};
+        for (size_t k = 0; k < NMETRICS; k++, c++) {
+            v[c] = mh[k] ? mv[k] : 0;
+            have[c] = (unsigned char)mh[k];
+        }
+        slew_time_response_free(&tr);
     }
 }
 
@@ -451,14 +508,18 @@ slew_status slew_sweep_rows_alloc(const slew_sweep *sw, size_t count,
         return SLEW_ERR_ARG;
     *rows = calloc(count, sizeof **rows);
     double *vals = calloc(count * sw->ncols, sizeof *vals);
-    if (!*rows || !vals) {
+    unsigned char *have = calloc(count * sw->ncols, 1);
+    if (!*rows || !vals || !have) {
         free(*rows);
         free(vals);
+        free(have);
         *rows = NULL;
         return SLEW_ERR_NOMEM;
     }
-    for (size_t i = 0; i < count; i++)
+    for (size_t i = 0; i < count; i++) {
         (*rows)[i].values = vals + i * sw->ncols;
+        (*rows)[i].have = have + i * sw->ncols;
+    }
     return SLEW_OK;
 }
 
@@ -468,6 +529,7 @@ void slew_sweep_rows_free(slew_sweep_row **rows, size_t count)
     if (!rows || !*rows)
         return;
     free((*rows)[0].values);
+    free((*rows)[0].have);
     free(*rows);
     *rows = NULL;
 }

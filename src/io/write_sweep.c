@@ -27,15 +27,13 @@ static void json_text(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
-/* A computed value that is not there: a failed point's, or a compare
- * column's model that could not be built (negative). */
+/* A value that is not there: a failed point's, a model that could not be
+ * built, a metric not reached. */
 static int absent(const slew_sweep *sw, const slew_sweep_row *r, size_t c)
 {
     if (c < slew_sweep_nkeys(sw))
         return 0;
-    if (r->status != SLEW_OK)
-        return 1;
-    return strstr(slew_sweep_col_name(sw, c), "_pole_error") && r->values[c] < 0;
+    return r->status != SLEW_OK || !r->have[c];
 }
 
 slew_status slew_write_sweep_head(FILE *fp, const slew_sweep *sw,

@@ -97,12 +97,27 @@ rs = rows(sweep("--samples", smp, "--compute", "poles", "--modes", "1"))
 check(len(rs) == 2 and float(rs[1]["wn1"]) < float(rs[0]["wn1"]),
       "samples: a payload lowers the first pole")
 
+# ---- metrics: those of slew step for the same system ------------------------
+HUBX = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                    "examples", "hub-inertia.ini")
+rs = rows(sweep(HUBX, "--vary", "Kv=4:4:1", "--compute", "metrics", "--modes", "3",
+                "--profile", "cycloidal", "--duration", "1.5", "--angle", "0.3"))
+d = run_json("step", HUBX, "--modes", "3", "--profile", "cycloidal", "--duration", "1.5",
+             "--angle", "0.3")
+if d and rs:
+    for k in ("rise_time", "settling_time", "overshoot", "peak_tip_deflection",
+              "residual_tip_vibration", "peak_voltage", "peak_current"):
+        if d["metrics"][k] is None:
+            check(rs[0][k] == "", f"sweep metrics {k}: absent as in step")
+        else:
+            close(float(rs[0][k]), d["metrics"][k], 1e-15, 1e-300, what=f"sweep metrics {k}")
+
 # ---- bad input --------------------------------------------------------------
 bad(["sweep", "--vary", "nonsense=1:2:3", "--compute", "poles"], "not a system key")
 bad(["sweep", "--vary", "inertia=1:2:3", "--compute", "poles"], "more than one key")
 bad(["sweep", "--vary", "Kp=1:2", "--compute", "poles"], "KEY=FROM:TO:N")
 bad(["sweep", "--vary", "Kp=1:2:3"], "--compute")
-bad(["sweep", "--vary", "Kp=1:2:3", "--compute", "metrics"], "metrics")
+bad(["sweep", "--vary", "Kp=1:2:3", "--compute", "nonsense"], "unknown item")
 bad(["sweep", "--vary", "Kp=1:2:3", "--monte-carlo", "3", "--dist", "EI=normal(1,1)",
      "--compute", "poles"], "exactly one")
 bad(["sweep", "--monte-carlo", "3", "--dist", "EI=normal(1,-1)", "--compute", "poles"],

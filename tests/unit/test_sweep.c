@@ -62,6 +62,8 @@ static void test_rows_are_single_points(void **state)
     for (size_t p = 0; p < np; p++) {
         assert_int_equal(rows[p].status, SLEW_OK);
         assert_int_equal(rows[p].point, p);
+        for (size_t c = 0; c < slew_sweep_ncols(sw); c++)
+            assert_int_equal(rows[p].have[c], 1);
         slew_system s;
         slew_system_default(&s);
         s.Kp = rows[p].values[0];
