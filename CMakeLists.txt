@@ -70,6 +70,7 @@ set(SLEW_CORE_SOURCES
   src/system.c
   src/analysis/cost.c
   src/analysis/freq.c
+  src/analysis/locus.c
   src/analysis/map.c
   src/analysis/metrics.c
   src/analysis/modes.c
@@ -91,6 +92,7 @@ set(SLEW_IO_SOURCES
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_json.c
+  src/io/write_locus.c
   src/io/write_model.c
   src/io/write_modes.c
   src/io/write_paper.c
@@ -169,6 +171,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_compare.c
     cli/cmd_eigen.c
     cli/cmd_info.c
+    cli/cmd_locus.c
     cli/cmd_model.c
     cli/cmd_modes.c
     cli/cmd_poles.c
@@ -276,6 +279,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
+    tests/unit/test_locus.c
     tests/unit/test_metrics.c
     tests/unit/test_models.c
     tests/unit/test_modes.c
@@ -312,6 +316,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_output_safety.py
       tests/e2e/test_output_format.py
       tests/e2e/test_report.py
+      tests/e2e/test_locus_cli.py
       tests/e2e/test_step_cli.py
       tests/e2e/test_sweep_cli.py
     )

@@ -24,6 +24,7 @@ static const command commands[] = {
     {"compare", cmd_compare, "every truncated model against the exact one"},
     {"step", cmd_step, "slew maneuvers in time"},
     {"report", cmd_report, "the main job: a report for one system"},
+    {"locus", cmd_locus, "root loci of the exact system and the models"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},
     {"sweep-merge", cmd_sweep_merge, "joins the shards of a sweep"},
     {"bench", NULL, "benchmarks: 'bench eigen', 'bench step'"},

@@ -858,6 +858,78 @@ typedef struct {
 slew_status slew_time_after(const slew_time_response *r, size_t series,
                             slew_output out, double t0, slew_time_extent *e);
 
+/* ------------------------------------------------------------------------ */
+/** @name Root loci                                                          */
+/* ------------------------------------------------------------------------ */
+
+/** The parameter a locus varies. */
+typedef enum {
+    SLEW_LOCUS_KP,    /**< position gain Kp [V/rad] */
+    SLEW_LOCUS_KV,    /**< velocity gain Kv [V s/rad], either sign */
+    SLEW_LOCUS_RATIO  /**< kL/EI, through Kp = ratio Ra EI / (N_g Kt L) */
+} slew_locus_param;
+
+/** "Kp", "Kv", "ratio". */
+const char *slew_locus_param_name(slew_locus_param p);
+
+/** Most parameter values of a locus (the points asked plus those the
+ *  refinement inserts). */
+#define SLEW_LOCUS_MAX_VALUES 20000
+
+/** One model's branches: poles[v * npoles + b] is branch b at value v
+ *  (upper half plane and real poles; b in the order of |p| at the first
+ *  value, then followed continuously). A branch that has no pole at a
+ *  value (two real poles that met and left the axis as one pair) holds
+ *  the pole it joined there. */
+typedef struct {
+    slew_model_choice choice;
+    char label[32];
+    size_t npoles;     /**< branches */
+    slew_pole *poles;  /**< nvalues x npoles [rad/s] */
+} slew_locus_series;
+
+typedef struct {
+    slew_locus_param param;
+    size_t nvalues;
+    double *values;    /**< ascending */
+    size_t nseries;
+    slew_locus_series series[SLEW_FREQRESP_MAX_SERIES];
+    /* Of the exact series (or the first if none is exact): */
+    size_t flex_branch;   /**< the first flexible mode's branch */
+    double best_value;    /**< the value in [from, to] maximising its
+                               damping ratio (refined between points) */
+    double best_zeta;     /**< that damping ratio */
+    int unstable;         /**< 1: the loop is unstable somewhere */
+    double unstable_from; /**< where it first turns unstable (the largest
+                               real part crosses 0; refined) */
+    double unstable_to;   /**< where it is last unstable */
+} slew_locus;
+
+/**
+ * The poles of each model of choices[0..n-1] (closed loops and exact;
+ * `modes` basis modes, and `modes` exact poles) for the parameter from
+ * `from` to `to` (points >= 2 values, logarithmic when both are > 0 and
+ * to / from > 100, else linear), with values inserted where a branch
+ * moves more than a tenth of its distance to the nearest other pole
+ * between neighbours (at most SLEW_LOCUS_MAX_VALUES). Branches are
+ * matched to the previous value's by nearest distance after a linear
+ * prediction. The first flexible mode is the branch that starts nearest
+ * the beam's second undamped closed-loop eigenvalue (the first is the
+ * servo mode).
+ */
+slew_status slew_analysis_locus(const slew_system *sys, slew_locus_param param,
+                                double from, double to, size_t points,
+                                const slew_model_choice *choices, size_t n,
+                                size_t modes, const slew_analysis_settings *s,
+                                slew_locus **out, slew_detail *detail);
+void slew_locus_free(slew_locus **l);
+
+/** Table (value, then wn and zeta of each branch of each series), CSV
+ *  (series,value,branch,re,im) or JSON ({"param", "values", "models":
+ *  [{"model", "poles": [[{"re", "im"}, ...], ...]}], "best": {"value",
+ *  "zeta", "branch"}, "unstable": null or {"from", "to"}}). */
+slew_status slew_write_locus(FILE *fp, const slew_locus *l, slew_format fmt);
+
 #ifdef __cplusplus
 }
 #endif

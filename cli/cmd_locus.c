@@ -1,0 +1,186 @@
+/* slew locus [SYSTEM] --param Kp|Kv|ratio --from A --to B: root loci of
+ * the exact closed loop and of truncated models (slew_analysis_locus,
+ * slew_write_locus), and their s-plane plot. */
+#include <math.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *help =
+    "usage: slew locus [SYSTEM] --param Kp|Kv|ratio --from A --to B\n"
+    "                  [--points P] [--model exact[,servo,...]] [--modes N]\n"
+    "                  [--format table|csv|json] [-o FILE] [--plot FILE]\n"
+    "\n"
+    "Root locus: the poles as Kp [V/rad], Kv [V s/rad] or kL/EI (through Kp)\n"
+    "goes from A to B, each branch followed continuously (values are added\n"
+    "where a branch moves fast), with the value that damps the first\n"
+    "flexible mode best and the range where the loop is unstable.\n"
+    "\n"
+    "  --points P     values, log-spaced when B/A > 100 (default 100)\n"
+    "  --model LIST   exact and closed-loop models (default exact)\n"
+    "  --modes N      poles of exact / basis modes (default 6)\n" CLI_FORMAT_HELP
+    "  -o, --output FILE   write the data to FILE instead of standard output\n"
+    "  --plot FILE    the s-plane (.svg or .png)\n"
+    "  -h, --help     this text\n";
+
+static slew_status write_locus(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_locus(fp, (const slew_locus *)r, fmt);
+}
+
+static int plot(const char *path, const slew_locus *l)
+{
+    cli_plot pl;
+    if (cli_plot_open(&pl, path) != 0)
+        return -1;
+    FILE *gp = pl.gp;
+    for (size_t j = 0; j < l->nseries; j++) {
+        const slew_locus_series *sr = &l->series[j];
+        fprintf(gp, "$s%zu << EOD\n", j);
+        /* one block per branch (blank lines between) */
+        for (size_t b = 0; b < sr->npoles; b++) {
+            for (size_t v = 0; v < l->nvalues; v++) {
+                const slew_pole *p = &sr->poles[v * sr->npoles + b];
+                fprintf(gp, "%.10g %.10g\n", p->re, p->im);
+            }
+            fputs("\n\n", gp);
+        }
+        fputs("EOD\n", gp);
+    }
+    char title[160];
+    snprintf(title, sizeof title, "Root locus in %s from %g to %g",
+             slew_locus_param_name(l->param), l->values[0],
+             l->values[l->nvalues - 1]);
+    fputs("set title ", gp);
+    cli_plot_quote(gp, title);
+    fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
+          "[rad/s]'\nset key outside right\nset xzeroaxis lt -1\nset "
+          "yzeroaxis lt -1\nplot ",
+          gp);
+    for (size_t j = 0; j < l->nseries; j++) {
+        const slew_locus_series *sr = &l->series[j];
+        int exact = sr->choice.exact;
+        fprintf(gp, "%s$s%zu using 1:2 with lines lw %s lc rgb '%s' title ",
+                j ? ", " : "", j, exact ? "3" : "1.5",
+                exact ? "black" : cli_plot_colour(sr->choice.kind));
+        cli_plot_quote(gp, sr->label);
+    }
+    fputc('\n', gp);
+    return cli_plot_close(&pl);
+}
+
+int cmd_locus(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"param", required_argument, NULL, 'P'},
+        {"from", required_argument, NULL, 'a'},
+        {"to", required_argument, NULL, 'b'},
+        {"points", required_argument, NULL, 'N'},
+        {"model", required_argument, NULL, 'm'},
+        {"modes", required_argument, NULL, 'n'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"plot", required_argument, NULL, 'p'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL, *plotfile = NULL;
+    const char *param = NULL, *models = "exact";
+    cli_format fmt = CLI_FMT_DEFAULT;
+    size_t modes = 6, points = 100;
+    double from = NAN, to = NAN;
+    int c;
+    while ((c = cli_getopt(argc, argv, "n:f:o:p:h", longopts)) != -1) {
+        switch (c) {
+        case 'P': param = optarg; break;
+        case 'm': models = optarg; break;
+        case 'p': plotfile = optarg; break;
+        case 'a':
+            if (cli_double("--from", optarg, -1e300, 1e300, 0, &from))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'b':
+            if (cli_double("--to", optarg, -1e300, 1e300, 0, &to))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'N':
+            if (cli_size("--points", optarg, 2, SLEW_LOCUS_MAX_VALUES / 2,
+                         &points))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, 100, &modes))
+                return CLI_EXIT_USAGE;
+            break;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
+            break;
+        }
+        }
+    }
+    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
+        return CLI_EXIT_USAGE;
+    if (cli_system_operand(argc, argv, &path) != 0)
+        return CLI_EXIT_USAGE;
+    slew_locus_param prm;
+    if (!param)
+        return cli_error("locus: --param is required (Kp, Kv or ratio)"),
+               CLI_EXIT_USAGE;
+    if (strcmp(param, "Kp") == 0)
+        prm = SLEW_LOCUS_KP;
+    else if (strcmp(param, "Kv") == 0)
+        prm = SLEW_LOCUS_KV;
+    else if (strcmp(param, "ratio") == 0)
+        prm = SLEW_LOCUS_RATIO;
+    else
+        return cli_error("locus: --param %s: expected Kp, Kv or ratio", param),
+               CLI_EXIT_USAGE;
+    if (isnan(from) || isnan(to))
+        return cli_error("locus: --from and --to are required"), CLI_EXIT_USAGE;
+    if (!(from < to))
+        return cli_error("locus: --from must be below --to"), CLI_EXIT_USAGE;
+    if (prm != SLEW_LOCUS_KV && from < 0)
+        return cli_error("locus: --from: %s must be >= 0", param),
+               CLI_EXIT_USAGE;
+    /* exact and the models of the list */
+    slew_model_choice ch[SLEW_FREQRESP_MAX_SERIES];
+    size_t nch = 0;
+    char **items = NULL;
+    size_t ni = 0;
+    if (cli_list_split("--model", models, &items, &ni) != 0)
+        return CLI_EXIT_USAGE;
+    for (size_t i = 0; i < ni; i++) {
+        if (nch == SLEW_FREQRESP_MAX_SERIES ||
+            slew_model_choice_parse(items[i], &ch[nch]) != SLEW_OK) {
+            cli_error("locus: --model: '%s' is %s", items[i],
+                      nch == SLEW_FREQRESP_MAX_SERIES
+                          ? "one model too many"
+                          : "not exact or a model name");
+            free(items);
+            return CLI_EXIT_USAGE;
+        }
+        nch++;
+    }
+    free(items);
+    if (plotfile && cli_plot_check(plotfile) != 0)
+        return CLI_EXIT_USAGE;
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
+    slew_analysis_settings set;
+    slew_analysis_defaults(&set);
+    cli_progress_attach(&set, "locus");
+    slew_locus *l = NULL;
+    slew_detail d;
+    slew_status st = slew_analysis_locus(&sys, prm, from, to, points, ch, nch,
+                                         modes, &set, &l, &d);
+    if (st != SLEW_OK)
+        return cli_analysis_fail(argv[0], st, &d);
+    int rc = cli_write(out, write_locus, l, fmt, "locus");
+    if (rc == CLI_EXIT_OK && plotfile)
+        rc = plot(plotfile, l) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+    slew_locus_free(&l);
+    return rc;
+}
