@@ -84,6 +84,8 @@ set(SLEW_IO_SOURCES
   src/io/ini.c
   src/io/mat.c
   src/io/number.c
+  src/io/outdir.c
+  src/io/outfile.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_json.c
@@ -168,7 +170,6 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
-    cli/report_dir.c
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c

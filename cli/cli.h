@@ -5,14 +5,12 @@
 #define SLEW_CLI_H
 
 #include <getopt.h>
-#include <signal.h>
 #include <jansson.h>
 #include <stdio.h>
 
 #include "slew.h"
 #include "slew_analysis.h"
 #include "slew_io.h"
-#include "slew_analysis.h"
 
 /* Exit codes: 0 success, 1 a computation or I/O failed, 2 bad usage/input. */
 enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
@@ -133,20 +131,13 @@ int cli_system_operand(int argc, char **argv, const char **path);
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);
 
-/* Output files (cli/output.c; the rules are in README.md, "Output
- * files"). path NULL or "-" is stdout. A new or regular file, or a
- * symbolic link to one, is replaced atomically: the complete output is
- * written to a temporary beside the real file (links resolved, the link
- * stays a link), which then gets the old file's mode (and owner, as root)
- * and is renamed over it. A file with several hard links is instead
- * copied into its inode once complete. A character device or FIFO
- * (/dev/null, /dev/stdout, a terminal) is written through; a directory,
- * block device or socket is refused, as is a read-only file. */
-struct cli_output; /* private to cli/output.c */
+/* Output files (cli/output.c): slew_outfile_* of libslew_io (its rules
+ * are in slew_io.h and README.md, "Output files"), with the message of a
+ * failure printed as one line. path NULL or "-" is stdout. */
 typedef struct {
     FILE *fp;
     const char *path; /* the name given, for messages; NULL for stdout */
-    struct cli_output *o;
+    slew_outfile *o;
 } cli_file;
 int cli_file_open(cli_file *f, const char *path);
 /* Flushes, checks for write errors, puts the output in place. 0 on
@@ -187,26 +178,6 @@ int cli_analysis_fail(const char *cmd, slew_status st,
 int cli_claim(const char *cmd, const char *role, const char *path);
 void cli_claims_reset(void);
 
-/* Temporaries are removed on SIGINT, SIGTERM and SIGHUP, then the program
- * exits with 128 + the signal. A temporary directory made by the caller
- * is recorded with cli_temp_dir_add (with every file committed into it
- * afterwards) and forgotten with cli_temp_dir_forget once it is renamed
- * or removed. 0, or -1 after one line. */
-int cli_temp_dir_add(const char *dir);
-void cli_temp_dir_forget(const char *dir);
-/* path with its symbolic links followed (the last target need not exist)
- * and its directory made canonical: the file an output really writes.
- * malloc'ed; NULL with errno on failure. */
-char *cli_real_path(const char *path);
-/* Holds the cleanup signals back (and lets them in again) around a step
- * that must not be cut in two, such as a rename into place. */
-void cli_signals_hold(sigset_t *old);
-void cli_signals_release(const sigset_t *old);
-
-/* Creates a directory and its parents (mkdir -p). -1 and a message on
- * failure. */
-int cli_mkdirs(const char *dir);
-
 /* JSON numbers: NULL for non-finite values, so callers can refuse them. */
 json_t *cli_json_real(double x);
 /* Writes root with %.17g reals (round-trip) to path or stdout ("-"/NULL),
@@ -225,7 +196,7 @@ int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
  * are not shown. */
 typedef struct {
     FILE *gp;
-    struct cli_output *o;
+    struct cli_plot_run *run; /* private to cli/output.c */
     size_t drawn; /* after cli_plot_close: figures put in place */
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);

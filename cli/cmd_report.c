@@ -7,7 +7,7 @@
  * comparison), writes the data file behind each section with the same
  * writers as `slew poles/bode/compare/step --format json`, and adds
  * Markdown (here) and figures (cli/report_figures.c, one gnuplot). The
- * directory is replaced only when safe (cli/report_dir.c). A part that
+ * directory is replaced only when safe (slew_outdir_*). A part that
  * cannot be computed makes its section say why, with one line on stderr
  * for all of them; it does not sink the report. */
 #include <math.h>
@@ -64,6 +64,41 @@ static const char *num(char *buf, size_t len, double x, int prec)
 #define N6(x) num((char[NUMBUF]){0}, NUMBUF, (x), 6)
 #define PL(n) ((n) == 1 ? "" : "s")
 
+char *xasprintf(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return NULL;
+    char *s = malloc((size_t)n + 1);
+    if (!s)
+        return NULL;
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+char *report_path(const report *r, const char *name)
+{
+    return xasprintf("%s/%s", slew_outdir_tmp(r->outdir), name);
+}
+
+void report_untmp(const report *r, char *buf, size_t len)
+{
+    const char *tmp = r->outdir ? slew_outdir_tmp(r->outdir) : NULL;
+    char *hit = tmp ? strstr(buf, tmp) : NULL;
+    if (!hit)
+        return;
+    char *rest = strdup(hit + strlen(tmp));
+    if (!rest)
+        return;
+    snprintf(hit, len - (size_t)(hit - buf), "%s%s", r->dir, rest);
+    free(rest);
+}
+
 static const char *model_name(int m) { return slew_model_name(report_models[m]); }
 
 /* ------------------------------------------------------------------ */
@@ -88,7 +123,7 @@ static int write_data(report *r, report_part *p, const char *name,
 {
     char why[300];
     cli_errors_keep(why, sizeof why);
-    char *path = report_dir_path(&r->d, name);
+    char *path = report_path(r, name);
     cli_file f;
     int rc = path ? cli_file_open(&f, path) : -1;
     free(path);
@@ -104,7 +139,7 @@ static int write_data(report *r, report_part *p, const char *name,
         }
     }
     cli_errors_keep(NULL, 0);
-    report_dir_untmp(&r->d, why, sizeof why);
+    report_untmp(r, why, sizeof why);
     if (rc != 0)
         part_failed(r, p, name, why);
     else
@@ -1067,7 +1102,7 @@ static void md_command(const report *r, const char *cmd, const char *args,
         md(" ");
     }
     md("%s --format json -o ", args);
-    char *out = xasprintf("%s/%s", r->d.dir, file);
+    char *out = xasprintf("%s/%s", r->dir, file);
     md_word(out ? out : file);
     free(out);
     md("\n");
@@ -1141,11 +1176,11 @@ static int write_markdown(report *r, char *const *argv, int argc)
     cli_file f;
     char why[300];
     cli_errors_keep(why, sizeof why);
-    char *path = report_dir_path(&r->d, "report.md");
+    char *path = report_path(r, "report.md");
     int rc = path ? cli_file_open(&f, path) : -1;
     free(path);
     cli_errors_keep(NULL, 0);
-    report_dir_untmp(&r->d, why, sizeof why);
+    report_untmp(r, why, sizeof why);
     if (rc != 0) {
         cli_error("report: %s", why);
         return -1;
@@ -1215,8 +1250,8 @@ static void report_free(report *r)
     slew_compare_free(&r->compare);
     slew_map_free(&r->map);
     slew_time_response_free(&r->step);
-    report_dir_free(&r->d);
-    free((char *)r->d.dir);
+    slew_outdir_abort(r->outdir);
+    free((char *)r->dir);
     free(r);
 }
 
@@ -1284,7 +1319,7 @@ static int parse_args(report *r, int argc, char **argv)
     size_t l = strlen(d);
     while (l > 1 && d[l - 1] == '/')
         d[--l] = '\0';
-    r->d.dir = d;
+    r->dir = d;
     if (strcmp(d, "/") == 0 || strcmp(d, ".") == 0 || strcmp(d, "..") == 0)
         return cli_error("report: -o '%s': give a directory of its own", dir);
     return 0;
@@ -1315,7 +1350,10 @@ int cmd_report(int argc, char **argv)
         report_free(r);
         return cli_fail(st, "report: derived quantities");
     }
-    if (report_dir_open(&r->d) != 0) {
+    char msg[1024];
+    r->outdir = slew_outdir_open(r->dir, msg, sizeof msg);
+    if (!r->outdir) {
+        cli_error("report: %s", msg);
         report_free(r);
         return CLI_EXIT_USAGE;
     }
@@ -1335,11 +1373,14 @@ int cmd_report(int argc, char **argv)
             snprintf(r->first_warn, sizeof r->first_warn, "%s figure: %s",
                      report_fig_name[k], r->fig[k].why);
     if (write_markdown(r, argv, argc) != 0) {
-        report_dir_abandon(&r->d);
         report_free(r);
         return CLI_EXIT_FAIL;
     }
-    if (report_dir_commit(&r->d) != 0) {
+    slew_status committed = slew_outdir_commit(r->outdir, msg, sizeof msg);
+    r->outdir = NULL;
+    if (committed != SLEW_OK || *msg)
+        cli_error("report: %s", msg);
+    if (committed != SLEW_OK) {
         report_free(r);
         return CLI_EXIT_FAIL;
     }
@@ -1351,8 +1392,8 @@ int cmd_report(int argc, char **argv)
         fprintf(stderr,
                 "slew: report: %zu parts failed (see %s/report.md); the "
                 "first: %s\n",
-                r->nwarn, r->d.dir, r->first_warn);
-    printf("%s/report.md\n", r->d.dir);
+                r->nwarn, r->dir, r->first_warn);
+    printf("%s/report.md\n", r->dir);
     rc = fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
     report_free(r);
     return rc;

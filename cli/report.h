@@ -1,6 +1,6 @@
 /* slew report, private to cli/cmd_report.c (results and Markdown),
- * cli/report_figures.c (the figures, one gnuplot) and cli/report_dir.c
- * (the directory, replaced only when safe). */
+ * and cli/report_figures.c (the figures, one gnuplot); the directory is
+ * a slew_outdir (replaced only when safe). */
 #ifndef SLEW_CLI_REPORT_H
 #define SLEW_CLI_REPORT_H
 
@@ -9,27 +9,12 @@
 #include "cli.h"
 #include "slew_analysis.h"
 
-/* The report directory being built. */
-typedef struct {
-    const char *dir; /* as given, without a trailing slash */
-    char *real;      /* dir with its symbolic links followed */
-    char *tmp;       /* DIR.tmp-XXXXXX, where everything is written */
-} report_dir;
-
-/* Checks DIR (absent, empty, or an earlier report) and creates the
- * temporary sibling; 0 or -1 after one line. */
-int report_dir_open(report_dir *d);
-/* Writes the manifest and swaps the temporary into DIR's place (removing
- * the temporary on failure); 0 or -1 after one line. */
-int report_dir_commit(report_dir *d);
-/* Removes the temporary directory and what is in it. */
-void report_dir_abandon(report_dir *d);
-void report_dir_free(report_dir *d);
-/* name inside the temporary directory (malloc'ed). */
-char *report_dir_path(const report_dir *d, const char *name);
+struct report;
+/* name inside the report's temporary directory (malloc'ed). */
+char *report_path(const struct report *r, const char *name);
 /* A message naming the temporary directory names DIR instead (the reader
  * never sees the temporary). */
-void report_dir_untmp(const report_dir *d, char *buf, size_t len);
+void report_untmp(const struct report *r, char *buf, size_t len);
 char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* The closed-loop models whose poles and responses the report shows (the
@@ -53,7 +38,7 @@ typedef struct {
     char why[300]; /* when !ok: one line without "slew: " */
 } report_part;
 
-typedef struct {
+typedef struct report {
     /* options */
     const char *system_path; /* NULL: the embedded default */
     size_t modes;
@@ -64,7 +49,8 @@ typedef struct {
     slew_system sys;
     slew_derived der;
     slew_analysis_settings set;
-    report_dir d;
+    const char *dir;     /* -o DIR, without a trailing slash */
+    slew_outdir *outdir; /* where it is being written */
     /* results (NULL where the part failed: see the part) */
     slew_eigen_table *eig[NEIG];
     report_part eig_part[NEIG];

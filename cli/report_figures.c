@@ -361,7 +361,7 @@ void report_figures(report *r)
         }
         char name[32];
         snprintf(name, sizeof name, "%s%s", report_fig_name[k], r->fig_ext);
-        char *path = report_dir_path(&r->d, name);
+        char *path = report_path(r, name);
         int rc = !path ? -1
                  : open ? cli_plot_next(&p, path)
                         : cli_plot_open(&p, path);
@@ -387,7 +387,7 @@ void report_figures(report *r)
         drawn = p.drawn;
     }
     cli_errors_keep(NULL, 0);
-    report_dir_untmp(&r->d, why, sizeof why);
+    report_untmp(r, why, sizeof why);
     for (size_t i = 0; i < n; i++)
         r->fig[order[i]].ok = i < drawn;
     /* One cause for all: it names the figure gnuplot stopped at. */
