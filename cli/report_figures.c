@@ -8,10 +8,7 @@
 #include "report.h"
 #include "work_limits.h"
 
-const char *const report_fig_name[NFIG] = {"modes",    "poles",
-                                           "bode-hub", "bode-tip",
-                                           "maneuver", "compare",
-                                           "compare-map"};
+const char *const report_fig_name[SLEW_REPORT_NFIG] = SLEW_REPORT_FIGURE_NAMES;
 
 /* Columns of a figure a curve is thinned to: each keeps its first,
  * lowest, highest and last point (in their order), so the curve looks the
@@ -76,12 +73,12 @@ static void block(FILE *gp, const char *name, size_t n, const double *x,
 
 static void draw_modes(const report *r, FILE *gp)
 {
-    const slew_mode_grid *g = r->shapes;
+    const slew_mode_grid *g = r->m.shapes;
     fprintf(gp, "set title 'Mode shapes of the beam on the servo spring "
                 "(kL/EI = %.4g, j = %.4g)'\n"
                 "set xlabel 'ξ = x/L'\nset ylabel 'φ_i (mass-normalized)'\n"
                 "set key outside right top\n",
-            r->der.ratio, r->der.hub_inertia_nd);
+            r->m.der.ratio, r->m.der.hub_inertia_nd);
     for (size_t i = 0; i < g->n; i++) {
         char name[48];
         snprintf(name, sizeof name, "m%zu", i + 1);
@@ -99,13 +96,13 @@ static void draw_modes(const report *r, FILE *gp)
 
 static void draw_poles(report *r, FILE *gp)
 {
-    const slew_poles *sets[NMODELS + 1];
+    const slew_poles *sets[SLEW_REPORT_MODELS + 1];
     size_t ns = 0;
-    if (r->exact)
-        sets[ns++] = r->exact;
-    for (int m = 0; m < NMODELS; m++)
-        if (r->poles[m])
-            sets[ns++] = r->poles[m];
+    if (r->m.exact)
+        sets[ns++] = r->m.exact;
+    for (int m = 0; m < SLEW_REPORT_MODELS; m++)
+        if (r->m.poles[m])
+            sets[ns++] = r->m.poles[m];
     double zmin = INFINITY, zmax = 0;
     for (size_t s = 0; s < ns; s++)
         for (size_t i = 0; i < sets[s]->n; i++) {
@@ -115,7 +112,7 @@ static void draw_poles(report *r, FILE *gp)
     /* Damping spans decades, so log ζ; a pole with (next to) no damping
      * sits on a floor line instead of vanishing from the plot. */
     double floor_z = zmin < 1e-6 ? 1e-6 : zmin / 2;
-    r->pole_floor = zmin < 1e-6 ? floor_z : 0;
+    r->m.pole_floor = zmin < 1e-6 ? floor_z : 0;
     fprintf(gp,
             "set title 'Closed-loop poles: exact and truncated models'\n"
             "set xlabel 'natural frequency f_n = |p|/2π [Hz]'\n"
@@ -123,7 +120,7 @@ static void draw_poles(report *r, FILE *gp)
             "set logscale xy\nset format y '10^{%%T}'\n"
             "set yrange [%.9g:%.9g]\nset key outside right top\n",
             floor_z / 1.5, zmax > 1 ? 1.5 * zmax : 1.5);
-    if (r->pole_floor > 0)
+    if (r->m.pole_floor > 0)
         fprintf(gp,
                 "set arrow from graph 0, first %.9g to graph 1, first %.9g "
                 "nohead dt 3 lc rgb 'gray'\n"
@@ -151,7 +148,7 @@ static void draw_poles(report *r, FILE *gp)
 
 static void draw_bode(const report *r, int k, FILE *gp)
 {
-    const slew_freqresp *b = r->bode[k];
+    const slew_freqresp *b = r->m.bode[k];
     double *hz = malloc(b->n * sizeof *hz);
     if (!hz) {
         fputs("print 'out of memory'\nexit status 1\n", gp);
@@ -164,7 +161,7 @@ static void draw_bode(const report *r, int k, FILE *gp)
             "exact closed loop and %zu-mode models'\n"
             "set logscale x\nset key outside right top\nset lmargin 12\n"
             "set rmargin 22\n",
-            k == 0 ? "Hub angle" : "Tip angle", r->modes);
+            k == 0 ? "Hub angle" : "Tip angle", r->m.modes);
     for (size_t s = 0; s < b->nseries; s++) {
         char name[48];
         snprintf(name, sizeof name, "g%zu", s);
@@ -195,7 +192,7 @@ static void draw_bode(const report *r, int k, FILE *gp)
 
 static void draw_maneuver(const report *r, FILE *gp)
 {
-    const slew_time_response *t = r->step;
+    const slew_time_response *t = r->m.step;
     fprintf(gp,
             "set multiplot layout 3,1 title 'Cycloidal slew of %.3g rad in "
             "%.3g s'\nset lmargin 12\nset rmargin 18\n"
@@ -252,7 +249,7 @@ static double error_floor(const double *e, size_t n)
 
 static void draw_compare(const report *r, FILE *gp)
 {
-    const slew_compare *c = r->compare;
+    const slew_compare *c = r->m.compare;
     /* One curve per model: worst pole error against the mode count. */
     slew_model_kind kinds[16];
     size_t nk = 0;
@@ -263,7 +260,7 @@ static void draw_compare(const report *r, FILE *gp)
     }
     for (size_t i = 0; i < c->nrows; i++) {
         slew_verdict v;
-        slew_compare_verdict(&c->rows[i], &r->set, &v);
+        slew_compare_verdict(&c->rows[i], &r->m.set, &v);
         worst[i] = c->rows[i].status == SLEW_OK ? v.worst : NAN;
         size_t k = 0;
         while (k < nk && kinds[k] != c->rows[i].kind)
@@ -279,7 +276,7 @@ static void draw_compare(const report *r, FILE *gp)
             "set format y '10^{%%T}'\nset xtics 1\nset key outside right "
             "top\nset arrow from graph 0, first %.9g to graph 1, first %.9g "
             "nohead dt 2 lc rgb 'gray40'\n",
-            r->set.verdict_tol, r->set.verdict_tol);
+            r->m.set.verdict_tol, r->m.set.verdict_tol);
     for (size_t k = 0; k < nk; k++) {
         fprintf(gp, "$c%zu << EOD\n", k);
         for (size_t i = 0; i < c->nrows; i++)
@@ -304,7 +301,7 @@ static void draw_compare(const report *r, FILE *gp)
 
 static void draw_map(const report *r, FILE *gp)
 {
-    const slew_map *m = r->map;
+    const slew_map *m = r->m.map;
     double fl = error_floor(m->err, m->nk * m->np);
     fprintf(gp,
             "set title 'First-two-pole error over kL/EI (%zu modes; j = "
@@ -317,7 +314,7 @@ static void draw_map(const report *r, FILE *gp)
             "set arrow from first %.9g, graph 0 to first %.9g, graph 1 "
             "nohead dt 3 lc rgb 'black'\n",
             m->modes, m->hub_inertia_nd, m->damping_nd, m->tol, m->tol,
-            r->der.ratio, r->der.ratio);
+            r->m.der.ratio, r->m.der.ratio);
     for (size_t k = 0; k < m->nk; k++) {
         fprintf(gp, "$e%zu << EOD\n", k);
         for (size_t i = 0; i < m->np; i++) {
@@ -339,28 +336,28 @@ static void draw_map(const report *r, FILE *gp)
 
 void report_figures(report *r)
 {
-    int have[NFIG] = {r->shapes != NULL,
-                      r->exact != NULL || r->poles[0] || r->poles[1] ||
-                          r->poles[2] || r->poles[3],
-                      r->bode[0] != NULL,
-                      r->bode[1] != NULL,
-                      r->step != NULL,
-                      r->compare != NULL,
-                      r->map != NULL};
+    int have[SLEW_REPORT_NFIG] = {r->m.shapes != NULL,
+                      r->m.exact != NULL || r->m.poles[0] || r->m.poles[1] ||
+                          r->m.poles[2] || r->m.poles[3],
+                      r->m.bode[0] != NULL,
+                      r->m.bode[1] != NULL,
+                      r->m.step != NULL,
+                      r->m.compare != NULL,
+                      r->m.map != NULL};
     cli_plot p;
-    int open = 0, order[NFIG];
+    int open = 0, order[SLEW_REPORT_NFIG];
     size_t n = 0;
     char why[200];
     /* gnuplot's messages go into the figures' sections, not stderr. */
     cli_errors_keep(why, sizeof why);
-    for (int k = 0; k < NFIG; k++) {
+    for (int k = 0; k < SLEW_REPORT_NFIG; k++) {
         if (!have[k]) {
-            snprintf(r->fig[k].why, sizeof r->fig[k].why,
+            snprintf(r->m.fig[k].why, sizeof r->m.fig[k].why,
                      "its data could not be computed");
             continue;
         }
         char name[32];
-        snprintf(name, sizeof name, "%s%s", report_fig_name[k], r->fig_ext);
+        snprintf(name, sizeof name, "%s%s", report_fig_name[k], r->m.fig_ext);
         char *path = report_path(r, name);
         int rc = !path ? -1
                  : open ? cli_plot_next(&p, path)
@@ -372,13 +369,13 @@ void report_figures(report *r)
         order[n++] = k;
         fputs("set encoding utf8\n", p.gp);
         switch (k) {
-        case FIG_MODES: draw_modes(r, p.gp); break;
-        case FIG_POLES: draw_poles(r, p.gp); break;
-        case FIG_BODE_HUB: draw_bode(r, 0, p.gp); break;
-        case FIG_BODE_TIP: draw_bode(r, 1, p.gp); break;
-        case FIG_MANEUVER: draw_maneuver(r, p.gp); break;
-        case FIG_COMPARE: draw_compare(r, p.gp); break;
-        case FIG_MAP: draw_map(r, p.gp); break;
+        case SLEW_REPORT_FIG_MODES: draw_modes(r, p.gp); break;
+        case SLEW_REPORT_FIG_POLES: draw_poles(r, p.gp); break;
+        case SLEW_REPORT_FIG_BODE_HUB: draw_bode(r, 0, p.gp); break;
+        case SLEW_REPORT_FIG_BODE_TIP: draw_bode(r, 1, p.gp); break;
+        case SLEW_REPORT_FIG_MANEUVER: draw_maneuver(r, p.gp); break;
+        case SLEW_REPORT_FIG_COMPARE: draw_compare(r, p.gp); break;
+        case SLEW_REPORT_FIG_MAP: draw_map(r, p.gp); break;
         }
     }
     size_t drawn = 0;
@@ -389,11 +386,11 @@ void report_figures(report *r)
     cli_errors_keep(NULL, 0);
     report_untmp(r, why, sizeof why);
     for (size_t i = 0; i < n; i++)
-        r->fig[order[i]].ok = i < drawn;
+        r->m.fig[order[i]].ok = i < drawn;
     /* One cause for all: it names the figure gnuplot stopped at. */
-    for (int k = 0; k < NFIG; k++)
-        if (have[k] && !r->fig[k].ok)
-            snprintf(r->fig[k].why, sizeof r->fig[k].why, "%s%s",
+    for (int k = 0; k < SLEW_REPORT_NFIG; k++)
+        if (have[k] && !r->m.fig[k].ok)
+            snprintf(r->m.fig[k].why, sizeof r->m.fig[k].why, "%s%s",
                      *why && !strstr(why, report_fig_name[k])
                          ? "not drawn, the figures stopped at: "
                          : "",

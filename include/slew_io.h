@@ -14,6 +14,7 @@
 #include <stdio.h>
 
 #include "slew.h"
+#include "slew_analysis.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -158,6 +159,111 @@ slew_status slew_outdir_commit(slew_outdir *d, char *msg, size_t msglen);
 /** Removes the temporary directory and its files; releases d (NULL is
  *  fine). */
 void slew_outdir_abort(slew_outdir *d);
+
+/* ------------------------------------------------------------------------ */
+/** @name The report                                                         */
+/* ------------------------------------------------------------------------ */
+
+/** The closed-loop models whose poles and responses a report shows (the
+ *  open-loop ones take a torque input and appear only in the comparison,
+ *  which covers SLEW_REPORT_COMPARE_KINDS), as array initializers. */
+#define SLEW_REPORT_MODEL_KINDS                                                \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2, SLEW_MODEL_CASE3, SLEW_MODEL_SERVO}
+#define SLEW_REPORT_COMPARE_KINDS                                              \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,        SLEW_MODEL_CASE3,              \
+     SLEW_MODEL_SERVO, SLEW_MODEL_OPEN_CLAMPED, SLEW_MODEL_OPEN_PINNED}
+enum { SLEW_REPORT_MODELS = 4 };
+/** Modes per truncated model a report takes at most, and the rows of its
+ *  eigenvalue table (more when it takes more modes). */
+#define SLEW_REPORT_MAX_MODES 40
+#define SLEW_REPORT_EIGEN_ROWS 5
+
+/** Beam eigenvalue sets side by side: the two textbook assumptions and the
+ *  servo-held beam between them (with the hub inertia j when j > 0), and
+ *  their data files (SLEW_REPORT_EIGEN_FILES, an initializer). */
+enum {
+    SLEW_REPORT_EIG_PINNED,
+    SLEW_REPORT_EIG_SPRING,
+    SLEW_REPORT_EIG_SPRING_J,
+    SLEW_REPORT_EIG_CLAMPED,
+    SLEW_REPORT_NEIG
+};
+#define SLEW_REPORT_EIGEN_FILES                                                \
+    {"eigen-pinned.json", "eigen-spring.json", "eigen-spring-hub.json",        \
+     "eigen-clamped.json"}
+
+/** The figures, in the order they are drawn, and their file names without
+ *  the extension (SLEW_REPORT_FIGURE_NAMES, an initializer). */
+enum {
+    SLEW_REPORT_FIG_MODES,
+    SLEW_REPORT_FIG_POLES,
+    SLEW_REPORT_FIG_BODE_HUB,
+    SLEW_REPORT_FIG_BODE_TIP,
+    SLEW_REPORT_FIG_MANEUVER,
+    SLEW_REPORT_FIG_COMPARE,
+    SLEW_REPORT_FIG_MAP,
+    SLEW_REPORT_NFIG
+};
+#define SLEW_REPORT_FIGURE_NAMES                                               \
+    {"modes", "poles", "bode-hub", "bode-tip", "maneuver", "compare",          \
+     "compare-map"}
+
+/** One part of a report: whether it is there, and why not. */
+typedef struct {
+    int ok;
+    char why[300]; /**< when !ok: one line, without a program's prefix */
+} slew_report_part;
+
+/**
+ * What one report shows: the results of the analysis computes for one
+ * system (a result is NULL where its part failed; the part says why), the
+ * figures drawn beside it, and how it was made. slew_write_report turns it
+ * into Markdown; the data files and figures are the caller's (`slew
+ * report` writes them with the slew_write_* writers and gnuplot).
+ */
+typedef struct {
+    /* How it was made. */
+    const char *system_path; /**< the SYSTEM file, NULL: the built-in one */
+    const char *dir;         /**< the directory, as named by the user */
+    int argc;                /**< the command line quoted in the heading */
+    char *const *argv;
+    size_t modes;        /**< modes per truncated model */
+    const char *fig_ext; /**< ".svg" or ".png" */
+    /* Inputs. */
+    slew_system sys;
+    slew_derived der;
+    slew_analysis_settings set;
+    /* Results, by SLEW_REPORT_EIG_* and SLEW_REPORT_MODEL_KINDS order. */
+    slew_eigen_table *eig[SLEW_REPORT_NEIG];
+    slew_report_part eig_part[SLEW_REPORT_NEIG];
+    slew_mode_grid *shapes; /**< the first mode shapes of EIG_SPRING_J */
+    slew_report_part shapes_part;
+    slew_poles *poles[SLEW_REPORT_MODELS], *exact;
+    slew_report_part poles_part[SLEW_REPORT_MODELS], exact_part;
+    slew_freqresp *bode[2]; /**< hub angle, tip angle */
+    slew_report_part bode_part[2];
+    slew_compare *compare;
+    slew_report_part compare_part;
+    slew_map *map;
+    slew_report_part map_part;
+    slew_time_response *step;
+    slew_report_part step_part;
+    const char *step_why[SLEW_TIME_MAX_MODELS]; /**< why each is shown */
+    /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
+     *  closest to the exact solution, -1 for none; best_static_ok: among
+     *  those whose static gains are right. */
+    int best, best_static_ok;
+    /* Figures (fig[k].ok: drawn, as SLEW_REPORT_FIGURE_NAMES[k] fig_ext). */
+    slew_report_part fig[SLEW_REPORT_NFIG];
+    double pole_floor; /**< zeta of the pole map's bottom line, 0: none */
+    /* Parts that failed: how many, and the first in one line. */
+    size_t nwarn;
+    char first_warn[400];
+} slew_report;
+
+/** Writes the report r as Markdown (report.md) to fp. SLEW_OK, or
+ *  SLEW_ERR_IO on a write error. */
+slew_status slew_write_report(FILE *fp, const slew_report *r);
 
 #ifdef __cplusplus
 }
