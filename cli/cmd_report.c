@@ -32,26 +32,14 @@ static const slew_model_kind report_models[SLEW_REPORT_MODELS] =
 static const slew_model_kind compare_kinds[] = SLEW_REPORT_COMPARE_KINDS;
 static const char *const eig_file[SLEW_REPORT_NEIG] = SLEW_REPORT_EIGEN_FILES;
 
-char *xasprintf(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (n < 0)
-        return NULL;
-    char *s = malloc((size_t)n + 1);
-    if (!s)
-        return NULL;
-    va_start(ap, fmt);
-    vsnprintf(s, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    return s;
-}
-
 char *report_path(const report *r, const char *name)
 {
-    return xasprintf("%s/%s", slew_outdir_tmp(r->outdir), name);
+    const char *dir = slew_outdir_tmp(r->outdir);
+    size_t len = strlen(dir) + strlen(name) + 2;
+    char *path = malloc(len);
+    if (path)
+        snprintf(path, len, "%s/%s", dir, name);
+    return path;
 }
 
 void report_untmp(const report *r, char *buf, size_t len)
@@ -115,6 +103,19 @@ static int write_data(report *r, slew_report_part *p, const char *name,
     return rc;
 }
 
+/* The end of a part's compute (status st, why it failed): its data file
+ * written by write. 1 when the result stays, 0 when the part failed and
+ * the caller frees it. what names a failed compute, file a failed
+ * write. */
+static int part_kept(report *r, slew_report_part *p, const char *what,
+                     slew_status st, const slew_detail *why, const char *file,
+                     writer_fn write, const void *res)
+{
+    if (st != SLEW_OK)
+        part_failed(r, p, what, why ? why->text : slew_status_str(st));
+    return st == SLEW_OK && write_data(r, p, file, write, res) == 0;
+}
+
 static slew_status w_eigen(FILE *fp, const void *a)
 {
     return slew_write_eigen(fp, a, SLEW_FORMAT_JSON);
@@ -158,19 +159,17 @@ static void gather_eigen(report *r)
         if (e == SLEW_REPORT_EIG_SPRING_J && !(j > 0))
             continue; /* the same as SLEW_REPORT_EIG_SPRING */
         slew_detail d;
-        if (slew_analysis_eigen(&bc[e], n, beam, &r->m.eig[e], &d) != SLEW_OK)
-            part_failed(r, &r->m.eig_part[e], eig_file[e], d.text);
-        else if (write_data(r, &r->m.eig_part[e], eig_file[e], w_eigen,
-                            r->m.eig[e]) != 0)
+        slew_status st = slew_analysis_eigen(&bc[e], n, beam, &r->m.eig[e], &d);
+        if (!part_kept(r, &r->m.eig_part[e], eig_file[e], st, &d, eig_file[e],
+                       w_eigen, r->m.eig[e]))
             slew_eigen_table_free(&r->m.eig[e]);
     }
     slew_detail d;
     size_t ns = r->m.modes < REPORT_SHAPES ? r->m.modes : REPORT_SHAPES;
-    if (slew_analysis_modes(&bc[SLEW_REPORT_EIG_SPRING_J], ns, REPORT_SHAPE_POINTS,
-                            &r->m.shapes, &d) != SLEW_OK)
-        part_failed(r, &r->m.shapes_part, "mode shapes", d.text);
-    else if (write_data(r, &r->m.shapes_part, "modes.json", w_modes,
-                        r->m.shapes) != 0)
+    slew_status st = slew_analysis_modes(&bc[SLEW_REPORT_EIG_SPRING_J], ns,
+                                         REPORT_SHAPE_POINTS, &r->m.shapes, &d);
+    if (!part_kept(r, &r->m.shapes_part, "mode shapes", st, &d, "modes.json",
+                   w_modes, r->m.shapes))
         slew_mode_grid_free(&r->m.shapes);
 }
 
@@ -181,21 +180,19 @@ static void gather_poles(report *r)
         snprintf(file, sizeof file, "poles-%s.json", model_name(m));
         slew_model_choice c = {0, report_models[m]};
         slew_detail d;
-        if (slew_analysis_poles(&r->m.sys, c, r->m.modes, &r->m.set, &r->m.poles[m],
-                                &d) != SLEW_OK)
-            part_failed(r, &r->m.poles_part[m], file, d.text);
-        else if (write_data(r, &r->m.poles_part[m], file, w_poles,
-                            r->m.poles[m]) != 0)
+        slew_status st = slew_analysis_poles(&r->m.sys, c, r->m.modes, &r->m.set,
+                                             &r->m.poles[m], &d);
+        if (!part_kept(r, &r->m.poles_part[m], file, st, &d, file, w_poles,
+                       r->m.poles[m]))
             slew_poles_free(&r->m.poles[m]);
     }
     slew_model_choice c = {1, SLEW_MODEL_AUTO};
     slew_detail d;
     /* Two exact poles more than the models have: what they miss. */
-    if (slew_analysis_poles(&r->m.sys, c, r->m.modes + 2, &r->m.set, &r->m.exact,
-                            &d) != SLEW_OK)
-        part_failed(r, &r->m.exact_part, "poles-exact.json", d.text);
-    else if (write_data(r, &r->m.exact_part, "poles-exact.json", w_poles,
-                        r->m.exact) != 0)
+    slew_status st = slew_analysis_poles(&r->m.sys, c, r->m.modes + 2, &r->m.set,
+                                         &r->m.exact, &d);
+    if (!part_kept(r, &r->m.exact_part, "poles-exact.json", st, &d,
+                   "poles-exact.json", w_poles, r->m.exact))
         slew_poles_free(&r->m.exact);
 }
 
@@ -212,11 +209,11 @@ static void gather_bode(report *r)
     for (int k = 0; k < 2; k++) {
         slew_freq_spec where = {NULL, 0, NAN, NAN, 0};
         slew_detail d;
-        if (slew_analysis_freqresp(&r->m.sys, c, nc, r->m.modes, out[k], &where,
-                                   &r->m.set, &r->m.bode[k], &d) != SLEW_OK)
-            part_failed(r, &r->m.bode_part[k], file[k], d.text);
-        else if (write_data(r, &r->m.bode_part[k], file[k], w_freqresp,
-                            r->m.bode[k]) != 0)
+        slew_status st =
+            slew_analysis_freqresp(&r->m.sys, c, nc, r->m.modes, out[k], &where,
+                                   &r->m.set, &r->m.bode[k], &d);
+        if (!part_kept(r, &r->m.bode_part[k], file[k], st, &d, file[k],
+                       w_freqresp, r->m.bode[k]))
             slew_freqresp_free(&r->m.bode[k]);
     }
 }
@@ -227,18 +224,14 @@ static void gather_compare(report *r)
     slew_status st = slew_analysis_compare(
         &r->m.sys, compare_kinds, sizeof compare_kinds / sizeof *compare_kinds,
         1, r->m.modes, &r->m.set, &r->m.compare);
-    if (st != SLEW_OK)
-        part_failed(r, &r->m.compare_part, "compare.json",
-                    slew_status_str(st));
-    else if (write_data(r, &r->m.compare_part, "compare.json", w_compare,
-                        r->m.compare) != 0)
+    if (!part_kept(r, &r->m.compare_part, "compare.json", st, NULL,
+                   "compare.json", w_compare, r->m.compare))
         slew_compare_free(&r->m.compare);
     slew_detail d;
-    if (slew_analysis_map(&r->m.sys, report_models, SLEW_REPORT_MODELS, r->m.modes, &r->m.set,
-                          &r->m.map, &d) != SLEW_OK)
-        part_failed(r, &r->m.map_part, "compare-map.json", d.text);
-    else if (write_data(r, &r->m.map_part, "compare-map.json", w_map,
-                        r->m.map) != 0)
+    st = slew_analysis_map(&r->m.sys, report_models, SLEW_REPORT_MODELS,
+                           r->m.modes, &r->m.set, &r->m.map, &d);
+    if (!part_kept(r, &r->m.map_part, "compare-map.json", st, &d,
+                   "compare-map.json", w_map, r->m.map))
         slew_map_free(&r->m.map);
 }
 
@@ -299,9 +292,9 @@ static void gather_step(report *r)
     slew_analysis_settings shown = r->m.set;
     shown.settle_max_periods = shown.tail_periods;
     slew_detail d;
-    if (slew_analysis_time(&r->m.sys, &spec, &shown, &r->m.step, &d) != SLEW_OK)
-        part_failed(r, &r->m.step_part, "step.json", d.text);
-    else if (write_data(r, &r->m.step_part, "step.json", w_time, r->m.step) != 0)
+    slew_status st = slew_analysis_time(&r->m.sys, &spec, &shown, &r->m.step, &d);
+    if (!part_kept(r, &r->m.step_part, "step.json", st, &d, "step.json", w_time,
+                   r->m.step))
         slew_time_response_free(&r->m.step);
 }
 

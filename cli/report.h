@@ -15,7 +15,6 @@ char *report_path(const struct report *r, const char *name);
 /* A message naming the temporary directory names DIR instead (the reader
  * never sees the temporary). */
 void report_untmp(const struct report *r, char *buf, size_t len);
-char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* The report being made: what its Markdown shows (slew_write_report),
  * and where and how the CLI makes it. */

@@ -73,26 +73,22 @@ static void figure(FILE *fp, const slew_report *r, int k, const char *alt)
 }
 
 /* A pole in words: "1.093 Hz (ζ = 0.0018)", or for a real pole
- * "overdamped, time constant 0.31 s" (it does not oscillate: no Hz). */
-static void pole_words(FILE *fp, const slew_pole *p)
+ * "overdamped, time constant 0.31 s" (it does not oscillate: no Hz); or
+ * (cells) as two table cells: f_n and ζ, or the time constant. */
+static void pole_md(FILE *fp, const slew_pole *p, int cells)
 {
+    int prec = cells ? 6 : 4;
     if (p->im > 0)
-        md(fp, "%s Hz (ζ = %s)", N4(SLEW_HZ(p->wn)), N4(p->zeta));
+        md(fp, cells ? " %s | %s |" : "%s Hz (ζ = %s)",
+           num((char[NUMBUF]){0}, NUMBUF, SLEW_HZ(p->wn), prec),
+           num((char[NUMBUF]){0}, NUMBUF, p->zeta, prec));
     else if (p->re < 0)
-        md(fp, "overdamped, time constant %s s", N4(-1 / p->re));
+        md(fp, cells ? " overdamped, τ = %s s | 1 |"
+                     : "overdamped, time constant %s s",
+           N4(-1 / p->re));
     else
-        md(fp, "a real pole at %s rad/s", N4(p->re));
-}
-
-/* Two table cells for a pole: f_n and ζ, or the time constant. */
-static void pole_cells(FILE *fp, const slew_pole *p)
-{
-    if (p->im > 0)
-        md(fp, " %s | %s |", N6(SLEW_HZ(p->wn)), N6(p->zeta));
-    else if (p->re < 0)
-        md(fp, " overdamped, τ = %s s | 1 |", N4(-1 / p->re));
-    else
-        md(fp, " real, %s rad/s | — |", N4(p->re));
+        md(fp, cells ? " real, %s rad/s | — |" : "a real pole at %s rad/s",
+           N4(p->re));
 }
 
 static const char *system_label(const slew_report *r)
@@ -220,18 +216,28 @@ static void write_system(FILE *fp, const slew_report *r)
     md(fp, "## 1. The system\n\n");
     write_file_comment(fp, r);
     md(fp, "| part | quantity | value | unit |\n|---|---|---:|---|\n");
-    md(fp, "| beam | length L | %s | m |\n", N6(s->length));
-    md(fp, "| beam | flexural rigidity EI | %s | N m² |\n", N6(s->EI));
-    md(fp, "| beam | mass per length ρ | %s | kg/m |\n", N6(s->rho));
-    md(fp, "| motor | torque constant K_t | %s | N m/A |\n", N6(s->Kt));
-    md(fp, "| motor | back-emf constant K_b | %s | V s/rad |\n", N6(s->Kb));
-    md(fp, "| motor | armature resistance R_a | %s | Ω |\n", N6(s->Ra));
-    md(fp, "| motor | rotor inertia I_m | %s | kg m² |\n", N6(s->Im));
-    md(fp, "| motor | bearing friction c_v | %s | N m s/rad |\n", N6(s->cv));
-    md(fp, "| gear | ratio N_g | %s | — |\n", N6(s->gear_ratio));
-    md(fp, "| hub | added inertia | %s | kg m² |\n", N6(s->hub_inertia));
-    md(fp, "| servo | position gain K_p | %s | V/rad |\n", N6(s->Kp));
-    md(fp, "| servo | velocity gain K_v | %s | V s/rad |\n\n", N6(s->Kv));
+    /* The inputs, in the order of the system file. */
+    const struct {
+        const char *part, *quantity, *unit;
+        double value;
+    } in[] = {
+        {"beam", "length L", "m", s->length},
+        {"beam", "flexural rigidity EI", "N m²", s->EI},
+        {"beam", "mass per length ρ", "kg/m", s->rho},
+        {"motor", "torque constant K_t", "N m/A", s->Kt},
+        {"motor", "back-emf constant K_b", "V s/rad", s->Kb},
+        {"motor", "armature resistance R_a", "Ω", s->Ra},
+        {"motor", "rotor inertia I_m", "kg m²", s->Im},
+        {"motor", "bearing friction c_v", "N m s/rad", s->cv},
+        {"gear", "ratio N_g", "—", s->gear_ratio},
+        {"hub", "added inertia", "kg m²", s->hub_inertia},
+        {"servo", "position gain K_p", "V/rad", s->Kp},
+        {"servo", "velocity gain K_v", "V s/rad", s->Kv},
+    };
+    for (size_t i = 0; i < sizeof in / sizeof *in; i++)
+        md(fp, "| %s | %s | %s | %s |\n", in[i].part, in[i].quantity,
+           N6(in[i].value), in[i].unit);
+    md(fp, "\n");
     md(fp, "### Derived quantities\n\n");
     md(fp, "| symbol | value | unit | meaning |\n|---|---:|---|---|\n");
     md(fp, "| k | %s | N m/rad | servo stiffness N_g K_t K_p / R_a: the restoring "
@@ -341,7 +347,7 @@ static void write_poles(FILE *fp, const slew_report *r)
     size_t nearest[SLEW_REPORT_MODELS][SLEW_REPORT_MAX_MODES + 2];
     for (size_t i = 0; i < r->exact->n; i++) {
         md(fp, "| %zu |", i + 1);
-        pole_cells(fp, &r->exact->p[i]);
+        pole_md(fp, &r->exact->p[i], 1);
         for (int m = 0; m < SLEW_REPORT_MODELS; m++) {
             const slew_poles *p = r->poles[m];
             if (!p)
@@ -355,7 +361,7 @@ static void write_poles(FILE *fp, const slew_report *r)
             if (shown)
                 md(fp, " — | — |");
             else
-                pole_cells(fp, &p->p[k]);
+                pole_md(fp, &p->p[k], 1);
         }
         md(fp, "\n");
     }
@@ -379,7 +385,7 @@ static void write_poles(FILE *fp, const slew_report *r)
             if (!extra)
                 md(fp, " Poles of `%s` no exact pole is nearest to: ",
                    model_name(m));
-            pole_words(fp, &p->p[k]);
+            pole_md(fp, &p->p[k], 0);
             extra = 1;
         }
         if (extra)
@@ -678,7 +684,7 @@ static void write_summary(FILE *fp, const slew_report *r)
         md(fp, "- Lowest exact closed-loop poles: ");
         for (size_t i = 0; i < r->exact->n && i < 3; i++) {
             md(fp, "%s", i ? ", " : "");
-            pole_words(fp, &r->exact->p[i]);
+            pole_md(fp, &r->exact->p[i], 0);
         }
         size_t unstable = 0;
         for (size_t i = 0; i < r->exact->n; i++)
