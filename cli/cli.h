@@ -80,6 +80,9 @@ const char *cli_extension(const char *path);
  * at most max kinds into k[0..*n-1]. 0, or -1 after one line. */
 int cli_model_list(const char *text, size_t max, slew_model_kind *k,
                    size_t *n);
+/* The same for choices that may name the exact solution ("exact"). */
+int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
+                      size_t *n);
 
 typedef enum {
     CLI_FMT_DEFAULT = 0, /* no --format: from -o's extension, else table */
@@ -126,6 +129,10 @@ int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3]);
 /* The optional SYSTEM operand left after option parsing into *path (NULL
  * when there is none). More than one: one error line and -1. */
 int cli_system_operand(int argc, char **argv, const char **path);
+/* The end of option parsing of a command with a SYSTEM operand:
+ * cli_format_resolve, then cli_system_operand. 0, or -1 after one line. */
+int cli_options_end(int argc, char **argv, cli_format *fmt, const char *out,
+                    unsigned formats, int has_plot, const char **path);
 
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */

@@ -48,28 +48,6 @@ static slew_output find_signal(const char *s)
     return SLEW_OUT_COUNT;
 }
 
-static int parse_models(const char *text, slew_model_choice *m, size_t *n)
-{
-    char **items;
-    size_t ni;
-    if (cli_list_split("--model", text, &items, &ni) != 0)
-        return -1;
-    int rc = 0;
-    *n = 0;
-    for (size_t i = 0; i < ni && rc == 0; i++) {
-        if (*n == BODE_MAX_MODELS)
-            rc = (cli_error("--model: at most %d models", BODE_MAX_MODELS), -1);
-        else if (slew_model_choice_parse(items[i], &m[*n]) != SLEW_OK)
-            rc = (cli_error("--model: unknown model '%s' (expected exact, "
-                            "case1, case2, case3, servo or auto)", items[i]),
-                  -1);
-        else
-            (*n)++;
-    }
-    free(items);
-    return rc;
-}
-
 /* A response and its frequency unit, for cli_write. */
 typedef struct {
     const slew_freqresp *r;
@@ -143,7 +121,7 @@ int cmd_bode(int argc, char **argv)
     while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
         switch (c) {
         case 'm':
-            if (parse_models(optarg, models, &nm))
+            if (cli_model_choices(optarg, BODE_MAX_MODELS, models, &nm))
                 goto done;
             break;
         case 'n':
@@ -205,9 +183,7 @@ int cmd_bode(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        goto done;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         goto done;
     if (at && (!isnan(where.from) || !isnan(where.to) || where.points)) {
         cli_error("%s: --at excludes --from, --to and --points", argv[0]);

@@ -175,9 +175,7 @@ int cmd_compare(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     if (!map && (have_range || have_points))
         return cli_error("%s: --from, --to and --points belong to --map",

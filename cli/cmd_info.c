@@ -82,9 +82,7 @@ int cmd_info(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 0, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)

@@ -65,10 +65,8 @@ int cmd_model(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT | CLI_FMT_MAT,
-                           0) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT | CLI_FMT_MAT, 0,
+                        &path) != 0)
         return CLI_EXIT_USAGE;
     if (fmt == CLI_FMT_MAT && (!out || strcmp(out, "-") == 0))
         return cli_error("%s: --format mat writes a file: give -o FILE",

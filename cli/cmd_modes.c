@@ -177,9 +177,7 @@ int cmd_modes(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     const int hub_given = have[0] || have[1] || have[2];
     if (path && hub_given)

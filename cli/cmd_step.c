@@ -170,9 +170,7 @@ int cmd_step(int argc, char **argv)
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
     const size_t nm = spec.kinds ? spec.nkinds : 1;
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        goto done;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         goto done;
     if (x0 && pk != SLEW_PROFILE_FREE) {
         cli_error("--x0: initial states are for --profile free");

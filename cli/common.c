@@ -284,8 +284,10 @@ static const char *format_name(cli_format fmt)
     return "?";
 }
 
-int cli_model_list(const char *text, size_t max, slew_model_kind *k,
-                   size_t *n)
+/* --model LIST into kinds k or, when c is given, choices c (exact
+ * allowed). */
+static int model_list(const char *text, size_t max, slew_model_kind *k,
+                      slew_model_choice *c, size_t *n)
 {
     char **items;
     size_t ni;
@@ -296,17 +298,31 @@ int cli_model_list(const char *text, size_t max, slew_model_kind *k,
     for (size_t i = 0; i < ni && rc == 0; i++) {
         if (*n == max)
             rc = (cli_error("--model: at most %zu models", max), -1);
-        else if (slew_model_parse(items[i], &k[*n]) != SLEW_OK)
-            rc = (cli_error("--model: unknown model '%s' (expected "
-                            "open-clamped, open-pinned, case1, case2, "
-                            "case3, servo or auto)",
-                            items[i]),
+        else if ((c ? slew_model_choice_parse(items[i], &c[*n])
+                    : slew_model_parse(items[i], &k[*n])) != SLEW_OK)
+            rc = (cli_error("--model: unknown model '%s' (expected %s)",
+                            items[i],
+                            c ? "exact, case1, case2, case3, servo or auto"
+                              : "open-clamped, open-pinned, case1, case2, "
+                                "case3, servo or auto"),
                   -1);
         else
             (*n)++;
     }
     free(items);
     return rc;
+}
+
+int cli_model_list(const char *text, size_t max, slew_model_kind *k,
+                   size_t *n)
+{
+    return model_list(text, max, k, NULL, n);
+}
+
+int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
+                      size_t *n)
+{
+    return model_list(text, max, NULL, c, n);
 }
 
 int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
@@ -450,6 +466,15 @@ int cli_system_operand(int argc, char **argv, const char **path)
         }
         *path = argv[optind];
     }
+    return 0;
+}
+
+int cli_options_end(int argc, char **argv, cli_format *fmt, const char *out,
+                    unsigned formats, int has_plot, const char **path)
+{
+    if (cli_format_resolve(argv[0], fmt, out, formats, has_plot) != 0 ||
+        cli_system_operand(argc, argv, path) != 0)
+        return -1;
     return 0;
 }
 
