@@ -92,6 +92,7 @@ set(SLEW_IO_SOURCES
   src/io/write_model.c
   src/io/write_modes.c
   src/io/write_paper.c
+  src/io/write_plot.c
   src/io/write_poles.c
   src/io/write_report.c
   src/io/write_time.c

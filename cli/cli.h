@@ -218,13 +218,10 @@ int cli_plot_next(cli_plot *p, const char *path);
  * must refuse a bad --plot before writing any other output. 0 or -1. */
 int cli_plot_check(const char *path);
 int cli_plot_close(cli_plot *p);
-void cli_plot_quote(FILE *gp, const char *s);
-/* The colour of a model kind, the same in every plot. */
-const char *cli_plot_colour(slew_model_kind k);
 /* Plots of library results into FILE (.svg or .png; cli/plots.c): Bode
  * magnitude and phase (hz: frequencies in Hz), the worst pole error of a
  * comparison against the mode count, the kL/EI map, and a time response
- * (hub angle, tip deflection, voltage; thinned to CLI_PLOT_MAX_POINTS). 0
+ * (hub angle, tip deflection, voltage; thinned to SLEW_PLOT_MAX_POINTS). 0
  * on success, -1 after one message. */
 int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
 int cli_plot_compare(const char *path, const slew_compare *c);

@@ -34,7 +34,7 @@ static int plot(const char *path, const slew_poles *poles)
     fputs("set title ", gp);
     char title[128];
     snprintf(title, sizeof title, "Poles of model %s", poles->model);
-    cli_plot_quote(gp, title);
+    slew_gnuplot_string(gp, title);
     fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
           "[rad/s]'\nset key top left\nset xzeroaxis lt -1\nset yzeroaxis "
           "lt -1\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"

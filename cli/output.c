@@ -132,24 +132,6 @@ int cli_plot_check(const char *path)
     return -1;
 }
 
-void cli_plot_quote(FILE *gp, const char *s)
-{
-    fputc('"', gp);
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\')
-            fputc('\\', gp);
-        fputc(*s, gp);
-    }
-    fputc('"', gp);
-}
-
-const char *cli_plot_colour(slew_model_kind k)
-{
-    static const char *c[] = {"#66a61e", "#e6ab02", "#1b9e77", "#d95f02",
-                              "#7570b3", "#e7298a", "#a6761d"};
-    return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
-}
-
 /* One figure of a plot: its output file and the name gnuplot writes (the
  * temporary, or a device itself). */
 typedef struct cli_figure {
@@ -209,7 +191,7 @@ static void figure_begin(FILE *gp, const cli_figure *f, const char *path)
               "background rgb 'white'";
     fprintf(gp, "reset\nset terminal %s\nset output ", term);
     /* A device or FIFO is opened by gnuplot itself: /dev/stdout is ours. */
-    cli_plot_quote(gp, f->name);
+    slew_gnuplot_string(gp, f->name);
     fputs("\nset grid\nset key box opaque\n", gp);
 }
 

@@ -8,17 +8,18 @@
 
 #include <stddef.h>
 
+#include "slew_io.h"
+
 /* Dense linear algebra of the model commands (bode, compare), in the
  * states^3 units of the analysis layer's cost estimates
  * (slew_analysis_*_cost). 1e10 units take about 0.7 s on one core of the
  * reference machine, so the limit is about 7 s. */
 #define CLI_MAX_WORK 1e11
 
-/* Points of all the curves of one plot together, sent to gnuplot (which
- * reads a pipe slowly, a few 10^4 lines a second): a uniform grid with more
- * is thinned (modes); a grid that must not be thinned is refused (bode,
- * whose points cluster at the resonances). */
-#define CLI_PLOT_MAX_POINTS ((size_t)20000)
+/* Points of all the curves of one plot together (slew_io.h): a uniform
+ * grid with more is thinned (modes); a grid that must not be thinned is
+ * refused (bode, whose points cluster at the resonances). */
+#define CLI_PLOT_MAX_POINTS SLEW_PLOT_MAX_POINTS
 
 /* slew eigen, modes, slope */
 #define EIGEN_MAX_MODES ((size_t)100000)

@@ -265,6 +265,42 @@ typedef struct {
  *  SLEW_ERR_IO on a write error. */
 slew_status slew_write_report(FILE *fp, const slew_report *r);
 
+/* ------------------------------------------------------------------------ */
+/** @name Plots (gnuplot scripts)                                            */
+/* ------------------------------------------------------------------------ */
+
+/** Points of all the curves of one plot together: gnuplot reads a pipe
+ *  slowly (a few 10^4 lines a second), so the plots thin what they draw
+ *  to this, and a program should refuse a grid that must not be thinned
+ *  above it. */
+#define SLEW_PLOT_MAX_POINTS ((size_t)20000)
+
+/**
+ * The gnuplot commands that draw a result, with the data inline (data
+ * blocks), into gnuplot's current terminal and output: the caller runs
+ * gnuplot, sets both and ends the figure. SLEW_OK, or SLEW_ERR_IO on a
+ * write error.
+ *  - slew_plot_freqresp: magnitude and phase (hz: frequencies in Hz);
+ *  - slew_plot_compare: the worst pole error against the mode count;
+ *  - slew_plot_map: the first-two-pole error over kL/EI;
+ *  - slew_plot_time: hub angle, tip deflection and voltage (thinned);
+ *  - slew_plot_report: figure SLEW_REPORT_FIG_* of a report (its data
+ *    must be there), in UTF-8.
+ */
+slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz);
+slew_status slew_plot_compare(FILE *gp, const slew_compare *c);
+slew_status slew_plot_map(FILE *gp, const slew_map *m);
+slew_status slew_plot_time(FILE *gp, const slew_time_response *r);
+slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure);
+
+/** The damping ratio of the line at the bottom of a report's pole map, on
+ *  which the poles with less damping (undamped or unstable ones included)
+ *  are drawn; 0 when there is none. */
+double slew_report_pole_floor(const slew_report *r);
+
+/** s as a gnuplot string ("...", with " and \ escaped). */
+void slew_gnuplot_string(FILE *gp, const char *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,577 @@
+/* gnuplot scripts of results (slew_plot_*, slew_io.h): the data inline,
+ * every curve thinned to what a figure shows. What to plot is computed by
+ * the analysis layer; these only draw it. Running gnuplot is the
+ * caller's. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "slew_io.h"
+#include "write_internal.h"
+
+void slew_gnuplot_string(FILE *gp, const char *s)
+{
+    fputc('"', gp);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            fputc('\\', gp);
+        fputc(*s, gp);
+    }
+    fputc('"', gp);
+}
+
+/* The colour of a model kind, the same in every plot of one result. */
+static const char *model_colour(slew_model_kind k)
+{
+    static const char *c[] = {"#66a61e", "#e6ab02", "#1b9e77", "#d95f02",
+                              "#7570b3", "#e7298a", "#a6761d"};
+    return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
+}
+
+slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz)
+{
+    double f = hz ? SLEW_HZ(1.0) : 1.0;
+    fputs("$d << EOD\n", gp);
+    for (size_t i = 0; i < r->n; i++) {
+        fprintf(gp, "%.10g", r->w[i] * f);
+        for (size_t j = 0; j < r->nseries; j++)
+            fprintf(gp, " %.8g %.8g", r->series[j].mag_db[i],
+                    r->series[j].phase_deg[i]);
+        fputc('\n', gp);
+    }
+    fputs("EOD\n", gp);
+    char title[160];
+    snprintf(title, sizeof title, "Frequency response: %s [%s] per unit "
+             "theta_{ref}", slew_output_short_name(r->out),
+             slew_output_unit(r->out));
+    fputs("set multiplot layout 2,1 title ", gp);
+    slew_gnuplot_string(gp, title);
+    fprintf(gp, "\nset logscale x\nset format x '10^{%%L}'\nset key outside "
+                "right\nset ylabel 'magnitude [dB]'\nunset xlabel\n"
+                "set lmargin 12\nset rmargin 22\nset autoscale xfix\n");
+    for (int panel = 0; panel < 2; panel++) {
+        if (panel == 1)
+            fprintf(gp, "set ylabel 'phase [deg] (unwrapped)'\nset xlabel "
+                        "'frequency [%s]'\n", hz ? "Hz" : "rad/s");
+        fputs("plot ", gp);
+        for (size_t j = 0; j < r->nseries; j++) {
+            const slew_freqresp_series *sr = &r->series[j];
+            int exact = sr->choice.exact;
+            fprintf(gp, "%s$d using 1:%zu with lines lw %s dt %zu lc rgb '%s' "
+                        "title ", j ? ", " : "", 2 + 2 * j + (size_t)panel,
+                    exact ? "3" : "2", exact ? (size_t)1 : j + 1,
+                    exact ? "black" : model_colour(sr->choice.kind));
+            slew_gnuplot_string(gp, sr->label);
+        }
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+    return slew_write_status_(gp);
+}
+
+slew_status slew_plot_compare(FILE *gp, const slew_compare *c)
+{
+    fputs("set title 'Worst relative pole error against the exact closed "
+          "loop'\nset xlabel 'basis modes N'\nset ylabel 'max_i |p - p_i| / "
+          "|p_i| over the first N exact poles'\nset logscale y\nset format y "
+          "'10^{%L}'\nset key outside right\nset xtics 1\n",
+          gp);
+    /* one data block per model */
+    size_t nblock = 0;
+    const char *names[16];
+    slew_model_kind kinds[16];
+    for (size_t i = 0; i < c->nrows; i++) {
+        const char *nm = slew_model_name(c->rows[i].kind);
+        if (i == 0 || strcmp(nm, slew_model_name(c->rows[i - 1].kind)) != 0) {
+            if (nblock)
+                fputs("EOD\n", gp);
+            if (nblock == 16)
+                break;
+            names[nblock] = nm;
+            kinds[nblock] = c->rows[i].kind;
+            fprintf(gp, "$m%zu << EOD\n", nblock++);
+        }
+        slew_verdict v;
+        slew_compare_verdict(&c->rows[i], NULL, &v);
+        if (c->rows[i].npoles && v.worst > 0)
+            fprintf(gp, "%zu %.6g\n", c->rows[i].modes, fmax(v.worst, 1e-16));
+    }
+    if (nblock)
+        fputs("EOD\n", gp);
+    fputs("plot 0.01 with lines dt 2 lc rgb 'gray' title '1%'", gp);
+    for (size_t b = 0; b < nblock; b++) {
+        fprintf(gp, ", $m%zu using 1:2 with linespoints lw 2 lc rgb '%s' "
+                    "title ", b, model_colour(kinds[b]));
+        slew_gnuplot_string(gp, names[b]);
+    }
+    fputc('\n', gp);
+    return slew_write_status_(gp);
+}
+
+slew_status slew_plot_map(FILE *gp, const slew_map *m)
+{
+    char title[160];
+    snprintf(title, sizeof title,
+             "First two closed-loop poles against the exact solution (%zu "
+             "modes, j = %.3g, b = %.3g)", m->modes, m->hub_inertia_nd,
+             m->damping_nd);
+    fputs("set title ", gp);
+    slew_gnuplot_string(gp, title);
+    fputs("\nset xlabel 'kL/EI'\nset ylabel 'worst relative error of poles 1 "
+          "and 2'\nset logscale xy\nset format x '10^{%L}'\nset format y "
+          "'10^{%L}'\nset key outside right\nset yrange [1e-12:10]\n"
+          "set arrow from first 1, graph 0 to first 1, graph 1 nohead dt 2 "
+          "lw 1.5 lc rgb 'gray40' front\n"
+          "set arrow from first 10, graph 0 to first 10, graph 1 nohead dt 2 "
+          "lw 1.5 lc rgb 'gray40' front\n"
+          "set label 'case 3' at graph 0.02, graph 0.95\n"
+          "set label 'case 2' at 1.3, graph 0.95\nset label 'case 1' at 13, "
+          "graph 0.95\n",
+          gp);
+    for (size_t j = 0; j < m->nk; j++) {
+        fprintf(gp, "$m%zu << EOD\n", j);
+        for (size_t i = 0; i < m->np; i++) {
+            double x = m->err[j * m->np + i];
+            if (isfinite(x))
+                fprintf(gp, "%.8g %.6g\n", m->ratio[i], fmax(x, 1e-12));
+            else
+                fputs("\n", gp); /* gap where the model cannot be built */
+        }
+        fputs("EOD\n", gp);
+    }
+    fputs("plot 0.01 with lines dt 2 lc rgb 'black' title '1%'", gp);
+    for (size_t j = 0; j < m->nk; j++) {
+        fprintf(gp, ", $m%zu using 1:2 with linespoints pt %zu lw 2 lc rgb "
+                    "'%s' title ", j, j + 4, model_colour(m->kinds[j]));
+        slew_gnuplot_string(gp, slew_model_name(m->kinds[j]));
+    }
+    fputc('\n', gp);
+    return slew_write_status_(gp);
+}
+
+/* Rows per model in a plot: PLOT_POINTS, fewer for many models, so that
+ * the plot's 4 curves a model stay within SLEW_PLOT_MAX_POINTS in all. */
+#define PLOT_POINTS 4000
+
+slew_status slew_plot_time(FILE *gp, const slew_time_response *r)
+{
+    size_t rows = SLEW_PLOT_MAX_POINTS / (4 * r->nseries);
+    if (rows > PLOT_POINTS)
+        rows = PLOT_POINTS;
+    size_t stride = (r->samples + rows - 1) / rows;
+    if (!stride)
+        stride = 1;
+    for (size_t i = 0; i < r->nseries; i++) {
+        const slew_time_series *sr = &r->series[i];
+        fprintf(gp, "$m%zu << EOD\n", i);
+        for (size_t k = 0; k < r->samples; k += stride) {
+            const double *y = sr->y + k * SLEW_OUT_COUNT;
+            fprintf(gp, "%.10g %.10g %.10g %.10g %.10g\n", r->t[k],
+                    sr->u[k], y[SLEW_OUT_HUB_ANGLE],
+                    1e3 * y[SLEW_OUT_TIP_DEFLECTION], y[SLEW_OUT_VOLTAGE]);
+        }
+        fputs("EOD\n", gp);
+    }
+    const slew_profile *p = &r->profile;
+    const int closed = r->series[0].closed_loop;
+    fprintf(gp, "set multiplot layout 3,1 title ");
+    char title[256];
+    snprintf(title, sizeof title, "Slew maneuver: %s profile, %s %g %s%s",
+             slew_profile_name(p->kind), closed ? "angle" : "torque",
+             p->angle, closed ? "rad" : "N m",
+             stride > 1 ? " (plot thinned)" : "");
+    slew_gnuplot_string(gp, title);
+    fputs("\nset key outside right top\nset lmargin 12\nset rmargin 28\n"
+          "set autoscale xfix\n",
+          gp);
+    const char *ylab[3] = {closed ? "angle [rad]" : "hub angle [rad]",
+                           "tip deflection [mm]", "voltage [V]"};
+    for (int panel = 0; panel < 3; panel++) {
+        fputs("set ylabel ", gp);
+        slew_gnuplot_string(gp, ylab[panel]);
+        fputs(panel == 2 ? "\nset xlabel \"time t [s]\"\n"
+                         : "\nunset xlabel\n",
+              gp);
+        fputs("plot ", gp);
+        for (size_t i = 0; i < r->nseries; i++) {
+            char key[80];
+            snprintf(key, sizeof key, "%s hub angle", r->series[i].name);
+            fprintf(gp, "%s$m%zu using 1:%d with lines lw 2 title ",
+                    i ? ", " : "", i, 3 + panel);
+            slew_gnuplot_string(gp, panel == 0 ? key : r->series[i].name);
+        }
+        if (panel == 0 && closed)
+            fputs(", $m0 using 1:2 with lines dt 2 lc rgb 'black' title "
+                  "\"reference theta_{ref}\"",
+                  gp);
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+    return slew_write_status_(gp);
+}
+
+
+/* ------------------------------------------------------------------ */
+/* The figures of the report                                            */
+/* ------------------------------------------------------------------ */
+
+/* Columns of a figure a curve is thinned to: each keeps its first,
+ * lowest, highest and last point (in their order), so the curve looks the
+ * same at the figure's resolution (about 600 columns of pixels); fewer
+ * when a figure has so many curves that together they would exceed
+ * SLEW_PLOT_MAX_POINTS. */
+#define COLUMNS ((size_t)600)
+static size_t columns_for(size_t ncurves)
+{
+    size_t c = SLEW_PLOT_MAX_POINTS / (4 * (ncurves ? ncurves : 1));
+    return c < COLUMNS ? c : COLUMNS;
+}
+
+static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c",
+                                     "#9467bd", "#ff7f0e", "#8c564b",
+                                     "#e377c2", "#7f7f7f"};
+
+/* x[i * xs], y[i * ys] for i < n as the data block $name, thinned over
+ * columns of x (of log10 x when logx); points with a non-finite y break
+ * the curve (an empty line). */
+static void block(FILE *gp, const char *name, size_t n, const double *x,
+                  size_t xs, const double *y, size_t ys, double yscale,
+                  int logx, size_t columns)
+{
+    fprintf(gp, "$%s << EOD\n", name);
+    double x0 = x[0], x1 = x[(n - 1) * xs];
+    if (logx) {
+        x0 = log10(x0);
+        x1 = log10(x1);
+    }
+    double width = (x1 - x0) / (double)columns;
+    size_t i = 0;
+    while (i < n) {
+        double yi = y[i * ys];
+        if (!isfinite(yi)) {
+            fputs("\n", gp);
+            i++;
+            continue;
+        }
+        /* One column: the points with x in it (always at least one). */
+        double xi = logx ? log10(x[i * xs]) : x[i * xs];
+        size_t end = i + 1;
+        while (end < n && isfinite(y[end * ys]) && width > 0 &&
+               (logx ? log10(x[end * xs]) : x[end * xs]) < xi + width)
+            end++;
+        size_t lo = i, hi = i;
+        for (size_t k = i; k < end; k++) {
+            if (y[k * ys] < y[lo * ys])
+                lo = k;
+            if (y[k * ys] > y[hi * ys])
+                hi = k;
+        }
+        size_t keep[4] = {i, lo < hi ? lo : hi, lo < hi ? hi : lo, end - 1};
+        for (int k = 0; k < 4; k++)
+            if (k == 0 || keep[k] != keep[k - 1])
+                fprintf(gp, "%.9g %.9g\n", x[keep[k] * xs],
+                        yscale * y[keep[k] * ys]);
+        i = end;
+    }
+    fputs("EOD\n", gp);
+}
+
+static void draw_modes(const slew_report *r, FILE *gp)
+{
+    const slew_mode_grid *g = r->shapes;
+    fprintf(gp, "set title 'Mode shapes of the beam on the servo spring "
+                "(kL/EI = %.4g, j = %.4g)'\n"
+                "set xlabel 'ξ = x/L'\nset ylabel 'φ_i (mass-normalized)'\n"
+                "set key outside right top\n",
+            r->der.ratio, r->der.hub_inertia_nd);
+    for (size_t i = 0; i < g->n; i++) {
+        char name[48];
+        snprintf(name, sizeof name, "m%zu", i + 1);
+        block(gp, name, g->points, g->xi, 1, g->phi + i * g->points, 1, 1, 0,
+              columns_for(g->n));
+    }
+    fputs("plot ", gp);
+    for (size_t i = 0; i < g->n; i++)
+        fprintf(gp, "%s$m%zu using 1:2 with lines lw 2 lc rgb '%s' title "
+                    "'mode %zu (β = %.4g)'",
+                i ? ", " : "", i + 1, colour[i % 8], i + 1,
+                g->modes[i].beta);
+    fputc('\n', gp);
+}
+
+/* The pole sets of the pole map (exact first) and their damping range. */
+static size_t pole_sets(const slew_report *r, const slew_poles **sets,
+                        double *zmin, double *zmax)
+{
+    size_t ns = 0;
+    if (r->exact)
+        sets[ns++] = r->exact;
+    for (int m = 0; m < SLEW_REPORT_MODELS; m++)
+        if (r->poles[m])
+            sets[ns++] = r->poles[m];
+    *zmin = INFINITY;
+    *zmax = 0;
+    for (size_t s = 0; s < ns; s++)
+        for (size_t i = 0; i < sets[s]->n; i++) {
+            *zmin = fmin(*zmin, sets[s]->p[i].zeta);
+            *zmax = fmax(*zmax, sets[s]->p[i].zeta);
+        }
+    return ns;
+}
+
+/* Damping spans decades, so log ζ; a pole with (next to) no damping sits
+ * on a floor line instead of vanishing from the plot. */
+#define ZETA_FLOOR 1e-6
+
+double slew_report_pole_floor(const slew_report *r)
+{
+    const slew_poles *sets[SLEW_REPORT_MODELS + 1];
+    double zmin, zmax;
+    pole_sets(r, sets, &zmin, &zmax);
+    return zmin < ZETA_FLOOR ? ZETA_FLOOR : 0;
+}
+
+static void draw_poles(const slew_report *r, FILE *gp)
+{
+    const slew_poles *sets[SLEW_REPORT_MODELS + 1];
+    double zmin, zmax;
+    size_t ns = pole_sets(r, sets, &zmin, &zmax);
+    double floor_z = zmin < ZETA_FLOOR ? ZETA_FLOOR : zmin / 2;
+    fprintf(gp,
+            "set title 'Closed-loop poles: exact and truncated models'\n"
+            "set xlabel 'natural frequency f_n = |p|/2π [Hz]'\n"
+            "set ylabel 'damping ratio ζ (1: overdamped, real pole)'\n"
+            "set logscale xy\nset format y '10^{%%T}'\n"
+            "set yrange [%.9g:%.9g]\nset key outside right top\n",
+            floor_z / 1.5, zmax > 1 ? 1.5 * zmax : 1.5);
+    if (zmin < ZETA_FLOOR)
+        fprintf(gp,
+                "set arrow from graph 0, first %.9g to graph 1, first %.9g "
+                "nohead dt 3 lc rgb 'gray'\n"
+                "set label 'ζ ≤ 10^{-6}' at graph 0.99, first %.9g right "
+                "offset 0,0.7 textcolor rgb 'gray40'\n",
+                floor_z, floor_z, floor_z);
+    for (size_t s = 0; s < ns; s++) {
+        fprintf(gp, "$p%zu << EOD\n", s);
+        for (size_t i = 0; i < sets[s]->n; i++)
+            fprintf(gp, "%.9g %.9g\n", SLEW_HZ(sets[s]->p[i].wn),
+                    fmax(sets[s]->p[i].zeta, floor_z));
+        fputs("EOD\n", gp);
+    }
+    static const char *const style[] = {
+        "pt 6 ps 2.6 lw 2", "pt 2 ps 1.6 lw 2", "pt 1 ps 1.8 lw 2",
+        "pt 8 ps 1.4 lw 2", "pt 4 ps 1.3 lw 2"};
+    fputs("plot ", gp);
+    for (size_t s = 0; s < ns; s++)
+        fprintf(gp, "%s$p%zu using 1:2 with points %s lc rgb '%s' title "
+                    "'%s'",
+                s ? ", " : "", s, style[s % 5],
+                sets[s]->exact ? "black" : colour[s % 8], sets[s]->model);
+    fputc('\n', gp);
+}
+
+static void draw_bode(const slew_report *r, int k, FILE *gp)
+{
+    const slew_freqresp *b = r->bode[k];
+    double *hz = malloc(b->n * sizeof *hz);
+    if (!hz) {
+        fputs("print 'out of memory'\nexit status 1\n", gp);
+        return;
+    }
+    for (size_t i = 0; i < b->n; i++)
+        hz[i] = SLEW_HZ(b->w[i]);
+    fprintf(gp,
+            "set multiplot layout 2,1 title '%s per commanded angle θ_{ref}: "
+            "exact closed loop and %zu-mode models'\n"
+            "set logscale x\nset key outside right top\nset lmargin 12\n"
+            "set rmargin 22\n",
+            k == 0 ? "Hub angle" : "Tip angle", r->modes);
+    for (size_t s = 0; s < b->nseries; s++) {
+        char name[48];
+        snprintf(name, sizeof name, "g%zu", s);
+        block(gp, name, b->n, hz, 1, b->series[s].mag_db, 1, 1, 1,
+              columns_for(2 * b->nseries));
+        snprintf(name, sizeof name, "f%zu", s);
+        block(gp, name, b->n, hz, 1, b->series[s].phase_deg, 1, 1, 1,
+              columns_for(2 * b->nseries));
+    }
+    free(hz);
+    for (int panel = 0; panel < 2; panel++) {
+        fprintf(gp, "set ylabel '%s'\n%s", panel ? "phase [deg]" : "gain [dB]",
+                panel ? "set xlabel 'frequency [Hz]'\nunset key\n"
+                      : "unset xlabel\n");
+        fputs("plot ", gp);
+        for (size_t s = 0; s < b->nseries; s++) {
+            int ex = b->series[s].choice.exact;
+            fprintf(gp, "%s$%c%zu using 1:2 with lines %s lc rgb '%s' title "
+                        "'%s'",
+                    s ? ", " : "", panel ? 'f' : 'g', s,
+                    ex ? "lw 4" : "lw 2 dt 2", ex ? "black" : colour[s % 8],
+                    b->series[s].label);
+        }
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+}
+
+static void draw_maneuver(const slew_report *r, FILE *gp)
+{
+    const slew_time_response *t = r->step;
+    fprintf(gp,
+            "set multiplot layout 3,1 title 'Cycloidal slew of %.3g rad in "
+            "%.3g s'\nset lmargin 12\nset rmargin 18\n"
+            "set key outside right top\nset xrange [0:%.9g]\n",
+            t->profile.angle, t->profile.duration, t->t[t->samples - 1]);
+    static const slew_output out[3] = {SLEW_OUT_HUB_ANGLE,
+                                       SLEW_OUT_TIP_DEFLECTION,
+                                       SLEW_OUT_VOLTAGE};
+    static const double scale[3] = {1, 1000, 1};
+    for (size_t s = 0; s < t->nseries; s++)
+        for (int p = 0; p < 3; p++) {
+            char name[48];
+            snprintf(name, sizeof name, "s%zu_%d", s, p);
+            block(gp, name, t->samples, t->t, 1,
+                  t->series[s].y + out[p], SLEW_OUT_COUNT, scale[p], 0,
+                  columns_for(3 * t->nseries + 1));
+        }
+    block(gp, "ref", t->samples, t->t, 1, t->series[0].u, 1, 1, 0,
+          columns_for(3 * t->nseries + 1));
+    static const char *const ylab[] = {"hub angle [rad]",
+                                       "tip deflection [mm]", "voltage [V]"};
+    /* The first model thick and solid, the others dashed on top of it:
+     * where they agree, both stay visible. */
+    static const char *const dash[] = {"lw 4", "lw 2 dt 2", "lw 2 dt 4"};
+    for (int p = 0; p < 3; p++) {
+        fprintf(gp, "set ylabel '%s'\n%s%s", ylab[p],
+                p == 1 ? "unset key\n" : "",
+                p == 2 ? "set xlabel 'time [s]'\nset format x '%g'\n"
+                       : "unset xlabel\nset format x ''\n");
+        fputs("plot ", gp);
+        for (size_t s = 0; s < t->nseries; s++)
+            fprintf(gp, "%s$s%zu_%d using 1:2 with lines %s lc rgb '%s' "
+                        "title '%s'",
+                    s ? ", " : "", s, p, dash[s % 3], colour[s % 8],
+                    t->series[s].name);
+        if (p == 0)
+            fputs(", $ref using 1:2 with lines lw 1.5 dt 2 lc rgb 'black' "
+                  "title 'reference θ_{ref}'",
+                  gp);
+        fputc('\n', gp);
+    }
+    fputs("unset multiplot\n", gp);
+}
+
+/* Relative errors on a log axis: exact zeros sit on a floor. */
+static double error_floor(const double *e, size_t n)
+{
+    double lo = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (e[i] > 0 && e[i] < lo)
+            lo = e[i];
+    return isfinite(lo) ? fmax(lo / 3, 1e-17) : 1e-17;
+}
+
+static void draw_compare(const slew_report *r, FILE *gp)
+{
+    const slew_compare *c = r->compare;
+    /* One curve per model: worst pole error against the mode count. */
+    slew_model_kind kinds[16];
+    size_t nk = 0;
+    double *worst = malloc((c->nrows + 1) * sizeof *worst);
+    if (!worst) {
+        fputs("print 'out of memory'\nexit status 1\n", gp);
+        return;
+    }
+    for (size_t i = 0; i < c->nrows; i++) {
+        slew_verdict v;
+        slew_compare_verdict(&c->rows[i], &r->set, &v);
+        worst[i] = c->rows[i].status == SLEW_OK ? v.worst : NAN;
+        size_t k = 0;
+        while (k < nk && kinds[k] != c->rows[i].kind)
+            k++;
+        if (k == nk && nk < 16)
+            kinds[nk++] = c->rows[i].kind;
+    }
+    double fl = error_floor(worst, c->nrows);
+    fprintf(gp,
+            "set title 'Worst pole error of each model against the exact "
+            "solution'\nset xlabel 'basis modes N'\n"
+            "set ylabel 'worst relative pole error'\nset logscale y\n"
+            "set format y '10^{%%T}'\nset xtics 1\nset key outside right "
+            "top\nset arrow from graph 0, first %.9g to graph 1, first %.9g "
+            "nohead dt 2 lc rgb 'gray40'\n",
+            r->set.verdict_tol, r->set.verdict_tol);
+    for (size_t k = 0; k < nk; k++) {
+        fprintf(gp, "$c%zu << EOD\n", k);
+        for (size_t i = 0; i < c->nrows; i++)
+            if (c->rows[i].kind == kinds[k] && isfinite(worst[i]))
+                fprintf(gp, "%zu %.9g\n", c->rows[i].modes,
+                        fmax(worst[i], fl));
+        fputs("EOD\n", gp);
+    }
+    free(worst);
+    fputs("plot ", gp);
+    for (size_t k = 0; k < nk; k++) {
+        int open = kinds[k] == SLEW_MODEL_OPEN_CLAMPED ||
+                   kinds[k] == SLEW_MODEL_OPEN_PINNED;
+        fprintf(gp, "%s$c%zu using 1:2 with linespoints lw 2 %s lc rgb '%s' "
+                    "title '%s%s'",
+                k ? ", " : "", k, open ? "dt 3" : "", colour[k % 8],
+                slew_model_name(kinds[k]),
+                open ? " (open loop, vs the exact open loop)" : "");
+    }
+    fputc('\n', gp);
+}
+
+static void draw_map(const slew_report *r, FILE *gp)
+{
+    const slew_map *m = r->map;
+    double fl = error_floor(m->err, m->nk * m->np);
+    fprintf(gp,
+            "set title 'First-two-pole error over kL/EI (%zu modes; j = "
+            "%.3g, b = %.3g)'\nset xlabel 'kL/EI'\n"
+            "set ylabel 'worst relative error of poles 1 and 2'\n"
+            "set logscale xy\nset format y '10^{%%T}'\n"
+            "set key outside right top\n"
+            "set arrow from graph 0, first %.9g to graph 1, first %.9g "
+            "nohead dt 2 lc rgb 'gray40'\n"
+            "set arrow from first %.9g, graph 0 to first %.9g, graph 1 "
+            "nohead dt 3 lc rgb 'black'\n",
+            m->modes, m->hub_inertia_nd, m->damping_nd, m->tol, m->tol,
+            r->der.ratio, r->der.ratio);
+    for (size_t k = 0; k < m->nk; k++) {
+        fprintf(gp, "$e%zu << EOD\n", k);
+        for (size_t i = 0; i < m->np; i++) {
+            double e = m->err[k * m->np + i];
+            if (isfinite(e))
+                fprintf(gp, "%.9g %.9g\n", m->ratio[i], fmax(e, fl));
+            else
+                fputs("\n", gp); /* cannot be built here: a gap */
+        }
+        fputs("EOD\n", gp);
+    }
+    fputs("plot ", gp);
+    for (size_t k = 0; k < m->nk; k++)
+        fprintf(gp, "%s$e%zu using 1:2 with linespoints lw 2 lc rgb '%s' "
+                    "title '%s'",
+                k ? ", " : "", k, colour[k % 8], slew_model_name(m->kinds[k]));
+    fputc('\n', gp);
+}
+
+slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure)
+{
+    if (!gp || !r || figure < 0 || figure >= SLEW_REPORT_NFIG)
+        return SLEW_ERR_ARG;
+    fputs("set encoding utf8\n", gp);
+    switch (figure) {
+    case SLEW_REPORT_FIG_MODES: draw_modes(r, gp); break;
+    case SLEW_REPORT_FIG_POLES: draw_poles(r, gp); break;
+    case SLEW_REPORT_FIG_BODE_HUB: draw_bode(r, 0, gp); break;
+    case SLEW_REPORT_FIG_BODE_TIP: draw_bode(r, 1, gp); break;
+    case SLEW_REPORT_FIG_MANEUVER: draw_maneuver(r, gp); break;
+    case SLEW_REPORT_FIG_COMPARE: draw_compare(r, gp); break;
+    case SLEW_REPORT_FIG_MAP: draw_map(r, gp); break;
+    }
+    return slew_write_status_(gp);
+}
