@@ -276,6 +276,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c
+    tests/unit/test_outfile.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c

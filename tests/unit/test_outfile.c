@@ -1,0 +1,251 @@
+/* The output files and directories of libslew_io (slew_outfile_*,
+ * slew_outdir_*, slew_file_same) on each kind of target, and the report's
+ * Markdown writer on a report whose every part failed. The CLI's use of
+ * them is checked end to end in tests/e2e/test_output_safety.py. */
+#include <dirent.h>
+#include <errno.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "slew_io.h"
+
+static char dir[64];
+
+static int make_dir(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/slew-test-outfile-XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int remove_dir(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static const char *in_dir(const char *name)
+{
+    static char buf[8][128];
+    static int k;
+    k = (k + 1) % 8;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+    return buf[k];
+}
+
+static void put(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    assert_int_equal(fclose(fp), 0);
+}
+
+static const char *get(const char *path)
+{
+    static char buf[256];
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = '\0';
+    fclose(fp);
+    return buf;
+}
+
+/* Files in dir other than . and .. */
+static size_t entries(const char *d)
+{
+    DIR *dp = opendir(d);
+    assert_non_null(dp);
+    size_t n = 0;
+    struct dirent *e;
+    while ((e = readdir(dp)))
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(dp);
+    return n;
+}
+
+static void write_all(const char *path, const char *text)
+{
+    slew_outfile *f;
+    char msg[256];
+    FILE *fp = slew_outfile_open(path, &f, msg, sizeof msg);
+    assert_non_null(fp);
+    fputs(text, fp);
+    assert_int_equal(slew_outfile_commit(f, msg, sizeof msg), SLEW_OK);
+}
+
+static void replaces_keeping_mode_and_links(void **state)
+{
+    (void)state;
+    const char *a = in_dir("a.txt"), *lnk = in_dir("link.txt"),
+               *hard = in_dir("hard.txt");
+    write_all(a, "new\n");
+    assert_string_equal(get(a), "new\n");
+    chmod(a, 0640);
+    write_all(a, "second\n");
+    struct stat sb;
+    assert_int_equal(stat(a, &sb), 0);
+    assert_int_equal(sb.st_mode & 07777, 0640);
+    /* A link stays a link; its target gets the output. */
+    assert_int_equal(symlink("a.txt", lnk), 0);
+    write_all(lnk, "via link\n");
+    assert_int_equal(lstat(lnk, &sb), 0);
+    assert_true(S_ISLNK(sb.st_mode));
+    assert_string_equal(get(a), "via link\n");
+    /* Hard links: every name sees the new content, the inode stays. */
+    assert_int_equal(link(a, hard), 0);
+    struct stat before;
+    assert_int_equal(stat(a, &before), 0);
+    write_all(hard, "both\n");
+    assert_string_equal(get(a), "both\n");
+    assert_int_equal(stat(a, &sb), 0);
+    assert_true(sb.st_ino == before.st_ino);
+    assert_int_equal(entries(dir), 3); /* no temporary left */
+}
+
+static void abort_and_refusals_leave_the_target(void **state)
+{
+    (void)state;
+    const char *b = in_dir("b.txt");
+    put(b, "old\n");
+    slew_outfile *f;
+    char msg[256];
+    FILE *fp = slew_outfile_open(b, &f, msg, sizeof msg);
+    assert_non_null(fp);
+    fputs("half", fp);
+    assert_int_equal(entries(dir), 2); /* b.txt and its temporary */
+    slew_outfile_abort(f);
+    assert_string_equal(get(b), "old\n");
+    assert_int_equal(entries(dir), 1);
+    /* A directory is refused with one line naming it. */
+    assert_null(slew_outfile_open(dir, &f, msg, sizeof msg));
+    assert_non_null(strstr(msg, "it is a directory"));
+    /* A read-only file is not replaced behind its back (unless root). */
+    chmod(b, 0444);
+    if (geteuid() != 0) {
+        assert_null(slew_outfile_open(b, &f, msg, sizeof msg));
+        assert_non_null(strstr(msg, "cannot write"));
+    }
+    chmod(b, 0644);
+    /* A device is written through. */
+    fp = slew_outfile_open("/dev/null", &f, msg, sizeof msg);
+    assert_non_null(fp);
+    assert_true(slew_outfile_direct(f));
+    fputs("gone", fp);
+    assert_int_equal(slew_outfile_commit(f, msg, sizeof msg), SLEW_OK);
+    /* A writer by name gets a temporary with the extension kept. */
+    const char *png = in_dir("fig.png");
+    const char *name = slew_outfile_open_named(png, ".png", 0, &f, msg,
+                                               sizeof msg);
+    assert_non_null(name);
+    assert_string_not_equal(name, png);
+    assert_string_equal(name + strlen(name) - 4, ".png");
+    put(name, "png\n");
+    assert_int_equal(slew_outfile_commit(f, msg, sizeof msg), SLEW_OK);
+    assert_string_equal(get(png), "png\n");
+}
+
+static void same_file_by_any_name(void **state)
+{
+    (void)state;
+    const char *c = in_dir("c.txt"), *c2 = in_dir("./c.txt"),
+               *lc = in_dir("lc.txt"), *d = in_dir("d.txt");
+    put(c, "c\n");
+    assert_int_equal(symlink("c.txt", lc), 0);
+    assert_true(slew_file_same(c, c2));
+    assert_true(slew_file_same(c, lc));
+    assert_false(slew_file_same(c, d));
+    assert_true(slew_file_same(d, in_dir("./d.txt"))); /* new files too */
+    assert_false(slew_file_same("/dev/null", "/dev/null"));
+}
+
+static void directory_replaced_only_when_safe(void **state)
+{
+    (void)state;
+    const char *rep = in_dir("rep");
+    char msg[256];
+    slew_outdir *d = slew_outdir_open(rep, msg, sizeof msg);
+    assert_non_null(d);
+    char path[256];
+    snprintf(path, sizeof path, "%s/one.txt", slew_outdir_tmp(d));
+    write_all(path, "1\n");
+    assert_int_equal(slew_outdir_commit(d, msg, sizeof msg), SLEW_OK);
+    assert_string_equal(msg, "");
+    snprintf(path, sizeof path, "%s/one.txt", rep);
+    assert_string_equal(get(path), "1\n");
+    assert_int_equal(entries(rep), 2); /* one.txt, .slew-report */
+    /* An earlier one is replaced... */
+    d = slew_outdir_open(rep, msg, sizeof msg);
+    assert_non_null(d);
+    snprintf(path, sizeof path, "%s/two.txt", slew_outdir_tmp(d));
+    write_all(path, "2\n");
+    assert_int_equal(slew_outdir_commit(d, msg, sizeof msg), SLEW_OK);
+    snprintf(path, sizeof path, "%s/one.txt", rep);
+    assert_int_equal(access(path, F_OK), -1);
+    /* ... but not once a file appeared in it, and abort leaves it. */
+    snprintf(path, sizeof path, "%s/mine.txt", rep);
+    put(path, "user\n");
+    assert_null(slew_outdir_open(rep, msg, sizeof msg));
+    assert_non_null(strstr(msg, "refusing to replace"));
+    unlink(path);
+    d = slew_outdir_open(rep, msg, sizeof msg);
+    assert_non_null(d);
+    slew_outdir_abort(d);
+    snprintf(path, sizeof path, "%s/two.txt", rep);
+    assert_string_equal(get(path), "2\n");
+    assert_int_equal(entries(dir), 1); /* no temporary directory left */
+}
+
+static void report_of_failed_parts(void **state)
+{
+    (void)state;
+    slew_report *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    slew_system_default(&r->sys);
+    assert_int_equal(slew_system_derive(&r->sys, &r->der), SLEW_OK);
+    slew_analysis_defaults(&r->set);
+    r->modes = 2;
+    r->fig_ext = ".svg";
+    r->dir = "out";
+    r->best = -1;
+    snprintf(r->exact_part.why, sizeof r->exact_part.why, "no poles today");
+    char *text = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&text, &len);
+    assert_non_null(fp);
+    assert_int_equal(slew_write_report(fp, r), SLEW_OK);
+    fclose(fp);
+    assert_non_null(strstr(text, "# Slewing flexible beam: model report"));
+    assert_non_null(
+        strstr(text, "> **Exact poles unavailable:** no poles today."));
+    assert_non_null(strstr(text, "## 7. Which model to trust"));
+    free(text);
+    free(r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(replaces_keeping_mode_and_links,
+                                        make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(abort_and_refusals_leave_the_target,
+                                        make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(same_file_by_any_name, make_dir,
+                                        remove_dir),
+        cmocka_unit_test_setup_teardown(directory_replaced_only_when_safe,
+                                        make_dir, remove_dir),
+        cmocka_unit_test(report_of_failed_parts),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
