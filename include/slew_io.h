@@ -1,7 +1,9 @@
 /**
  * @file slew_io.h
- * @brief libslew_io: the file formats of slew (system INI files read with
- *        libinih, MATLAB v5 files written with libmatio).
+ * @brief libslew_io: the files of slew (system INI files read with
+ *        libinih, MATLAB v5 files written with libmatio, the writers of
+ *        slew_analysis.h, output files and directories that never lose a
+ *        user's file, the report's Markdown, gnuplot scripts).
  *
  * A separate library (pkg-config `slew_io`, CMake `slew::slew_io`) so that
  * a program that only needs the numerics of slew.h links neither inih nor
