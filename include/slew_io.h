@@ -146,7 +146,7 @@ typedef struct slew_outdir slew_outdir;
  *  temporary directory; NULL after one line in msg. */
 slew_outdir *slew_outdir_open(const char *dir, char *msg, size_t msglen);
 
-/** The temporary directory to write the files into. */
+/** The temporary directory to write the files into (NULL for NULL). */
 const char *slew_outdir_tmp(const slew_outdir *d);
 
 /** Writes the manifest, publishes the files with the usual permissions
@@ -280,8 +280,8 @@ slew_status slew_write_report(FILE *fp, const slew_report *r);
 /**
  * The gnuplot commands that draw a result, with the data inline (data
  * blocks), into gnuplot's current terminal and output: the caller runs
- * gnuplot, sets both and ends the figure. SLEW_OK, or SLEW_ERR_IO on a
- * write error.
+ * gnuplot, sets both and ends the figure. SLEW_OK, SLEW_ERR_IO on a write
+ * error, SLEW_ERR_ARG for NULL (or a time response without samples).
  *  - slew_plot_freqresp: magnitude and phase (hz: frequencies in Hz);
  *  - slew_plot_compare: the worst pole error against the mode count;
  *  - slew_plot_map: the first-two-pole error over kL/EI;

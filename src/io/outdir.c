@@ -266,6 +266,8 @@ static int outdir_prepare(slew_outdir *r, char *msg, size_t msglen)
 
 slew_outdir *slew_outdir_open(const char *dir, char *msg, size_t msglen)
 {
+    if (!dir || !*dir)
+        return slew_msg_(msg, msglen, "no directory name"), NULL;
     slew_outdir *r = calloc(1, sizeof *r);
     if (!r || !(r->dir = strdup(dir))) {
         slew_msg_(msg, msglen, "out of memory");
@@ -286,7 +288,7 @@ slew_outdir *slew_outdir_open(const char *dir, char *msg, size_t msglen)
 
 const char *slew_outdir_tmp(const slew_outdir *r)
 {
-    return r->tmp;
+    return r ? r->tmp : NULL;
 }
 
 /* mkdtemp and the atomic output files are private (0700, 0600) while
@@ -371,6 +373,8 @@ slew_status slew_outdir_commit(slew_outdir *r, char *msg, size_t msglen)
 {
     if (msg && msglen)
         msg[0] = '\0';
+    if (!r)
+        return SLEW_ERR_ARG;
     sigset_t held;
     slew_signals_hold_(&held);
     int rc = commit_held(r, msg, msglen);

@@ -583,6 +583,8 @@ static void target_discard(struct slew_outfile *o)
 FILE *slew_outfile_open(const char *path, slew_outfile **out, char *msg,
                         size_t msglen)
 {
+    if (!out)
+        return slew_msg_(msg, msglen, "slew_outfile_open: no handle"), NULL;
     *out = NULL;
     if (!path || strcmp(path, "-") == 0) {
         struct slew_outfile *o = calloc(1, sizeof *o);
@@ -649,6 +651,10 @@ const char *slew_outfile_open_named(const char *path, const char *suffix,
                                     unsigned flags, slew_outfile **out,
                                     char *msg, size_t msglen)
 {
+    if (!out || !path)
+        return slew_msg_(msg, msglen, "slew_outfile_open_named: no %s",
+                         out ? "file name" : "handle"),
+               NULL;
     *out = NULL;
     int fd = target_open(out, path, suffix ? suffix : "", 0, msg, msglen);
     if (fd < 0)

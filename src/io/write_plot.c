@@ -31,6 +31,8 @@ static const char *model_colour(slew_model_kind k)
 
 slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz)
 {
+    if (!gp || !r)
+        return SLEW_ERR_ARG;
     double f = hz ? SLEW_HZ(1.0) : 1.0;
     fputs("$d << EOD\n", gp);
     for (size_t i = 0; i < r->n; i++) {
@@ -72,6 +74,8 @@ slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz)
 
 slew_status slew_plot_compare(FILE *gp, const slew_compare *c)
 {
+    if (!gp || !c)
+        return SLEW_ERR_ARG;
     fputs("set title 'Worst relative pole error against the exact closed "
           "loop'\nset xlabel 'basis modes N'\nset ylabel 'max_i |p - p_i| / "
           "|p_i| over the first N exact poles'\nset logscale y\nset format y "
@@ -111,6 +115,8 @@ slew_status slew_plot_compare(FILE *gp, const slew_compare *c)
 
 slew_status slew_plot_map(FILE *gp, const slew_map *m)
 {
+    if (!gp || !m)
+        return SLEW_ERR_ARG;
     char title[160];
     snprintf(title, sizeof title,
              "First two closed-loop poles against the exact solution (%zu "
@@ -156,6 +162,8 @@ slew_status slew_plot_map(FILE *gp, const slew_map *m)
 
 slew_status slew_plot_time(FILE *gp, const slew_time_response *r)
 {
+    if (!gp || !r || !r->nseries || !r->samples)
+        return SLEW_ERR_ARG;
     size_t rows = SLEW_PLOT_MAX_POINTS / (4 * r->nseries);
     if (rows > PLOT_POINTS)
         rows = PLOT_POINTS;
