@@ -224,6 +224,9 @@ int cli_plot_close(cli_plot *p);
  * (hub angle, tip deflection, voltage; thinned to SLEW_PLOT_MAX_POINTS). 0
  * on success, -1 after one message. */
 int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
+/* Any library plot: draw(gp, result) (a slew_plot_* wrapper) into path. */
+typedef slew_status (*cli_plot_draw)(FILE *gp, const void *result);
+int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 int cli_plot_compare(const char *path, const slew_compare *c);
 int cli_plot_map(const char *path, const slew_map *m);
 int cli_plot_time(const char *path, const slew_time_response *r);

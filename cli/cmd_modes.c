@@ -36,23 +36,13 @@ static const char *help =
     "\"beta\", \"phi\": [...]}, ...]}; with --si also \"si\": {\"length\", \"EI\",\n"
     "\"rho\"}, \"x\" and per mode \"freq_hz\" and \"phi_si\".\n";
 
-/* Curves of a plot: more are unreadable (the data keeps all modes). */
-#define PLOT_MAX_CURVES ((size_t)10)
-
-/* One curve's points: every stride-th of the grid and the last (xi = 1),
- * so that a plot of `curves` curves sends gnuplot at most
- * CLI_PLOT_MAX_POINTS points. */
-static void plot_curve(FILE *gp, const slew_mode_grid *g, size_t mode,
-                       size_t curves)
+static slew_status draw_modes(FILE *gp, const void *g)
 {
-    const size_t np = g->points, per = CLI_PLOT_MAX_POINTS / curves;
-    const size_t stride = (np + per - 3) / (per - 1); /* ceil((np-1)/(per-1)) */
-    const double *x = g->has_si ? g->x : g->xi;
-    const double *phi = (g->has_si ? g->phi_si : g->phi) + mode * np;
-    for (size_t k = 0; k < np;
-         k = k + 1 == np ? np : (k + stride < np ? k + stride : np - 1))
-        fprintf(gp, "%.10g %.10g\n", x[k], phi[k]);
-    fputs("e\n", gp);
+    return slew_plot_modes(gp, g);
+}
+static slew_status draw_fig4(FILE *gp, const void *g)
+{
+    return slew_plot_fig4(gp, (slew_mode_grid *const *)g);
 }
 
 /* Fig. 4: modes 1..3 for four ratios, one panel per mode. */
@@ -63,65 +53,11 @@ static int plot_fig4(const char *path, size_t np)
     slew_status st = slew_analysis_fig4(np, g, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail("modes: Fig. 4", st, &d);
-    cli_plot p;
-    int rc = CLI_EXIT_FAIL;
-    if (cli_plot_open(&p, path) == 0) {
-        fputs("set multiplot layout 3,1 title 'Mass-normalized modes of the "
-              "pinned/spring-free beam for varying compliance ratio kL/EI "
-              "(paper Fig. 4)'\nset key outside right top\nset xrange [0:1]\n",
-              p.gp);
-        for (size_t i = 0; i < 3; i++) {
-            fprintf(p.gp, "set title 'mode %zu'\nset ylabel 'phi_%zu(x/L) "
-                          "(nondimensional)'\n%s\nplot ",
-                    i + 1, i + 1,
-                    i == 2 ? "set xlabel 'x/L, position along the beam "
-                             "(nondimensional)'"
-                           : "unset xlabel");
-            for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
-                fprintf(p.gp, "%s'-' with lines lw 2 title 'kL/EI = %g, "
-                              "a_%zuL = %.4f'",
-                        r ? ", " : "", g[r]->bc.ratio, i + 1,
-                        g[r]->modes[i].beta);
-            fputc('\n', p.gp);
-            for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
-                plot_curve(p.gp, g[r], i, 3 * SLEW_FIG4_RATIOS);
-        }
-        fputs("unset multiplot\n", p.gp);
-        rc = cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-    }
+    int rc = cli_plot_with(path, draw_fig4, g) == 0 ? CLI_EXIT_OK
+                                                    : CLI_EXIT_FAIL;
     for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
         slew_mode_grid_free(&g[r]);
     return rc;
-}
-
-static int plot_modes(const char *path, const slew_mode_grid *g)
-{
-    cli_plot p;
-    if (cli_plot_open(&p, path) != 0)
-        return CLI_EXIT_FAIL;
-    const size_t n = g->n < PLOT_MAX_CURVES ? g->n : PLOT_MAX_CURVES;
-    const slew_bc *bc = &g->bc;
-    fputs("set title 'Mass-normalized mode shapes, ", p.gp);
-    if (bc->kind == SLEW_BC_SPRING)
-        fprintf(p.gp, "spring hub, kL/EI = %g, j = %g'\n", bc->ratio,
-                bc->hub_inertia);
-    else
-        fprintf(p.gp, "%s hub'\n",
-                bc->kind == SLEW_BC_CLAMPED ? "clamped" : "pinned");
-    fprintf(p.gp, "%s\nset key outside right top\nplot ",
-            g->has_si ? "set xlabel 'x, position along the beam [m]'\n"
-                        "set ylabel 'phi_i(x) [1/sqrt(kg)]'"
-                      : "set xlabel 'x/L, position along the beam "
-                        "(nondimensional)'\nset ylabel 'phi_i(x/L) "
-                        "(nondimensional)'\nset xrange [0:1]");
-    for (size_t i = 0; i < n; i++)
-        fprintf(p.gp, "%s'-' with lines lw 2 title 'mode %zu, a_{%zu}L = "
-                      "%.4f'",
-                i ? ", " : "", i + 1, i + 1, g->modes[i].beta);
-    fputc('\n', p.gp);
-    for (size_t i = 0; i < n; i++)
-        plot_curve(p.gp, g, i, n);
-    return cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
 static slew_status write_modes(FILE *fp, const void *r, slew_format fmt)
@@ -206,7 +142,10 @@ int cmd_modes(int argc, char **argv)
         return cli_analysis_fail("modes", st, &d);
     int rc = CLI_EXIT_OK;
     if (plot)
-        rc = hub_given || path ? plot_modes(plot, g) : plot_fig4(plot, np);
+        rc = hub_given || path ? (cli_plot_with(plot, draw_modes, g) == 0
+                                         ? CLI_EXIT_OK
+                                         : CLI_EXIT_FAIL)
+                               : plot_fig4(plot, np);
     if (rc == CLI_EXIT_OK)
         rc = cli_write(out, write_modes, g, fmt, "modes");
     slew_mode_grid_free(&g);

@@ -24,32 +24,9 @@ static slew_status write_poles(FILE *fp, const void *r, slew_format fmt)
     return slew_write_poles(fp, (const slew_poles *)r, fmt);
 }
 
-static int plot(const char *path, const slew_poles *poles)
+static slew_status draw_poles(FILE *gp, const void *p)
 {
-    const slew_pole *p = poles->p;
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    FILE *gp = pl.gp;
-    fputs("set title ", gp);
-    char title[128];
-    snprintf(title, sizeof title, "Poles of model %s", poles->model);
-    slew_gnuplot_string(gp, title);
-    fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
-          "[rad/s]'\nset key top left\nset xzeroaxis lt -1\nset yzeroaxis "
-          "lt -1\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
-          "$poles << EOD\n",
-          gp);
-    /* Both members of each pair, as a control engineer draws them. */
-    for (size_t i = 0; i < poles->n; i++) {
-        fprintf(gp, "%.17g %.17g\n", p[i].re, p[i].im);
-        if (p[i].im > 0)
-            fprintf(gp, "%.17g %.17g\n", p[i].re, -p[i].im);
-    }
-    fputs("EOD\nplot $poles using 1:2 with points pt 2 ps 2 lw 2 title "
-          "'poles'\n",
-          gp);
-    return cli_plot_close(&pl);
+    return slew_plot_poles(gp, p);
 }
 
 int cmd_poles(int argc, char **argv)
@@ -108,7 +85,8 @@ int cmd_poles(int argc, char **argv)
         return cli_analysis_fail(argv[0], st, &d);
     int rc = cli_write(out, write_poles, p, fmt, "poles");
     if (rc == CLI_EXIT_OK && plotfile)
-        rc = plot(plotfile, p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+        rc = cli_plot_with(plotfile, draw_poles, p) == 0 ? CLI_EXIT_OK
+                                                        : CLI_EXIT_FAIL;
     slew_poles_free(&p);
     return rc;
 }

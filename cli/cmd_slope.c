@@ -28,30 +28,9 @@ static slew_status write_slope(FILE *fp, const void *r, slew_format fmt)
     return slew_write_slope(fp, (const slew_slope *)r, fmt);
 }
 
-static int plot_slope(const char *path, const slew_slope *s)
+static slew_status draw_slope(FILE *gp, const void *s)
 {
-    cli_plot p;
-    if (cli_plot_open(&p, path) != 0)
-        return CLI_EXIT_FAIL;
-    fputs("set encoding utf8\n$d << EOD\n", p.gp);
-    for (size_t k = 0; k < s->n; k++)
-        fprintf(p.gp, "%.10g %.10g %.10g\n", s->ratio[k], s->slope0[k],
-                s->unit_tip[k]);
-    fputs("EOD\n"
-          "set title 'Hub slope of the first pinned/spring-free mode "
-          "against the compliance ratio (paper Fig. 6)'\n"
-          "set logscale x\nset format x '10^{%L}'\n"
-          "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
-          "set ylabel 'hub slope φ_1''(0) (nondimensional)'\n"
-          "set key top right\nset yrange [0:*]\n"
-          "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
-          "(∫ φ_1^2 dx/L = 1)', "
-          "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
-          "(φ_1(L) = 1)', "
-          "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
-          "sqrt(3)'\n",
-          p.gp);
-    return cli_plot_close(&p) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+    return slew_plot_slope(gp, s);
 }
 
 int cmd_slope(int argc, char **argv)
@@ -111,7 +90,8 @@ int cmd_slope(int argc, char **argv)
     slew_status st = slew_analysis_slope(from, to, np, &s, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail("slope", st, &d);
-    int rc = plot ? plot_slope(plot, s) : CLI_EXIT_OK;
+    int rc = plot && cli_plot_with(plot, draw_slope, s) != 0 ? CLI_EXIT_FAIL
+                                                           : CLI_EXIT_OK;
     if (rc == CLI_EXIT_OK)
         rc = cli_write(out, write_slope, s, fmt, "slope");
     slew_slope_free(&s);

@@ -2,9 +2,7 @@
  * scripts of libslew_io (slew_plot_*) run through cli_plot_*. */
 #include "cli.h"
 
-/* Draws with draw(gp, result) into path; 0, or -1 after one line. */
-static int plot(const char *path, slew_status (*draw)(FILE *, const void *),
-                const void *result)
+int cli_plot_with(const char *path, cli_plot_draw draw, const void *result)
 {
     cli_plot pl;
     if (cli_plot_open(&pl, path) != 0)
@@ -39,20 +37,20 @@ static slew_status draw_time(FILE *gp, const void *r)
 int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz)
 {
     const freqresp_plot f = {r, hz};
-    return plot(path, draw_freqresp, &f);
+    return cli_plot_with(path, draw_freqresp, &f);
 }
 
 int cli_plot_compare(const char *path, const slew_compare *c)
 {
-    return plot(path, draw_compare, c);
+    return cli_plot_with(path, draw_compare, c);
 }
 
 int cli_plot_map(const char *path, const slew_map *m)
 {
-    return plot(path, draw_map, m);
+    return cli_plot_with(path, draw_map, m);
 }
 
 int cli_plot_time(const char *path, const slew_time_response *r)
 {
-    return plot(path, draw_time, r);
+    return cli_plot_with(path, draw_time, r);
 }

@@ -294,6 +294,15 @@ slew_status slew_plot_compare(FILE *gp, const slew_compare *c);
 slew_status slew_plot_map(FILE *gp, const slew_map *m);
 slew_status slew_plot_time(FILE *gp, const slew_time_response *r);
 slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure);
+/** The same for slew poles (the poles in the complex plane, both members
+ *  of a pair), slew slope (the paper's Fig. 6), slew modes (the first 10
+ *  mode shapes of a grid, nondimensional or SI) and the paper's Fig. 4
+ *  (the grids of slew_analysis_fig4, modes 1..3 in three panels); the
+ *  curves are thinned to SLEW_PLOT_MAX_POINTS. */
+slew_status slew_plot_poles(FILE *gp, const slew_poles *p);
+slew_status slew_plot_slope(FILE *gp, const slew_slope *s);
+slew_status slew_plot_modes(FILE *gp, const slew_mode_grid *g);
+slew_status slew_plot_fig4(FILE *gp, slew_mode_grid *const g[SLEW_FIG4_RATIOS]);
 
 /** The damping ratio of the line at the bottom of a report's pole map, on
  *  which the poles with less damping (undamped or unstable ones included)

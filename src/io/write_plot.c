@@ -220,6 +220,137 @@ slew_status slew_plot_time(FILE *gp, const slew_time_response *r)
 }
 
 
+slew_status slew_plot_poles(FILE *gp, const slew_poles *poles)
+{
+    if (!gp || !poles)
+        return SLEW_ERR_ARG;
+    const slew_pole *p = poles->p;
+    fputs("set title ", gp);
+    char title[128];
+    snprintf(title, sizeof title, "Poles of model %s", poles->model);
+    slew_gnuplot_string(gp, title);
+    fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
+          "[rad/s]'\nset key top left\nset xzeroaxis lt -1\nset yzeroaxis "
+          "lt -1\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+          "$poles << EOD\n",
+          gp);
+    /* Both members of each pair, as a control engineer draws them. */
+    for (size_t i = 0; i < poles->n; i++) {
+        fprintf(gp, "%.17g %.17g\n", p[i].re, p[i].im);
+        if (p[i].im > 0)
+            fprintf(gp, "%.17g %.17g\n", p[i].re, -p[i].im);
+    }
+    fputs("EOD\nplot $poles using 1:2 with points pt 2 ps 2 lw 2 title "
+          "'poles'\n",
+          gp);
+    return slew_write_status_(gp);
+}
+
+
+slew_status slew_plot_slope(FILE *gp, const slew_slope *s)
+{
+    if (!gp || !s)
+        return SLEW_ERR_ARG;
+    fputs("set encoding utf8\n$d << EOD\n", gp);
+    for (size_t k = 0; k < s->n; k++)
+        fprintf(gp, "%.10g %.10g %.10g\n", s->ratio[k], s->slope0[k],
+                s->unit_tip[k]);
+    fputs("EOD\n"
+          "set title 'Hub slope of the first pinned/spring-free mode "
+          "against the compliance ratio (paper Fig. 6)'\n"
+          "set logscale x\nset format x '10^{%L}'\n"
+          "set xlabel 'compliance ratio kL/EI (nondimensional)'\n"
+          "set ylabel 'hub slope φ_1''(0) (nondimensional)'\n"
+          "set key top right\nset yrange [0:*]\n"
+          "plot $d using 1:2 with lines lw 2 title 'mass-normalized "
+          "(∫ φ_1^2 dx/L = 1)', "
+          "$d using 1:3 with lines lw 2 dt 2 title 'unit tip deflection "
+          "(φ_1(L) = 1)', "
+          "sqrt(3) with lines lc rgb 'gray' dt 3 title 'pinned limit "
+          "sqrt(3)'\n",
+          gp);
+    return slew_write_status_(gp);
+}
+
+
+/* Curves of a mode plot: more are unreadable (the data keeps all). */
+#define PLOT_MAX_CURVES ((size_t)10)
+
+/* One curve's points: every stride-th of the grid and the last (xi = 1),
+ * so that a plot of `curves` curves sends gnuplot at most
+ * SLEW_PLOT_MAX_POINTS points. */
+static void plot_curve(FILE *gp, const slew_mode_grid *g, size_t mode,
+                       size_t curves)
+{
+    const size_t np = g->points, per = SLEW_PLOT_MAX_POINTS / curves;
+    const size_t stride = (np + per - 3) / (per - 1); /* ceil((np-1)/(per-1)) */
+    const double *x = g->has_si ? g->x : g->xi;
+    const double *phi = (g->has_si ? g->phi_si : g->phi) + mode * np;
+    for (size_t k = 0; k < np;
+         k = k + 1 == np ? np : (k + stride < np ? k + stride : np - 1))
+        fprintf(gp, "%.10g %.10g\n", x[k], phi[k]);
+    fputs("e\n", gp);
+}
+
+/* Fig. 4: modes 1..3 for four ratios, one panel per mode. */
+slew_status slew_plot_fig4(FILE *gp, slew_mode_grid *const g[SLEW_FIG4_RATIOS])
+{
+    if (!gp || !g)
+        return SLEW_ERR_ARG;
+    fputs("set multiplot layout 3,1 title 'Mass-normalized modes of the "
+          "pinned/spring-free beam for varying compliance ratio kL/EI "
+          "(paper Fig. 4)'\nset key outside right top\nset xrange [0:1]\n",
+          gp);
+    for (size_t i = 0; i < 3; i++) {
+        fprintf(gp, "set title 'mode %zu'\nset ylabel 'phi_%zu(x/L) "
+                    "(nondimensional)'\n%s\nplot ",
+                i + 1, i + 1,
+                i == 2 ? "set xlabel 'x/L, position along the beam "
+                         "(nondimensional)'"
+                       : "unset xlabel");
+        for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
+            fprintf(gp, "%s'-' with lines lw 2 title 'kL/EI = %g, "
+                        "a_%zuL = %.4f'",
+                    r ? ", " : "", g[r]->bc.ratio, i + 1,
+                    g[r]->modes[i].beta);
+        fputc('\n', gp);
+        for (int r = 0; r < SLEW_FIG4_RATIOS; r++)
+            plot_curve(gp, g[r], i, 3 * SLEW_FIG4_RATIOS);
+    }
+    fputs("unset multiplot\n", gp);
+    return slew_write_status_(gp);
+}
+
+slew_status slew_plot_modes(FILE *gp, const slew_mode_grid *g)
+{
+    if (!gp || !g || !g->n)
+        return SLEW_ERR_ARG;
+    const size_t n = g->n < PLOT_MAX_CURVES ? g->n : PLOT_MAX_CURVES;
+    const slew_bc *bc = &g->bc;
+    fputs("set title 'Mass-normalized mode shapes, ", gp);
+    if (bc->kind == SLEW_BC_SPRING)
+        fprintf(gp, "spring hub, kL/EI = %g, j = %g'\n", bc->ratio,
+                bc->hub_inertia);
+    else
+        fprintf(gp, "%s hub'\n",
+                bc->kind == SLEW_BC_CLAMPED ? "clamped" : "pinned");
+    fprintf(gp, "%s\nset key outside right top\nplot ",
+            g->has_si ? "set xlabel 'x, position along the beam [m]'\n"
+                        "set ylabel 'phi_i(x) [1/sqrt(kg)]'"
+                      : "set xlabel 'x/L, position along the beam "
+                        "(nondimensional)'\nset ylabel 'phi_i(x/L) "
+                        "(nondimensional)'\nset xrange [0:1]");
+    for (size_t i = 0; i < n; i++)
+        fprintf(gp, "%s'-' with lines lw 2 title 'mode %zu, a_{%zu}L = "
+                      "%.4f'",
+                i ? ", " : "", i + 1, i + 1, g->modes[i].beta);
+    fputc('\n', gp);
+    for (size_t i = 0; i < n; i++)
+        plot_curve(gp, g, i, n);
+    return slew_write_status_(gp);
+}
+
+
 /* ------------------------------------------------------------------ */
 /* The figures of the report                                            */
 /* ------------------------------------------------------------------ */
