@@ -89,6 +89,8 @@ set(SLEW_IO_SOURCES
   src/io/ini.c
   src/io/mat.c
   src/io/number.c
+  src/io/outdir.c
+  src/io/outfile.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_json.c
@@ -96,7 +98,9 @@ set(SLEW_IO_SOURCES
   src/io/write_model.c
   src/io/write_modes.c
   src/io/write_paper.c
+  src/io/write_plot.c
   src/io/write_poles.c
+  src/io/write_report.c
   src/io/write_sweep.c
   src/io/write_time.c
 )
@@ -176,7 +180,6 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
-    cli/report_dir.c
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
@@ -285,6 +288,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c
+    tests/unit/test_outfile.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c

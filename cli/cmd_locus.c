@@ -28,45 +28,9 @@ static slew_status write_locus(FILE *fp, const void *r, slew_format fmt)
     return slew_write_locus(fp, (const slew_locus *)r, fmt);
 }
 
-static int plot(const char *path, const slew_locus *l)
+static slew_status draw_locus(FILE *gp, const void *l)
 {
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    FILE *gp = pl.gp;
-    for (size_t j = 0; j < l->nseries; j++) {
-        const slew_locus_series *sr = &l->series[j];
-        fprintf(gp, "$s%zu << EOD\n", j);
-        /* one block per branch (blank lines between) */
-        for (size_t b = 0; b < sr->npoles; b++) {
-            for (size_t v = 0; v < l->nvalues; v++) {
-                const slew_pole *p = &sr->poles[v * sr->npoles + b];
-                fprintf(gp, "%.10g %.10g\n", p->re, p->im);
-            }
-            fputs("\n\n", gp);
-        }
-        fputs("EOD\n", gp);
-    }
-    char title[160];
-    snprintf(title, sizeof title, "Root locus in %s from %g to %g",
-             slew_locus_param_name(l->param), l->values[0],
-             l->values[l->nvalues - 1]);
-    fputs("set title ", gp);
-    cli_plot_quote(gp, title);
-    fputs("\nset xlabel 'real part [rad/s]'\nset ylabel 'imaginary part "
-          "[rad/s]'\nset key outside right\nset xzeroaxis lt -1\nset "
-          "yzeroaxis lt -1\nplot ",
-          gp);
-    for (size_t j = 0; j < l->nseries; j++) {
-        const slew_locus_series *sr = &l->series[j];
-        int exact = sr->choice.exact;
-        fprintf(gp, "%s$s%zu using 1:2 with lines lw %s lc rgb '%s' title ",
-                j ? ", " : "", j, exact ? "3" : "1.5",
-                exact ? "black" : cli_plot_colour(sr->choice.kind));
-        cli_plot_quote(gp, sr->label);
-    }
-    fputc('\n', gp);
-    return cli_plot_close(&pl);
+    return slew_plot_locus(gp, (const slew_locus *)l);
 }
 
 int cmd_locus(int argc, char **argv)
@@ -180,7 +144,8 @@ int cmd_locus(int argc, char **argv)
         return cli_analysis_fail(argv[0], st, &d);
     int rc = cli_write(out, write_locus, l, fmt, "locus");
     if (rc == CLI_EXIT_OK && plotfile)
-        rc = plot(plotfile, l) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+        rc = cli_plot_with(plotfile, draw_locus, l) == 0 ? CLI_EXIT_OK
+                                                          : CLI_EXIT_FAIL;
     slew_locus_free(&l);
     return rc;
 }

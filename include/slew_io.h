@@ -1,7 +1,9 @@
 /**
  * @file slew_io.h
- * @brief libslew_io: the file formats of slew (system INI files read with
- *        libinih, MATLAB v5 files written with libmatio).
+ * @brief libslew_io: the files of slew (system INI files read with
+ *        libinih, MATLAB v5 files written with libmatio, the writers of
+ *        slew_analysis.h, output files and directories that never lose a
+ *        user's file, the report's Markdown, gnuplot scripts).
  *
  * A separate library (pkg-config `slew_io`, CMake `slew::slew_io`) so that
  * a program that only needs the numerics of slew.h links neither inih nor
@@ -11,8 +13,10 @@
 #define SLEW_IO_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "slew.h"
+#include "slew_analysis.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -55,6 +59,260 @@ slew_status slew_system_parse(const char *text, size_t len, const char *name,
  *  modes, M, Dmp, K, F (second-order form), A, B, C, D (state space:
  *  ss(S.A, S.B, S.C, S.D) in MATLAB/Octave), outputs, states. */
 slew_status slew_model_write_mat(const slew_model *m, const char *path);
+
+/* ------------------------------------------------------------------------ */
+/** @name Output files                                                       */
+/* ------------------------------------------------------------------------ */
+
+/**
+ * An output file written so that a user's file is never lost: opened by
+ * slew_outfile_open (or _open_named), then slew_outfile_commit to put the
+ * complete output in place, or slew_outfile_abort to leave the target as
+ * it was. What happens to each kind of target:
+ *  - NULL or "-": standard output, written directly;
+ *  - a new or regular file, or a symbolic link to one: the output goes to a
+ *    temporary beside the real file (links resolved: a link stays a link),
+ *    which on commit gets the old file's mode (and owner, as root) and is
+ *    renamed over it, atomically;
+ *  - a file with several hard links: the temporary is copied into its
+ *    inode on commit (every link sees the new content; space is reserved
+ *    first, so a full disk fails before the old content is touched);
+ *  - a character device or FIFO (/dev/null, /dev/stdout, a terminal):
+ *    written through;
+ *  - a directory, block device, socket or read-only file: refused.
+ * Temporaries are removed by exit() and on SIGINT, SIGTERM and SIGHUP: the
+ * first open installs handlers for those signals (not for one the process
+ * ignores) that remove them and _exit with 128 + the signal.
+ * Failures return NULL or SLEW_ERR_IO with one line in msg (when msglen >
+ * 0; "cannot write 'FILE': why", without a program's prefix).
+ */
+typedef struct slew_outfile slew_outfile;
+
+/** Opens path for writing as described above: the stream to write (stdout
+ *  for NULL or "-"), *out to commit or abort; NULL on failure. The stream
+ *  belongs to *out: commit or abort closes it. */
+FILE *slew_outfile_open(const char *path, slew_outfile **out, char *msg,
+                        size_t msglen);
+
+/** For slew_outfile_open_named: a device or FIFO target is written by the
+ *  writer itself under its own name (gnuplot's `set output`), instead of
+ *  through a temporary in $TMPDIR copied in on commit. */
+#define SLEW_OUTFILE_DEVICE_BY_NAME 1u
+
+/** The same for a writer that opens files by name (libmatio, gnuplot): the
+ *  name it must write (the temporary, which suffix ends: keep the
+ *  extension, ".png"), or NULL on failure. The writer may replace that file
+ *  (rename over it): commit gives the result the target's permissions. */
+const char *slew_outfile_open_named(const char *path, const char *suffix,
+                                    unsigned flags, slew_outfile **out,
+                                    char *msg, size_t msglen);
+
+/** Whether f writes straight through to its target (standard output, a
+ *  device or FIFO): nothing is left to check in a temporary. */
+int slew_outfile_direct(const slew_outfile *f);
+
+/** Flushes and closes the stream, checks for write errors and puts the
+ *  output in place; releases f. On failure the target is untouched. */
+slew_status slew_outfile_commit(slew_outfile *f, char *msg, size_t msglen);
+
+/** Abandons the output: closes the stream, removes the temporary, releases
+ *  f (NULL is fine). */
+void slew_outfile_abort(slew_outfile *f);
+
+/** 1 when the names a and b write the same file (the same device and inode
+ *  for existing files, the same canonical name, links followed, for new
+ *  ones), so that a program can refuse two outputs that would overwrite
+ *  each other, or an output that names its input. 0 otherwise, and always
+ *  for a character device (writing twice there loses nothing) or a name
+ *  that cannot be resolved (opening it will say why). */
+int slew_file_same(const char *a, const char *b);
+
+/**
+ * An output directory of several files (slew report's), replaced as a
+ * whole and only when that is safe. Its files are written into a
+ * temporary sibling DIR.tmp-XXXXXX (slew_outdir_tmp; with slew_outfile_*,
+ * flat: no subdirectories), which commit swaps into DIR's place, so a
+ * failure never leaves half of it nor destroys the previous one. DIR is
+ * replaced only when it is absent, empty, or an earlier output directory:
+ * it holds exactly the files its manifest `.slew-report` (written by
+ * commit, last) lists, at the sizes listed; anything else is refused (a
+ * mistyped -o $HOME must not wipe a directory). A symbolic link DIR stays
+ * a link: the files go where it points. The temporary directory is removed
+ * on the signals of the output files.
+ */
+typedef struct slew_outdir slew_outdir;
+
+/** Checks DIR (trailing slashes ignored), creates its parents and the
+ *  temporary directory; NULL after one line in msg. */
+slew_outdir *slew_outdir_open(const char *dir, char *msg, size_t msglen);
+
+/** The temporary directory to write the files into (NULL for NULL). */
+const char *slew_outdir_tmp(const slew_outdir *d);
+
+/** Writes the manifest, publishes the files with the usual permissions
+ *  (the umask's) and swaps the directory into place (atomically where the
+ *  file system can exchange two names), then removes the earlier one;
+ *  releases d. On failure the temporary directory is removed and DIR left
+ *  as it was. SLEW_OK may still leave one line in msg: an earlier
+ *  directory that could not be removed entirely (something appeared in
+ *  it). */
+slew_status slew_outdir_commit(slew_outdir *d, char *msg, size_t msglen);
+
+/** Removes the temporary directory and its files; releases d (NULL is
+ *  fine). */
+void slew_outdir_abort(slew_outdir *d);
+
+/* ------------------------------------------------------------------------ */
+/** @name The report                                                         */
+/* ------------------------------------------------------------------------ */
+
+/** The closed-loop models whose poles and responses a report shows (the
+ *  open-loop ones take a torque input and appear only in the comparison,
+ *  which covers SLEW_REPORT_COMPARE_KINDS), as array initializers. */
+#define SLEW_REPORT_MODEL_KINDS                                                \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2, SLEW_MODEL_CASE3, SLEW_MODEL_SERVO}
+#define SLEW_REPORT_COMPARE_KINDS                                              \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,        SLEW_MODEL_CASE3,              \
+     SLEW_MODEL_SERVO, SLEW_MODEL_OPEN_CLAMPED, SLEW_MODEL_OPEN_PINNED}
+enum { SLEW_REPORT_MODELS = 4 };
+/** Modes per truncated model a report takes at most, and the rows of its
+ *  eigenvalue table (more when it takes more modes). */
+#define SLEW_REPORT_MAX_MODES 40
+#define SLEW_REPORT_EIGEN_ROWS 5
+
+/** Beam eigenvalue sets side by side: the two textbook assumptions and the
+ *  servo-held beam between them (with the hub inertia j when j > 0), and
+ *  their data files (SLEW_REPORT_EIGEN_FILES, an initializer). */
+enum {
+    SLEW_REPORT_EIG_PINNED,
+    SLEW_REPORT_EIG_SPRING,
+    SLEW_REPORT_EIG_SPRING_J,
+    SLEW_REPORT_EIG_CLAMPED,
+    SLEW_REPORT_NEIG
+};
+#define SLEW_REPORT_EIGEN_FILES                                                \
+    {"eigen-pinned.json", "eigen-spring.json", "eigen-spring-hub.json",        \
+     "eigen-clamped.json"}
+
+/** The figures, in the order they are drawn, and their file names without
+ *  the extension (SLEW_REPORT_FIGURE_NAMES, an initializer). */
+enum {
+    SLEW_REPORT_FIG_MODES,
+    SLEW_REPORT_FIG_POLES,
+    SLEW_REPORT_FIG_BODE_HUB,
+    SLEW_REPORT_FIG_BODE_TIP,
+    SLEW_REPORT_FIG_MANEUVER,
+    SLEW_REPORT_FIG_COMPARE,
+    SLEW_REPORT_FIG_MAP,
+    SLEW_REPORT_NFIG
+};
+#define SLEW_REPORT_FIGURE_NAMES                                               \
+    {"modes", "poles", "bode-hub", "bode-tip", "maneuver", "compare",          \
+     "compare-map"}
+
+/** One part of a report: whether it is there, and why not. */
+typedef struct {
+    int ok;
+    char why[300]; /**< when !ok: one line, without a program's prefix */
+} slew_report_part;
+
+/**
+ * What one report shows: the results of the analysis computes for one
+ * system (a result is NULL where its part failed; the part says why), the
+ * figures drawn beside it, and how it was made. slew_write_report turns it
+ * into Markdown; the data files and figures are the caller's (`slew
+ * report` writes them with the slew_write_* writers and gnuplot).
+ */
+typedef struct {
+    /* How it was made. */
+    const char *system_path; /**< the SYSTEM file, NULL: the built-in one */
+    const char *dir;         /**< the directory, as named by the user */
+    int argc;                /**< the command line quoted in the heading */
+    char *const *argv;
+    size_t modes;        /**< modes per truncated model */
+    const char *fig_ext; /**< ".svg" or ".png" */
+    /* Inputs. */
+    slew_system sys;
+    slew_derived der;
+    slew_analysis_settings set;
+    /* Results, by SLEW_REPORT_EIG_* and SLEW_REPORT_MODEL_KINDS order. */
+    slew_eigen_table *eig[SLEW_REPORT_NEIG];
+    slew_report_part eig_part[SLEW_REPORT_NEIG];
+    slew_mode_grid *shapes; /**< the first mode shapes of EIG_SPRING_J */
+    slew_report_part shapes_part;
+    slew_poles *poles[SLEW_REPORT_MODELS], *exact;
+    slew_report_part poles_part[SLEW_REPORT_MODELS], exact_part;
+    slew_freqresp *bode[2]; /**< hub angle, tip angle */
+    slew_report_part bode_part[2];
+    slew_compare *compare;
+    slew_report_part compare_part;
+    slew_map *map;
+    slew_report_part map_part;
+    slew_time_response *step;
+    slew_report_part step_part;
+    const char *step_why[SLEW_TIME_MAX_MODELS]; /**< why each is shown */
+    /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
+     *  closest to the exact solution, -1 for none; best_static_ok: among
+     *  those whose static gains are right. */
+    int best, best_static_ok;
+    /* Figures (fig[k].ok: drawn, as SLEW_REPORT_FIGURE_NAMES[k] fig_ext). */
+    slew_report_part fig[SLEW_REPORT_NFIG];
+    double pole_floor; /**< zeta of the pole map's bottom line, 0: none */
+    /* Parts that failed: how many, and the first in one line. */
+    size_t nwarn;
+    char first_warn[400];
+} slew_report;
+
+/** Writes the report r as Markdown (report.md) to fp. SLEW_OK, or
+ *  SLEW_ERR_IO on a write error. */
+slew_status slew_write_report(FILE *fp, const slew_report *r);
+
+/* ------------------------------------------------------------------------ */
+/** @name Plots (gnuplot scripts)                                            */
+/* ------------------------------------------------------------------------ */
+
+/** Points of all the curves of one plot together: gnuplot reads a pipe
+ *  slowly (a few 10^4 lines a second), so the plots thin what they draw
+ *  to this, and a program should refuse a grid that must not be thinned
+ *  above it. */
+#define SLEW_PLOT_MAX_POINTS ((size_t)20000)
+
+/**
+ * The gnuplot commands that draw a result, with the data inline (data
+ * blocks), into gnuplot's current terminal and output: the caller runs
+ * gnuplot, sets both and ends the figure. SLEW_OK, SLEW_ERR_IO on a write
+ * error, SLEW_ERR_ARG for NULL (or a time response without samples).
+ *  - slew_plot_freqresp: magnitude and phase (hz: frequencies in Hz);
+ *  - slew_plot_compare: the worst pole error against the mode count;
+ *  - slew_plot_map: the first-two-pole error over kL/EI;
+ *  - slew_plot_time: hub angle, tip deflection and voltage (thinned);
+ *  - slew_plot_report: figure SLEW_REPORT_FIG_* of a report (its data
+ *    must be there), in UTF-8.
+ */
+slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz);
+slew_status slew_plot_compare(FILE *gp, const slew_compare *c);
+slew_status slew_plot_map(FILE *gp, const slew_map *m);
+slew_status slew_plot_time(FILE *gp, const slew_time_response *r);
+slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure);
+/** The same for slew poles (the poles in the complex plane, both members
+ *  of a pair), slew slope (the paper's Fig. 6), slew modes (the first 10
+ *  mode shapes of a grid, nondimensional or SI) and the paper's Fig. 4
+ *  (the grids of slew_analysis_fig4, modes 1..3 in three panels); the
+ *  curves are thinned to SLEW_PLOT_MAX_POINTS. */
+slew_status slew_plot_poles(FILE *gp, const slew_poles *p);
+slew_status slew_plot_slope(FILE *gp, const slew_slope *s);
+slew_status slew_plot_modes(FILE *gp, const slew_mode_grid *g);
+slew_status slew_plot_fig4(FILE *gp, slew_mode_grid *const g[SLEW_FIG4_RATIOS]);
+/** The s-plane of a root locus: every branch of every series as a line. */
+slew_status slew_plot_locus(FILE *gp, const slew_locus *l);
+
+/** The damping ratio of the line at the bottom of a report's pole map, on
+ *  which the poles with less damping (undamped or unstable ones included)
+ *  are drawn; 0 when there is none. */
+double slew_report_pole_floor(const slew_report *r);
+
+/** s as a gnuplot string ("...", with " and \ escaped). */
+void slew_gnuplot_string(FILE *gp, const char *s);
 
 #ifdef __cplusplus
 }
