@@ -56,6 +56,7 @@ set(SLEW_CORE_SOURCES
   src/blas.c
   src/compare.c
   src/eigen.c
+  src/eigen_payload.c
   src/exact.c
   src/freqresp.c
   src/models.c
@@ -264,6 +265,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_blas.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
+    tests/unit/test_eigen_payload.c
     tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_ini.c

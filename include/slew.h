@@ -114,6 +114,11 @@ typedef struct {
 /** Largest hub inertia j accepted (SLEW_ERR_RANGE above). */
 #define SLEW_HUB_INERTIA_MAX 1e12
 
+/** Largest tip offset |C| accepted (SLEW_ERR_RANGE above; MU and IOTA are
+ *  bounded by SLEW_HUB_INERTIA_MAX): a centre of mass up to ten beam
+ *  lengths beyond the tip. */
+#define SLEW_TIP_OFFSET_MAX 10.0
+
 /** Smallest positive ratio kappa accepted is SLEW_RATIO_MIN (1 + j) (0
  *  itself is fine; in between beta_1^4 ~ kappa / (j + 1/3) would be
  *  subnormal): SLEW_ERR_RANGE. */
@@ -156,16 +161,20 @@ slew_status slew_eigen_count(const slew_bc *bc, double beta, size_t *count);
 /* ------------------------------------------------------------------------ */
 
 /**
- * One mass-normalized mode: int_0^1 phi^2 dxi (+ j phi'(0)^2) = 1, sign
- * chosen so that phi(1) > 0. Fields up to `inertia` are public results;
- * `coef_` and `kind_` are private to the evaluator.
+ * One mass-normalized mode: int_0^1 phi^2 dxi + j phi'(0)^2 + MU (phi(1) +
+ * C phi'(1))^2 + IOTA phi'(1)^2 = 1 (the kinetic-energy weight of beam, hub
+ * and payload), sign chosen so that phi(1) > 0 (phi'(1) > 0 if phi(1) =
+ * 0). Fields up to `tip_slope` are public results; `coef_` and `kind_` are
+ * private to the evaluator.
  */
 typedef struct {
     double beta;    /**< eigenvalue a L */
     double omega;   /**< beta^2: natural frequency in units of 1/tau0 */
     double slope0;  /**< phi'(0): the paper's Gamma_i (nondimensional) */
     double tip;     /**< phi(1) */
-    double inertia; /**< int_0^1 xi phi dxi: modal inertia I_i */
+    double inertia; /**< modal inertia about the hub I_i: int_0^1 xi phi dxi
+                         + MU (1 + C) (phi(1) + C phi'(1)) + IOTA phi'(1) */
+    double tip_slope; /**< phi'(1), the beam's tip slope */
     double coef_[8];
     int kind_;
 } slew_mode;
@@ -173,8 +182,9 @@ typedef struct {
 /** The first n modes for bc into modes[0..n-1] (roots, shapes, modal
  *  quantities from closed forms, no quadrature), 1 <= n <= SLEW_MAX_MODES.
  *  With ratio 0 (or PINNED) modes[0] is the rigid mode
- *  phi = xi / sqrt(1/3 + j) (sqrt(3) xi without hub inertia). For CLAMPED
- *  slope0 is 0. No allocation. Errors as slew_eigen_roots. */
+ *  phi = xi / sqrt(1/3 + j + MU (1 + C)^2 + IOTA) (sqrt(3) xi without hub
+ *  inertia and payload). For CLAMPED slope0 is 0. No allocation. Errors as
+ *  slew_eigen_roots. */
 slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes);
 
 /** The mode of one eigenvalue beta (>= 0, a root of bc as returned by

@@ -85,6 +85,17 @@ slew_status slew_bc_reduce_(const slew_bc *bc, slew_bc_num_ *out)
 {
     if (!bc || !out)
         return SLEW_ERR_ARG;
+    double mu = bc->tip_mass, io = bc->tip_inertia, cc = bc->tip_offset;
+    if (isnan(mu) || mu < 0.0 || isinf(mu) || isnan(io) || io < 0.0 ||
+        isinf(io) || !isfinite(cc) || !(cc > -1.0))
+        return SLEW_ERR_ARG;
+    if (mu > SLEW_HUB_INERTIA_MAX || io > SLEW_HUB_INERTIA_MAX ||
+        fabs(cc) > SLEW_TIP_OFFSET_MAX)
+        return SLEW_ERR_RANGE;
+    out->tip_mass = mu;
+    out->tip_inertia = io;
+    out->tip_offset = cc;
+    out->payload = mu > 0.0 || io > 0.0;
     switch (bc->kind) {
     case SLEW_BC_CLAMPED:
         out->kappa = INFINITY;
@@ -104,9 +115,11 @@ slew_status slew_bc_reduce_(const slew_bc *bc, slew_bc_num_ *out)
     double k = bc->ratio, j = bc->hub_inertia;
     if (isnan(k) || k < 0.0 || isnan(j) || j < 0.0 || isinf(j))
         return SLEW_ERR_ARG;
-    /* beta_1^4 ~ kappa / (j + 1/3) must stay a normal double. */
+    /* beta_1^4 ~ kappa / (j + 1/3 + MU (1 + C)^2 + IOTA) must stay a
+     * normal double (without a payload the bound is the old one, 1 + j). */
+    double heavy = out->payload ? mu * (1.0 + cc) * (1.0 + cc) + io : 0.0;
     if (j > SLEW_HUB_INERTIA_MAX ||
-        (k > 0.0 && k < SLEW_RATIO_MIN * (1.0 + j)))
+        (k > 0.0 && k < SLEW_RATIO_MIN * (1.0 + j + heavy)))
         return SLEW_ERR_RANGE;
     out->kappa = k;
     out->j = isinf(k) ? 0.0 : j;
@@ -421,6 +434,8 @@ slew_status slew_eigen_roots_num_(const slew_bc_num_ *num, size_t n,
                                   double *beta, size_t stride)
 {
     /* beta[i * stride]: lets slew_modes write into its structs in place. */
+    if (num->payload)
+        return slew_payload_roots_(num, n, beta, stride);
     char *base = (char *)beta;
 #define ROOT_(i) (*(double *)(base + (i) * stride))
     if (num->clamped) {
@@ -493,6 +508,10 @@ slew_status slew_eigen_count(const slew_bc *bc, double b, size_t *count)
         return SLEW_ERR_ARG;
     if (b > 1e15) /* the count would not fit the clamped-root formula */
         return SLEW_ERR_RANGE;
+    if (num.payload) {
+        *count = slew_payload_count_(&num, b);
+        return SLEW_OK;
+    }
     /* Nc(b): clamped-free roots below b. */
     size_t k;
     if (b <= clamped_roots[NTABLE - 1]) {

@@ -37,7 +37,230 @@ enum { KIND_EXP = 0, KIND_SERIES = 1, KIND_RIGID = 2 };
 /* beta below which the series form is used. */
 #define SERIES_BELOW 1.0
 
-static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
+/* The mode's hub values p1 = phi'(0) / beta and p2 = phi''(0) / beta^2 in
+ * the exponential form: directly from the coefficients (absolute error
+ * e ~ 4e-16 beta, mostly from the rounding of beta) or one from the other
+ * through the hub condition phi''(0) = kappa_eff phi'(0), whichever is
+ * more accurate: that is the way to a small phi'(0) for a stiff hub and to
+ * a small phi''(0) for a soft one.  kappa_eff = kappa - j lam itself
+ * carries an error ~1.1e-16 (kappa + j lam), which rules the hub condition
+ * out where a heavy hub cancels a stiff spring. */
+static void hub_values(double b, double lam, const slew_bc_num_ *num,
+                       const double k[4], double s, double c, double q,
+                       double *p1o, double *p2o)
+{
+    double A = k[0], B = k[1], F = k[2], E = k[3];
+    double p1 = A * s - B * c + F * q - E;
+    double p2 = -A * c - B * s + F * q + E;
+    if (num->clamped) {
+        p1 = 0.0;
+    } else {
+        double kappa = num->kappa, j = num->j;
+        double keff = kappa - j * lam;
+        double ek = 0.3 * (kappa + j * lam) / b; /* err(keff) / e */
+        double ak = fabs(keff);
+        if (b + ek * fabs(p1) < ak)
+            p1 = b * p2 / keff;
+        else if (ak + ek * fabs(p1) < b)
+            p2 = keff * p1 / b;
+    }
+    *p1o = p1;
+    *p2o = p2;
+}
+
+/* The rigid rotation phi = a xi (beta = 0, kappa = 0), normalized with the
+ * hub inertia and the payload. */
+static void rigid_mode(const slew_bc_num_ *num, slew_mode *m)
+{
+    double a;
+    if (num->payload) {
+        double cc = 1.0 + num->tip_offset;
+        double tipj = num->tip_mass * cc * cc + num->tip_inertia;
+        a = 1.0 / sqrt(1.0 / 3.0 + num->j + tipj);
+        m->inertia = a * (1.0 / 3.0 + tipj);
+    } else {
+        a = sqrt(3.0 / (1.0 + 3.0 * num->j)); /* int a^2 xi^2 + j a^2 = 1 */
+        m->inertia = a / 3.0;
+    }
+    m->kind_ = KIND_RIGID;
+    m->coef_[0] = a;
+    m->slope0 = a;
+    m->tip = a;
+    m->tip_slope = a;
+}
+
+/* int_0^1 W_i W_j dxi, i, j = 1..3, for the Krylov functions of lam:
+ * sum over n, m of lam^(n+m) / ((4n+i)! (4m+j)! (4n+4m+i+j+1)), all terms
+ * positive. */
+static void series_gram(double lam, double g[3][3])
+{
+    for (int i = 1; i <= 3; i++) {
+        for (int j = i; j <= 3; j++) {
+            double acc = 0.0;
+            for (int n = SERIES_TERMS - 1; n >= 0; n--) {
+                double row = 0.0;
+                for (int mm = SERIES_TERMS - 1; mm >= 0; mm--)
+                    row = row * lam + slew_inv_fact_[4 * mm + j] /
+                                          (double)(4 * n + 4 * mm + i + j + 1);
+                acc = acc * lam + slew_inv_fact_[4 * n + i] * row;
+            }
+            g[i - 1][j - 1] = g[j - 1][i - 1] = acc;
+        }
+    }
+}
+
+/* int_0^1 u_a u_b dxi for u = (cos b eta, sin b eta, e^(-b eta),
+ * e^(-b xi)), eta = 1 - xi, in closed form (s, c = sin, cos b; q = e^-b). */
+static void exp_gram(double b, double s, double c, double q, double g[4][4])
+{
+    double h = 0.5 / b;
+    g[0][0] = 0.5 + s * c * h;
+    g[1][1] = 0.5 - s * c * h;
+    g[0][1] = s * s * h;
+    g[2][2] = g[3][3] = (1.0 - q * q) * h;
+    g[2][3] = q;
+    g[0][2] = (1.0 + q * (s - c)) * h;
+    g[1][2] = (1.0 - q * (s + c)) * h;
+    g[0][3] = (c + s - q) * h;
+    g[1][3] = (s - c + q) * h;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < i; j++)
+            g[i][j] = g[j][i];
+}
+
+/* The null vector of the 3 x 4 matrix of the rows of r other than drop:
+ * its signed 3 x 3 minors. */
+static void cofactor_vector(double r[4][4], int drop, double v[4])
+{
+    int rows[3], n = 0;
+    for (int i = 0; i < 4; i++)
+        if (i != drop)
+            rows[n++] = i;
+    for (int col = 0; col < 4; col++) {
+        double t[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int cj = 0, jj = 0; cj < 4; cj++)
+                if (cj != col)
+                    t[i][jj++] = r[rows[i]][cj];
+        double d = t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) -
+                   t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
+                   t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0]);
+        v[col] = (col % 2) ? -d : d;
+    }
+}
+
+/* A mode with a tip payload.  The norm is int phi^2 + j phi'(0)^2 + MU P^2
+ * + IOTA phi'(1)^2, P = phi(1) + C phi'(1).  The payload-free identity for
+ * int phi^2 (a sum of positive terms) picks up tip terms of either sign
+ * with a payload, so int phi^2 is taken as the quadratic form of the
+ * closed-form Gram matrix of the functions of the shape instead: for
+ * beta >= 1 its diagonal (1/2, 1/2, ~1/(2 beta), ~1/(2 beta)) dominates,
+ * and below, the Krylov series have positive terms only.  The modal
+ * inertia about the hub is phi''(0) / beta^4 exactly (the hub moment
+ * balances the inertia forces of beam and payload; docs/physics.md §15):
+ * one term, no cancellation. */
+static slew_status payload_mode(double b, const slew_bc_num_ *num,
+                                slew_mode *m)
+{
+    double lam = b * b * b * b, j = num->j;
+    double mu = num->tip_mass, io = num->tip_inertia, cc = num->tip_offset;
+    double tip, slope1, slope0, norm2, inertia;
+    int ncoef;
+    if (b < SLEW_PAYLOAD_SERIES_BELOW_) {
+        double sh[3], mo[3], a[3];
+        slew_payload_series_rows_(lam, num, sh, mo);
+        if (num->clamped) {
+            /* a1 = 0; (a2, a3) from the larger tip row. */
+            int r = hypot(sh[1], sh[2]) >= hypot(mo[1], mo[2]);
+            a[0] = 0.0;
+            a[1] = r ? sh[2] : mo[2];
+            a[2] = r ? -sh[1] : -mo[1];
+        } else {
+            /* a1 = 1 and (a2, a3) from the tip rows: a2 = phi''(0), the
+             * hub moment of the pinned beam with its payload, is taken
+             * from the tip, not from kappa - j lam (which cancels for a
+             * heavy hub on a soft spring). */
+            double dm = sh[1] * mo[2] - sh[2] * mo[1];
+            a[0] = 1.0;
+            a[1] = (sh[2] * mo[0] - sh[0] * mo[2]) / dm;
+            a[2] = (sh[0] * mo[1] - sh[1] * mo[0]) / dm;
+        }
+        double w[4];
+        for (int k = 0; k < 4; k++)
+            w[k] = slew_krylov_sum_(lam, k, SERIES_TERMS);
+        tip = a[0] * w[1] + a[1] * w[2] + a[2] * w[3];
+        slope1 = a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
+        slope0 = a[0];
+        double g[3][3];
+        series_gram(lam, g);
+        norm2 = 0.0;
+        for (int r = 0; r < 3; r++)
+            for (int k = 0; k < 3; k++)
+                norm2 += a[r] * g[r][k] * a[k];
+        inertia = a[1] / lam;
+        m->kind_ = KIND_SERIES;
+        for (int k = 0; k < 3; k++)
+            m->coef_[k] = a[k];
+        ncoef = 3;
+        m->coef_[3] = lam;
+    } else {
+        /* Null vector of phi(0) = 0 and the two tip rows (cofactors); the
+         * hub condition holds because beta is a root, and is not used, as
+         * kappa - j lam can cancel.  Should those three rows be nearly
+         * dependent (a payload that pins the tip where a mode has a
+         * node), the best of the other triples is taken. */
+        double r[4][4];
+        slew_payload_exp_rows_(b, num, r);
+        double k[4] = {0, 0, 0, 0}, best = -1.0;
+        for (int skip = 1; skip < 5; skip++) {
+            int drop = skip % 4; /* the hub row first */
+            double v[4], size = 0.0;
+            cofactor_vector(r, drop, v);
+            for (int i = 0; i < 4; i++)
+                size = fmax(size, fabs(v[i]));
+            if (size > best) {
+                best = size;
+                for (int i = 0; i < 4; i++)
+                    k[i] = v[i];
+            }
+            if (best > 1e-3)
+                break;
+        }
+        double s = sin(b), c = cos(b), q = exp(-b);
+        double p1, p2;
+        hub_values(b, lam, num, k, s, c, q, &p1, &p2);
+        tip = k[0] + k[2] + q * k[3];
+        slope1 = b * (-k[1] + k[2] - q * k[3]);
+        slope0 = b * p1;
+        double g[4][4];
+        exp_gram(b, s, c, q, g);
+        norm2 = 0.0;
+        for (int i = 0; i < 4; i++)
+            for (int jj = 0; jj < 4; jj++)
+                norm2 += k[i] * g[i][jj] * k[jj];
+        inertia = p2 / (b * b);
+        m->kind_ = KIND_EXP;
+        for (int i = 0; i < 4; i++)
+            m->coef_[i] = k[i];
+        ncoef = 4;
+    }
+    double pay = tip + cc * slope1;
+    norm2 += j * slope0 * slope0 + mu * pay * pay + io * slope1 * slope1;
+    if (!(norm2 > 0.0) || !isfinite(norm2))
+        return SLEW_ERR_ILLCOND; /* no shape found: never a NaN mode */
+    double sgn = (tip > 0.0 || (tip == 0.0 && slope1 > 0.0)) ? 1.0 : -1.0;
+    double sc = sgn / sqrt(norm2);
+    for (int i = 0; i < ncoef; i++)
+        m->coef_[i] *= sc;
+    m->slope0 = slope0 * sc + 0.0; /* no -0 for clamped */
+    m->tip = tip * sc;
+    m->tip_slope = slope1 * sc;
+    m->inertia = inertia * sc + 0.0; /* no -0 for pinned */
+    return SLEW_OK;
+}
+
+static slew_status mode_from_root(double b, const slew_bc_num_ *num,
+                                  slew_mode *m)
 {
     double kappa = num->kappa, j = num->j;
     for (int k = 0; k < 8; k++)
@@ -45,15 +268,11 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
     m->beta = b;
     m->omega = b * b;
     if (b == 0.0) {
-        /* Rigid rotation phi = a xi, int a^2 xi^2 + j a^2 = 1. */
-        double a = sqrt(3.0 / (1.0 + 3.0 * j));
-        m->kind_ = KIND_RIGID;
-        m->coef_[0] = a;
-        m->slope0 = a;
-        m->tip = a;
-        m->inertia = a / 3.0;
-        return;
+        rigid_mode(num, m);
+        return SLEW_OK;
     }
+    if (num->payload)
+        return payload_mode(b, num, m);
     double lam = b * b * b * b;
     if (b < SERIES_BELOW && !num->clamped) {
         /* At the root kappa_eff = R(beta) = beta (sC - cS) / (1 + cC); its
@@ -79,47 +298,32 @@ static void mode_from_root(double b, const slew_bc_num_ *num, slew_mode *m)
         m->coef_[3] = lam;
         m->slope0 = sc;
         m->tip = tip * sc;
+        m->tip_slope = (u0 + keff * u1 + p3 * u2) * sc;
         m->inertia = r * sc; /* phi''(0) / beta^4 */
-        return;
+        return SLEW_OK;
     }
     double s = sin(b), c = cos(b), q = exp(-b);
-    double A = 1.0 + 2.0 * q * s - q * q;
-    double E = s - c - q;
-    double B = -A + 2.0 * q * E;
-    double F = A - q * E;
-    /* phi'(0) / beta and phi''(0) / beta^2, directly from the
-     * coefficients (absolute error e ~ 4e-16 beta, mostly from the
-     * rounding of beta) or one from the other through the hub condition
-     * phi''(0) = kappa_eff phi'(0), whichever is more accurate: that is
-     * the way to a small phi'(0) for a stiff hub and to a small phi''(0)
-     * for a soft one.  kappa_eff = kappa - j lam itself carries an error
-     * ~1.1e-16 (kappa + j lam), which rules the hub condition out where a
-     * heavy hub cancels a stiff spring. */
-    double p1 = A * s - B * c + F * q - E;
-    double p2 = -A * c - B * s + F * q + E;
-    double norm2 = A * A;
-    if (num->clamped) {
-        p1 = 0.0;
-    } else {
-        double keff = kappa - j * lam;
-        double ek = 0.3 * (kappa + j * lam) / b; /* err(keff) / e */
-        double ak = fabs(keff);
-        if (b + ek * fabs(p1) < ak)
-            p1 = b * p2 / keff;
-        else if (ak + ek * fabs(p1) < b)
-            p2 = keff * p1 / b;
+    double k[4];
+    k[0] = 1.0 + 2.0 * q * s - q * q; /* A */
+    k[3] = s - c - q;                 /* E */
+    k[1] = -k[0] + 2.0 * q * k[3];    /* B */
+    k[2] = k[0] - q * k[3];           /* F */
+    double p1, p2;
+    hub_values(b, lam, num, k, s, c, q, &p1, &p2);
+    double norm2 = k[0] * k[0];
+    if (!num->clamped)
         norm2 += 0.25 * (kappa * p1) * p1 / (b * b) +
                  0.75 * j * lam * p1 * p1 / (b * b);
-    }
     double sc = 1.0 / sqrt(norm2); /* A > 0 here: phi(1) = 2 A > 0 */
     m->kind_ = KIND_EXP;
-    m->coef_[0] = A * sc;
-    m->coef_[1] = B * sc;
-    m->coef_[2] = F * sc;
-    m->coef_[3] = E * sc;
+    for (int i = 0; i < 4; i++)
+        m->coef_[i] = k[i] * sc;
     m->slope0 = b * p1 * sc;
-    m->tip = 2.0 * A * sc;
+    m->tip = 2.0 * k[0] * sc;
+    /* phi'(1) / beta = -B + F - q E = 2 A - 4 q E (free tip). */
+    m->tip_slope = b * (2.0 * k[0] - 4.0 * q * k[3]) * sc;
     m->inertia = p2 * sc / (b * b) + 0.0; /* no -0 for pinned */
+    return SLEW_OK;
 }
 
 slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes)
@@ -135,8 +339,11 @@ slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes)
     st = slew_eigen_roots_num_(&num, n, &modes[0].beta, sizeof(slew_mode));
     if (st != SLEW_OK)
         return st;
-    for (size_t i = 0; i < n; i++)
-        mode_from_root(modes[i].beta, &num, &modes[i]);
+    for (size_t i = 0; i < n; i++) {
+        st = mode_from_root(modes[i].beta, &num, &modes[i]);
+        if (st != SLEW_OK)
+            return st;
+    }
     return SLEW_OK;
 }
 
@@ -149,8 +356,7 @@ slew_status slew_mode_from_root(const slew_bc *bc, double beta,
         return st;
     if (!mode || !(beta >= 0.0) || isinf(beta))
         return SLEW_ERR_ARG;
-    mode_from_root(beta, &num, mode);
-    return SLEW_OK;
+    return mode_from_root(beta, &num, mode);
 }
 
 /* W_k(xi) = xi^k sum_n (lam xi^4)^n / (4n+k)!, k = 0..3. */
