@@ -115,15 +115,33 @@ int cli_shared_option(int c, const char *help, unsigned formats,
 /* Exit code for a cli_shared_option result other than CLI_OPT_TAKEN. */
 #define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
 
-/* The hub-condition options of the beam subcommands: --bc ('b', clamped|
- * pinned|spring), --ratio ('k', kL/EI, 0..inf: only the word inf means a
- * clamp) and --hub-inertia ('j'). Returns CLI_OPT_TAKEN after one of them,
- * setting have[0], have[1] or have[2]; CLI_OPT_BAD on a bad value (message
- * printed); -1 when c is none of them. */
-int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3]);
+/* The hub-condition and tip-payload options of the beam subcommands:
+ * --bc ('b', clamped|pinned|spring), --ratio ('k', kL/EI, 0..inf: only the
+ * word inf means a clamp), --hub-inertia ('j'), and the nondimensional
+ * payload --tip-mass ('m', MU), --tip-inertia ('i', IOTA), --tip-offset
+ * ('c', C), for every hub kind (CLI_BC_LONGOPTS lists them for getopt).
+ * Returns CLI_OPT_TAKEN after one of them, setting have[0] (--bc), have[1]
+ * (--ratio), have[2] (--hub-inertia) or have[3] (a payload option);
+ * CLI_OPT_BAD on a bad value (message printed); -1 when c is none of them. */
+enum { CLI_BC_HAVE = 4 };
+#define CLI_BC_LONGOPTS                                          \
+    {"bc", required_argument, NULL, 'b'},                        \
+        {"ratio", required_argument, NULL, 'k'},                 \
+        {"hub-inertia", required_argument, NULL, 'j'},           \
+        {"tip-mass", required_argument, NULL, 'm'},              \
+        {"tip-inertia", required_argument, NULL, 'i'},           \
+        {"tip-offset", required_argument, NULL, 'c'}
+#define CLI_BC_HELP                                                          \
+    "  --tip-mass MU         tip payload mass m / (rho L), 0..1e12 (default 0)\n" \
+    "  --tip-inertia IOTA    payload's rotary inertia about its centre,\n"      \
+    "                        J_p / (rho L^3), 0..1e12 (default 0)\n"            \
+    "  --tip-offset C        payload centre beyond the tip, c / L, -1 < C <= 10\n" \
+    "                        (default 0)\n"
+int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[CLI_BC_HAVE]);
 /* After parsing: refuses --ratio or --hub-inertia without --bc spring, and
  * a condition slew_bc_check refuses. 0, or the exit code after one line. */
-int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3]);
+int cli_bc_finish(const char *cmd, const slew_bc *bc,
+                  const int have[CLI_BC_HAVE]);
 
 /* The optional SYSTEM operand left after option parsing into *path (NULL
  * when there is none). More than one: one error line and -1. */

@@ -7,26 +7,30 @@
 
 static const char *help =
     "usage: slew eigen [--bc clamped|pinned|spring] [--ratio K] [--hub-inertia J]\n"
+    "                  [--tip-mass MU] [--tip-inertia IOTA] [--tip-offset C]\n"
     "                  [--modes N] [--length L --EI EI --rho RHO]\n"
     "                  [--format table|csv|json] [-o FILE]\n"
     "       slew eigen SYSTEM [--modes N] [--format table|csv|json] [-o FILE]\n"
     "\n"
     "Eigenvalues beta_i = a_i L of a uniform Euler-Bernoulli beam with a free\n"
-    "tip and, at the hub, a clamp, a pin, or a pin with a rotational spring\n"
-    "kappa = kL/EI and a hub inertia j = J/(rho L^3) (paper Table 1, Eq. 20b\n"
-    "without the damper). Per mode: beta, omega = beta^2 (in 1/tau0, tau0 =\n"
-    "L^2 sqrt(rho/EI)), the hub slope phi'(0) (the paper's Gamma_i), the tip\n"
-    "value phi(1) and the modal inertia int xi phi dxi, for mass-normalized\n"
-    "modes (int phi^2 + j phi'(0)^2 = 1, phi(1) > 0). Pinned lists the rigid\n"
-    "mode beta = 0 first. Every root is bracketed and counted (Wittrick-\n"
-    "Williams) and solved to full double precision. With a SYSTEM file, the\n"
-    "beam on its servo spring: kL/EI and j from the file, SI columns from its\n"
+    "tip, or a tip payload, and, at the hub, a clamp, a pin, or a pin with a\n"
+    "rotational spring kappa = kL/EI and a hub inertia j = J/(rho L^3) (paper\n"
+    "Table 1, Eq. 20b without the damper). Per mode: beta, omega = beta^2 (in\n"
+    "1/tau0, tau0 = L^2 sqrt(rho/EI)), the hub slope phi'(0) (the paper's\n"
+    "Gamma_i), the tip value phi(1) and the modal inertia about the hub (int\n"
+    "xi phi dxi plus the payload's share), for mass-normalized modes (int\n"
+    "phi^2 + j phi'(0)^2 + MU (phi(1) + C phi'(1))^2 + IOTA phi'(1)^2 = 1,\n"
+    "phi(1) > 0). Pinned lists the rigid mode beta = 0 first. Every root is\n"
+    "bracketed and counted (Wittrick-Williams) and solved to full double\n"
+    "precision. With a SYSTEM file, the beam on its servo spring with its\n"
+    "payload: kL/EI, j, MU, IOTA and C from the file, SI columns from its\n"
     "length, EI and rho.\n"
     "\n"
     "  --bc KIND             clamped, pinned or spring (default spring)\n"
     "  --ratio K             kappa = kL/EI for spring, 0 or 1e-300..1e308, or\n"
     "                        inf (= clamped); default 1\n"
     "  --hub-inertia J       j = J/(rho L^3) for spring, 0..1e12 (default 0)\n"
+    CLI_BC_HELP
     "  --modes N             number of modes, 1..100000 (default 4)\n"
     "  --length L, --EI EI, --rho RHO\n"
     "                        beam length [m], flexural rigidity [N m^2], mass\n"
@@ -42,22 +46,21 @@ static slew_status write_eigen(FILE *fp, const void *r, slew_format fmt)
     return slew_write_eigen(fp, (const slew_eigen_table *)r, fmt);
 }
 
-/* A SYSTEM file sets the hub and the beam: no option may set them too. */
-static int system_conflict(const int have[3], int nphys)
+/* A SYSTEM file sets the hub, the payload and the beam: no option may set
+ * them too. */
+static int system_conflict(const int have[CLI_BC_HAVE], int nphys)
 {
-    if (!have[0] && !have[1] && !have[2] && nphys == 0)
+    if (!have[0] && !have[1] && !have[2] && !have[3] && nphys == 0)
         return 0;
-    return cli_error("eigen: a SYSTEM file sets kL/EI, j and the beam: "
-                     "drop --bc, --ratio, --hub-inertia, --length, --EI and "
-                     "--rho");
+    return cli_error("eigen: a SYSTEM file sets kL/EI, j, the payload and the "
+                     "beam: drop --bc, --ratio, --hub-inertia, --tip-*, "
+                     "--length, --EI and --rho");
 }
 
 int cmd_eigen(int argc, char **argv)
 {
     static const struct option longopts[] = {
-        {"bc", required_argument, NULL, 'b'},
-        {"ratio", required_argument, NULL, 'k'},
-        {"hub-inertia", required_argument, NULL, 'j'},
+        CLI_BC_LONGOPTS,
         {"modes", required_argument, NULL, 'n'},
         {"length", required_argument, NULL, 'L'},
         {"EI", required_argument, NULL, 'E'},
@@ -68,7 +71,7 @@ int cmd_eigen(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
-    int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
+    int have[CLI_BC_HAVE] = {0}; /* --bc, --ratio, --hub-inertia, --tip-* */
     int nphys = 0;
     double phys[3] = {0, 0, 0};
     int have_phys[3] = {0, 0, 0};

@@ -8,6 +8,7 @@
 
 static const char *help =
     "usage: slew modes [--bc clamped|pinned|spring] [--ratio K] [--hub-inertia J]\n"
+    "                  [--tip-mass MU] [--tip-inertia IOTA] [--tip-offset C]\n"
     "                  [--modes N] [--points P] [--plot FILE]\n"
     "                  [--format table|csv|json] [-o FILE]\n"
     "       slew modes SYSTEM [--si] [--modes N] [--points P] [--plot FILE] ...\n"
@@ -22,6 +23,7 @@ static const char *help =
     "  --ratio K            kappa = kL/EI for spring: 0, 1e-300..1e308 or inf\n"
     "                       (default 1)\n"
     "  --hub-inertia J      j = J/(rho L^3) for spring, 0..1e12 (default 0)\n"
+    CLI_BC_HELP
     "  --modes N            modes 1..N, 1 <= N <= 10000 (default 3)\n"
     "  --points P           grid points, 2..1000000 (default 101); N P <= 1e7\n"
     "  --si                 with SYSTEM: x [m], phi_i(x) = phi_i / sqrt(rho L)\n"
@@ -132,9 +134,7 @@ static slew_status write_modes(FILE *fp, const void *r, slew_format fmt)
 int cmd_modes(int argc, char **argv)
 {
     static const struct option longopts[] = {
-        {"bc", required_argument, NULL, 'b'},
-        {"ratio", required_argument, NULL, 'k'},
-        {"hub-inertia", required_argument, NULL, 'j'},
+        CLI_BC_LONGOPTS,
         {"modes", required_argument, NULL, 'n'},
         {"points", required_argument, NULL, 'p'},
         {"si", no_argument, NULL, 'S'},
@@ -145,7 +145,7 @@ int cmd_modes(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
-    int have[3] = {0, 0, 0}; /* --bc, --ratio, --hub-inertia given */
+    int have[CLI_BC_HAVE] = {0}; /* --bc, --ratio, --hub-inertia, --tip-* */
     size_t n = 3, np = 101;
     int si = 0;
     const char *out = NULL, *plot = NULL, *path = NULL;
@@ -181,10 +181,10 @@ int cmd_modes(int argc, char **argv)
         return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
-    const int hub_given = have[0] || have[1] || have[2];
+    const int hub_given = have[0] || have[1] || have[2] || have[3];
     if (path && hub_given)
-        return cli_error("modes: a SYSTEM file sets kL/EI and j: drop --bc, "
-                         "--ratio and --hub-inertia");
+        return cli_error("modes: a SYSTEM file sets kL/EI, j and the payload: "
+                         "drop --bc, --ratio, --hub-inertia and --tip-*");
     if (si && !path)
         return cli_error("modes: --si needs a SYSTEM file (the beam's length, "
                          "EI and rho)");

@@ -386,7 +386,7 @@ int cli_shared_option(int c, const char *help, unsigned formats,
     }
 }
 
-int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3])
+int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[CLI_BC_HAVE])
 {
     static const struct {
         const char *name;
@@ -419,21 +419,43 @@ int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[3])
             return CLI_OPT_BAD;
         have[2] = 1;
         return CLI_OPT_TAKEN;
+    case 'm':
+    case 'i':
+        if (cli_double(c == 'm' ? "--tip-mass" : "--tip-inertia", optarg, 0.0,
+                       SLEW_HUB_INERTIA_MAX, 0,
+                       c == 'm' ? &bc->tip_mass : &bc->tip_inertia) != 0)
+            return CLI_OPT_BAD;
+        have[3] = 1;
+        return CLI_OPT_TAKEN;
+    case 'c':
+        if (cli_double("--tip-offset", optarg, -1.0, SLEW_TIP_OFFSET_MAX,
+                       CLI_LO_OPEN, &bc->tip_offset) != 0)
+            return CLI_OPT_BAD;
+        have[3] = 1;
+        return CLI_OPT_TAKEN;
     default:
         return -1;
     }
 }
 
-int cli_bc_finish(const char *cmd, const slew_bc *bc, const int have[3])
+int cli_bc_finish(const char *cmd, const slew_bc *bc,
+                  const int have[CLI_BC_HAVE])
 {
     if (bc->kind != SLEW_BC_SPRING && (have[1] || have[2]))
         return cli_error("%s: --%s applies to --bc spring only", cmd,
                          have[1] ? "ratio" : "hub-inertia");
     slew_status st = slew_bc_check(bc);
-    if (st == SLEW_ERR_RANGE)
+    if (st == SLEW_ERR_RANGE) {
+        /* The options' own ranges hold: only the ratio's bound is left. */
+        double c1 = 1.0 + bc->tip_offset;
+        double heavy = bc->tip_mass > 0 || bc->tip_inertia > 0
+                           ? bc->tip_mass * c1 * c1 + bc->tip_inertia
+                           : 0.0;
         return cli_error("%s: --ratio must be 0 or at least %g (1e-300 "
-                         "(1 + hub inertia))",
-                         cmd, SLEW_RATIO_MIN * (1.0 + bc->hub_inertia));
+                         "(1 + hub inertia + tip mass (1 + tip offset)^2 + "
+                         "tip inertia))",
+                         cmd, SLEW_RATIO_MIN * (1.0 + bc->hub_inertia + heavy));
+    }
     if (st != SLEW_OK)
         return cli_fail(st, "%s: bad hub condition", cmd);
     return 0;

@@ -66,7 +66,12 @@ slew_status slew_system_bc(const slew_system *sys, slew_bc *bc)
         return SLEW_ERR_ARG;
     slew_status st = slew_system_derive(sys, &d);
     if (st == SLEW_OK)
-        *bc = (slew_bc){.kind = SLEW_BC_SPRING, .ratio = d.ratio, .hub_inertia = d.hub_inertia_nd};
+        *bc = (slew_bc){.kind = SLEW_BC_SPRING,
+                        .ratio = d.ratio,
+                        .hub_inertia = d.hub_inertia_nd,
+                        .tip_mass = d.tip_mass_nd,
+                        .tip_inertia = d.tip_inertia_nd,
+                        .tip_offset = d.tip_offset_nd};
     return st;
 }
 
