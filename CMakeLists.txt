@@ -298,6 +298,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_cli_general.py
       tests/e2e/test_cli_limits.py
       tests/e2e/test_eigen_cli.py
+      tests/e2e/test_eigen_payload_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_info_cli.py

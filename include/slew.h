@@ -126,23 +126,30 @@ typedef struct {
 
 /**
  * SLEW_OK when bc is a valid condition; SLEW_ERR_ARG for NULL, an unknown
- * kind, NaN or negative ratio, NaN, negative or infinite hub inertia;
- * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN (1 + j) or hub inertia above
- * SLEW_HUB_INERTIA_MAX. ratio and hub_inertia are ignored for CLAMPED and
- * PINNED.
+ * kind, NaN or negative ratio, NaN, negative or infinite hub inertia, tip
+ * mass or tip inertia, a tip offset that is not finite or not > -1;
+ * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN (1 + j + MU (1 + C)^2 +
+ * IOTA), hub inertia, tip mass or tip inertia above SLEW_HUB_INERTIA_MAX, or
+ * |tip offset| above SLEW_TIP_OFFSET_MAX. ratio and hub_inertia are ignored
+ * for CLAMPED and PINNED.
  */
 slew_status slew_bc_check(const slew_bc *bc);
 
 /**
  * The first n eigenvalues beta_i = a_i L (ascending, each once) of the beam
- * with hub condition bc and a free tip, into beta[0..n-1], 1 <= n <=
- * SLEW_MAX_MODES. Pinned (and spring with ratio 0) lists beta = 0 first.
+ * with hub condition bc and a free tip or a tip payload, into
+ * beta[0..n-1], 1 <= n <= SLEW_MAX_MODES. Pinned (and spring with ratio 0)
+ * lists beta = 0 first.
  *
- * Roots are bracketed and counted: by the Wittrick-Williams count (see
- * slew_eigen_count) exactly one root lies between consecutive clamped-free
- * roots, for every ratio and hub inertia, and each is solved there to full
- * double precision (relative error ~1e-16). No allocation.
- * SLEW_ERR_ARG for NULL beta or n = 0, SLEW_ERR_RANGE for n too large.
+ * Roots are bracketed and counted. Without a payload, by the
+ * Wittrick-Williams count (see slew_eigen_count) exactly one root lies
+ * between consecutive clamped-free roots, for every ratio and hub inertia,
+ * and each is solved there to full double precision (relative error
+ * ~1e-16). With a payload (tip_mass or tip_inertia > 0) the count isolates
+ * each root in an interval of its own and Brent's method solves it on a
+ * scaled boundary determinant (docs/physics.md §15; about 1-2 us a root).
+ * No allocation. SLEW_ERR_ARG for NULL beta or n = 0, SLEW_ERR_RANGE for n
+ * too large, SLEW_ERR_NOCONV if an iteration fails (not seen in tests).
  */
 slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
 
@@ -150,6 +157,13 @@ slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
  * Number of eigenvalues strictly below beta (>= 0, finite) for bc, from the
  * Wittrick-Williams count: clamped-free roots below beta plus 1 if the hub's
  * dynamic stiffness kappa - j beta^4 - beta (sC - cS)/(1 + cC) is negative.
+ * With a payload: clamped-clamped roots below beta plus the negative
+ * eigenvalues of the dynamic stiffness matrix of the hub rotation (unless
+ * clamped) and the tip displacement and rotation, with the hub's kappa -
+ * j beta^4 and the payload's -beta^4 [[MU, MU C], [MU C, IOTA + MU C^2]];
+ * within rounding of a root that itself lies within rounding of a
+ * clamped-clamped root (a heavy payload at high mode numbers) the count
+ * may be off by one.
  * Independent of slew_eigen_roots' solver (use it to check a root list).
  * SLEW_ERR_ARG for NULL count, NaN, negative or infinite beta;
  * SLEW_ERR_RANGE for beta > 1e15.
@@ -189,7 +203,8 @@ slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes);
 
 /** The mode of one eigenvalue beta (>= 0, a root of bc as returned by
  *  slew_eigen_roots; a non-root gives a shape that misses the hub moment
- *  condition). */
+ *  condition). slew_modes and this return SLEW_ERR_ILLCOND, never a NaN
+ *  mode, should no shape be found (not seen in tests). */
 slew_status slew_mode_from_root(const slew_bc *bc, double beta,
                                 slew_mode *mode);
 
