@@ -11,8 +11,8 @@ PAY = ref("eigen_payload.json")
 
 
 def args(c):
-    a = ["--bc", c["kind"]]
-    if c["kind"] == "spring":
+    a = ["--bc", c["bc"]]
+    if c["bc"] == "spring":
         a += ["--ratio", repr(c["ratio"]), "--hub-inertia", repr(c["hub_inertia"])]
     return a + ["--tip-mass", repr(c["tip_mass"]), "--tip-inertia", repr(c["tip_inertia"]),
                 "--tip-offset", repr(c["tip_offset"])]

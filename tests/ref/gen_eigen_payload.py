@@ -55,7 +55,7 @@ def matrix(b, case):
     d0, d1 = derivs(b, mpf(0)), derivs(b, mpf(1))
     mu, io, off = case["tip_mass"], case["tip_inertia"], case["tip_offset"]
     rows = [d0[0]]
-    if case["kind"] == "clamped":
+    if case["bc"] == "clamped":
         rows.append(d0[1])
     else:
         keff = case["ratio"] - case["hub_inertia"] * lam
@@ -86,7 +86,7 @@ def char(b, case):
 
 
 def rigid(case):
-    return case["kind"] != "clamped" and case["ratio"] == 0
+    return case["bc"] != "clamped" and case["ratio"] == 0
 
 
 def scan(case, n, step):
@@ -125,7 +125,7 @@ def check_count(case, roots):
 
 def mode(b, case):
     mu, io, off = case["tip_mass"], case["tip_inertia"], case["tip_offset"]
-    j = case["hub_inertia"] if case["kind"] == "spring" else 0
+    j = case["hub_inertia"] if case["bc"] == "spring" else 0
     if b == 0:
         tipj = mu * (1 + off)**2 + io
         a = 1 / mp.sqrt(mpf(1) / 3 + j + tipj)
@@ -163,16 +163,16 @@ def cases():
     out = []
     for mu, io, off in PAYLOADS:
         for kind in ("clamped", "pinned"):
-            out.append(dict(kind=kind, ratio=0, hub_inertia=0, tip_mass=mu,
+            out.append(dict(bc=kind, ratio=0, hub_inertia=0, tip_mass=mu,
                             tip_inertia=io, tip_offset=off))
     for kappa in (0.1, 1, 10, 1000):
         for j in (0, 0.5):
             pick = PAYLOADS[2:4] if j == 0 else PAYLOADS[4:6]
             for mu, io, off in pick:
-                out.append(dict(kind="spring", ratio=kappa, hub_inertia=j,
+                out.append(dict(bc="spring", ratio=kappa, hub_inertia=j,
                                 tip_mass=mu, tip_inertia=io, tip_offset=off))
     for mu, io, off in PAYLOADS[2:5]:
-        out.append(dict(kind="spring", ratio=0, hub_inertia=0.5, tip_mass=mu,
+        out.append(dict(bc="spring", ratio=0, hub_inertia=0.5, tip_mass=mu,
                         tip_inertia=io, tip_offset=off))
     return out
 
@@ -182,7 +182,7 @@ def main():
            "blevins": []}
     for case in cases():
         print(case, flush=True)
-        c = {k: (mpf(v) if k != "kind" else v) for k, v in case.items()}
+        c = {k: (mpf(v) if k != "bc" else v) for k, v in case.items()}
         roots = scan(c, NROOTS, mpf(1) / 25)
         check_count(c, roots)
         modes = [mode(r, c) for r in roots]
@@ -192,9 +192,9 @@ def main():
             entry[q] = [num(m[q]) for m in modes]
         res["cases"].append(entry)
     for mu in (0.5, 1, 2):
-        cant = dict(kind="clamped", ratio=mpf(0), hub_inertia=mpf(0),
+        cant = dict(bc="clamped", ratio=mpf(0), hub_inertia=mpf(0),
                     tip_mass=mpf(mu), tip_inertia=mpf(0), tip_offset=mpf(0))
-        spring = dict(kind="spring", ratio=1 / mpf(mu), hub_inertia=mpf(0),
+        spring = dict(bc="spring", ratio=1 / mpf(mu), hub_inertia=mpf(0),
                       tip_mass=mpf(0), tip_inertia=mpf(0), tip_offset=mpf(0))
         a, b = scan(cant, NROOTS, mpf(1) / 100), scan(spring, NROOTS, mpf(1) / 100)
         for x, y in zip(a, b):
@@ -203,13 +203,13 @@ def main():
                                    beta=[num(x) for x in a]))
     # The duality fails with an offset or a rotary inertia (checked, so that
     # the statement above is known to be sharp).
-    cant = dict(kind="clamped", ratio=mpf(0), hub_inertia=mpf(0),
+    cant = dict(bc="clamped", ratio=mpf(0), hub_inertia=mpf(0),
                 tip_mass=mpf(1), tip_inertia=mpf(0), tip_offset=mpf("0.3"))
-    spring = dict(kind="spring", ratio=mpf(1), hub_inertia=mpf(0),
+    spring = dict(bc="spring", ratio=mpf(1), hub_inertia=mpf(0),
                   tip_mass=mpf(0), tip_inertia=mpf(0), tip_offset=mpf(0))
     assert abs(scan(cant, 1, mpf(1) / 100)[0] - scan(spring, 1, mpf(1) / 100)[0]) > 1e-3
     for mu, b1 in ((1, 1.2479), (0.5, 1.4200)):
-        cant = dict(kind="clamped", ratio=mpf(0), hub_inertia=mpf(0),
+        cant = dict(bc="clamped", ratio=mpf(0), hub_inertia=mpf(0),
                     tip_mass=mpf(mu), tip_inertia=mpf(0), tip_offset=mpf(0))
         r = scan(cant, 1, mpf(1) / 100)[0]
         assert abs(r - b1) < 5e-5, (mu, r)

@@ -15,16 +15,11 @@
 #define ROOT_RTOL 1e-13
 #define MODE_TOL 1e-12
 
+/* A reference case: the hub ({"bc", "ratio", "hub_inertia"}) and the
+ * payload. */
 static slew_bc payload_bc(const json_t *c)
 {
-    slew_bc bc = {.kind = SLEW_BC_SPRING};
-    const char *kind = json_string_value(json_object_get(c, "kind"));
-    if (strcmp(kind, "clamped") == 0)
-        bc.kind = SLEW_BC_CLAMPED;
-    else if (strcmp(kind, "pinned") == 0)
-        bc.kind = SLEW_BC_PINNED;
-    bc.ratio = ref_num(json_object_get(c, "ratio"));
-    bc.hub_inertia = ref_num(json_object_get(c, "hub_inertia"));
+    slew_bc bc = bc_from_ref(c);
     bc.tip_mass = ref_num(json_object_get(c, "tip_mass"));
     bc.tip_inertia = ref_num(json_object_get(c, "tip_inertia"));
     bc.tip_offset = ref_num(json_object_get(c, "tip_offset"));
