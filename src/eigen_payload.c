@@ -266,16 +266,18 @@ static size_t count_series(double b, const slew_bc_num_ *num)
 {
     double lam = b * b * b * b, x = -4.0 * lam;
     double mu = num->tip_mass, io = num->tip_inertia, cc = num->tip_offset;
-    /* The tip block of K times 2 K4(x) > 0 (1 - cC = 4 lam K4(x)), in
-     * the payload's coordinates (P = w1 + C theta1, theta1), where its
-     * mass is diagonal (a congruence: the inertia is kept). */
+    /* The tip block of K times 2 K4(x) > 0 (1 - cC = 4 lam K4(x)); for a
+     * heavy payload in its own coordinates (see slew_payload_count_). */
     double k4 = 2.0 * slew_krylov_sum_(x, 4, 10);
     double ww = slew_krylov_sum_(x, 1, 10), wt = -slew_krylov_sum_(x, 2, 10),
            tt = 2.0 * slew_krylov_sum_(x, 3, 10);
+    int own = mu * lam > 1.0;
+    double ce = own ? cc : 0.0;
     double a[3][3] = {{0}};
     a[0][0] = ww - k4 * lam * mu;
-    a[0][1] = wt - cc * ww;
-    a[1][1] = tt - cc * (2.0 * wt - cc * ww) - k4 * lam * io;
+    a[0][1] = wt - ce * ww - (own ? 0.0 : k4 * lam * mu * cc);
+    a[1][1] = tt - ce * (2.0 * wt - ce * ww) -
+              k4 * lam * (own ? io : io + mu * cc * cc);
     int neg, pos;
     inertia(2, a, &neg, &pos);
     size_t count = (size_t)neg;
@@ -306,20 +308,27 @@ size_t slew_payload_count_(const slew_bc_num_ *num, double b)
     double dl = sg - c; /* (1 - cC) / cosh */
     double mu = num->tip_mass, io = num->tip_inertia, cc = num->tip_offset;
     double b2 = b * b;
-    /* delta * D K D in the freedoms (theta0, w1, theta1), the tip ones
-     * then moved to the payload's (P = w1 + C theta1, theta1), where its
-     * mass is diagonal: a congruence, which keeps the inertia, and no
-     * difference of the payload's large terms. */
+    /* delta * D K D in the freedoms (theta0, w1, theta1).  When the
+     * payload's mass term exceeds the beam's (MU beta > 1) the tip
+     * freedoms are moved to the payload's own (P = w1 + C theta1,
+     * theta1), where its mass is diagonal: a congruence, which keeps the
+     * inertia, and no difference of the payload's large terms (the
+     * elimination would subtract MU C^2 beta^3 terms); for a light one
+     * that transformation would only scale the beam's terms by (C beta)^2
+     * and their rounding with them. */
     double n01 = -(1.0 - c * sg), n02 = t - s * sg;
-    double nww = s + c * t, nwt = -s * t, ntt = s - c * t, cb = cc * b;
+    double nww = s + c * t, nwt = -s * t, ntt = s - c * t;
+    int own = mu * b > 1.0;
+    double cb = own ? cc * b : 0.0;
     double keff = num->clamped ? 0.0 : (num->kappa - num->j * b2 * b2) / b;
     double a[3][3];
     a[0][0] = ntt + dl * keff;
     a[0][1] = n01;
     a[0][2] = n02 - cb * n01;
     a[1][1] = nww - dl * mu * b;
-    a[1][2] = nwt - cb * nww;
-    a[2][2] = ntt - cb * (2.0 * nwt - cb * nww) - dl * io * b2 * b;
+    a[1][2] = nwt - cb * nww - (own ? 0.0 : dl * mu * cc * b2);
+    a[2][2] = ntt - cb * (2.0 * nwt - cb * nww) -
+              dl * (own ? io : io + mu * cc * cc) * b2 * b;
     int neg, pos;
     if (num->clamped) {
         double t2[3][3] = {{a[1][1], a[1][2], 0}, {0, a[2][2], 0}, {0}};
