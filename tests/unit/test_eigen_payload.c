@@ -277,6 +277,37 @@ static void test_count_many(void **state)
     free(beta);
 }
 
+/* The count changes right at each root (2e-13 relative either side), also
+ * for a light payload far beyond the tip, where moving the tip freedoms to
+ * the payload's own would scale the beam's rounding by (C beta)^2. */
+static void test_count_at_roots(void **state)
+{
+    (void)state;
+    const slew_bc bcs[] = {
+        {.kind = SLEW_BC_PINNED, .tip_mass = 1e-9, .tip_inertia = 1e-9,
+         .tip_offset = -0.9},
+        {.kind = SLEW_BC_SPRING, .ratio = 3.0, .hub_inertia = 0.4,
+         .tip_mass = 1.0, .tip_inertia = 0.1, .tip_offset = -0.5},
+        {.kind = SLEW_BC_CLAMPED, .tip_mass = 1e12, .tip_offset = -0.999999},
+    };
+    enum { N = 400 };
+    double beta[N];
+    for (size_t t = 0; t < sizeof bcs / sizeof bcs[0]; t++) {
+        assert_int_equal(slew_eigen_roots(&bcs[t], N, beta), SLEW_OK);
+        for (size_t i = 1; i < N; i++) {
+            size_t below, upto;
+            assert_int_equal(
+                slew_eigen_count(&bcs[t], beta[i] * (1 - 2e-13), &below),
+                SLEW_OK);
+            assert_int_equal(
+                slew_eigen_count(&bcs[t], beta[i] * (1 + 2e-13), &upto),
+                SLEW_OK);
+            assert_int_equal(below, i);
+            assert_int_equal(upto, i + 1);
+        }
+    }
+}
+
 static void test_bc_check_payload(void **state)
 {
     (void)state;
@@ -349,6 +380,7 @@ int main(void)
         cmocka_unit_test(test_orthogonality_and_conditions),
         cmocka_unit_test(test_tiny_payload_matches_fast_path),
         cmocka_unit_test(test_count_many),
+        cmocka_unit_test(test_count_at_roots),
         cmocka_unit_test(test_bc_check_payload),
         cmocka_unit_test(test_extremes_finite),
     };
