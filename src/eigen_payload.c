@@ -19,8 +19,10 @@
  * congruence, by powers of beta (D K D, D = diag(beta^-1/2, beta^-3/2,
  * beta^-1/2)), and the whole matrix is multiplied by the scaled
  * denominator sech - cos (whose sign is (-1)^J0): no pole is ever divided
- * by.  The inertia comes from a symmetric elimination with complete
- * pivoting.  Up to beta = 2 the Krylov power series replace the cosh forms;
+ * by.  A heavy payload's tip freedoms are moved to its own (P = w1 +
+ * C theta1, theta1), where its mass is diagonal (another congruence).  The
+ * inertia comes from a symmetric elimination with complete pivoting.  Up
+ * to beta = 2 the Krylov power series replace the cosh forms;
  * there, for a hub that can rotate, the hub freedom is condensed
  * analytically instead (count = clamped-hub count + [kappa_eff - R_p < 0],
  * R_p the hub moment per unit rotation of the pinned beam with its payload,
