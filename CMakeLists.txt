@@ -57,6 +57,7 @@ set(SLEW_CORE_SOURCES
   src/blas.c
   src/compare.c
   src/eigen.c
+  src/eigen_payload.c
   src/exact.c
   src/exact_rig.c
   src/freqresp.c
@@ -276,6 +277,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_blas.c
     tests/unit/test_compare.c
     tests/unit/test_eigen.c
+    tests/unit/test_eigen_payload.c
     tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
@@ -313,6 +315,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_cli_general.py
       tests/e2e/test_cli_limits.py
       tests/e2e/test_eigen_cli.py
+      tests/e2e/test_eigen_payload_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_info_cli.py

@@ -114,6 +114,11 @@ typedef struct {
 /** Largest hub inertia j accepted (SLEW_ERR_RANGE above). */
 #define SLEW_HUB_INERTIA_MAX 1e12
 
+/** Largest tip offset |C| accepted (SLEW_ERR_RANGE above; MU and IOTA are
+ *  bounded by SLEW_HUB_INERTIA_MAX): a centre of mass up to ten beam
+ *  lengths beyond the tip. */
+#define SLEW_TIP_OFFSET_MAX 10.0
+
 /** Smallest positive ratio kappa accepted is SLEW_RATIO_MIN (1 + j) (0
  *  itself is fine; in between beta_1^4 ~ kappa / (j + 1/3) would be
  *  subnormal): SLEW_ERR_RANGE. */
@@ -121,23 +126,30 @@ typedef struct {
 
 /**
  * SLEW_OK when bc is a valid condition; SLEW_ERR_ARG for NULL, an unknown
- * kind, NaN or negative ratio, NaN, negative or infinite hub inertia;
- * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN (1 + j) or hub inertia above
- * SLEW_HUB_INERTIA_MAX. ratio and hub_inertia are ignored for CLAMPED and
- * PINNED.
+ * kind, NaN or negative ratio, NaN, negative or infinite hub inertia, tip
+ * mass or tip inertia, a tip offset that is not finite or not > -1;
+ * SLEW_ERR_RANGE for 0 < ratio < SLEW_RATIO_MIN (1 + j + MU (1 + C)^2 +
+ * IOTA), hub inertia, tip mass or tip inertia above SLEW_HUB_INERTIA_MAX, or
+ * |tip offset| above SLEW_TIP_OFFSET_MAX. ratio and hub_inertia are ignored
+ * for CLAMPED and PINNED.
  */
 slew_status slew_bc_check(const slew_bc *bc);
 
 /**
  * The first n eigenvalues beta_i = a_i L (ascending, each once) of the beam
- * with hub condition bc and a free tip, into beta[0..n-1], 1 <= n <=
- * SLEW_MAX_MODES. Pinned (and spring with ratio 0) lists beta = 0 first.
+ * with hub condition bc and a free tip or a tip payload, into
+ * beta[0..n-1], 1 <= n <= SLEW_MAX_MODES. Pinned (and spring with ratio 0)
+ * lists beta = 0 first.
  *
- * Roots are bracketed and counted: by the Wittrick-Williams count (see
- * slew_eigen_count) exactly one root lies between consecutive clamped-free
- * roots, for every ratio and hub inertia, and each is solved there to full
- * double precision (relative error ~1e-16). No allocation.
- * SLEW_ERR_ARG for NULL beta or n = 0, SLEW_ERR_RANGE for n too large.
+ * Roots are bracketed and counted. Without a payload, by the
+ * Wittrick-Williams count (see slew_eigen_count) exactly one root lies
+ * between consecutive clamped-free roots, for every ratio and hub inertia,
+ * and each is solved there to full double precision (relative error
+ * ~1e-16). With a payload (tip_mass or tip_inertia > 0) the count isolates
+ * each root in an interval of its own and Brent's method solves it on a
+ * scaled boundary determinant (docs/physics.md §16; about 1-2 us a root).
+ * No allocation. SLEW_ERR_ARG for NULL beta or n = 0, SLEW_ERR_RANGE for n
+ * too large, SLEW_ERR_NOCONV if an iteration fails (not seen in tests).
  */
 slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
 
@@ -145,6 +157,13 @@ slew_status slew_eigen_roots(const slew_bc *bc, size_t n, double *beta);
  * Number of eigenvalues strictly below beta (>= 0, finite) for bc, from the
  * Wittrick-Williams count: clamped-free roots below beta plus 1 if the hub's
  * dynamic stiffness kappa - j beta^4 - beta (sC - cS)/(1 + cC) is negative.
+ * With a payload: clamped-clamped roots below beta plus the negative
+ * eigenvalues of the dynamic stiffness matrix of the hub rotation (unless
+ * clamped) and the tip displacement and rotation, with the hub's kappa -
+ * j beta^4 and the payload's -beta^4 [[MU, MU C], [MU C, IOTA + MU C^2]];
+ * within rounding of a root that itself lies within rounding of a
+ * clamped-clamped root (a heavy payload at high mode numbers) the count
+ * may be off by one.
  * Independent of slew_eigen_roots' solver (use it to check a root list).
  * SLEW_ERR_ARG for NULL count, NaN, negative or infinite beta;
  * SLEW_ERR_RANGE for beta > 1e15.
@@ -156,16 +175,20 @@ slew_status slew_eigen_count(const slew_bc *bc, double beta, size_t *count);
 /* ------------------------------------------------------------------------ */
 
 /**
- * One mass-normalized mode: int_0^1 phi^2 dxi (+ j phi'(0)^2) = 1, sign
- * chosen so that phi(1) > 0. Fields up to `inertia` are public results;
- * `coef_` and `kind_` are private to the evaluator.
+ * One mass-normalized mode: int_0^1 phi^2 dxi + j phi'(0)^2 + MU (phi(1) +
+ * C phi'(1))^2 + IOTA phi'(1)^2 = 1 (the kinetic-energy weight of beam, hub
+ * and payload), sign chosen so that phi(1) > 0 (phi'(1) > 0 if phi(1) =
+ * 0). Fields up to `tip_slope` are public results; `coef_` and `kind_` are
+ * private to the evaluator.
  */
 typedef struct {
     double beta;    /**< eigenvalue a L */
     double omega;   /**< beta^2: natural frequency in units of 1/tau0 */
     double slope0;  /**< phi'(0): the paper's Gamma_i (nondimensional) */
     double tip;     /**< phi(1) */
-    double inertia; /**< int_0^1 xi phi dxi: modal inertia I_i */
+    double inertia; /**< modal inertia about the hub I_i: int_0^1 xi phi dxi
+                         + MU (1 + C) (phi(1) + C phi'(1)) + IOTA phi'(1) */
+    double tip_slope; /**< phi'(1), the beam's tip slope */
     double coef_[8];
     int kind_;
 } slew_mode;
@@ -173,13 +196,15 @@ typedef struct {
 /** The first n modes for bc into modes[0..n-1] (roots, shapes, modal
  *  quantities from closed forms, no quadrature), 1 <= n <= SLEW_MAX_MODES.
  *  With ratio 0 (or PINNED) modes[0] is the rigid mode
- *  phi = xi / sqrt(1/3 + j) (sqrt(3) xi without hub inertia). For CLAMPED
- *  slope0 is 0. No allocation. Errors as slew_eigen_roots. */
+ *  phi = xi / sqrt(1/3 + j + MU (1 + C)^2 + IOTA) (sqrt(3) xi without hub
+ *  inertia and payload). For CLAMPED slope0 is 0. No allocation. Errors as
+ *  slew_eigen_roots. */
 slew_status slew_modes(const slew_bc *bc, size_t n, slew_mode *modes);
 
 /** The mode of one eigenvalue beta (>= 0, a root of bc as returned by
  *  slew_eigen_roots; a non-root gives a shape that misses the hub moment
- *  condition). */
+ *  condition). slew_modes and this return SLEW_ERR_ILLCOND, never a NaN
+ *  mode, should no shape be found (not seen in tests). */
 slew_status slew_mode_from_root(const slew_bc *bc, double beta,
                                 slew_mode *mode);
 
