@@ -11,6 +11,7 @@
 
 #include "exact_rig.h"
 #include "slew.h"
+#include "slew_analysis.h"
 #include "slew_io.h"
 #include "test_util.h"
 
@@ -123,6 +124,40 @@ static void test_unstable_and_open_loops(void **state)
         assert_true(p[i].re == 0 && p[i].im > 0);
 }
 
+/* Undamped, the exact closed loop of a payload rig has the eigenvalues of
+ * the spring-hub beam with the payload: two separate implementations
+ * (src/exact_rig.c's determinants, src/eigen_payload.c's count and
+ * solve) must agree. */
+static void test_payload_poles_are_eigenvalues(void **state)
+{
+    (void)state;
+    const double mass[] = {0.05, 0.4}, jp[] = {0, 2e-3}, off[] = {0, 0.1};
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) {
+            slew_system s;
+            slew_system_default(&s);
+            s.Kb = s.cv = 0;
+            s.hub_inertia = 0.01;
+            s.payload_mass = mass[a];
+            s.payload_inertia = jp[b];
+            s.payload_offset = off[b];
+            slew_pole p[8];
+            poles_of(&s, 8, p);
+            slew_bc bc;
+            slew_derived d;
+            assert_int_equal(slew_system_bc(&s, &bc), SLEW_OK);
+            assert_int_equal(slew_system_derive(&s, &d), SLEW_OK);
+            assert_true(bc.tip_mass > 0);
+            double beta[8];
+            assert_int_equal(slew_eigen_roots(&bc, 8, beta), SLEW_OK);
+            for (int i = 0; i < 8; i++) {
+                assert_true(p[i].re == 0);
+                assert_true(fabs(p[i].im * d.tau0 / (beta[i] * beta[i]) - 1) <
+                            1e-12);
+            }
+        }
+}
+
 /* Kelvin-Voigt: the damping ratio of mode i tends to T w_i / 2. */
 static void test_kelvin_voigt_damping(void **state)
 {
@@ -217,6 +252,7 @@ int main(void)
         cmocka_unit_test(test_general_matches_closed_form),
         cmocka_unit_test(test_limits_reproduce_the_paper),
         cmocka_unit_test(test_unstable_and_open_loops),
+        cmocka_unit_test(test_payload_poles_are_eigenvalues),
         cmocka_unit_test(test_kelvin_voigt_damping),
         cmocka_unit_test(test_rig_reference),
     };
