@@ -237,6 +237,27 @@ static void write_system(FILE *fp, const slew_report *r)
     for (size_t i = 0; i < sizeof in / sizeof *in; i++)
         md(fp, "| %s | %s | %s | %s |\n", in[i].part, in[i].quantity,
            N6(in[i].value), in[i].unit);
+    /* The rig's extensions, where the file has them. */
+    const struct {
+        const char *part, *quantity, *unit;
+        double value;
+    } rig[] = {
+        {"beam", "Kelvin-Voigt time T (EI (1 + T d/dt))", "s", s->kelvin_voigt},
+        {"beam", "modal damping ratio (truncated models only)", "—",
+         s->modal_damping},
+        {"motor", "armature inductance L_a", "H", s->La},
+        {"payload", "mass m", "kg", s->payload_mass},
+        {"payload", "inertia J_p about its centre", "kg m²", s->payload_inertia},
+        {"payload", "centre beyond the tip c", "m", s->payload_offset},
+        {"shaft", "stiffness k_s (gearbox to beam root)", "N m/rad",
+         s->shaft_stiffness},
+        {"sensor", "strain gauge at x_g", "m", s->gauge_at},
+        {"sensor", "beam thickness h", "m", s->thickness},
+    };
+    for (size_t i = 0; i < sizeof rig / sizeof *rig; i++)
+        if (rig[i].value != 0)
+            md(fp, "| %s | %s | %s | %s |\n", rig[i].part, rig[i].quantity,
+               N6(rig[i].value), rig[i].unit);
     md(fp, "\n");
     md(fp, "### Derived quantities\n\n");
     md(fp, "| symbol | value | unit | meaning |\n|---|---:|---|---|\n");
@@ -249,6 +270,10 @@ static void write_system(FILE *fp, const slew_report *r)
        N6(d->J));
     md(fp, "| I_b | %s | kg m² | inertia of the rigid beam about the axis, "
        "ρL³/3 |\n", N6(d->I_b));
+    if (d->I_payload > 0)
+        md(fp, "| I_payload | %s | kg m² | the payload about the axis, "
+           "m (L + c)² + J_p (on the rigid coordinate with I_b) |\n",
+           N6(d->I_payload));
     md(fp, "| kL/EI | %s | — | compliance ratio: servo stiffness over beam "
        "stiffness EI/L |\n", N6(d->ratio));
     md(fp, "| j | %s | — | hub inertia J/(ρL³) |\n", N6(d->hub_inertia_nd));
