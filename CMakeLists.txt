@@ -270,6 +270,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
     tests/unit/test_models.c
+    tests/unit/test_models_rig.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c

@@ -12,7 +12,8 @@
 
 static const char *help =
     "usage: slew bode [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
-    "                 [--output hub|tip|tipdef|voltage|current|torque]\n"
+    "                 [--output hub|tip|tipdef|voltage|current|torque|root|\n"
+    "                           moment|strain|tipacc|payload]\n"
     "                 [--from W1 --to W2 --points P | --at W1,W2,...] [--hz]\n"
     "                 [--format table|csv|json] [-o FILE] [--plot FILE]\n"
     "\n"
@@ -25,7 +26,11 @@ static const char *help =
     "  --modes N      basis modes of the truncated models (default 4)\n"
     "  --output SIG   hub (sensor angle, rad/rad), tip (tip angle u(L)/L,\n"
     "                 rad/rad), tipdef (u(L) - L u'(0), m/rad), voltage\n"
-    "                 (V/rad), current (A/rad), torque (N m/rad); default hub.\n"
+    "                 (V/rad), current (A/rad), torque (N m/rad), root\n"
+    "                 (beam-root angle u'(0), rad/rad), moment (root bending\n"
+    "                 moment, N m/rad), strain (at the gauge, 1/rad), tipacc\n"
+    "                 (tip acceleration, m/s^2/rad), payload (u(L) + c u'(L),\n"
+    "                 m/rad); default hub.\n"
     "                 A value that is not a signal name is taken as the\n"
     "                 output FILE (as -o).\n"
     "  --signal SIG   the same, unambiguous\n"
@@ -162,7 +167,8 @@ int cmd_bode(int argc, char **argv)
                     goto done;
             } else {
                 cli_error("--%s: unknown signal '%s' (expected hub, tip, "
-                          "tipdef, voltage, current or torque)",
+                          "tipdef, voltage, current, torque, root, moment, "
+                          "strain, tipacc or payload)",
                           c == 'O' ? "output" : "signal", optarg);
                 goto done;
             }

@@ -275,7 +275,9 @@ typedef enum {
 
 /** The features slew_model_create builds into truncated models; any other
  *  bit of slew_system_features gives SLEW_ERR_UNSUPPORTED. */
-#define SLEW_MODEL_FEATURES (SLEW_FEATURE_STRAIN)
+#define SLEW_MODEL_FEATURES                                                   \
+    (SLEW_FEATURE_PAYLOAD | SLEW_FEATURE_SHAFT | SLEW_FEATURE_KELVIN_VOIGT |  \
+     SLEW_FEATURE_MODAL_DAMPING | SLEW_FEATURE_STRAIN)
 
 /** The features the exact solution (slew_exact_*) handles, besides modal
  *  damping (which it ignores: it belongs to truncated models only) and
@@ -368,7 +370,20 @@ int slew_paper_case(double ratio);
  *  j = 0 (the paper's eigenanalysis neglects J); servo uses kappa and j
  *  (M = I, D = b_v Gamma Gamma^T, K = diag(w_i^2), B = k Gamma), plus a
  *  static residual (mode-acceleration) feedthrough in Du so that its static
- *  outputs are exact: hub and tip angle 1, tip deflection 0, no voltage. */
+ *  outputs are exact: hub and tip angle 1, tip deflection 0, no voltage.
+ *
+ *  The rig (docs/physics.md §16): every basis carries the tip payload, and
+ *  theta carries I_b + I_payload as well. Kelvin-Voigt damping adds T
+ *  times the beam's stiffness in the basis to D (T diag(w_i^2) for clamped
+ *  and pinned bases, T (diag(w_i^2) - k_b Gamma Gamma^T) for spring-free
+ *  ones); modal_damping zeta adds 2 zeta w_i to every modal coordinate
+ *  (truncated models only: the exact solution has no such term). A
+ *  compliant shaft adds one coordinate first: the motor-side angle theta_g
+ *  (servo) or the shaft's twist theta_g - theta (the others), with J_m on
+ *  it, the servo (or the input torque) and the hub damper acting on it;
+ *  the basis of case 2, case 3 and servo is then that of the servo and
+ *  shaft springs in series. A shaft needs Im > 0 (else M is singular:
+ *  SLEW_ERR_ILLCOND). */
 typedef enum {
     SLEW_MODEL_OPEN_CLAMPED, /**< Eq. 11, clamped-free modes, torque input */
     SLEW_MODEL_OPEN_PINNED,  /**< Eq. 11, pinned-free modes, torque input */
@@ -388,7 +403,9 @@ const char *slew_model_name(slew_model_kind kind);
 /** Parses a name of slew_model_name(); SLEW_ERR_ARG if unknown. */
 slew_status slew_model_parse(const char *name, slew_model_kind *kind);
 
-/** Outputs of every model, in this order (rows of C). Tip deflection is
+/** Outputs of every model, in this order (rows of C); every model fills
+ *  every row. "hub" is the encoder (motor-side) angle theta_g: with a
+ *  compliant shaft it differs from the beam-root angle. Tip deflection is
  *  measured from the hub line (the tangent at the hub, u(L) - L u'(0)
  *  = sum (phi_i(L) - L Gamma_i) q_i): the one tip quantity that means the
  *  same in every model and in the exact solution; for case 1 (Gamma = 0) it
@@ -396,7 +413,10 @@ slew_status slew_model_parse(const char *name, slew_model_kind *kind);
  *  - Kv hub', i_a = (e_a - Kb N_g hub') / Ra, torque N_g Kt i_a (Du = Kp,
  *  Kp/Ra, N_g Kt Kp/Ra). Open loop (torque input tau): i_a = tau/(N_g Kt),
  *  e_a = Ra i_a + Kb N_g hub' (the voltage that produces tau), torque = tau.
- *  The hub rate hub' is theta' + sum Gamma_i q_i'. */
+ *  The hub rate hub' is theta' + sum Gamma_i q_i'. The root moment and the
+ *  tip acceleration are rows of q'' (C from the rows of A, Du from Bu):
+ *  the root moment is minus the rate of the beam's and payload's moment of
+ *  momentum about the hub. */
 typedef enum {
     SLEW_OUT_HUB_ANGLE,      /**< sensor angle theta + sum Gamma_i q_i [rad] */
     SLEW_OUT_TIP_DEFLECTION, /**< tip deflection from the hub line,
@@ -405,11 +425,21 @@ typedef enum {
     SLEW_OUT_VOLTAGE,        /**< armature voltage e_a [V] */
     SLEW_OUT_CURRENT,        /**< armature current i_a [A] */
     SLEW_OUT_TORQUE,         /**< motor torque at the beam N_g Kt i_a [N m] */
+    SLEW_OUT_ROOT_ANGLE,     /**< beam-root angle theta_r = u'(0) [rad] (the
+                                  hub angle unless a shaft is compliant) */
+    SLEW_OUT_ROOT_MOMENT,    /**< internal bending moment at the root
+                                  EI (1 + T d/dt) u''(0) [N m], from the
+                                  beam's moment of momentum (below) */
+    SLEW_OUT_STRAIN,         /**< surface strain (h/2) u''(x_g) at the gauge
+                                  [1]; 0 when the thickness h is 0 */
+    SLEW_OUT_TIP_ACCELERATION, /**< d^2 u(L)/dt^2 [m/s^2] */
+    SLEW_OUT_PAYLOAD_POSITION, /**< payload centre u(L) + c u'(L) [m] */
     SLEW_OUT_COUNT
 } slew_output;
 
 /** "hub_angle", "tip_deflection", "tip_angle", "voltage", "current",
- *  "torque". */
+ *  "torque", "root_angle", "root_moment", "strain", "tip_acceleration",
+ *  "payload_position". */
 const char *slew_output_name(slew_output out);
 
 /**
@@ -456,9 +486,11 @@ typedef struct {
  * case 2 as kL/EI -> 0 with no motor inertia, Eq. 30) *out is NULL.
  * SLEW_ERR_UNSUPPORTED for SERVO without position feedback (Kp = 0): its
  * closed-loop modes then include a rigid-body mode (w = 0) and theta_ref
- * does not act. SLEW_ERR_RANGE if a matrix would hold an inf or NaN (the
- * system's scales overflow when combined); a model returned is finite.
- * Errors of slew_system_derive are passed on.
+ * does not act; and for a system feature outside SLEW_MODEL_FEATURES.
+ * Kv of either sign builds: an unstable loop (b_v < 0) is a model with
+ * growing poles, not an error. SLEW_ERR_RANGE if a matrix would hold an
+ * inf or NaN (the system's scales overflow when combined); a model
+ * returned is finite. Errors of slew_system_derive are passed on.
  */
 slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                               size_t modes, slew_model **out, double *rcond);

@@ -495,11 +495,12 @@ slew_status slew_analysis_freqresp(const slew_system *sys,
 void slew_freqresp_free(slew_freqresp **r);
 
 /** The unit of an output per unit theta_ref: "rad/rad", "m/rad", "V/rad",
- *  "A/rad", "N m/rad". */
+ *  "A/rad", "N m/rad", "1/rad" (strain), "m/s^2/rad". */
 const char *slew_output_unit(slew_output out);
 
 /** The short name of an output in the frequency-response tables: "hub",
- *  "tip", "tipdef", "voltage", "current", "torque". */
+ *  "tip", "tipdef", "voltage", "current", "torque", "root", "moment",
+ *  "strain", "tipacc", "payload". */
 const char *slew_output_short_name(slew_output out);
 
 /** Table, CSV (w_rad_s, <label>_mag_db, <label>_phase_deg ...) or JSON

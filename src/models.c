@@ -42,6 +42,11 @@ static const char *const output_names[SLEW_OUT_COUNT] = {
     [SLEW_OUT_VOLTAGE] = "voltage",
     [SLEW_OUT_CURRENT] = "current",
     [SLEW_OUT_TORQUE] = "torque",
+    [SLEW_OUT_ROOT_ANGLE] = "root_angle",
+    [SLEW_OUT_ROOT_MOMENT] = "root_moment",
+    [SLEW_OUT_STRAIN] = "strain",
+    [SLEW_OUT_TIP_ACCELERATION] = "tip_acceleration",
+    [SLEW_OUT_PAYLOAD_POSITION] = "payload_position",
 };
 
 const char *slew_model_name(slew_model_kind kind)
@@ -82,6 +87,29 @@ static int has_theta(slew_model_kind kind)
     return kind != SLEW_MODEL_SERVO;
 }
 
+/* Where the coordinates sit in q: the motor-side angle theta_g (only with
+ * a compliant shaft; with theta, the twist theta_g - theta instead, see
+ * twist_coordinates), the rigid rotation theta (every model but servo),
+ * then the modal coordinates q0 .. q0 + nf - 1. */
+typedef struct {
+    int shaft, theta;
+    size_t g, t, q0, nf;
+} layout;
+
+static layout layout_of(slew_model_kind kind, const slew_system *sys,
+                        size_t nf)
+{
+    layout l = {.shaft = sys->shaft_stiffness > 0, .theta = has_theta(kind)};
+    size_t i = 0;
+    if (l.shaft)
+        l.g = i++;
+    if (l.theta)
+        l.t = i++;
+    l.q0 = i;
+    l.nf = nf;
+    return l;
+}
+
 void slew_model_free(slew_model **m)
 {
     if (!m || !*m)
@@ -96,28 +124,42 @@ slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
 {
     if (!m || !buf || len == 0 || i >= m->nstates)
         return SLEW_ERR_ARG;
+    layout l = layout_of(m->kind, &m->system, 0);
     size_t dof = i % m->ndof;
     const char *dot = i >= m->ndof ? "_dot" : "";
     int n;
-    if (has_theta(m->kind) && dof == 0)
+    if (l.shaft && dof == l.g)
+        n = snprintf(buf, len, "%s%s", l.theta ? "twist" : "theta_g", dot);
+    else if (l.theta && dof == l.t)
         n = snprintf(buf, len, "theta%s", dot);
-    else {
-        size_t mode = dof - (has_theta(m->kind) ? 1 : 0) +
-                      first_mode_number(m->kind);
-        n = snprintf(buf, len, "q%zu%s", mode, dot);
-    }
+    else
+        n = snprintf(buf, len, "q%zu%s", dof - l.q0 + first_mode_number(m->kind),
+                     dot);
     return (n < 0 || (size_t)n >= len) ? SLEW_ERR_RANGE : SLEW_OK;
 }
 
+/* a b / (a + b) for a, b >= 0 without overflow: springs in series. */
+static double series_spring(double a, double b)
+{
+    return a == 0 ? 0.0 : a / (1.0 + a / b);
+}
+
 /* The basis the model is built on: which eigenproblem, how many modes to
- * compute, how many leading ones to skip. */
+ * compute, how many leading ones to skip. Every basis carries the payload
+ * at the tip. Behind a compliant shaft the spring the beam sees at rest is
+ * the servo's and the shaft's in series (docs/physics.md §16). */
 static void basis_of(slew_model_kind kind, const slew_derived *d,
                      size_t modes, slew_bc *bc, size_t *ncompute,
                      size_t *skip)
 {
     memset(bc, 0, sizeof *bc);
+    bc->tip_mass = d->tip_mass_nd;
+    bc->tip_inertia = d->tip_inertia_nd;
+    bc->tip_offset = d->tip_offset_nd;
     *ncompute = modes;
     *skip = 0;
+    double spring = d->shaft_nd > 0 ? series_spring(d->ratio, d->shaft_nd)
+                                    : d->ratio;
     switch (kind) {
     case SLEW_MODEL_OPEN_CLAMPED:
     case SLEW_MODEL_CASE1:
@@ -134,14 +176,14 @@ static void basis_of(slew_model_kind kind, const slew_derived *d,
         /* The paper's eigenanalysis neglects the motor inertia (and the
          * damper): spring-free modes with j = 0. */
         bc->kind = SLEW_BC_SPRING;
-        bc->ratio = d->ratio;
+        bc->ratio = spring;
         bc->hub_inertia = 0.0;
         if (kind == SLEW_MODEL_CASE3)
             *skip = 1;
         break;
     default: /* SERVO */
         bc->kind = SLEW_BC_SPRING;
-        bc->ratio = d->ratio;
+        bc->ratio = spring;
         bc->hub_inertia = d->hub_inertia_nd;
         break;
     }
@@ -211,24 +253,32 @@ static slew_status state_space(slew_model *m, double *work)
     return SLEW_OK;
 }
 
-/* Rows of C and Du (docs/physics.md §10, "Outputs"). hp = coefficients of the
- * sensor's hub angle theta + sum Gamma_i q_i on q; the hub rate has the
- * same coefficients on q'. */
-static void outputs(slew_model *m, const double *hp, const double *tipdef,
-                    const double *tipang)
+/* Coefficients of the outputs on q (docs/physics.md §10, §16): `pos[o]`
+ * for outputs of the displacements (a row of C on q), `acc[o]` for those
+ * of the accelerations (a row on q'', formed from A and Bu). NULL: none. */
+typedef struct {
+    double *pos[SLEW_OUT_COUNT];
+    double *acc[SLEW_OUT_COUNT];
+} output_map;
+
+/* Rows of C and Du (docs/physics.md §10, "Outputs") before the state
+ * space: the displacement outputs, and the voltage, current and torque of
+ * the servo law on the hub (encoder) angle, whose rate has the same
+ * coefficients on q'. */
+static void outputs(slew_model *m, const output_map *om)
 {
     const slew_system *s = &m->system;
     size_t n = m->ndof, ns = m->nstates, no = SLEW_OUT_COUNT;
     double *C = m->C;
+    const double *hp = om->pos[SLEW_OUT_HUB_ANGLE];
     memset(C, 0, no * ns * sizeof *C);
-    for (size_t j = 0; j < n; j++) {
-        C[SLEW_OUT_HUB_ANGLE + j * no] = hp[j];
-        C[SLEW_OUT_TIP_DEFLECTION + j * no] = tipdef[j];
-        C[SLEW_OUT_TIP_ANGLE + j * no] = tipang[j];
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        m->Du[o] = 0.0;
+        if (om->pos[o] && o != SLEW_OUT_VOLTAGE)
+            for (size_t j = 0; j < n; j++)
+                C[o + j * no] = om->pos[o][j];
     }
     double ng = s->gear_ratio;
-    for (int o = 0; o < SLEW_OUT_COUNT; o++)
-        m->Du[o] = 0.0;
     if (m->closed_loop) {
         /* e_a = Kp (theta_ref - hub) - Kv hub', i_a = (e_a - Kb N_g hub')
          * / Ra (Eqs. 13, 17 with the inductance neglected), torque N_g Kt
@@ -260,36 +310,148 @@ static void outputs(slew_model *m, const double *hp, const double *tipdef,
     }
 }
 
+/* The acceleration outputs c^T q'' = c^T (rows n.. of A x + Bu u), once A
+ * and Bu exist: exact for the model, static value 0. */
+static void acceleration_outputs(slew_model *m, const output_map *om)
+{
+    size_t n = m->ndof, ns = m->nstates, no = SLEW_OUT_COUNT;
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        const double *a = om->acc[o];
+        if (!a)
+            continue;
+        for (size_t c = 0; c < ns; c++) {
+            double acc = 0.0;
+            for (size_t j = 0; j < n; j++)
+                acc += a[j] * m->A[(n + j) + c * ns];
+            m->C[o + c * no] = 0.0 + acc;
+        }
+        double du = 0.0;
+        for (size_t j = 0; j < n; j++)
+            du += a[j] * m->Bu[n + j];
+        m->Du[o] = 0.0 + du;
+    }
+}
+
 /* Mode-acceleration (static residual) correction of the servo model. Its
  * modes carry the spring in their boundary condition, so the static rigid
  * rotation u = x theta_ref is only a slowly converging series of them: the
  * truncated hub gain sum k Gamma_i^2 / w_i^2 stays below 1 with an error
  * of order 1/N (0.957 at 4 modes on the default system), and the tip
  * deflection settles at a spurious offset. Feeding the missing static part
- * of each output straight through makes every static output exact (hub
- * and tip angle 1, tip deflection 0, no voltage at rest) and leaves the
- * poles alone. The rate terms of voltage and current get no correction:
- * theta_ref' is not an input of the model. */
-static void servo_static_correction(slew_model *m, const double *w2,
-                                    const double *hp, const double *tipdef,
-                                    const double *tipang)
+ * of each displacement output straight through makes every static output
+ * exact (hub, root and tip angle 1, payload at L + c, tip deflection,
+ * strain and root moment 0, no voltage at rest) and leaves the poles
+ * alone. The rate terms of voltage and current get no correction:
+ * theta_ref' is not an input of the model. qs = K^-1 B, the model's
+ * static coordinates per rad of theta_ref. */
+static void servo_static_correction(slew_model *m, const output_map *om,
+                                    const double *qs)
 {
     const slew_system *s = &m->system;
-    double gh = 0.0, gd = 0.0, ga = 0.0;
-    for (size_t i = 0; i < m->ndof; i++) {
-        double qs = m->B[i] / w2[i]; /* static modal coordinate per rad */
-        gh += hp[i] * qs;
-        gd += tipdef[i] * qs;
-        ga += tipang[i] * qs;
+    double exact[SLEW_OUT_COUNT] = {
+        [SLEW_OUT_HUB_ANGLE] = 1.0,
+        [SLEW_OUT_TIP_ANGLE] = 1.0,
+        [SLEW_OUT_ROOT_ANGLE] = 1.0,
+        [SLEW_OUT_PAYLOAD_POSITION] = s->length + s->payload_offset,
+    };
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        if (!om->pos[o] || o == SLEW_OUT_VOLTAGE)
+            continue;
+        double g = 0.0;
+        for (size_t i = 0; i < m->ndof; i++)
+            g += om->pos[o][i] * qs[i];
+        m->Du[o] = exact[o] - g;
     }
-    m->Du[SLEW_OUT_HUB_ANGLE] = 1.0 - gh;
-    m->Du[SLEW_OUT_TIP_DEFLECTION] = 0.0 - gd;
-    m->Du[SLEW_OUT_TIP_ANGLE] = 1.0 - ga;
     /* e_a = Kp (theta_ref - hub): its feedthrough is Kp (1 - Du_hub). */
-    double ev = s->Kp * gh;
+    double ev = s->Kp * (1.0 - m->Du[SLEW_OUT_HUB_ANGLE]);
     m->Du[SLEW_OUT_VOLTAGE] = ev;
     m->Du[SLEW_OUT_CURRENT] = ev / s->Ra;
     m->Du[SLEW_OUT_TORQUE] = s->gear_ratio * s->Kt * ev / s->Ra;
+}
+
+/* qs = K^-1 B for the servo model: B / w^2 when K is the diagonal of the
+ * modes (no shaft), an LU solve otherwise. */
+static slew_status servo_static_coordinates(const slew_model *m,
+                                            const double *w2, int shaft,
+                                            double *qs)
+{
+    size_t n = m->ndof;
+    if (!shaft) {
+        for (size_t i = 0; i < n; i++)
+            qs[i] = m->B[i] / w2[i];
+        return SLEW_OK;
+    }
+    double *LU = malloc(n * n * sizeof *LU);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    slew_status st = SLEW_ERR_NOMEM;
+    if (LU && ipiv) {
+        memcpy(LU, m->K, n * n * sizeof *LU);
+        memcpy(qs, m->B, n * sizeof *qs);
+        lapack_int info =
+            LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, LU,
+                          (lapack_int)n, ipiv, qs, (lapack_int)n);
+        st = info == 0   ? SLEW_OK
+             : info > 0 ? SLEW_ERR_ILLCOND
+                        : SLEW_ERR_LAPACK;
+    }
+    free(LU);
+    free(ipiv);
+    return st;
+}
+
+/* With theta and a shaft, the coordinate g becomes the shaft's twist
+ * theta_s = theta_g - theta (q_old = T q_new, T = I + e_g e_t^T; X -> T^T X T
+ * and v -> T^T v). The rigid rotation of the whole drive is then theta
+ * alone: K's theta column is exactly 0 for the open loops, whose rigid
+ * mode slew_model_poles then deflates exactly, instead of resolving the
+ * slow friction pole next to it only to sqrt(eps). */
+static void twist_coordinates(slew_model *m, output_map *om, layout l)
+{
+    size_t n = m->ndof, g = l.g, t = l.t;
+    double *X[] = {m->M, m->D, m->K};
+    for (size_t k = 0; k < 3; k++) {
+        for (size_t i = 0; i < n; i++) /* X T: column t += column g */
+            X[k][i + t * n] += X[k][i + g * n];
+        for (size_t j = 0; j < n; j++) /* T^T (X T): row t += row g */
+            X[k][t + j * n] += X[k][g + j * n];
+    }
+    m->B[t] += m->B[g];
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        if (om->pos[o])
+            om->pos[o][t] += om->pos[o][g];
+        if (om->acc[o])
+            om->acc[o][t] += om->acc[o][g];
+    }
+}
+
+/* Per-mode SI quantities of the basis (docs/physics.md §7). */
+typedef struct {
+    double w2, w;    /* omega_i^2, omega_i */
+    double gam;      /* Gamma_i = phi_i'(0) */
+    double tip;      /* phi_i(L) */
+    double tipslope; /* phi_i'(L) */
+    double inertia;  /* I_i, with the payload */
+    double curv_g;   /* phi_i''(x_g) */
+} mode_si;
+
+static void modes_to_si(const slew_system *sys, const slew_derived *d,
+                        const slew_mode *md, size_t nf, mode_si *ms)
+{
+    const double L = sys->length, srl = sqrt(sys->rho * L);
+    const double xg = sys->gauge_at / L;
+    for (size_t i = 0; i < nf; i++) {
+        const slew_mode *mo = &md[i];
+        double tipd[4], gd[4];
+        slew_mode_eval(mo, 1.0, tipd);
+        slew_mode_eval(mo, xg, gd);
+        ms[i].w = mo->beta * mo->beta / d->tau0;
+        ms[i].w2 = ms[i].w * ms[i].w;
+        ms[i].gam = mo->slope0 / (L * srl);
+        ms[i].tip = mo->tip / srl;
+        ms[i].tipslope = tipd[1] / (L * srl);
+        ms[i].inertia = mo->inertia * srl * L; /* sqrt(rho L^3) */
+        ms[i].curv_g = gd[2] / (L * L * srl);
+    }
 }
 
 slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
@@ -309,7 +471,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     if (st != SLEW_OK)
         return st;
     /* Rig extensions the truncated models do not build yet are refused,
-     * never ignored (docs/physics.md §15). */
+     * never ignored (docs/physics.md §16). */
     if (slew_system_features(sys) & ~SLEW_MODEL_FEATURES)
         return SLEW_ERR_UNSUPPORTED;
     if (kind == SLEW_MODEL_AUTO)
@@ -333,19 +495,22 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     size_t ncompute, skip;
     basis_of(kind, &d, modes, &bc, &ncompute, &skip);
     size_t nf = ncompute - skip; /* flexible coordinates */
-    size_t th = has_theta(kind) ? 1 : 0;
-    size_t n = nf + th, ns = 2 * n, no = SLEW_OUT_COUNT;
+    layout l = layout_of(kind, sys, nf);
+    size_t n = l.q0 + nf, ns = 2 * n, no = SLEW_OUT_COUNT;
 
     slew_model *m = calloc(1, sizeof *m);
     slew_mode *md = malloc(ncompute * sizeof *md);
-    /* M D K (n*n each), B, A, Bu, C, Du; then scratch: per-mode SI values
-     * (4 n), output coefficients (3 n), state-space work n*n + n*(2n+1) + n */
-    size_t total = 3 * n * n + n + ns * ns + ns + no * ns + no + 7 * n +
+    mode_si *ms = malloc(nf * sizeof *ms);
+    /* M D K (n*n each), B, A, Bu, C, Du; then scratch: output
+     * coefficients (9 n), static coordinates (n), state-space work
+     * n*n + n*(2n+1) + n */
+    size_t total = 3 * n * n + n + ns * ns + ns + no * ns + no + 10 * n +
                    n * n + n * (2 * n + 1) + n;
     double *blk = calloc(total, sizeof *blk);
-    if (!m || !md || !blk) {
+    if (!m || !md || !ms || !blk) {
         free(m);
         free(md);
+        free(ms);
         free(blk);
         return SLEW_ERR_NOMEM;
     }
@@ -367,92 +532,158 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     m->Bu = p, p += ns;
     m->C = p, p += no * ns;
     m->Du = p, p += no;
-    double *w2 = p, *gam = p + n, *tipd = p + 2 * n, *inert = p + 3 * n;
-    double *hp = p + 4 * n, *tipdef = p + 5 * n, *tipang = p + 6 * n;
-    p += 7 * n;
+    output_map om = {{0}, {0}};
+    const slew_output pos_out[] = {
+        SLEW_OUT_HUB_ANGLE, SLEW_OUT_ROOT_ANGLE, SLEW_OUT_TIP_DEFLECTION,
+        SLEW_OUT_TIP_ANGLE, SLEW_OUT_PAYLOAD_POSITION, SLEW_OUT_STRAIN};
+    for (size_t k = 0; k < sizeof pos_out / sizeof *pos_out; k++)
+        om.pos[pos_out[k]] = p, p += n;
+    om.acc[SLEW_OUT_TIP_ACCELERATION] = p, p += n;
+    om.acc[SLEW_OUT_ROOT_MOMENT] = p, p += n;
+    double *w2 = p;
+    p += n;
+    double *qs = p;
+    p += n;
     double *work = p;
 
     st = slew_modes(&bc, ncompute, md);
+    if (st == SLEW_OK)
+        modes_to_si(sys, &d, md + skip, nf, ms);
+    free(md);
     if (st != SLEW_OK) {
-        free(md);
+        free(ms);
         slew_model_free(&m);
         return st;
     }
-    const double L = sys->length, rho = sys->rho;
-    const double srl = sqrt(rho * L);
-    for (size_t i = 0; i < nf; i++) {
-        const slew_mode *mo = &md[skip + i];
-        double w = mo->beta * mo->beta / d.tau0;
-        w2[i] = w * w;
-        gam[i] = mo->slope0 / (L * srl);
-        tipd[i] = mo->tip / srl;
-        inert[i] = mo->inertia * srl * L; /* sqrt(rho L^3) */
-    }
-    free(md);
+
+    const double L = sys->length, c = sys->payload_offset;
+    const double ks = sys->shaft_stiffness, k = d.k;
+    const double half_h = 0.5 * sys->thickness;
+    /* The spring of the basis' boundary condition [N m/rad] and the one
+     * the coordinates put on the beam root: the beam's own stiffness in
+     * the basis is diag(w^2) - k_b Gamma Gamma^T, so the root spring adds
+     * (k_root - k_b) Gamma Gamma^T. That difference is exactly 0 for the
+     * paper's models and servo without a shaft (k_root = k_b = k) and for
+     * the open loops (k_b = 0, or Gamma = 0). */
+    const double kb = bc.kind != SLEW_BC_SPRING ? 0.0
+                      : l.shaft                 ? bc.ratio * sys->EI / L
+                                                : k;
+    const double dk = l.shaft ? ks - kb : 0.0;
+    /* The servo basis carries J = J_m + J_h at the hub; behind a shaft the
+     * beam root carries J_h only. */
+    const double dj = (!l.theta && l.shaft) ? 0.0 - d.J_motor : 0.0;
+    const double T = sys->kelvin_voigt, zeta = sys->modal_damping;
+    const double b_hub = m->closed_loop
+                             ? d.b_v
+                             : sys->cv * sys->gear_ratio * sys->gear_ratio;
 
     double *M = m->M, *D = m->D, *K = m->K, *B = m->B;
-    if (th) {
-        M[0] = d.I_b + d.J;
+    for (size_t i = 0; i < nf; i++) {
+        size_t r = l.q0 + i;
+        const mode_si *mi = &ms[i];
+        w2[r] = mi->w2;
+        for (size_t j = 0; j < nf; j++) {
+            size_t cj = l.q0 + j;
+            double gg = mi->gam * ms[j].gam;
+            M[r + cj * n] = (i == j ? 1.0 : 0.0) + dj * gg;
+            K[r + cj * n] = (i == j ? mi->w2 : 0.0) + dk * gg;
+            /* Kelvin-Voigt: T times the beam's stiffness in the basis
+             * (docs/physics.md §16). */
+            D[r + cj * n] = 0.0 + T * ((i == j ? mi->w2 : 0.0) - kb * gg);
+            if (!l.theta && !l.shaft)
+                D[r + cj * n] += b_hub * gg; /* servo: damper on the hub */
+        }
+        D[r + r * n] += 2.0 * zeta * mi->w;
+        om.pos[SLEW_OUT_ROOT_ANGLE][r] = mi->gam;
+        om.pos[SLEW_OUT_TIP_DEFLECTION][r] = mi->tip - L * mi->gam;
+        om.pos[SLEW_OUT_TIP_ANGLE][r] = mi->tip / L;
+        om.pos[SLEW_OUT_PAYLOAD_POSITION][r] = mi->tip + c * mi->tipslope;
+        om.pos[SLEW_OUT_STRAIN][r] = 0.0 + half_h * mi->curv_g;
+        om.acc[SLEW_OUT_TIP_ACCELERATION][r] = mi->tip;
+        /* The root moment is minus the rate of the beam's moment of
+         * momentum about the hub (beam and payload, not the hub). Case 3
+         * drops the inertia couplings from its dynamics (Eq. 31a), so
+         * from its moment of momentum too. */
+        om.acc[SLEW_OUT_ROOT_MOMENT][r] =
+            kind == SLEW_MODEL_CASE3 ? 0.0 : 0.0 - mi->inertia;
+    }
+    if (l.theta) {
+        size_t t = l.t;
+        /* The rigid rotation x theta: the beam, the payload and the hub
+         * inertia (all of J without a shaft, as the paper's Eq. 18; J_h
+         * only behind a shaft). */
+        M[t + t * n] = d.I_b + d.I_payload +
+                       (l.shaft ? sys->hub_inertia : d.J);
+        double kroot = l.shaft ? ks : m->closed_loop ? k : 0.0;
+        K[t + t * n] = kroot;
         for (size_t i = 0; i < nf; i++) {
-            size_t r = 1 + i;
-            M[r + r * n] = 1.0;
-            K[r + r * n] = w2[i];
+            size_t r = l.q0 + i;
             /* Case 3 drops the inertia coupling (Eq. 31a). */
-            double Ii = kind == SLEW_MODEL_CASE3 ? 0.0 : inert[i];
-            M[r] = M[r * n] = Ii;
+            double Ii = kind == SLEW_MODEL_CASE3 ? 0.0 : ms[i].inertia;
+            M[r + t * n] = M[t + r * n] = Ii;
+            /* 0.0 + x: k = 0 (no position feedback) gives +0, not -0 */
+            K[r + t * n] = K[t + r * n] = 0.0 + kroot * ms[i].gam;
         }
-        if (m->closed_loop) {
-            /* Eqs. 19, 26-28, 31: the servo spring k on the sensor angle,
-             * the hub damper on theta' only (the paper's Eq. 18). */
-            D[0] = d.b_v;
-            K[0] = d.k;
-            B[0] = d.k;
-            for (size_t i = 0; i < nf; i++) {
-                size_t r = 1 + i;
-                /* 0.0 + x: k = 0 (no position feedback) gives +0, not -0 */
-                K[r] = K[r * n] = 0.0 + d.k * gam[i];
-                B[r] = 0.0 + d.k * gam[i];
-            }
-        } else {
-            /* Eq. 11: the torque drives theta only. */
-            D[0] = sys->cv * sys->gear_ratio * sys->gear_ratio;
-            B[0] = 1.0;
-        }
-        hp[0] = 1.0;
-        tipdef[0] = 0.0; /* u(L) - L u'(0): the rigid rotation cancels */
-        tipang[0] = 1.0;
-        for (size_t i = 0; i < nf; i++) {
-            hp[1 + i] = gam[i];
-            tipdef[1 + i] = tipd[i] - L * gam[i];
-            tipang[1 + i] = tipd[i] / L;
-        }
+        om.pos[SLEW_OUT_ROOT_ANGLE][t] = 1.0;
+        om.pos[SLEW_OUT_TIP_ANGLE][t] = 1.0;
+        om.pos[SLEW_OUT_PAYLOAD_POSITION][t] = L + c;
+        om.acc[SLEW_OUT_TIP_ACCELERATION][t] = L;
+        om.acc[SLEW_OUT_ROOT_MOMENT][t] = 0.0 - (d.I_b + d.I_payload);
+    }
+    /* Where the servo (or the input torque) and the hub damper act: the
+     * motor-side angle behind a shaft; else the rigid coordinate for the
+     * paper's models (Eqs. 11, 18, 19: the spring on the sensor angle
+     * theta + sum Gamma_i q_i, the damper on theta' only) and the hub
+     * angle sum Gamma_i q_i for servo (in its modes and in D above). */
+    const double *root = om.pos[SLEW_OUT_ROOT_ANGLE];
+    double *hub = om.pos[SLEW_OUT_HUB_ANGLE];
+    if (l.shaft) {
+        size_t g = l.g;
+        M[g + g * n] = d.J_motor;
+        D[g + g * n] = b_hub;
+        K[g + g * n] = ks + (m->closed_loop ? k : 0.0);
+        for (size_t j = 0; j < n; j++)
+            if (j != g) /* the shaft pulls theta_g towards the root */
+                K[g + j * n] = K[j + g * n] = 0.0 - ks * root[j];
+        B[g] = m->closed_loop ? k : 1.0;
+        hub[g] = 1.0;
     } else {
-        /* Servo modes: mass-normalized with the hub inertia in the weight,
-         * so M = I and K = diag(w^2); the spring is inside the modes, the
-         * damper acts on the hub rate sum Gamma_j q_j'. */
-        for (size_t i = 0; i < nf; i++) {
-            M[i + i * n] = 1.0;
-            K[i + i * n] = w2[i];
-            B[i] = d.k * gam[i];
-            for (size_t j = 0; j < nf; j++)
-                D[i + j * n] = d.b_v * gam[i] * gam[j];
-            hp[i] = gam[i];
-            tipdef[i] = tipd[i] - L * gam[i];
-            tipang[i] = tipd[i] / L;
+        for (size_t j = 0; j < n; j++)
+            hub[j] = root[j];
+        if (l.theta) {
+            D[l.t + l.t * n] = b_hub;
+            if (m->closed_loop)
+                for (size_t j = 0; j < n; j++)
+                    B[j] = 0.0 + k * hub[j];
+            else
+                B[l.t] = 1.0;
+        } else {
+            for (size_t j = 0; j < n; j++)
+                B[j] = 0.0 + k * hub[j];
         }
     }
-    outputs(m, hp, tipdef, tipang);
-    if (kind == SLEW_MODEL_SERVO)
-        servo_static_correction(m, w2, hp, tipdef, tipang);
+    if (l.shaft && l.theta)
+        twist_coordinates(m, &om, l);
+    outputs(m, &om);
+    if (kind == SLEW_MODEL_SERVO) {
+        st = servo_static_coordinates(m, w2, l.shaft, qs);
+        if (st == SLEW_OK)
+            servo_static_correction(m, &om, qs);
+    }
+    free(ms);
     /* M D K B A Bu C Du are one run of the block. A system whose scales
      * overflow (EI = 1e308 with Ra = 1e300) can leave inf or NaN here: it
      * is refused before LAPACK sees it (dpotrf would call a NaN pivot "not
      * positive definite"), and again once A and Bu are formed. */
     size_t nmodel = 3 * n * n + n + ns * ns + ns + no * ns + no;
-    st = slew_all_finite_(m->M, nmodel) ? state_space(m, work)
-                                        : SLEW_ERR_RANGE;
-    if (st == SLEW_OK && !slew_all_finite_(m->M, nmodel))
-        st = SLEW_ERR_RANGE;
+    if (st == SLEW_OK)
+        st = slew_all_finite_(m->M, nmodel) ? state_space(m, work)
+                                            : SLEW_ERR_RANGE;
+    if (st == SLEW_OK) {
+        acceleration_outputs(m, &om);
+        if (!slew_all_finite_(m->M, nmodel))
+            st = SLEW_ERR_RANGE;
+    }
     if (rcond)
         *rcond = m->rcond_M;
     if (st != SLEW_OK) {

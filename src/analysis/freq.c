@@ -115,9 +115,17 @@ const char *slew_output_unit(slew_output out)
     switch (out) {
     case SLEW_OUT_HUB_ANGLE:
     case SLEW_OUT_TIP_ANGLE:
+    case SLEW_OUT_ROOT_ANGLE:
         return "rad/rad";
     case SLEW_OUT_TIP_DEFLECTION:
+    case SLEW_OUT_PAYLOAD_POSITION:
         return "m/rad";
+    case SLEW_OUT_ROOT_MOMENT:
+        return "N m/rad";
+    case SLEW_OUT_STRAIN:
+        return "1/rad";
+    case SLEW_OUT_TIP_ACCELERATION:
+        return "m/s^2/rad";
     case SLEW_OUT_VOLTAGE:
         return "V/rad";
     case SLEW_OUT_CURRENT:
@@ -135,7 +143,10 @@ const char *slew_output_short_name(slew_output out)
     static const char *const names[SLEW_OUT_COUNT] = {
         [SLEW_OUT_HUB_ANGLE] = "hub",         [SLEW_OUT_TIP_ANGLE] = "tip",
         [SLEW_OUT_TIP_DEFLECTION] = "tipdef", [SLEW_OUT_VOLTAGE] = "voltage",
-        [SLEW_OUT_CURRENT] = "current",       [SLEW_OUT_TORQUE] = "torque"};
+        [SLEW_OUT_CURRENT] = "current",       [SLEW_OUT_TORQUE] = "torque",
+        [SLEW_OUT_ROOT_ANGLE] = "root",       [SLEW_OUT_ROOT_MOMENT] = "moment",
+        [SLEW_OUT_STRAIN] = "strain",         [SLEW_OUT_TIP_ACCELERATION] = "tipacc",
+        [SLEW_OUT_PAYLOAD_POSITION] = "payload"};
     return (unsigned)out < SLEW_OUT_COUNT ? names[out] : "?";
 }
 

@@ -127,11 +127,12 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
     fprintf(fp, "kL/EI = %.6g (paper case %d); rcond(M) = %.3g\n",
             m->derived.ratio, m->derived.paper_case, m->rcond_M);
     fputs("Units: theta [rad], q [sqrt(kg) m]; M, Dmp, K in SI; outputs: "
-          "hub_angle, tip_angle [rad], tip_deflection [m], voltage [V], "
-          "current [A], torque [N m]\n",
+          "hub_angle, tip_angle, root_angle [rad], tip_deflection, "
+          "payload_position [m], voltage [V], current [A], torque, "
+          "root_moment [N m], strain [1], tip_acceleration [m/s^2]\n",
           fp);
     for (size_t k = 0; k < sizeof mats / sizeof mats[0]; k++) {
-        fprintf(fp, "\n%s (%zu x %zu)\n%-15s", mats[k].name, mats[k].rows,
+        fprintf(fp, "\n%s (%zu x %zu)\n%-16s", mats[k].name, mats[k].rows,
                 mats[k].cols, "");
         for (size_t j = 0; j < mats[k].cols; j++) {
             label(m, mats[k].cl, j, cb, sizeof cb);
@@ -140,7 +141,7 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
         fputc('\n', fp);
         for (size_t i = 0; i < mats[k].rows; i++) {
             label(m, mats[k].rl, i, rb, sizeof rb);
-            fprintf(fp, "%-15s", rb);
+            fprintf(fp, "%-16s", rb);
             for (size_t j = 0; j < mats[k].cols; j++)
                 fprintf(fp, " %13.6g", mats[k].X[i + j * mats[k].rows]);
             fputc('\n', fp);

@@ -87,8 +87,18 @@ static void header(FILE *fp, const slew_time_response *r, int csv)
                 sr->info.hold_error);
     }
     static const char *const heads[NCOL] = {
-        "theta_ref [rad]", "hub [rad]",   "tip defl [m]", "tip ang [rad]",
-        "voltage [V]",     "current [A]", "torque [N m]"};
+        "theta_ref [rad]",
+        [1 + SLEW_OUT_HUB_ANGLE] = "hub [rad]",
+        [1 + SLEW_OUT_TIP_DEFLECTION] = "tip defl [m]",
+        [1 + SLEW_OUT_TIP_ANGLE] = "tip ang [rad]",
+        [1 + SLEW_OUT_VOLTAGE] = "voltage [V]",
+        [1 + SLEW_OUT_CURRENT] = "current [A]",
+        [1 + SLEW_OUT_TORQUE] = "torque [N m]",
+        [1 + SLEW_OUT_ROOT_ANGLE] = "root [rad]",
+        [1 + SLEW_OUT_ROOT_MOMENT] = "moment [N m]",
+        [1 + SLEW_OUT_STRAIN] = "strain [1]",
+        [1 + SLEW_OUT_TIP_ACCELERATION] = "tip acc [m/s2]",
+        [1 + SLEW_OUT_PAYLOAD_POSITION] = "payload [m]"};
     if (several)
         fprintf(fp, "%-13s", "model");
     fprintf(fp, "%12s %14s", "t [s]", closed ? heads[0] : "torque_in [N m]");

@@ -63,7 +63,7 @@ for sysargs, model, modes in CASES:
             bu = [float(l.split()[1]) for l in lines if l.startswith("BU")]
             check(bu and bu[0] < 1e-12, f"octave: B = [0; M \\ F] ({bu})")
             ss = [l.split()[1:] for l in lines if l.startswith("SS")]
-            check(ss == [["1", "1", "6"]], f"octave ss(S.A, S.B, S.C, S.D) {model}: {ss}")
+            check(ss == [["1", "1", "11"]], f"octave ss(S.A, S.B, S.C, S.D) {model}: {ss}")
             # Octave's poles, folded as slew lists them (im >= 0 once).
             big = max(abs(complex(*e)) for e in ev)
             mine = poles["poles"]
@@ -102,7 +102,7 @@ for sysargs, model, modes in CASES:
             check(sm[k] == js[k], f"scipy {model} {k} equals the JSON (bit for bit)")
         for k in ("F", "B", "D"):
             check([x[0] for x in sm[k]] == js[k], f"scipy {model} {k} equals the JSON")
-        check(sm["ss_shape"] == [len(js["A"]), 6, 1],
+        check(sm["ss_shape"] == [len(js["A"]), 11, 1],
               f"scipy.signal.StateSpace(A, B, C, D) {model}: {sm['ss_shape']}")
 
 finish()

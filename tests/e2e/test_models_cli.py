@@ -75,7 +75,9 @@ for name, model, modes in [("default", "case2", 5), ("geared", "case1", 2),
     for key, ref_key in EXPORTED.items():
         close_matrix(j.get(key, []), e[ref_key], f"{name} {model} {key}")
     check(not {"Bu", "Du"} & set(j), f"{name} {model}: no old names Bu, Du")
-    check(j["outputs"] == ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque"],
+    check(j["outputs"] == ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque",
+                           "root_angle", "root_moment", "strain", "tip_acceleration",
+                           "payload_position"],
           "outputs names")
     check(len(j["states"]) == len(j["A"]) and j["states"][-1].endswith("_dot"), "states names")
 

@@ -121,7 +121,7 @@ if check(rc == 0 and out == "" and os.path.exists(mat), f"model -o m.mat: {err.s
             "print(m['A'].shape[0], m['B'].shape[1], m['C'].shape[0], m['D'].shape[0])\n")
     py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     p = subprocess.run([py, "-c", code], capture_output=True, text=True, timeout=120)
-    check(p.returncode == 0 and p.stdout.split() == ["6", "1", "6", "6"],
+    check(p.returncode == 0 and p.stdout.split() == ["6", "1", "11", "11"],
           f"scipy reads A, B, C, D from model -o m.mat: {p.stdout!r} {p.stderr[-200:]!r}")
 bad(["model", "--format", "json", "-o", os.path.join(d, "j.mat")], "contradicts",
     "model --format json -o x.mat")

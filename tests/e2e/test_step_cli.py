@@ -19,6 +19,9 @@ import gen_sim  # noqa: E402  (reference responses, mpmath)
 
 SERIES = ["theta_ref", "hub_angle", "tip_deflection", "tip_angle", "voltage",
           "current", "torque"]
+# the rig's outputs (issue 10) follow; gen_sim's reference has the above
+RIG_SERIES = ["root_angle", "root_moment", "strain", "tip_acceleration",
+              "payload_position"]
 
 
 def model_json(name, modes):
@@ -74,7 +77,7 @@ if d:
                        1.0, "--dt", 0.002, "--format", "csv")
     check(rc == 0 and err == "", f"csv run: {err}")
     rows = list(csv.reader(io.StringIO(out)))
-    check(rows[0] == ["model", "t"] + SERIES, f"csv header {rows[0]}")
+    check(rows[0] == ["model", "t"] + SERIES + RIG_SERIES, f"csv header {rows[0]}")
     check(len(rows) == 1 + 2 * len(ms[0]["t"]), "csv rows: every sample of both")
     for r in rows[1:]:
         m = ms[0] if r[0] == "case1" else ms[1]

@@ -144,9 +144,13 @@ def mode(bc, beta, kappa, j):
     sc = 1 / mp.sqrt(norm)
     if phi(1) < 0:
         sc = -sc
+    d1 = lambda x: b * (A * mp.cos(b * x) - B * mp.sin(b * x) + C * mp.cosh(b * x) + D * mp.sinh(b * x))
+    d2 = lambda x: b**2 * (-A * mp.sin(b * x) - B * mp.cos(b * x) + C * mp.sinh(b * x) + D * mp.cosh(b * x))
     return dict(beta=beta, slope0=sc * dphi0, tip=sc * phi(1),
+                tipslope=sc * d1(1),
                 inertia=sc * mp.quad(lambda x: x * phi(x), [0, 0.5, 1]),
-                phi=lambda x, sc=sc: sc * phi(x))
+                phi=lambda x, sc=sc: sc * phi(x),
+                phi2=lambda x, sc=sc: sc * d2(x))
 
 
 def basis(bc, kappa, j, n):
@@ -171,69 +175,145 @@ def basis(bc, kappa, j, n):
 # ---- models ----------------------------------------------------------------
 
 MODELS = ["open-clamped", "open-pinned", "case1", "case2", "case3", "servo"]
-OUTPUTS = ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque"]
+OUTPUTS = ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque",
+           "root_angle", "root_moment", "strain", "tip_acceleration", "payload_position"]
+RIG = dict(shaft_stiffness=0, kelvin_voigt=0, modal_damping=0, gauge_at=0, thickness=0)
+
+
+def rig(**kw):
+    s = dict(DEFAULT, **RIG)
+    s.update(kw)
+    return s
 
 
 def build(f, d, kind, N):
-    L, rho = f["length"], f["rho"]
+    """M q'' + D q' + K q = B u from the energies (docs/physics.md §8-§9,
+    §16): kinetic T = 1/2 (int rho w_t^2 + J_theta theta'^2 + J_m
+    theta_g'^2), potential V = 1/2 (int EI w''^2 + root springs), with
+    w = x theta + sum phi_i q_i. The beam's stiffness EI int phi_i'' phi_j''
+    is integrated here (not taken from the identity of the basis), and so
+    is the Kelvin-Voigt damping T EI int phi_i'' phi_j''."""
+    L, rho, EI = f["length"], f["rho"], f["EI"]
     tau0 = d["tau0"]
+    ks = f.get("shaft_stiffness", mp.mpf(0))
+    shaft = ks > 0
+    sig = ks * L / EI
+    spring = d["ratio"] if not shaft else (
+        0 if d["ratio"] == 0 else d["ratio"] * sig / (d["ratio"] + sig))
     if kind in ("open-clamped", "case1"):
         ms = basis("clamped", 0, 0, N)
     elif kind == "open-pinned":
         ms = basis("pinned", 0, 0, N)  # flexible pinned-free modes 1..N
     elif kind in ("case2", "case3"):
-        ms = basis("spring", d["ratio"], 0, N)
+        ms = basis("spring", spring, 0, N)
         if kind == "case3":
             ms = ms[1:]
     else:
-        ms = basis("spring", d["ratio"], d["hub_inertia_nd"], N)
+        ms = basis("spring", spring, d["hub_inertia_nd"], N)
     # SI: phi_dim = phi / sqrt(rho L), Gamma = phi'(0) / (L sqrt(rho L)),
     # I_i = sqrt(rho L^3) int xi phi, w = beta^2 / tau0.
+    srl = mp.sqrt(rho * L)
     w = [m["beta"]**2 / tau0 for m in ms]
-    G = [m["slope0"] / (L * mp.sqrt(rho * L)) for m in ms]
-    T = [m["tip"] / mp.sqrt(rho * L) for m in ms]
+    G = [m["slope0"] / (L * srl) for m in ms]
+    T = [m["tip"] / srl for m in ms]
     Ii = [m["inertia"] * mp.sqrt(rho * L**3) for m in ms]
+    xg = f.get("gauge_at", mp.mpf(0)) / L
+    curv = [m["phi2"](xg) / (L**2 * srl) for m in ms]
     nf = len(ms)
+    Kbeam = mp.matrix(nf, nf)
+    for i in range(nf):
+        for jj in range(i, nf):
+            v = EI / (rho * L**4) * mp.quad(
+                lambda x: ms[i]["phi2"](x) * ms[jj]["phi2"](x), [0, 0.25, 0.5, 0.75, 1])
+            Kbeam[i, jj] = Kbeam[jj, i] = v
     closed = not kind.startswith("open")
     k, bv, J, Ib = d["k"], d["b_v"], d["J"], d["I_b"]
-    if kind == "servo":
-        n = nf
-        M = mp.eye(n)
-        K = mp.diag([x**2 for x in w])
-        D = mp.matrix(n, n)
-        B = mp.matrix(n, 1)
-        for i in range(n):
-            B[i] = k * G[i]
-            for jj in range(n):
-                D[i, jj] = bv * G[i] * G[jj]
-        hp = G[:]
-        tipdef = [T[i] - L * G[i] for i in range(n)]
-        tipang = [T[i] / L for i in range(n)]
-    else:
-        n = nf + 1
-        M = mp.matrix(n, n)
-        K = mp.matrix(n, n)
-        D = mp.matrix(n, n)
-        B = mp.matrix(n, 1)
-        M[0, 0] = Ib + J
+    Jm = f["Im"] * f["gear_ratio"]**2
+    Jh = f["hub_inertia"]
+    bhub = bv if closed else f["cv"] * f["gear_ratio"]**2
+    theta = kind != "servo"
+    idx = 0
+    g = t = None
+    if shaft:
+        g, idx = idx, idx + 1
+    if theta:
+        t, idx = idx, idx + 1
+    q0 = idx
+    n = q0 + nf
+    M, K, D, B = mp.matrix(n, n), mp.matrix(n, n), mp.matrix(n, n), mp.matrix(n, 1)
+    root = [mp.mpf(0)] * n  # beam-root angle theta + sum Gamma q
+    if theta:
+        root[t] = mp.mpf(1)
+    for i in range(nf):
+        root[q0 + i] = G[i]
+    # kinetic energy: the modes' weight is int rho phi^2 + J_basis Gamma^2
+    jb = d["hub_inertia_nd"] * rho * L**3 if kind == "servo" else 0
+    for i in range(nf):
+        for jj in range(nf):
+            M[q0 + i, q0 + jj] = (1 if i == jj else 0) - jb * G[i] * G[jj]
+    if theta:
+        M[t, t] = Ib + (Jh if shaft else J)
         for i in range(nf):
-            M[i + 1, i + 1] = 1
-            K[i + 1, i + 1] = w[i]**2
             if kind != "case3":
-                M[0, i + 1] = M[i + 1, 0] = Ii[i]
+                M[t, q0 + i] = M[q0 + i, t] = Ii[i]
+    hubJ = Jh if shaft else J  # inertia on the root angle (servo) or theta
+    if not theta:
+        for i in range(nf):
+            for jj in range(nf):
+                M[q0 + i, q0 + jj] += hubJ * G[i] * G[jj]
+    if shaft:
+        M[g, g] = Jm
+    # potential energy
+    for i in range(nf):
+        for jj in range(nf):
+            K[q0 + i, q0 + jj] = Kbeam[i, jj]
+            D[q0 + i, q0 + jj] = f.get("kelvin_voigt", 0) * Kbeam[i, jj]
+        D[q0 + i, q0 + i] += 2 * f.get("modal_damping", 0) * w[i]
+    if shaft:
+        # 1/2 ks (theta_g - root)^2 + 1/2 k theta_g^2
+        e = [-r for r in root]
+        e[g] = mp.mpf(1)
+        for a in range(n):
+            for c in range(n):
+                K[a, c] += ks * e[a] * e[c]
+        K[g, g] += k if closed else 0
+        D[g, g] += bhub
+        B[g] = k if closed else 1
+        hub = [mp.mpf(0)] * n
+        hub[g] = mp.mpf(1)
+    else:
+        hub = root
         if closed:
-            D[0, 0] = bv
-            K[0, 0] = k
-            B[0] = k
-            for i in range(nf):
-                K[0, i + 1] = K[i + 1, 0] = k * G[i]
-                B[i + 1] = k * G[i]
+            for a in range(n):
+                for c in range(n):
+                    K[a, c] += k * root[a] * root[c]
+                B[a] = k * root[a]
         else:
-            D[0, 0] = f["cv"] * f["gear_ratio"]**2
-            B[0] = 1
-        hp = [mp.mpf(1)] + G
-        tipdef = [mp.mpf(0)] + [T[i] - L * G[i] for i in range(nf)]
-        tipang = [mp.mpf(1)] + [T[i] / L for i in range(nf)]
+            B[t] = 1
+        if theta:
+            D[t, t] += bhub  # the paper's Eq. 18: the damper on theta'
+        else:
+            for a in range(n):
+                for c in range(n):
+                    D[a, c] += bhub * root[a] * root[c]
+    if kind in ("case2", "case3") and not shaft:
+        # The paper keeps diag(w^2) (Eqs. 26-28), i.e. drops nothing: the
+        # integrated stiffness plus k Gamma Gamma^T is diag(w^2).
+        for i in range(nf):
+            for jj in range(nf):
+                want = w[i]**2 if i == jj else 0
+                assert abs(K[q0 + i, q0 + jj] - want) < mp.mpf(10)**-20 * w[-1]**2
+    if shaft and theta:
+        # Coordinates [twist theta_g - theta, theta, q]: q_old = Tr q_new.
+        Tr = mp.eye(n)
+        Tr[g, t] = 1
+        M, D, K = Tr.T * M * Tr, Tr.T * D * Tr, Tr.T * K * Tr
+        B = Tr.T * B
+        def tr(v):
+            v = v[:]
+            v[t] += v[g]
+            return v
+        hub, root = tr(hub), tr(root)
     ns = 2 * n
     Minv = mp.inverse(M)
     A = mp.matrix(ns, ns)
@@ -247,23 +327,45 @@ def build(f, d, kind, N):
         for jj in range(n):
             A[n + i, jj] = -MK[i, jj]
             A[n + i, n + jj] = -MD[i, jj]
-    C = mp.matrix(6, ns)
-    Du = [mp.mpf(0)] * 6
+    no = len(OUTPUTS)
+    C = mp.matrix(no, ns)
+    Du = [mp.mpf(0)] * no
+    c = f.get("payload_offset", mp.mpf(0))
+    h = f.get("thickness", mp.mpf(0))
     ng, Kp, Kv, Kb, Ra, Kt = (f["gear_ratio"], f["Kp"], f["Kv"], f["Kb"], f["Ra"], f["Kt"])
+    tipw = [mp.mpf(0)] * n  # w(L)
+    mom = [mp.mpf(0)] * n   # beam's moment of momentum about the hub
+    if theta:
+        tipw[t] = L
+        mom[t] = Ib
+    for i in range(nf):
+        tipw[q0 + i] = T[i]
+        mom[q0 + i] = 0 if kind == "case3" else Ii[i]
     for jj in range(n):
-        C[0, jj] = hp[jj]
-        C[1, jj] = tipdef[jj]
-        C[2, jj] = tipang[jj]
+        C[0, jj] = hub[jj]
+        C[1, jj] = tipw[jj] - L * root[jj]
+        C[2, jj] = tipw[jj] / L
+        C[6, jj] = root[jj]
+        C[10, jj] = tipw[jj] + c * (ms[jj - q0]["tipslope"] / (L * srl) if jj >= q0 else (1 if jj == t else 0))
+        if jj >= q0:
+            C[8, jj] = h / 2 * curv[jj - q0]
         if closed:
             # e = Kp (ref - hub) - Kv hub'; i = (e - Kb ng hub') / Ra; tau = ng Kt i
-            C[3, jj] = -Kp * hp[jj]
-            C[3, n + jj] = -Kv * hp[jj]
-            C[4, jj] = -Kp * hp[jj] / Ra
-            C[4, n + jj] = -(Kv + Kb * ng) * hp[jj] / Ra
+            C[3, jj] = -Kp * hub[jj]
+            C[3, n + jj] = -Kv * hub[jj]
+            C[4, jj] = -Kp * hub[jj] / Ra
+            C[4, n + jj] = -(Kv + Kb * ng) * hub[jj] / Ra
             C[5, jj] = ng * Kt * C[4, jj]
             C[5, n + jj] = ng * Kt * C[4, n + jj]
         else:
-            C[3, n + jj] = Kb * ng * hp[jj]
+            C[3, n + jj] = Kb * ng * hub[jj]
+    # Accelerations: q'' = rows n.. of A x + Bu u. Root moment EI w''(0) =
+    # minus the rate of the beam's moment of momentum; tip acceleration.
+    for col in range(ns):
+        C[7, col] = -sum(mom[a] * A[n + a, col] for a in range(n))
+        C[9, col] = sum(tipw[a] * A[n + a, col] for a in range(n))
+    Du[7] = -sum(mom[a] * Bu[n + a] for a in range(n))
+    Du[9] = sum(tipw[a] * Bu[n + a] for a in range(n))
     if closed:
         Du[3], Du[4], Du[5] = Kp, Kp / Ra, ng * Kt * Kp / Ra
     else:
@@ -271,12 +373,13 @@ def build(f, d, kind, N):
     if kind == "servo":
         # Static residual (mode-acceleration) correction: the exact static
         # solution of the closed loop is the rigid rotation u = x theta_ref,
-        # so hub and tip angle 1, tip deflection 0, no voltage or current.
-        # Feed through whatever the truncated model misses of it, found here
-        # from the model's own static response -C A^-1 Bu.
+        # so hub, root and tip angle 1, tip deflection, strain, root moment
+        # 0, payload at L + c, no voltage or current. Feed through whatever
+        # the truncated model misses of it, found here from the model's own
+        # static response -C A^-1 Bu.
         xs = -(mp.inverse(A) * Bu)
-        exact = [mp.mpf(1), mp.mpf(0), mp.mpf(1), mp.mpf(0), mp.mpf(0), mp.mpf(0)]
-        for o in range(6):
+        exact = [1, 0, 1, 0, 0, 0, 1, 0, 0, 0, L + c]
+        for o in range(no):
             y = sum(C[o, jj] * xs[jj] for jj in range(ns)) + Du[o]
             Du[o] += exact[o] - y
     return dict(M=M, D=D, K=K, B=B, A=A, Bu=Bu, C=C, Du=Du, ndof=n,
@@ -336,6 +439,15 @@ def main():
     systems["stiff"] = dict(DEFAULT, Kt=0.05, Kb=0.05, Ra=1.0, gear_ratio=20.0,
                             Im=2e-5, hub_inertia=0.01, Kp=787.5, Kv=1.0)
     systems["soft"] = dict(DEFAULT, Kp=15.75, cv=5e-4)
+    # Rig extensions (issue 10): Kelvin-Voigt and modal damping with a
+    # strain gauge and a negative velocity gain (an unstable loop: b_v < 0),
+    # and a compliant shaft between the motor (inertia on theta_g) and a
+    # hub inertia on the beam side.
+    systems["rig-damped"] = rig(kelvin_voigt=1e-3, modal_damping=0.02,
+                                 thickness=0.003, gauge_at=0.05, Kv=-0.2)
+    systems["rig-shaft"] = rig(shaft_stiffness=20.0, Im=1e-3,
+                                hub_inertia=2e-3, thickness=0.003, gauge_at=0.2,
+                                kelvin_voigt=2e-4)
     out = {"generator": "gen_models.py (mpmath, 40 digits)", "systems": []}
     for name, s in systems.items():
         f, d = derived(s)

@@ -260,6 +260,9 @@ static slew_system system_from_json(const json_t *o)
 #define F_(name) s.name = json_number_value(json_object_get(o, #name))
     F_(length); F_(EI); F_(rho); F_(Kt); F_(Kb); F_(Ra); F_(Im); F_(cv);
     F_(gear_ratio); F_(hub_inertia); F_(Kp); F_(Kv);
+    /* rig extensions (0 where the reference system has none) */
+    F_(shaft_stiffness); F_(kelvin_voigt); F_(modal_damping); F_(gauge_at);
+    F_(thickness);
 #undef F_
     return s;
 }
@@ -298,6 +301,11 @@ static void computes_match_models_ref(void **state)
             if (ch.kind == SLEW_MODEL_OPEN_CLAMPED ||
                 ch.kind == SLEW_MODEL_OPEN_PINNED)
                 continue; /* responses are per unit theta_ref */
+            /* The layer's responses need the exact poles (the band); the
+             * rig systems the exact solution does not build are checked
+             * against the same reference in test_models. */
+            if (slew_system_features(&sys) & ~SLEW_EXACT_FEATURES)
+                continue;
             json_t *wj = json_object_get(mj, "freq_w");
             size_t nw = json_array_size(wj);
             double w[16];
@@ -315,12 +323,26 @@ static void computes_match_models_ref(void **state)
                                                         (slew_output)o, &at,
                                                         NULL, &r, &d),
                                  SLEW_OK);
+                /* a floor relative to the output's largest value, for
+                 * values that vanish in exact arithmetic (the tip
+                 * acceleration at w = 0 is a difference of terms of the
+                 * size of its feedthrough) */
+                double peak = 0;
+                for (size_t i = 0; i < nw; i++)
+                    peak = fmax(peak, hypot(ref_num(json_array_get(json_array_get(hj, i), 0)),
+                                            ref_num(json_array_get(json_array_get(hj, i), 1))));
+                double floor_ = 1e-13 + 1e-13 * peak;
                 for (size_t i = 0; i < nw; i++) {
                     const json_t *h = json_array_get(hj, i);
                     double complex want = ref_num(json_array_get(h, 0)) +
                                           I * ref_num(json_array_get(h, 1));
                     double complex got = r->series[0].H[i];
-                    assert_true(cabs(got - want) <= 1e-9 * cabs(want) + 1e-13);
+                    if (!(cabs(got - want) <= 1e-9 * cabs(want) + floor_))
+                        print_error("%s %s %s w=%g: %g%+gi want %g%+gi\n",
+                                    json_string_value(json_object_get(sj, "name")),
+                                    name, slew_output_name((slew_output)o), w[i],
+                                    creal(got), cimag(got), creal(want), cimag(want));
+                    assert_true(cabs(got - want) <= 1e-9 * cabs(want) + floor_);
                     if (cabs(want) > 1e-12) /* not a rounding-level zero */
                         assert_close(r->series[0].mag_db[i],
                                      20 * log10(cabs(want)), 0, 1e-8);
@@ -373,7 +395,8 @@ static void computes_match_exact_ref(void **state)
         w[i] = ref_num(json_object_get(json_array_get(rs, i), "w"));
     slew_freq_spec at = {w, n, NAN, NAN, 0};
     const slew_model_choice ex = {1, SLEW_MODEL_AUTO};
-    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+    /* exact.json holds the outputs hub angle .. torque */
+    for (int o = 0; o <= SLEW_OUT_TORQUE; o++) {
         slew_freqresp *r = NULL;
         assert_int_equal(slew_analysis_freqresp(&sys, &ex, 1, 4, (slew_output)o,
                                                 &at, NULL, &r, NULL),

@@ -43,6 +43,14 @@ static void system_from(const json_t *o, slew_system *s)
     s->hub_inertia = ref_num(json_object_get(o, "hub_inertia"));
     s->Kp = ref_num(json_object_get(o, "Kp"));
     s->Kv = ref_num(json_object_get(o, "Kv"));
+    /* Rig extensions, where the reference system has them (else 0). */
+    const char *rig[] = {"shaft_stiffness", "kelvin_voigt", "modal_damping",
+                         "gauge_at", "thickness"};
+    double *field[] = {&s->shaft_stiffness, &s->kelvin_voigt,
+                       &s->modal_damping, &s->gauge_at, &s->thickness};
+    for (size_t i = 0; i < sizeof rig / sizeof *rig; i++)
+        if (json_object_get(o, rig[i]))
+            *field[i] = ref_num(json_object_get(o, rig[i]));
 }
 
 /* Column-major rows x cols against a JSON array of rows. */

@@ -17,6 +17,9 @@
 /* Hand-built models (the struct is public)                                */
 /* ---------------------------------------------------------------------- */
 
+/* Outputs in sim.json's models (hub angle .. torque). */
+#define REF_NOUT 6
+
 static slew_model *model_alloc(size_t n)
 {
     slew_model *m = calloc(1, sizeof *m);
@@ -60,7 +63,9 @@ static slew_model *model_from_ref(const json_t *jm)
                 ref_num(json_array_get(json_array_get(A, i), j));
         m->Bu[i] = ref_num(json_array_get(json_object_get(jm, "Bu"), i));
     }
-    for (size_t o = 0; o < SLEW_OUT_COUNT; o++) {
+    /* sim.json's models have the first REF_NOUT outputs; the others stay
+     * zero rows. */
+    for (size_t o = 0; o < REF_NOUT; o++) {
         for (size_t j = 0; j < n; j++)
             m->C[o + j * SLEW_OUT_COUNT] =
                 ref_num(json_array_get(json_array_get(C, o), j));
@@ -184,7 +189,7 @@ static void run_case(const json_t *ref, const json_t *c, slew_sim_form form)
     double scale[SLEW_OUT_COUNT] = {0}, xscale = 0;
     for (size_t r = 0; r < nk; r++) {
         const json_t *row = json_array_get(rows, r);
-        for (size_t o = 0; o < SLEW_OUT_COUNT; o++)
+        for (size_t o = 0; o < REF_NOUT; o++)
             scale[o] = fmax(scale[o], fabs(ref_num(json_array_get(
                                           json_object_get(row, "y"), o))));
         for (size_t i = 0; i < n; i++)
@@ -196,7 +201,7 @@ static void run_case(const json_t *ref, const json_t *c, slew_sim_form form)
         const json_t *row = json_array_get(rows, r);
         assert_true(t[k] == (double)k * dt); /* t_k = k dt, not summed */
         assert_close(u[k], ref_num(json_object_get(row, "u")), 1e-12, 1e-15);
-        for (size_t o = 0; o < SLEW_OUT_COUNT; o++)
+        for (size_t o = 0; o < REF_NOUT; o++)
             assert_close(y[k * SLEW_OUT_COUNT + o],
                          ref_num(json_array_get(json_object_get(row, "y"), o)),
                          1e-9, 1e-9 * scale[o]);
