@@ -277,7 +277,8 @@ typedef enum {
  *  bit of slew_system_features gives SLEW_ERR_UNSUPPORTED. */
 #define SLEW_MODEL_FEATURES                                                   \
     (SLEW_FEATURE_PAYLOAD | SLEW_FEATURE_SHAFT | SLEW_FEATURE_KELVIN_VOIGT |  \
-     SLEW_FEATURE_MODAL_DAMPING | SLEW_FEATURE_STRAIN)
+     SLEW_FEATURE_MODAL_DAMPING | SLEW_FEATURE_INDUCTANCE |                   \
+     SLEW_FEATURE_STRAIN)
 
 /** The features the exact solution (slew_exact_*) handles, besides modal
  *  damping (which it ignores: it belongs to truncated models only) and
@@ -383,7 +384,12 @@ int slew_paper_case(double ratio);
  *  it, the servo (or the input torque) and the hub damper acting on it;
  *  the basis of case 2, case 3 and servo is then that of the servo and
  *  shaft springs in series. A shaft needs Im > 0 (else M is singular:
- *  SLEW_ERR_ILLCOND). */
+ *  SLEW_ERR_ILLCOND). The armature inductance La makes the current a
+ *  state of the closed loops (M, D, K then hold the mechanics only, the
+ *  servo acting through the current on the encoder angle, also its
+ *  damping: for case 2 and case 3 that differs from the paper's damper on
+ *  theta); the torque-input open loops refuse La (SLEW_ERR_UNSUPPORTED:
+ *  their voltage output would miss La di/dt). */
 typedef enum {
     SLEW_MODEL_OPEN_CLAMPED, /**< Eq. 11, clamped-free modes, torque input */
     SLEW_MODEL_OPEN_PINNED,  /**< Eq. 11, pinned-free modes, torque input */
@@ -450,10 +456,14 @@ typedef struct {
     slew_model_kind kind; /**< resolved: never SLEW_MODEL_AUTO */
     size_t modes;         /**< basis modes 1..modes requested */
     size_t ndof;          /**< length of q */
-    size_t nstates;       /**< 2 ndof: x = [q; q'] */
+    size_t nstates;       /**< 2 ndof: x = [q; q'], or 2 ndof + 1 with the
+                               armature inductance (La > 0, closed loops):
+                               x = [q; q'; i_a] */
     int closed_loop;      /**< 1: input theta_ref [rad]; 0: torque [N m] */
     double *M, *D, *K;    /**< ndof x ndof, SI */
-    double *B;            /**< ndof */
+    double *B;            /**< ndof; with La > 0 the generalized force
+                               per ampere of armature current (the input
+                               theta_ref acts in the current's row of A) */
     double *A;            /**< nstates x nstates */
     double *Bu;           /**< nstates */
     double *C;            /**< SLEW_OUT_COUNT x nstates */
@@ -542,7 +552,9 @@ slew_pole slew_pole_make(double re, double im);
  *  [rad/s] (finite; w = 0 gives the static gain) into H, in the output's
  *  unit per unit input (per rad of theta_ref, or per N m of torque).
  *  Computed from the second-order form (K - w^2 M + i w D) Q = B (one
- *  complex LU per frequency, buffers allocated once per call).
+ *  complex LU per frequency, buffers allocated once per call), or for a
+ *  model with the armature current (nstates = 2 ndof + 1) from
+ *  (i w - A) x = Bu.
  *  SLEW_ERR_RANGE if some i w is a pole (w = 0 for an open loop: its rigid
  *  mode; an undamped mode's frequency); H[0..k-1] are then valid up to the
  *  failing frequency k. */

@@ -1,7 +1,9 @@
 /* Frequency responses of truncated models, from the second-order form:
  * (K - w^2 M + i w D) Q = B, y = c_q Q + c_v i w Q + Du, which equals
  * C (i w I - A)^-1 Bu + Du without forming M^-1 and with a system half the
- * size. One complex LU with partial pivoting per frequency, in buffers
+ * size. A model with more states than [q; q'] (the armature current of
+ * La > 0) is solved in its first-order form (i w I - A) x = Bu instead.
+ * One complex LU with partial pivoting per frequency, in buffers
  * allocated once per call: inline for small systems (zgesv's call overhead
  * is 10x the arithmetic below ~30 unknowns), zgesv above. */
 #include <complex.h>
@@ -102,7 +104,9 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
     for (size_t k = 0; k < nw; k++)
         if (!isfinite(w[k]))
             return SLEW_ERR_ARG;
-    size_t n = m->ndof, no = SLEW_OUT_COUNT;
+    /* first order: the unknowns are the states, y = C x + Du */
+    const int first = m->nstates != 2 * m->ndof;
+    size_t n = first ? m->nstates : m->ndof, no = SLEW_OUT_COUNT;
     lapack_complex_double *Z = malloc((n * n + n) * sizeof *Z);
     lapack_int *ipiv = malloc(n * sizeof *ipiv);
     if (!Z || !ipiv) {
@@ -114,16 +118,25 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
     /* lapack_complex_double is double _Complex, laid out as cpx (C11
      * 6.2.5p13: an array of two doubles). */
     cpx *Zc = (cpx *)(void *)Z, *qc = (cpx *)(void *)q;
-    const double *cq = m->C + out, *cv = m->C + out + n * no;
+    const double *cq = m->C + out, *cv = m->C + out + m->ndof * no;
     slew_status st = SLEW_OK;
     for (size_t k = 0; k < nw; k++) {
         double wk = w[k], w2 = wk * wk;
-        for (size_t j = 0; j < n * n; j++) {
-            Zc[j].re = m->K[j] - w2 * m->M[j];
-            Zc[j].im = wk * m->D[j];
+        if (first) {
+            for (size_t j = 0; j < n * n; j++)
+                Zc[j] = (cpx){0.0 - m->A[j], 0.0};
+            for (size_t i = 0; i < n; i++) {
+                Zc[i + i * n].im = wk;
+                qc[i] = (cpx){m->Bu[i], 0.0};
+            }
+        } else {
+            for (size_t j = 0; j < n * n; j++) {
+                Zc[j].re = m->K[j] - w2 * m->M[j];
+                Zc[j].im = wk * m->D[j];
+            }
+            for (size_t i = 0; i < n; i++)
+                qc[i] = (cpx){m->B[i], 0.0};
         }
-        for (size_t i = 0; i < n; i++)
-            qc[i] = (cpx){m->B[i], 0.0};
         lapack_int info =
             n <= SMALL_N
                 ? small_solve(n, Zc, qc)
@@ -135,10 +148,11 @@ slew_status slew_model_freqresp(const slew_model *m, slew_output out,
             st = info > 0 ? SLEW_ERR_RANGE : SLEW_ERR_LAPACK;
             break;
         }
-        /* y = Du + sum (c_q + i w c_v) Q */
+        /* y = Du + sum (c_q + i w c_v) Q, or Du + C x */
         double yr = m->Du[out], yi = 0.0;
         for (size_t i = 0; i < n; i++) {
-            cpx c = {cq[i * no], wk * cv[i * no]};
+            cpx c = first ? (cpx){cq[i * no], 0.0}
+                          : (cpx){cq[i * no], wk * cv[i * no]};
             cpx t = cmul(c, qc[i]);
             yr += t.re;
             yi += t.im;

@@ -125,6 +125,10 @@ slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
     if (!m || !buf || len == 0 || i >= m->nstates)
         return SLEW_ERR_ARG;
     layout l = layout_of(m->kind, &m->system, 0);
+    if (i == 2 * m->ndof) { /* La > 0: the armature current */
+        int k = snprintf(buf, len, "i_a");
+        return (k < 0 || (size_t)k >= len) ? SLEW_ERR_RANGE : SLEW_OK;
+    }
     size_t dof = i % m->ndof;
     const char *dot = i >= m->ndof ? "_dot" : "";
     int n;
@@ -281,8 +285,8 @@ static void outputs(slew_model *m, const output_map *om)
     double ng = s->gear_ratio;
     if (m->closed_loop) {
         /* e_a = Kp (theta_ref - hub) - Kv hub', i_a = (e_a - Kb N_g hub')
-         * / Ra (Eqs. 13, 17 with the inductance neglected), torque N_g Kt
-         * i_a. */
+         * / Ra (Eqs. 13, 17 with the inductance neglected; with it the
+         * current is a state), torque N_g Kt i_a. */
         for (size_t j = 0; j < n; j++) {
             /* 0.0 - x: no negative zeros in the printed matrices */
             double pv = 0.0 - s->Kp * hp[j];
@@ -298,6 +302,13 @@ static void outputs(slew_model *m, const output_map *om)
         m->Du[SLEW_OUT_VOLTAGE] = s->Kp;
         m->Du[SLEW_OUT_CURRENT] = s->Kp / s->Ra;
         m->Du[SLEW_OUT_TORQUE] = ng * s->Kt * s->Kp / s->Ra;
+        if (ns > 2 * n) { /* La > 0: the current is the last state */
+            for (size_t j = 0; j < ns; j++)
+                C[SLEW_OUT_CURRENT + j * no] = C[SLEW_OUT_TORQUE + j * no] = 0.0;
+            C[SLEW_OUT_CURRENT + 2 * n * no] = 1.0;
+            C[SLEW_OUT_TORQUE + 2 * n * no] = ng * s->Kt;
+            m->Du[SLEW_OUT_CURRENT] = m->Du[SLEW_OUT_TORQUE] = 0.0;
+        }
     } else {
         /* Torque input tau = N_g Kt i_a: the current that makes it, and the
          * voltage that drives that current against the back-emf,
@@ -308,6 +319,28 @@ static void outputs(slew_model *m, const output_map *om)
         m->Du[SLEW_OUT_CURRENT] = 1.0 / (ng * s->Kt);
         m->Du[SLEW_OUT_TORQUE] = 1.0;
     }
+}
+
+/* The armature current as the last state (La > 0, closed loops;
+ * docs/physics.md §16): state_space has put M^-1 F (F = N_g Kt times the
+ * encoder's coefficients) into Bu's rate rows; it becomes the current's
+ * column of A, and the current's own row is
+ * La i' = Kp (theta_ref - hub) - (Kv + Kb N_g) hub' - Ra i. */
+static void electrical_state(slew_model *m, const double *hub)
+{
+    const slew_system *s = &m->system;
+    size_t n = m->ndof, ns = m->nstates, e = 2 * n;
+    for (size_t i = 0; i < n; i++) {
+        m->A[(n + i) + e * ns] = m->Bu[n + i];
+        m->Bu[n + i] = 0.0;
+    }
+    double kv = s->Kv + s->Kb * s->gear_ratio;
+    for (size_t j = 0; j < n; j++) {
+        m->A[e + j * ns] = 0.0 - s->Kp * hub[j] / s->La;
+        m->A[e + (n + j) * ns] = 0.0 - kv * hub[j] / s->La;
+    }
+    m->A[e + e * ns] = -s->Ra / s->La;
+    m->Bu[e] = s->Kp / s->La;
 }
 
 /* The acceleration outputs c^T q'' = c^T (rows n.. of A x + Bu u), once A
@@ -338,64 +371,74 @@ static void acceleration_outputs(slew_model *m, const output_map *om)
  * truncated hub gain sum k Gamma_i^2 / w_i^2 stays below 1 with an error
  * of order 1/N (0.957 at 4 modes on the default system), and the tip
  * deflection settles at a spurious offset. Feeding the missing static part
- * of each displacement output straight through makes every static output
- * exact (hub, root and tip angle 1, payload at L + c, tip deflection,
- * strain and root moment 0, no voltage at rest) and leaves the poles
- * alone. The rate terms of voltage and current get no correction:
- * theta_ref' is not an input of the model. qs = K^-1 B, the model's
- * static coordinates per rad of theta_ref. */
-static void servo_static_correction(slew_model *m, const output_map *om,
-                                    const double *qs)
+ * of each output straight through makes every static output exact (hub,
+ * root and tip angle 1, payload at L + c, tip deflection, strain, voltage
+ * and current 0) and leaves the poles alone; the acceleration outputs
+ * vanish at any equilibrium already. The rate terms of voltage and current
+ * get no correction: theta_ref' is not an input of the model. The model's
+ * own static state per rad of theta_ref, from K_s q* = B_s (the second-
+ * order form is far better conditioned than A: a stiff shaft or a small
+ * La would make A x* = -Bu look singular): K_s = K, B_s = B; with La the
+ * servo's spring k g g^T and force k g act through the current, which is
+ * i* = Kp (1 - g q*) / Ra at rest. */
+static slew_status servo_static_state(const slew_model *m, const double *hub,
+                                      double *xs)
 {
     const slew_system *s = &m->system;
-    double exact[SLEW_OUT_COUNT] = {
+    size_t n = m->ndof, ns = m->nstates;
+    const int elec = ns > 2 * n;
+    const double k = m->derived.k;
+    double *Ks = malloc(n * n * sizeof *Ks);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    slew_status st = SLEW_ERR_NOMEM;
+    if (Ks && ipiv) {
+        memset(xs, 0, ns * sizeof *xs);
+        for (size_t j = 0; j < n; j++) {
+            for (size_t i = 0; i < n; i++)
+                Ks[i + j * n] = m->K[i + j * n] +
+                                (elec ? k * hub[i] * hub[j] : 0.0);
+            xs[j] = elec ? k * hub[j] : m->B[j];
+        }
+        lapack_int info =
+            LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, Ks,
+                          (lapack_int)n, ipiv, xs, (lapack_int)n);
+        st = info == 0 ? SLEW_OK : info > 0 ? SLEW_ERR_ILLCOND : SLEW_ERR_LAPACK;
+        if (st == SLEW_OK && elec) {
+            double gq = 0.0;
+            for (size_t j = 0; j < n; j++)
+                gq += hub[j] * xs[j];
+            xs[2 * n] = s->Kp * (1.0 - gq) / s->Ra;
+        }
+    }
+    free(Ks);
+    free(ipiv);
+    return st;
+}
+
+static slew_status servo_static_correction(slew_model *m,
+                                           const output_map *om)
+{
+    const slew_system *s = &m->system;
+    size_t ns = m->nstates, no = SLEW_OUT_COUNT;
+    double *xs = malloc(ns * sizeof *xs);
+    if (!xs)
+        return SLEW_ERR_NOMEM;
+    slew_status st = servo_static_state(m, om->pos[SLEW_OUT_HUB_ANGLE], xs);
+    const double exact[SLEW_OUT_COUNT] = {
         [SLEW_OUT_HUB_ANGLE] = 1.0,
         [SLEW_OUT_TIP_ANGLE] = 1.0,
         [SLEW_OUT_ROOT_ANGLE] = 1.0,
         [SLEW_OUT_PAYLOAD_POSITION] = s->length + s->payload_offset,
     };
-    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
-        if (!om->pos[o] || o == SLEW_OUT_VOLTAGE)
+    for (int o = 0; o < SLEW_OUT_COUNT && st == SLEW_OK; o++) {
+        if (om->acc[o])
             continue;
-        double g = 0.0;
-        for (size_t i = 0; i < m->ndof; i++)
-            g += om->pos[o][i] * qs[i];
-        m->Du[o] = exact[o] - g;
+        double y = m->Du[o];
+        for (size_t i = 0; i < ns; i++)
+            y += m->C[o + i * no] * xs[i];
+        m->Du[o] += exact[o] - y;
     }
-    /* e_a = Kp (theta_ref - hub): its feedthrough is Kp (1 - Du_hub). */
-    double ev = s->Kp * (1.0 - m->Du[SLEW_OUT_HUB_ANGLE]);
-    m->Du[SLEW_OUT_VOLTAGE] = ev;
-    m->Du[SLEW_OUT_CURRENT] = ev / s->Ra;
-    m->Du[SLEW_OUT_TORQUE] = s->gear_ratio * s->Kt * ev / s->Ra;
-}
-
-/* qs = K^-1 B for the servo model: B / w^2 when K is the diagonal of the
- * modes (no shaft), an LU solve otherwise. */
-static slew_status servo_static_coordinates(const slew_model *m,
-                                            const double *w2, int shaft,
-                                            double *qs)
-{
-    size_t n = m->ndof;
-    if (!shaft) {
-        for (size_t i = 0; i < n; i++)
-            qs[i] = m->B[i] / w2[i];
-        return SLEW_OK;
-    }
-    double *LU = malloc(n * n * sizeof *LU);
-    lapack_int *ipiv = malloc(n * sizeof *ipiv);
-    slew_status st = SLEW_ERR_NOMEM;
-    if (LU && ipiv) {
-        memcpy(LU, m->K, n * n * sizeof *LU);
-        memcpy(qs, m->B, n * sizeof *qs);
-        lapack_int info =
-            LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, LU,
-                          (lapack_int)n, ipiv, qs, (lapack_int)n);
-        st = info == 0   ? SLEW_OK
-             : info > 0 ? SLEW_ERR_ILLCOND
-                        : SLEW_ERR_LAPACK;
-    }
-    free(LU);
-    free(ipiv);
+    free(xs);
     return st;
 }
 
@@ -490,21 +533,28 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
      * does not act at all. */
     if (kind == SLEW_MODEL_SERVO && d.ratio == 0)
         return SLEW_ERR_UNSUPPORTED;
+    /* The armature inductance makes the current a state of the closed
+     * loop. A torque input takes the current as given, so its voltage
+     * output would miss La di/dt: refused. */
+    const int closed = kind != SLEW_MODEL_OPEN_CLAMPED &&
+                       kind != SLEW_MODEL_OPEN_PINNED;
+    const int elec = sys->La > 0;
+    if (elec && !closed)
+        return SLEW_ERR_UNSUPPORTED;
 
     slew_bc bc;
     size_t ncompute, skip;
     basis_of(kind, &d, modes, &bc, &ncompute, &skip);
     size_t nf = ncompute - skip; /* flexible coordinates */
     layout l = layout_of(kind, sys, nf);
-    size_t n = l.q0 + nf, ns = 2 * n, no = SLEW_OUT_COUNT;
+    size_t n = l.q0 + nf, ns = 2 * n + (elec ? 1 : 0), no = SLEW_OUT_COUNT;
 
     slew_model *m = calloc(1, sizeof *m);
     slew_mode *md = malloc(ncompute * sizeof *md);
     mode_si *ms = malloc(nf * sizeof *ms);
     /* M D K (n*n each), B, A, Bu, C, Du; then scratch: output
-     * coefficients (9 n), static coordinates (n), state-space work
-     * n*n + n*(2n+1) + n */
-    size_t total = 3 * n * n + n + ns * ns + ns + no * ns + no + 10 * n +
+     * coefficients (8 n), state-space work n*n + n*(2n+1) + n */
+    size_t total = 3 * n * n + n + ns * ns + ns + no * ns + no + 8 * n +
                    n * n + n * (2 * n + 1) + n;
     double *blk = calloc(total, sizeof *blk);
     if (!m || !md || !ms || !blk) {
@@ -518,8 +568,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     m->modes = modes;
     m->ndof = n;
     m->nstates = ns;
-    m->closed_loop = kind != SLEW_MODEL_OPEN_CLAMPED &&
-                     kind != SLEW_MODEL_OPEN_PINNED;
+    m->closed_loop = closed;
     m->system = *sys;
     m->derived = d;
     m->rcond_M = NAN;
@@ -540,10 +589,6 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
         om.pos[pos_out[k]] = p, p += n;
     om.acc[SLEW_OUT_TIP_ACCELERATION] = p, p += n;
     om.acc[SLEW_OUT_ROOT_MOMENT] = p, p += n;
-    double *w2 = p;
-    p += n;
-    double *qs = p;
-    p += n;
     double *work = p;
 
     st = slew_modes(&bc, ncompute, md);
@@ -568,12 +613,15 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     const double kb = bc.kind != SLEW_BC_SPRING ? 0.0
                       : l.shaft                 ? bc.ratio * sys->EI / L
                                                 : k;
-    const double dk = l.shaft ? ks - kb : 0.0;
+    /* With La the servo's spring and its electrical damping act through
+     * the current (a state), not as a stiffness and a damper. */
+    const double k_mech = closed && !elec ? k : 0.0;
+    const double dk = (l.shaft ? ks : k_mech) - kb;
     /* The servo basis carries J = J_m + J_h at the hub; behind a shaft the
      * beam root carries J_h only. */
     const double dj = (!l.theta && l.shaft) ? 0.0 - d.J_motor : 0.0;
     const double T = sys->kelvin_voigt, zeta = sys->modal_damping;
-    const double b_hub = m->closed_loop
+    const double b_hub = closed && !elec
                              ? d.b_v
                              : sys->cv * sys->gear_ratio * sys->gear_ratio;
 
@@ -581,7 +629,6 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     for (size_t i = 0; i < nf; i++) {
         size_t r = l.q0 + i;
         const mode_si *mi = &ms[i];
-        w2[r] = mi->w2;
         for (size_t j = 0; j < nf; j++) {
             size_t cj = l.q0 + j;
             double gg = mi->gam * ms[j].gam;
@@ -614,7 +661,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
          * only behind a shaft). */
         M[t + t * n] = d.I_b + d.I_payload +
                        (l.shaft ? sys->hub_inertia : d.J);
-        double kroot = l.shaft ? ks : m->closed_loop ? k : 0.0;
+        double kroot = l.shaft ? ks : k_mech;
         K[t + t * n] = kroot;
         for (size_t i = 0; i < nf; i++) {
             size_t r = l.q0 + i;
@@ -641,20 +688,20 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
         size_t g = l.g;
         M[g + g * n] = d.J_motor;
         D[g + g * n] = b_hub;
-        K[g + g * n] = ks + (m->closed_loop ? k : 0.0);
+        K[g + g * n] = ks + k_mech;
         for (size_t j = 0; j < n; j++)
             if (j != g) /* the shaft pulls theta_g towards the root */
                 K[g + j * n] = K[j + g * n] = 0.0 - ks * root[j];
-        B[g] = m->closed_loop ? k : 1.0;
+        B[g] = closed ? k_mech : 1.0;
         hub[g] = 1.0;
     } else {
         for (size_t j = 0; j < n; j++)
             hub[j] = root[j];
         if (l.theta) {
             D[l.t + l.t * n] = b_hub;
-            if (m->closed_loop)
+            if (closed)
                 for (size_t j = 0; j < n; j++)
-                    B[j] = 0.0 + k * hub[j];
+                    B[j] = 0.0 + k_mech * hub[j];
             else
                 B[l.t] = 1.0;
         } else {
@@ -664,12 +711,10 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     }
     if (l.shaft && l.theta)
         twist_coordinates(m, &om, l);
+    if (elec) /* F: the generalized force per ampere, on the encoder */
+        for (size_t j = 0; j < n; j++)
+            B[j] = 0.0 + sys->gear_ratio * sys->Kt * hub[j];
     outputs(m, &om);
-    if (kind == SLEW_MODEL_SERVO) {
-        st = servo_static_coordinates(m, w2, l.shaft, qs);
-        if (st == SLEW_OK)
-            servo_static_correction(m, &om, qs);
-    }
     free(ms);
     /* M D K B A Bu C Du are one run of the block. A system whose scales
      * overflow (EI = 1e308 with Ra = 1e300) can leave inf or NaN here: it
@@ -679,11 +724,15 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     if (st == SLEW_OK)
         st = slew_all_finite_(m->M, nmodel) ? state_space(m, work)
                                             : SLEW_ERR_RANGE;
+    if (st == SLEW_OK && elec)
+        electrical_state(m, hub);
     if (st == SLEW_OK) {
         acceleration_outputs(m, &om);
-        if (!slew_all_finite_(m->M, nmodel))
-            st = SLEW_ERR_RANGE;
+        if (kind == SLEW_MODEL_SERVO)
+            st = servo_static_correction(m, &om);
     }
+    if (st == SLEW_OK && !slew_all_finite_(m->M, nmodel))
+        st = SLEW_ERR_RANGE;
     if (rcond)
         *rcond = m->rcond_M;
     if (st != SLEW_OK) {

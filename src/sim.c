@@ -250,7 +250,9 @@ static slew_status modal_basis(const slew_model *m, double *T, int *pair,
         }
     }
     if (col != n || nreal % 2 != 0)
-        st = SLEW_ERR_ILLCOND; /* cannot happen for a real A of even size */
+        st = SLEW_ERR_ILLCOND; /* an odd count of real poles (odd n, e.g.
+                                  the current state of La > 0): no 2x2
+                                  blocks, the dense form steps it */
 done:
     free(Ac);
     free(VR);
@@ -365,8 +367,10 @@ done:
 
 static int model_ok(const slew_model *m)
 {
+    /* x = [q; q'], plus the armature current when La > 0 */
     if (!m || !m->A || !m->Bu || !m->C || !m->Du || m->nstates == 0 ||
-        m->nstates % 2 != 0 || m->nstates > SIM_MAX_STATES)
+        (m->nstates != 2 * m->ndof && m->nstates != 2 * m->ndof + 1) ||
+        m->nstates > SIM_MAX_STATES)
         return 0;
     size_t n = m->nstates;
     return slew_all_finite_(m->A, n * n) && slew_all_finite_(m->Bu, n) &&

@@ -67,7 +67,8 @@ static slew_status write_json(FILE *fp, const slew_model *m)
 }
 
 /* Row and column labels of each matrix. */
-typedef enum { LAB_DOF, LAB_STATE, LAB_OUTPUT, LAB_INPUT } label_kind;
+/* LAB_CURRENT: F of a model with La > 0, a force per ampere */
+typedef enum { LAB_DOF, LAB_STATE, LAB_OUTPUT, LAB_INPUT, LAB_CURRENT } label_kind;
 
 static void label(const slew_model *m, label_kind k, size_t i, char *buf,
                   size_t len)
@@ -79,6 +80,9 @@ static void label(const slew_model *m, label_kind k, size_t i, char *buf,
         break;
     case LAB_OUTPUT:
         snprintf(buf, len, "%s", slew_output_name((slew_output)i));
+        break;
+    case LAB_CURRENT:
+        snprintf(buf, len, "i_a");
         break;
     default:
         snprintf(buf, len, "%s", m->closed_loop ? "theta_ref" : "torque");
@@ -100,7 +104,7 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
         {"M", m->M, n, n, LAB_DOF, LAB_DOF},
         {"Dmp", m->D, n, n, LAB_DOF, LAB_DOF},
         {"K", m->K, n, n, LAB_DOF, LAB_DOF},
-        {"F", m->B, n, 1, LAB_DOF, LAB_INPUT},
+        {"F", m->B, n, 1, LAB_DOF, ns > 2 * n ? LAB_CURRENT : LAB_INPUT},
         {"A", m->A, ns, ns, LAB_STATE, LAB_STATE},
         {"B", m->Bu, ns, 1, LAB_STATE, LAB_INPUT},
         {"C", m->C, no, ns, LAB_OUTPUT, LAB_STATE},

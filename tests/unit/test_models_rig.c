@@ -8,6 +8,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include <lapacke.h>
+
 #include "slew.h"
 #include "test_util.h"
 
@@ -60,11 +62,12 @@ static void static_outputs(const slew_model *m, double *y)
 static void static_outputs_are_exact(void **state)
 {
     (void)state;
-    for (int shaft = 0; shaft < 2; shaft++)
+    for (int shaft = 0; shaft < 4; shaft++)
         for (size_t k = 0; k < NCLOSED; k++) {
             slew_system s;
-            rig(&s, shaft);
+            rig(&s, shaft & 1);
             s.length = 0.8;
+            s.La = shaft & 2 ? 2e-3 : 0.0;
             slew_model *m = build(&s, CLOSED[k], 4);
             double y[SLEW_OUT_COUNT];
             static_outputs(m, y);
@@ -341,6 +344,25 @@ static void structural_damping_ratios(void **state)
     slew_model_free(&m);
 }
 
+/* Largest |p1 - p2| / |p2| over the poles of m2 (m1 has `extra` more,
+ * its fastest). */
+static double pole_error(const slew_model *m1, const slew_model *m2,
+                         size_t extra)
+{
+    slew_pole *a = malloc(m1->nstates * sizeof *a);
+    slew_pole *b = malloc(m2->nstates * sizeof *b);
+    size_t na = 0, nb = 0;
+    assert_int_equal(slew_model_poles(m1, a, &na), SLEW_OK);
+    assert_int_equal(slew_model_poles(m2, b, &nb), SLEW_OK);
+    assert_int_equal(na, nb + extra);
+    double e = 0;
+    for (size_t i = 0; i < nb; i++)
+        e = fmax(e, hypot(a[i].re - b[i].re, a[i].im - b[i].im) / b[i].wn);
+    free(a);
+    free(b);
+    return e;
+}
+
 /* The poles of m1 and m2 (the same count less `extra` of m1's fastest)
  * agree to rtol relative to each pole. */
 static void same_poles(const slew_model *m1, const slew_model *m2,
@@ -418,6 +440,110 @@ static void shaft_layout(void **state)
     assert_null(m);
 }
 
+/* With the armature inductance the current is the last state; the
+ * response equals the second-order solve with the servo's stiffness and
+ * damping rational in s (docs/physics.md §16):
+ * (K + s D + s^2 M + N Kt (Kp + (Kv + Kb N) s) / (Ra + La s) g g^T) Q =
+ * N Kt Kp / (Ra + La s) g, g = F / (N Kt) the encoder's coefficients. */
+static void inductance_is_a_rational_servo(void **state)
+{
+    (void)state;
+    for (int shaft = 0; shaft < 2; shaft++)
+        for (size_t k = 0; k < NCLOSED; k++) {
+            slew_system s;
+            rig(&s, shaft);
+            s.La = 5e-3;
+            s.Kv = 0.2;
+            slew_model *m = build(&s, CLOSED[k], 3);
+            size_t n = m->ndof;
+            assert_int_equal(m->nstates, 2 * n + 1);
+            char buf[8];
+            assert_int_equal(slew_model_state_name(m, 2 * n, buf, sizeof buf), SLEW_OK);
+            assert_string_equal(buf, "i_a");
+            const double w[] = {0.3, 9.0, 60.0, 700.0};
+            double complex H[4], Hi[4];
+            assert_int_equal(slew_model_freqresp(m, SLEW_OUT_TIP_ANGLE, w, 4, H), SLEW_OK);
+            assert_int_equal(slew_model_freqresp(m, SLEW_OUT_CURRENT, w, 4, Hi), SLEW_OK);
+            double nk = s.gear_ratio * s.Kt;
+            for (int f = 0; f < 4; f++) {
+                double complex sw = I * w[f], den = s.Ra + s.La * sw;
+                double complex kz = nk * (s.Kp + (s.Kv + s.Kb * s.gear_ratio) * sw) / den;
+                lapack_complex_double Z[64], q[8];
+                lapack_int ipiv[8];
+                for (size_t i = 0; i < n; i++) {
+                    double gi = m->B[i] / nk;
+                    for (size_t j = 0; j < n; j++)
+                        Z[i + j * n] = m->K[i + j * n] + sw * m->D[i + j * n] +
+                                       sw * sw * m->M[i + j * n] +
+                                       kz * gi * (m->B[j] / nk);
+                    q[i] = nk * s.Kp / den * gi;
+                }
+                assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, Z,
+                                               (lapack_int)n, ipiv, q, (lapack_int)n),
+                                 0);
+                double complex tip = m->Du[SLEW_OUT_TIP_ANGLE], hub = 0;
+                for (size_t i = 0; i < n; i++) {
+                    tip += m->C[SLEW_OUT_TIP_ANGLE + i * SLEW_OUT_COUNT] * q[i];
+                    hub += m->B[i] / nk * q[i];
+                }
+                double complex cur = (s.Kp * (1.0 - hub) -
+                                      (s.Kv + s.Kb * s.gear_ratio) * sw * hub) / den;
+                if (CLOSED[k] != SLEW_MODEL_SERVO) /* no static correction */
+                    assert_true(cabs(Hi[f] - cur) <= 1e-9 * cabs(cur));
+                assert_true(cabs(H[f] - tip) <= 1e-9 * cabs(tip));
+            }
+            slew_model_free(&m);
+        }
+}
+
+/* La -> 0 gives the paper's actuator back: the same poles plus one fast
+ * real pole near -Ra/La (case 1, whose damper acts on theta = the hub
+ * angle, and servo; cases 2 and 3 put the paper's damper on theta only,
+ * the inductive model on the hub angle). The simulation steps the odd
+ * state count (dense form) to the right final value. */
+static void small_inductance_is_the_paper(void **state)
+{
+    (void)state;
+    const slew_model_kind kinds[] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
+    for (int k = 0; k < 2; k++) {
+        slew_system s;
+        slew_system_default(&s);
+        s.Kv = 0.2;
+        slew_model *m0 = build(&s, kinds[k], 4);
+        /* the error is O(La): 1e-6 / 1e-7 relative here (case 1, servo) */
+        double err[2];
+        for (int e = 0; e < 2; e++) {
+            s.La = e ? 1e-7 : 1e-6;
+            slew_model *m1 = build(&s, kinds[k], 4);
+            err[e] = pole_error(m1, m0, 1);
+            slew_model_free(&m1);
+        }
+        assert_true(err[1] < 1e-5);
+        assert_close(err[1] / err[0], 0.1, 0.05, 0);
+        s.La = 1e-3;
+        s.modal_damping = 0.05; /* so that the flexible modes settle */
+        slew_model *m1 = build(&s, kinds[k], 4);
+        slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
+        slew_sim *sim = NULL;
+        assert_int_equal(slew_sim_create(m1, &prof, 10.0, NULL, SLEW_SIM_AUTO, &sim),
+                         SLEW_OK);
+        double y[40 * SLEW_OUT_COUNT];
+        assert_int_equal(slew_sim_run(sim, 40, NULL, NULL, y, NULL), SLEW_OK);
+        assert_close(y[39 * SLEW_OUT_COUNT + SLEW_OUT_HUB_ANGLE], 1.0, 0, 1e-6);
+        assert_close(y[39 * SLEW_OUT_COUNT + SLEW_OUT_CURRENT], 0.0, 0, 1e-6);
+        slew_sim_free(&sim);
+        slew_model_free(&m0);
+        slew_model_free(&m1);
+    }
+    /* a torque input takes the current as given: refused */
+    slew_system s;
+    slew_system_default(&s);
+    s.La = 1e-3;
+    slew_model *m = NULL;
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_OPEN_PINNED, 2, &m, NULL),
+                     SLEW_ERR_UNSUPPORTED);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -431,6 +557,8 @@ int main(void)
         cmocka_unit_test(structural_damping_ratios),
         cmocka_unit_test(stiff_shaft_is_rigid),
         cmocka_unit_test(shaft_layout),
+        cmocka_unit_test(inductance_is_a_rational_servo),
+        cmocka_unit_test(small_inductance_is_the_paper),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
