@@ -544,6 +544,73 @@ static void small_inductance_is_the_paper(void **state)
                      SLEW_ERR_UNSUPPORTED);
 }
 
+/* Largest relative distance from each of the first np exact poles of s
+ * to the nearest pole of its servo model with `modes` modes; -1 when the
+ * exact solution does not handle the system's features. */
+static double servo_vs_exact(const slew_system *s, size_t modes, size_t np)
+{
+    slew_pole ex[8];
+    slew_status st = slew_exact_poles(s, np, ex, NULL);
+    if (st == SLEW_ERR_UNSUPPORTED)
+        return -1;
+    assert_int_equal(st, SLEW_OK);
+    slew_model *m = build(s, SLEW_MODEL_SERVO, modes);
+    slew_pole *p = malloc(m->nstates * sizeof *p);
+    size_t n = 0;
+    assert_int_equal(slew_model_poles(m, p, &n), SLEW_OK);
+    double worst = 0;
+    for (size_t i = 0; i < np; i++) {
+        double best = INFINITY;
+        for (size_t j = 0; j < n; j++)
+            best = fmin(best, hypot(p[j].re - ex[i].re, p[j].im - ex[i].im) /
+                                  ex[i].wn);
+        worst = fmax(worst, best);
+    }
+    free(p);
+    slew_model_free(&m);
+    return worst;
+}
+
+/* The servo model converges to the exact closed-loop poles with every
+ * rig feature (measured about N^-5 on these systems: the first four
+ * poles within 1e-7 at 16 modes), once the exact solution handles the
+ * feature (skipped before that merge). */
+static void servo_converges_to_exact(void **state)
+{
+    (void)state;
+    int ran = 0;
+    for (int f = 0; f < 5; f++) {
+        slew_system s;
+        slew_system_default(&s);
+        s.Kv = 0.1;
+        switch (f) {
+        case 0: s.payload_mass = 0.2; s.payload_inertia = 1e-4;
+                s.payload_offset = 0.05; break;
+        case 1: s.shaft_stiffness = 50; s.hub_inertia = 1e-3; s.Im = 1e-3;
+                break;
+        case 2: s.kelvin_voigt = 1e-4; break;
+        case 3: s.La = 2e-3; break;
+        default: /* all together */
+            s.payload_mass = 0.2; s.payload_inertia = 1e-4;
+            s.payload_offset = 0.05; s.shaft_stiffness = 50;
+            s.hub_inertia = 1e-3; s.Im = 1e-3; s.kelvin_voigt = 1e-4;
+            s.La = 2e-3; break;
+        }
+        if (!payload_modes_available() && s.payload_mass > 0)
+            continue;
+        double e8 = servo_vs_exact(&s, 8, 4);
+        if (e8 < 0)
+            continue;
+        double e16 = servo_vs_exact(&s, 16, 4);
+        print_message("feature set %d: 8 modes %.2g, 16 modes %.2g\n", f, e8, e16);
+        assert_true(e16 < 1e-7);
+        assert_true(e8 / e16 > 16); /* faster than N^-4 */
+        ran++;
+    }
+    if (!ran)
+        skip(); /* enable: the exact solution handles no rig feature yet */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -559,6 +626,7 @@ int main(void)
         cmocka_unit_test(shaft_layout),
         cmocka_unit_test(inductance_is_a_rational_servo),
         cmocka_unit_test(small_inductance_is_the_paper),
+        cmocka_unit_test(servo_converges_to_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
