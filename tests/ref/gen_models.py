@@ -177,7 +177,7 @@ def basis(bc, kappa, j, n):
 MODELS = ["open-clamped", "open-pinned", "case1", "case2", "case3", "servo"]
 OUTPUTS = ["hub_angle", "tip_deflection", "tip_angle", "voltage", "current", "torque",
            "root_angle", "root_moment", "strain", "tip_acceleration", "payload_position"]
-RIG = dict(shaft_stiffness=0, kelvin_voigt=0, modal_damping=0, gauge_at=0, thickness=0)
+RIG = dict(shaft_stiffness=0, kelvin_voigt=0, modal_damping=0, gauge_at=0, thickness=0, La=0)
 
 
 def rig(**kw):
@@ -230,7 +230,10 @@ def build(f, d, kind, N):
     k, bv, J, Ib = d["k"], d["b_v"], d["J"], d["I_b"]
     Jm = f["Im"] * f["gear_ratio"]**2
     Jh = f["hub_inertia"]
-    bhub = bv if closed else f["cv"] * f["gear_ratio"]**2
+    La = f.get("La", mp.mpf(0))
+    elec = closed and La > 0  # the armature current is a state
+    bhub = bv if closed and not elec else f["cv"] * f["gear_ratio"]**2
+    kserv = k if closed and not elec else 0
     theta = kind != "servo"
     idx = 0
     g = t = None
@@ -276,9 +279,9 @@ def build(f, d, kind, N):
         for a in range(n):
             for c in range(n):
                 K[a, c] += ks * e[a] * e[c]
-        K[g, g] += k if closed else 0
+        K[g, g] += kserv
         D[g, g] += bhub
-        B[g] = k if closed else 1
+        B[g] = kserv if closed else 1
         hub = [mp.mpf(0)] * n
         hub[g] = mp.mpf(1)
     else:
@@ -286,8 +289,8 @@ def build(f, d, kind, N):
         if closed:
             for a in range(n):
                 for c in range(n):
-                    K[a, c] += k * root[a] * root[c]
-                B[a] = k * root[a]
+                    K[a, c] += kserv * root[a] * root[c]
+                B[a] = kserv * root[a]
         else:
             B[t] = 1
         if theta:
@@ -296,7 +299,7 @@ def build(f, d, kind, N):
             for a in range(n):
                 for c in range(n):
                     D[a, c] += bhub * root[a] * root[c]
-    if kind in ("case2", "case3") and not shaft:
+    if kind in ("case2", "case3") and not shaft and not elec:
         # The paper keeps diag(w^2) (Eqs. 26-28), i.e. drops nothing: the
         # integrated stiffness plus k Gamma Gamma^T is diag(w^2).
         for i in range(nf):
@@ -314,7 +317,12 @@ def build(f, d, kind, N):
             v[t] += v[g]
             return v
         hub, root = tr(hub), tr(root)
-    ns = 2 * n
+    ng, Kt = f["gear_ratio"], f["Kt"]
+    if elec:
+        # the torque N Kt i_a does virtual work on the encoder angle
+        for a in range(n):
+            B[a] = ng * Kt * hub[a]
+    ns = 2 * n + (1 if elec else 0)
     Minv = mp.inverse(M)
     A = mp.matrix(ns, ns)
     MK = Minv * K
@@ -327,6 +335,16 @@ def build(f, d, kind, N):
         for jj in range(n):
             A[n + i, jj] = -MK[i, jj]
             A[n + i, n + jj] = -MD[i, jj]
+    if elec:
+        # La i' = Kp (ref - hub) - (Kv + Kb ng) hub' - Ra i
+        e = 2 * n
+        for i in range(n):
+            A[n + i, e] = MB[i]
+            Bu[n + i] = 0
+            A[e, i] = -f["Kp"] * hub[i] / La
+            A[e, n + i] = -(f["Kv"] + f["Kb"] * ng) * hub[i] / La
+        A[e, e] = -f["Ra"] / La
+        Bu[e] = f["Kp"] / La
     no = len(OUTPUTS)
     C = mp.matrix(no, ns)
     Du = [mp.mpf(0)] * no
@@ -366,7 +384,12 @@ def build(f, d, kind, N):
         C[9, col] = sum(tipw[a] * A[n + a, col] for a in range(n))
     Du[7] = -sum(mom[a] * Bu[n + a] for a in range(n))
     Du[9] = sum(tipw[a] * Bu[n + a] for a in range(n))
-    if closed:
+    if elec:
+        for col in range(ns):
+            C[4, col] = C[5, col] = 0
+        C[4, 2 * n], C[5, 2 * n] = 1, ng * Kt
+        Du[3] = Kp
+    elif closed:
         Du[3], Du[4], Du[5] = Kp, Kp / Ra, ng * Kt * Kp / Ra
     else:
         Du[3], Du[4], Du[5] = Ra / (ng * Kt), 1 / (ng * Kt), mp.mpf(1)
@@ -445,6 +468,12 @@ def main():
     # hub inertia on the beam side.
     systems["rig-damped"] = rig(kelvin_voigt=1e-3, modal_damping=0.02,
                                  thickness=0.003, gauge_at=0.05, Kv=-0.2)
+    # armature inductance (the current as a state) with Kelvin-Voigt, and
+    # with a shaft
+    systems["rig-inductance"] = rig(La=2e-3, kelvin_voigt=2e-4, Kv=0.1,
+                                    thickness=0.003, gauge_at=0.3)
+    systems["rig-shaft-inductance"] = rig(La=2e-3, shaft_stiffness=30.0, Im=1e-3,
+                                          hub_inertia=1e-3)
     systems["rig-shaft"] = rig(shaft_stiffness=20.0, Im=1e-3,
                                 hub_inertia=2e-3, thickness=0.003, gauge_at=0.2,
                                 kelvin_voigt=2e-4)
@@ -455,6 +484,8 @@ def main():
                  "derived": {k: (float(v) if k != "case" else v) for k, v in d.items()},
                  "models": []}
         for kind in MODELS:
+            if kind.startswith("open") and s.get("La", 0) > 0:
+                continue  # a torque input takes the current as given: refused
             for N in (1, 2, 5):
                 m = build(f, d, kind, N)
                 ws = [0.0, 1.0, 10.0, 30.0, 100.0, 300.0] if m["closed"] else \

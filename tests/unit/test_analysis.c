@@ -262,7 +262,7 @@ static slew_system system_from_json(const json_t *o)
     F_(gear_ratio); F_(hub_inertia); F_(Kp); F_(Kv);
     /* rig extensions (0 where the reference system has none) */
     F_(shaft_stiffness); F_(kelvin_voigt); F_(modal_damping); F_(gauge_at);
-    F_(thickness);
+    F_(thickness); F_(La);
 #undef F_
     return s;
 }

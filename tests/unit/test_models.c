@@ -45,9 +45,9 @@ static void system_from(const json_t *o, slew_system *s)
     s->Kv = ref_num(json_object_get(o, "Kv"));
     /* Rig extensions, where the reference system has them (else 0). */
     const char *rig[] = {"shaft_stiffness", "kelvin_voigt", "modal_damping",
-                         "gauge_at", "thickness"};
+                         "gauge_at", "thickness", "La"};
     double *field[] = {&s->shaft_stiffness, &s->kelvin_voigt,
-                       &s->modal_damping, &s->gauge_at, &s->thickness};
+                       &s->modal_damping, &s->gauge_at, &s->thickness, &s->La};
     for (size_t i = 0; i < sizeof rig / sizeof *rig; i++)
         if (json_object_get(o, rig[i]))
             *field[i] = ref_num(json_object_get(o, rig[i]));
