@@ -677,7 +677,7 @@ size_t slew_sim_nstates(const slew_sim *s)
 /* ---------------------------------------------------------------------- */
 
 /* The build's -O2 leaves these short fixed-stride loops scalar; O3's
- * vectorizer packs the six outputs and the 2x2 blocks (measured: see the
+ * vectorizer packs the outputs and the 2x2 blocks (measured: see the
  * README's benchmark). GCC only; other compilers ignore the pragma. */
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("O3")

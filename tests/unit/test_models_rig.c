@@ -311,7 +311,7 @@ static void structural_damping_ratios(void **state)
     s.cv = 0;
     s.kelvin_voigt = 2e-5;
     slew_model *m = build(&s, SLEW_MODEL_OPEN_PINNED, 6);
-    slew_pole p[16];
+    slew_pole p[24];
     size_t np = 0;
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
     size_t checked = 0;
@@ -322,6 +322,15 @@ static void structural_damping_ratios(void **state)
         checked++;
     }
     assert_int_equal(checked, 6);
+    slew_model_free(&m);
+    /* In the closed loop (servo, its modes coupled by -k Gamma Gamma^T in
+     * the damping) the high modes, where the hub is nearly clamped, still
+     * go as T w / 2. */
+    s.Kb = 0; /* b_v = 0: no damper */
+    m = build(&s, SLEW_MODEL_SERVO, 10);
+    assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
+    for (size_t i = 4; i < np; i++)
+        assert_close(p[i].zeta, s.kelvin_voigt * p[i].wn / 2, 2e-2, 0);
     slew_model_free(&m);
     s.kelvin_voigt = 0;
     s.modal_damping = 0.03;
@@ -335,7 +344,6 @@ static void structural_damping_ratios(void **state)
      * flexible poles are nearly the clamped-free modes, uncoupled: they
      * carry zeta (the servo pole, above them, none: no damper). */
     s.Kp = 1.575e6;
-    s.Kb = 0;
     m = build(&s, SLEW_MODEL_CASE1, 4);
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
     assert_int_equal(np, 5);
