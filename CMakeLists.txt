@@ -304,6 +304,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_output_safety.py
       tests/e2e/test_output_format.py
       tests/e2e/test_report.py
+      tests/e2e/test_rig_models_cli.py
       tests/e2e/test_step_cli.py
     )
     foreach(src ${SLEW_E2E_TESTS})

@@ -269,6 +269,14 @@ static slew_status prepare(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "Kp = 0 (kL/EI = 0): "
                                 "theta_ref does not act, there is no "
                                 "response to show");
+    /* The exact responses cover hub angle .. torque; the rig's outputs
+     * after them are the truncated models' so far. */
+    for (size_t j = 0; j < nc; j++)
+        if (choices[j].exact && out > SLEW_OUT_TORQUE)
+            return slew_detail_set_(detail, SLEW_ERR_UNSUPPORTED,
+                                    "the exact solution has no %s response "
+                                    "yet (truncated models only)",
+                                    slew_output_name(out));
     for (size_t j = 0; j < nc; j++)
         if (!choices[j].exact &&
             (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||

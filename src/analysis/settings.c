@@ -119,6 +119,10 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
     slew_status st = slew_model_create(sys, kind, modes, out, &rc);
     if (st == SLEW_OK)
         return st;
+    if (st == SLEW_ERR_ILLCOND && sys->shaft_stiffness > 0 && sys->Im == 0)
+        return slew_detail_set_(detail, st, "shaft.stiffness: a compliant "
+                                "shaft needs a motor-side inertia (motor.Im "
+                                "> 0), else M is singular");
     if (st == SLEW_ERR_ILLCOND) {
         if (rc > 0)
             return slew_detail_set_(detail, st, "M is singular or badly "
@@ -133,6 +137,12 @@ slew_status slew_analysis_model(const slew_system *sys, slew_model_kind kind,
         return slew_detail_set_(detail, st, "%s: the truncated models do not "
                                 "build this rig feature yet",
                                 slew_feature_name(extra));
+    if (st == SLEW_ERR_UNSUPPORTED && sys->La > 0 &&
+        (kind == SLEW_MODEL_OPEN_CLAMPED || kind == SLEW_MODEL_OPEN_PINNED))
+        return slew_detail_set_(detail, st, "motor.La: a torque-input open "
+                                "loop takes the current as given (its "
+                                "voltage output would miss La di/dt); use a "
+                                "closed-loop model");
     if (st == SLEW_ERR_UNSUPPORTED && kind == SLEW_MODEL_SERVO)
         return slew_detail_set_(detail, st, "Kp = 0: the servo model is "
                                 "built on the closed-loop modes, which need "
