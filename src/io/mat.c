@@ -1,7 +1,8 @@
 /* A model as a MATLAB v5 file (libmatio), with the names of the JSON output:
  * model (char), modes (double), M Dmp K (ndof x ndof), F (ndof x 1), A
- * (nstates x nstates), B (nstates x 1), C (6 x nstates), D (6 x 1),
- * outputs and states (1 x n cell arrays of char): ss(S.A, S.B, S.C, S.D)
+ * (nstates x nstates), B (nstates x 1), C (SLEW_OUT_COUNT x nstates), D
+ * (SLEW_OUT_COUNT x 1), outputs and states (1 x n cell arrays of char):
+ * ss(S.A, S.B, S.C, S.D)
  * in MATLAB/Octave. Written to a temporary file and renamed into place,
  * so that a failed write never leaves a half file under the target name. */
 #include <errno.h>
