@@ -10,6 +10,9 @@
  *  - case3: Eq. 31, spring-free modes 2..N, I_i dropped.
  *  - servo: docs/physics.md §9, the undamped closed-loop modes (spring kappa
  *    and hub inertia j), damper coupled through Gamma Gamma^T.
+ *  - the rig in all of them (docs/physics.md §16): payload modes, Kelvin-
+ *    Voigt and modal damping, a compliant shaft as one more coordinate,
+ *    the armature current as one more state, the rig's outputs.
  *
  * Nondimensional modal quantities become SI per docs/physics.md §7:
  * phi(x) = phi(xi)/sqrt(rho L), Gamma = phi'(0)/(L sqrt(rho L)),
@@ -608,8 +611,8 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
      * the coordinates put on the beam root: the beam's own stiffness in
      * the basis is diag(w^2) - k_b Gamma Gamma^T, so the root spring adds
      * (k_root - k_b) Gamma Gamma^T. That difference is exactly 0 for the
-     * paper's models and servo without a shaft (k_root = k_b = k) and for
-     * the open loops (k_b = 0, or Gamma = 0). */
+     * paper's models and servo without a shaft and inductance (k_root =
+     * k_b = k) and for the open loops (k_b = 0, or Gamma = 0). */
     const double kb = bc.kind != SLEW_BC_SPRING ? 0.0
                       : l.shaft                 ? bc.ratio * sys->EI / L
                                                 : k;
