@@ -287,6 +287,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_locus.c
     tests/unit/test_metrics.c
     tests/unit/test_models.c
+    tests/unit/test_models_rig.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c
@@ -324,6 +325,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_output_format.py
       tests/e2e/test_report.py
       tests/e2e/test_locus_cli.py
+      tests/e2e/test_rig_models_cli.py
       tests/e2e/test_step_cli.py
       tests/e2e/test_sweep_cli.py
     )

@@ -891,7 +891,8 @@ slew_status slew_exact_freqresp(const slew_system *sys, slew_output out,
         return st;
     if ((st = exact_supports(sys)) != SLEW_OK)
         return st;
-    if (slew_rig_needed_(sys, &d)) {
+    /* the rig's outputs come from the general path for every system */
+    if (slew_rig_needed_(sys, &d) || out >= SLEW_OUT_ROOT_ANGLE) {
         for (size_t i = 0; i < n; i++) {
             double complex all[SLEW_OUT_COUNT];
             if (!isfinite(w[i]))

@@ -697,6 +697,11 @@ slew_status slew_rig_response_(const slew_system *sys, double w,
     H[SLEW_OUT_VOLTAGE] = ea;
     H[SLEW_OUT_CURRENT] = ia;
     H[SLEW_OUT_TORQUE] = ng * sys->Kt * ia;
+    H[SLEW_OUT_ROOT_ANGLE] = theta;
+    H[SLEW_OUT_ROOT_MOMENT] = sys->EI / L * kvs * c * b.curv0;
+    H[SLEW_OUT_STRAIN] = 0.5 * sys->thickness / L * c * b.curvg;
+    H[SLEW_OUT_TIP_ACCELERATION] = ssi * ssi * L * tip;
+    H[SLEW_OUT_PAYLOAD_POSITION] = L * c * (b.tip + r.C * b.tipslope);
     if (!slew_all_finite_complex_(H, SLEW_OUT_COUNT))
         return SLEW_ERR_RANGE;
     return SLEW_OK;

@@ -115,9 +115,17 @@ const char *slew_output_unit(slew_output out)
     switch (out) {
     case SLEW_OUT_HUB_ANGLE:
     case SLEW_OUT_TIP_ANGLE:
+    case SLEW_OUT_ROOT_ANGLE:
         return "rad/rad";
     case SLEW_OUT_TIP_DEFLECTION:
+    case SLEW_OUT_PAYLOAD_POSITION:
         return "m/rad";
+    case SLEW_OUT_ROOT_MOMENT:
+        return "N m/rad";
+    case SLEW_OUT_STRAIN:
+        return "1/rad";
+    case SLEW_OUT_TIP_ACCELERATION:
+        return "m/s^2/rad";
     case SLEW_OUT_VOLTAGE:
         return "V/rad";
     case SLEW_OUT_CURRENT:
@@ -135,7 +143,10 @@ const char *slew_output_short_name(slew_output out)
     static const char *const names[SLEW_OUT_COUNT] = {
         [SLEW_OUT_HUB_ANGLE] = "hub",         [SLEW_OUT_TIP_ANGLE] = "tip",
         [SLEW_OUT_TIP_DEFLECTION] = "tipdef", [SLEW_OUT_VOLTAGE] = "voltage",
-        [SLEW_OUT_CURRENT] = "current",       [SLEW_OUT_TORQUE] = "torque"};
+        [SLEW_OUT_CURRENT] = "current",       [SLEW_OUT_TORQUE] = "torque",
+        [SLEW_OUT_ROOT_ANGLE] = "root",       [SLEW_OUT_ROOT_MOMENT] = "moment",
+        [SLEW_OUT_STRAIN] = "strain",         [SLEW_OUT_TIP_ACCELERATION] = "tipacc",
+        [SLEW_OUT_PAYLOAD_POSITION] = "payload"};
     return (unsigned)out < SLEW_OUT_COUNT ? names[out] : "?";
 }
 
@@ -165,7 +176,8 @@ static slew_status band_grid(const slew_system *sys, slew_model *const *mdl,
 {
     double from = where ? where->from : NAN, to = where ? where->to : NAN;
     double lo = isnan(from) ? s->band_lo * ex[0].wn : from;
-    double hi = isnan(to) ? s->band_hi * ex[modes].wn : to;
+    double hi = isnan(to) ? s->band_hi * ex[modes < nex ? modes : nex - 1].wn
+                          : to;
     if (isnan(from) && !isnan(to) && !(lo < hi))
         lo = hi * 1e-3;
     if (!isnan(from) && isnan(to) && !(hi > lo))
@@ -258,6 +270,10 @@ static slew_status prepare(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "Kp = 0 (kL/EI = 0): "
                                 "theta_ref does not act, there is no "
                                 "response to show");
+    if (out == SLEW_OUT_STRAIN && !(sys->thickness > 0))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "the strain output "
+                                "needs the beam's thickness ([sensor] "
+                                "thickness, and gauge_at for the station)");
     for (size_t j = 0; j < nc; j++)
         if (!choices[j].exact &&
             (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||
@@ -276,11 +292,6 @@ static slew_status prepare(const slew_system *sys,
     r->out = out;
     r->modes = modes;
     r->nseries = nc;
-    st = slew_exact_poles(sys, nex, ex, NULL);
-    if (st != SLEW_OK) {
-        slew_exact_fail_(sys, st, detail, "the exact poles");
-        goto done;
-    }
     for (size_t j = 0; j < nc; j++) {
         slew_freqresp_series *sr = &r->series[j];
         sr->choice = choices[j];
@@ -309,6 +320,19 @@ static slew_status prepare(const slew_system *sys,
             r->w[i] = where->at[i];
         r->n = where->nat;
     } else {
+        /* The grid clusters points at the exact poles. With Kelvin-Voigt
+         * damping only those inside |s| < 1/(2T) can be counted (real
+         * poles accumulate at -1/T): the grid uses those. */
+        st = slew_exact_poles(sys, nex, ex, NULL);
+        if (st == SLEW_ERR_RANGE && sys->kelvin_voigt > 0)
+            st = slew_exact_poles_below(sys, 0.45 / sys->kelvin_voigt, ex,
+                                        nex, &nex, NULL);
+        if (st == SLEW_OK && nex == 0)
+            st = SLEW_ERR_RANGE;
+        if (st != SLEW_OK) {
+            slew_exact_fail_(sys, st, detail, "the exact poles");
+            goto done;
+        }
         st = band_grid(sys, mdl, nc, ex, nex, modes, out, where, s, r, detail);
     }
 done:
