@@ -327,8 +327,8 @@ static void computes_match_models_ref(void **state)
             for (int o = 0; o < SLEW_OUT_COUNT; o++) {
                 json_t *hj = json_object_get(json_object_get(mj, "freq"),
                                              slew_output_name((slew_output)o));
-                if (!hj)
-                    continue;
+                if (!hj || (o == SLEW_OUT_STRAIN && !(sys.thickness > 0)))
+                    continue; /* no thickness: the layer refuses strain */
                 slew_freqresp *r = NULL;
                 assert_int_equal(slew_analysis_freqresp(&sys, &ch, 1, modes,
                                                         (slew_output)o, &at,
