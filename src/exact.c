@@ -474,28 +474,26 @@ static int cmp_abs(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Sorts by |s| and removes repeats (within 1e-9 relative): a repeat has
- * nearly the same modulus, so only neighbours need comparing. */
-static void dedupe(rootset *rs)
+void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol)
 {
-    qsort(rs->r, rs->n, sizeof *rs->r, cmp_abs);
+    qsort(r, *n, sizeof *r, cmp_abs);
     size_t k = 0;
-    for (size_t i = 0; i < rs->n; i++) {
-        double complex s = rs->r[i];
-        double tol = 1e-9 * (cabs(s) + 1e-300);
+    for (size_t i = 0; i < *n; i++) {
+        double complex s = r[i];
+        double tol = rel_tol * (cabs(s) + 1e-300);
         int dup = 0;
         for (size_t j = k; j-- > 0;) {
-            if (cabs(s) - cabs(rs->r[j]) > tol)
+            if (cabs(s) - cabs(r[j]) > tol)
                 break;
-            if (cabs(rs->r[j] - s) <= tol) {
+            if (cabs(r[j] - s) <= tol) {
                 dup = 1;
                 break;
             }
         }
         if (!dup)
-            rs->r[k++] = s;
+            r[k++] = s;
     }
-    rs->n = k;
+    *n = k;
 }
 
 /* Multiplicity a root entry stands for in the count. */
@@ -627,7 +625,7 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
         search(&p, &ct, &rs, smax, thorough);
         if (rs.overflow)
             continue;
-        dedupe(&rs);
+        slew_roots_dedupe_(rs.r, &rs.n, 1e-9);
         double R;
         size_t take;
         if (n > 0) {

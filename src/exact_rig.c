@@ -439,33 +439,6 @@ static void real_scan(const rig *r, rootset *rs, double smax)
     }
 }
 
-static int cmp_abs(const void *a, const void *b)
-{
-    double x = cabs(*(const double complex *)a);
-    double y = cabs(*(const double complex *)b);
-    return (x > y) - (x < y);
-}
-
-static void dedupe(rootset *rs)
-{
-    qsort(rs->r, rs->n, sizeof *rs->r, cmp_abs);
-    size_t k = 0;
-    for (size_t i = 0; i < rs->n; i++) {
-        double complex s = rs->r[i];
-        double tol = 1e-8 * (cabs(s) + 1e-300);
-        int dup = 0;
-        for (size_t j = k; j-- > 0;) {
-            if (cabs(s) - cabs(rs->r[j]) > tol)
-                break;
-            if (cabs(rs->r[j] - s) <= tol)
-                dup = 1;
-        }
-        if (!dup)
-            rs->r[k++] = s;
-    }
-    rs->n = k;
-}
-
 /* Zeros of F in |s| < R (argument principle on the upper semicircle,
  * doubled by the conjugate symmetry); -1 if the contour is too close to a
  * root to decide. */
@@ -589,7 +562,7 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
         search(&r, &rs, smax, thorough);
         if (rs.overflow)
             continue;
-        dedupe(&rs);
+        slew_roots_dedupe_(rs.r, &rs.n, 1e-8);
         double R;
         size_t take;
         if (n > 0) {

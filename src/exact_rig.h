@@ -27,4 +27,9 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
 slew_status slew_rig_response_(const slew_system *sys, double w,
                                double complex *H);
 
+/* Sorts r[0..*n-1] by modulus and removes repeats within rel_tol |s|
+ * (a repeat has nearly the same modulus, so only neighbours are
+ * compared); in src/exact.c, shared by both root searches. */
+void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol);
+
 #endif
