@@ -92,6 +92,7 @@ set(SLEW_IO_SOURCES
   src/io/number.c
   src/io/outdir.c
   src/io/outfile.c
+  src/io/sweep_files.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_json.c

@@ -64,14 +64,9 @@ static const char *merge_help =
 
 static int find_key(const char *name, size_t *k)
 {
-    slew_status st = slew_system_key_find(name, k);
-    if (st == SLEW_ERR_RANGE)
-        return cli_error("sweep: '%s' names more than one key; give "
-                         "section.key (e.g. hub.inertia or "
-                         "payload.inertia)", name);
-    if (st != SLEW_OK)
-        return cli_error("sweep: '%s' is not a system key (beam.length, "
-                         "beam.EI, servo.Kp, payload.mass, ...)", name);
+    char msg[256];
+    if (slew_system_key_lookup(name, k, msg, sizeof msg) != SLEW_OK)
+        return cli_error("sweep: %s", msg);
     return 0;
 }
 
@@ -141,77 +136,6 @@ static int parse_dist(slew_sweep *sw, const char *arg)
                                                    : "needs SD > 0, finite, "
                                                      "and a key given once");
     return 0;
-}
-
-/* The sample table: a header row of keys, then one row of numbers per
- * point ('#' lines and blank lines skipped). */
-static int read_samples(slew_sweep *sw, const char *path)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return cli_error("sweep: %s: %s", path, strerror(errno));
-    char line[4096];
-    size_t keys[SLEW_SWEEP_MAX_KEYS], nk = 0, np = 0, cap = 0;
-    double *v = NULL;
-    int rc = 0, lineno = 0;
-    while (rc == 0 && fgets(line, sizeof line, fp)) {
-        lineno++;
-        if (!strchr(line, '\n') && !feof(fp)) {
-            rc = cli_error("sweep: %s:%d: line too long", path, lineno);
-            break;
-        }
-        line[strcspn(line, "\r\n")] = '\0';
-        if (line[0] == '#' || line[0] == '\0')
-            continue;
-        int header = nk == 0;
-        if (!header && np == cap) {
-            cap = cap ? 2 * cap : 256;
-            double *nv = realloc(v, cap * nk * sizeof *v);
-            if (!nv) {
-                rc = cli_error("sweep: out of memory");
-                break;
-            }
-            v = nv;
-        }
-        size_t nf = 0;
-        char *save = NULL;
-        for (char *t = strtok_r(line, ",", &save); t && rc == 0;
-             t = strtok_r(NULL, ",", &save)) {
-            while (isspace((unsigned char)*t))
-                t++;
-            if (header) {
-                if (nf == SLEW_SWEEP_MAX_KEYS)
-                    rc = cli_error("sweep: %s: more than %d keys", path,
-                                   SLEW_SWEEP_MAX_KEYS);
-                else if (find_key(t, &keys[nf]) != 0)
-                    rc = -1;
-            } else if (nf >= nk) {
-                rc = cli_error("sweep: %s:%d: more values than keys", path,
-                               lineno);
-            } else if (slew_number_parse(t, &v[np * nk + nf]) != SLEW_OK) {
-                rc = cli_error("sweep: %s:%d: '%s' is not a number", path,
-                               lineno, t);
-            }
-            nf++;
-        }
-        if (rc != 0)
-            break;
-        if (header)
-            nk = nf;
-        else if (nf != nk)
-            rc = cli_error("sweep: %s:%d: %zu values for %zu keys", path,
-                           lineno, nf, nk);
-        else
-            np++;
-    }
-    fclose(fp);
-    if (rc == 0 && np == 0)
-        rc = cli_error("sweep: %s: no points (a header row of keys, then one "
-                       "row of numbers per point)", path);
-    if (rc == 0 && slew_sweep_samples(sw, keys, nk, v, np) != SLEW_OK)
-        rc = cli_error("sweep: %s: a key repeated in the header", path);
-    free(v);
-    return rc;
 }
 
 static int parse_compute(const char *text, unsigned *what)
@@ -368,8 +292,10 @@ int cmd_sweep(int argc, char **argv)
     int rc = 0;
     for (int i = 0; i < nvary && rc == 0; i++)
         rc = parse_vary(sw, vary[i]);
-    if (rc == 0 && samples)
-        rc = read_samples(sw, samples);
+    char msg[512];
+    if (rc == 0 && samples &&
+        slew_sweep_samples_read(sw, samples, msg, sizeof msg) != SLEW_OK)
+        rc = cli_error("sweep: %s", msg);
     if (rc == 0 && mc) {
         rc = slew_sweep_monte_carlo(sw, mc, (unsigned long)seed) == SLEW_OK
                  ? 0
@@ -420,40 +346,8 @@ int cmd_sweep(int argc, char **argv)
     return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
-/* ---------------------------------------------------------------------- */
-/* sweep-merge                                                             */
 
-typedef struct {
-    const char *path;
-    FILE *fp;
-    size_t points, first, count, si, sn;
-    char header[65536]; /* 2 x 1000 pole columns fit */
-} shard;
-
-static int open_shard(shard *s)
-{
-    s->fp = fopen(s->path, "r");
-    if (!s->fp)
-        return cli_error("sweep-merge: %s: %s", s->path, strerror(errno));
-    char line[512];
-    if (!fgets(line, sizeof line, s->fp) ||
-        sscanf(line, "# slew sweep: points=%zu first=%zu count=%zu shard=%zu/%zu",
-               &s->points, &s->first, &s->count, &s->si, &s->sn) != 5)
-        return cli_error("sweep-merge: %s: not the CSV output of slew sweep "
-                         "(no '# slew sweep:' head)", s->path);
-    if (!fgets(s->header, sizeof s->header, s->fp) ||
-        strncmp(s->header, "point,", 6) != 0 || !strchr(s->header, '\n'))
-        return cli_error("sweep-merge: %s: no header row (or one longer "
-                         "than %zu characters)", s->path, sizeof s->header);
-    return 0;
-}
-
-static int cmp_first(const void *a, const void *b)
-{
-    const shard *x = a, *y = b;
-    return (x->first > y->first) - (x->first < y->first);
-}
-
+/* slew sweep-merge FILE... [-o FILE] */
 int cmd_sweep_merge(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -475,77 +369,20 @@ int cmd_sweep_merge(int argc, char **argv)
     int n = argc - optind;
     if (n < 1)
         return cli_error("sweep-merge: no files given"), CLI_EXIT_USAGE;
-    shard *sh = calloc((size_t)n, sizeof *sh);
-    if (!sh)
-        return cli_fail(SLEW_ERR_NOMEM, "sweep-merge");
-    int rc = 0;
-    for (int i = 0; i < n && rc == 0; i++) {
-        sh[i].path = argv[optind + i];
-        rc = cli_claim("sweep-merge", "FILE", sh[i].path) != 0 ||
-             open_shard(&sh[i]);
-    }
-    if (rc == 0) {
-        qsort(sh, (size_t)n, sizeof *sh, cmp_first);
-        size_t next = 0;
-        for (int i = 0; i < n && rc == 0; i++) {
-            if (sh[i].points != sh[0].points || strcmp(sh[i].header, sh[0].header))
-                rc = cli_error("sweep-merge: %s: a different sweep (points or "
-                               "columns differ from %s)", sh[i].path, sh[0].path);
-            else if (sh[i].first != next)
-                rc = cli_error("sweep-merge: points %zu..%zu %s",
-                               next < sh[i].first ? next : sh[i].first,
-                               (next < sh[i].first ? sh[i].first : next) - 1,
-                               next < sh[i].first ? "are missing"
-                                                  : "appear twice");
-            next = sh[i].first + sh[i].count;
-        }
-        if (rc == 0 && next != sh[0].points)
-            rc = cli_error("sweep-merge: points %zu..%zu are missing", next,
-                           sh[0].points - 1);
-    }
-    /* every row checked before anything is written: a bad shard leaves no
-     * half-merged output behind, not even on standard output */
-    char *line = NULL;
-    size_t cap = 0;
-    for (int i = 0; i < n && rc == 0; i++) {
-        size_t rows = 0, expect = sh[i].first;
-        while (rc == 0 && getline(&line, &cap, sh[i].fp) > 0) {
-            char *end;
-            errno = 0;
-            unsigned long long p = strtoull(line, &end, 10);
-            if (errno || *end != ',' || p != expect || !strchr(line, '\n'))
-                rc = cli_error("sweep-merge: %s: row %zu is not point %zu "
-                               "(a cut or edited file?)", sh[i].path,
-                               rows + 1, expect);
-            rows++;
-            expect++;
-        }
-        if (rc == 0 && rows != sh[i].count)
-            rc = cli_error("sweep-merge: %s: %zu rows, its head says %zu "
-                           "(an unfinished shard?)", sh[i].path, rows,
-                           sh[i].count);
-    }
-    cli_file f;
-    if (rc == 0 && cli_file_open(&f, out) != 0)
-        rc = -1;
-    if (rc == 0) {
-        fprintf(f.fp, "# slew sweep: points=%zu first=0 count=%zu shard=1/1\n",
-                sh[0].points, sh[0].points);
-        fputs(sh[0].header, f.fp);
-        for (int i = 0; i < n; i++) {
-            rewind(sh[i].fp);
-            for (int skip = 0; skip < 2; skip++)
-                if (getline(&line, &cap, sh[i].fp) <= 0)
-                    break;
-            while (getline(&line, &cap, sh[i].fp) > 0)
-                fputs(line, f.fp);
-        }
-        rc = cli_file_close(&f);
-    }
-    free(line);
+    const char *const *paths = (const char *const *)argv + optind;
     for (int i = 0; i < n; i++)
-        if (sh[i].fp)
-            fclose(sh[i].fp);
-    free(sh);
-    return rc == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+        if (cli_claim("sweep-merge", "FILE", paths[i]) != 0)
+            return CLI_EXIT_USAGE;
+    /* every shard checked before the output is opened */
+    char msg[512];
+    if (slew_sweep_merge(NULL, paths, (size_t)n, msg, sizeof msg) != SLEW_OK)
+        return cli_error("sweep-merge: %s", msg), CLI_EXIT_USAGE;
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    if (slew_sweep_merge(f.fp, paths, (size_t)n, msg, sizeof msg) != SLEW_OK) {
+        cli_file_discard(&f);
+        return cli_error("sweep-merge: %s", msg), CLI_EXIT_FAIL;
+    }
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

@@ -191,6 +191,28 @@ slew_status slew_write_sweep_rows(FILE *fp, const slew_sweep *sw,
                                   slew_sweep_format fmt,
                                   const slew_sweep_row *rows, size_t count);
 
+/** slew_system_key_find with the message a user wants on failure (one
+ *  line into msg): an ambiguous bare key (SLEW_ERR_ARG too) or an unknown
+ *  one. */
+slew_status slew_system_key_lookup(const char *name, size_t *key, char *msg,
+                                   size_t len);
+
+/** Points from a CSV table: a header row naming keys (as
+ *  slew_system_key_lookup), then one row of numbers per point ('#' lines
+ *  and blank lines skipped), through slew_sweep_samples. SLEW_ERR_IO,
+ *  SLEW_ERR_PARSE or SLEW_ERR_ARG with "FILE:LINE: problem" in msg. */
+slew_status slew_sweep_samples_read(slew_sweep *sw, const char *path,
+                                    char *msg, size_t len);
+
+/** Joins the CSV outputs of the shards of one sweep (paths in any order)
+ *  into out in point order, after checking that every file is one (the
+ *  "# slew sweep:" head, one header row for all), that they belong to one
+ *  sweep, that no point is missing or repeated and that each holds the
+ *  rows its head announces. out NULL: the checks only (nothing is
+ *  written unless all pass). */
+slew_status slew_sweep_merge(FILE *out, const char *const *paths, size_t n,
+                             char *msg, size_t len);
+
 #ifdef __cplusplus
 }
 #endif
