@@ -61,7 +61,8 @@ static void check_model(const slew_model *m, const double w[NW],
                         slew_profile_kind profile)
 {
     size_t n = m->ndof, ns = m->nstates;
-    REQUIRE(ns == 2 * n && n >= 1);
+    /* x = [q; q'], and the armature current last when La > 0 */
+    REQUIRE(n >= 1 && (ns == 2 * n || (ns == 2 * n + 1 && m->system.La > 0)));
     finite_all(m->M, n * n);
     finite_all(m->D, n * n);
     finite_all(m->K, n * n);
