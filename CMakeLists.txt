@@ -299,6 +299,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_status.c
     tests/unit/test_sweep.c
     tests/unit/test_system.c
+    tests/unit/test_voltage_plant.c
   )
   foreach(src ${SLEW_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)

@@ -14,7 +14,10 @@ static const char *help =
     "its outputs (rows of C: hub_angle [rad], tip_deflection from the hub line\n"
     "[m], tip_angle [rad], voltage [V], current [A], torque [N m]) and\n"
     "states. u is theta_ref [rad] for the closed loops, the motor torque at\n"
-    "the beam [N m] for the open loops. The names M, Dmp, K, F, A, B, C, D\n"
+    "the beam [N m] for the open loops, the armature voltage [V] for\n"
+    "open-voltage (the plant for a controller of one's own: the free beam's\n"
+    "modes on its hub, back-emf damping, the current a state when La > 0).\n"
+    "The names M, Dmp, K, F, A, B, C, D\n"
     "are the same in every format: ss(S.A, S.B, S.C, S.D) after\n"
     "S = load('model.mat') in MATLAB/Octave.\n"
     "\n"
@@ -49,7 +52,7 @@ int cmd_model(int argc, char **argv)
             if (slew_model_parse(optarg, &kind) != SLEW_OK)
                 return cli_error("--model: unknown model '%s' (expected "
                                  "open-clamped, open-pinned, case1, case2, "
-                                 "case3, servo or auto)",
+                                 "case3, servo, open-voltage or auto)",
                                  optarg);
             break;
         case 'n':

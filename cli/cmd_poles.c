@@ -10,7 +10,8 @@ static const char *help =
     "Poles of a model, one per conjugate pair (im > 0) and per real pole,\n"
     "sorted by natural frequency, with damping ratio and stability.\n"
     "\n"
-    "  --model NAME   open-clamped, open-pinned, case1, case2, case3, servo,\n"
+    "  --model NAME   open-clamped, open-pinned, open-voltage, case1, case2,\n"
+    "                 case3, servo,\n"
     "                 auto (default: the paper's case for this kL/EI), or\n"
     "                 exact (the distributed closed loop, no truncation)\n"
     "  --modes N      basis modes 1..N (default 5); for exact, the number of\n"
@@ -51,7 +52,7 @@ int cmd_poles(int argc, char **argv)
             if (slew_model_choice_parse(optarg, &choice) != SLEW_OK)
                 return cli_error("--model: unknown model '%s' (expected "
                                  "open-clamped, open-pinned, case1, case2, "
-                                 "case3, servo, auto or exact)",
+                                 "case3, servo, open-voltage, auto or exact)",
                                  optarg);
             break;
         case 'n':

@@ -304,7 +304,7 @@ static int model_list(const char *text, size_t max, slew_model_kind *k,
                             items[i],
                             c ? "exact, case1, case2, case3, servo or auto"
                               : "open-clamped, open-pinned, case1, case2, "
-                                "case3, servo or auto"),
+                                "case3, servo, open-voltage or auto"),
                   -1);
         else
             (*n)++;

@@ -425,6 +425,15 @@ typedef enum {
     SLEW_MODEL_CASE3,        /**< Eq. 31, spring-free modes 2..N */
     SLEW_MODEL_SERVO,        /**< closed-loop eigenfunctions (docs/physics.md §9)
                                   with a static residual correction */
+    SLEW_MODEL_OPEN_VOLTAGE, /**< the open-loop plant from the armature
+                                  voltage [V]: open-pinned's coordinates
+                                  with the back-emf damping N_g^2 Kt Kb /
+                                  Ra on the hub and the current a state
+                                  when La > 0 (for designing a controller
+                                  of one's own: LQR, observers); its basis
+                                  is the free beam's modes on the hub
+                                  inertia, like servo's (docs/physics.md
+                                  §17) */
     SLEW_MODEL_AUTO,         /**< the paper's case for this kL/EI */
     SLEW_MODEL_COUNT_
 } slew_model_kind;
@@ -435,6 +444,11 @@ const char *slew_model_name(slew_model_kind kind);
 
 /** Parses a name of slew_model_name(); SLEW_ERR_ARG if unknown. */
 slew_status slew_model_parse(const char *name, slew_model_kind *kind);
+
+/** 1 for the open loops (open-clamped, open-pinned: torque input;
+ *  open-voltage: voltage input), whose input is not theta_ref; 0 for the
+ *  closed loops and AUTO. */
+int slew_model_is_open_loop(slew_model_kind kind);
 
 /** Outputs of every model, in this order (rows of C); every model fills
  *  every row. "hub" is the encoder (motor-side) angle theta_g: with a

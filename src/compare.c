@@ -88,11 +88,14 @@ static slew_status fill_row(slew_compare_row *r, const slew_system *sys,
         goto done;
     ex = (slew_pole *)ex_closed;
     if (!m->closed_loop) {
-        /* open loop: the exact system driven by the torque itself (no
-         * position or velocity feedback, no back-emf, no inductance), so
-         * that its hub damper is the model's own, cv N_g^2 */
+        /* open loop: the exact system without position or velocity
+         * feedback; driven by the torque itself also without back-emf and
+         * inductance (its hub damper then the model's own, cv N_g^2), by
+         * the voltage with both */
         slew_system open = *sys;
-        open.Kp = open.Kv = open.Kb = open.La = 0;
+        open.Kp = open.Kv = 0;
+        if (m->kind != SLEW_MODEL_OPEN_VOLTAGE)
+            open.Kb = open.La = 0; /* the torque is the input */
         exbuf = malloc((modes + 2) * sizeof *exbuf);
         if (!exbuf) {
             st = SLEW_ERR_NOMEM;

@@ -389,10 +389,24 @@ static void add_root(rootset *rs, double complex s)
     rs->r[rs->n++] = s;
 }
 
+/* Without position feedback s = 0 is a root (listed once, by hand);
+ * Newton can also stall just beside it, at 1e-45 say. Such a "root" is
+ * dropped when it lies far below the slowest genuine one, the hub's real
+ * pole -(b_e + b_m) / (inertia), or below 1e-12 without damping. */
+static int beside_zero(const rig *r, double complex s)
+{
+    if (r->kappa != 0)
+        return 0;
+    double inert = 1.0 / 3 + r->jm + r->jh +
+                   r->mu * (1 + r->C) * (1 + r->C) + r->iota;
+    double slow = (r->be + r->bm) / inert;
+    return cabs(s) < (slow > 0 ? 1e-6 * slow : 1e-12);
+}
+
 static void try_start(const rig *r, rootset *rs, double complex s0)
 {
     double complex s;
-    if (newton(r, s0, &s))
+    if (newton(r, s0, &s) && !beside_zero(r, s))
         add_root(rs, s);
 }
 

@@ -35,6 +35,7 @@ static const char *const model_names[SLEW_MODEL_COUNT_] = {
     [SLEW_MODEL_CASE2] = "case2",
     [SLEW_MODEL_CASE3] = "case3",
     [SLEW_MODEL_SERVO] = "servo",
+    [SLEW_MODEL_OPEN_VOLTAGE] = "open-voltage",
     [SLEW_MODEL_AUTO] = "auto",
 };
 
@@ -80,6 +81,12 @@ const char *slew_output_name(slew_output out)
 }
 
 /* Number of the first basis mode kept as a coordinate: case 3 drops q_1. */
+int slew_model_is_open_loop(slew_model_kind kind)
+{
+    return kind == SLEW_MODEL_OPEN_CLAMPED || kind == SLEW_MODEL_OPEN_PINNED ||
+           kind == SLEW_MODEL_OPEN_VOLTAGE;
+}
+
 static size_t first_mode_number(slew_model_kind kind)
 {
     return kind == SLEW_MODEL_CASE3 ? 2 : 1;
@@ -87,7 +94,7 @@ static size_t first_mode_number(slew_model_kind kind)
 
 static int has_theta(slew_model_kind kind)
 {
-    return kind != SLEW_MODEL_SERVO;
+    return kind != SLEW_MODEL_SERVO && kind != SLEW_MODEL_OPEN_VOLTAGE;
 }
 
 /* Where the coordinates sit in q: the motor-side angle theta_g (only with
@@ -187,6 +194,14 @@ static void basis_of(slew_model_kind kind, const slew_derived *d,
         bc->hub_inertia = 0.0;
         if (kind == SLEW_MODEL_CASE3)
             *skip = 1;
+        break;
+    case SLEW_MODEL_OPEN_VOLTAGE:
+        /* The modes of the free beam on its hub inertia (no spring, the
+         * rigid mode first): they meet the plant's own hub condition, so
+         * the model converges as servo does. */
+        bc->kind = SLEW_BC_SPRING;
+        bc->ratio = 0.0;
+        bc->hub_inertia = d->hub_inertia_nd;
         break;
     default: /* SERVO */
         bc->kind = SLEW_BC_SPRING;
@@ -312,6 +327,22 @@ static void outputs(slew_model *m, const output_map *om)
             C[SLEW_OUT_TORQUE + 2 * n * no] = ng * s->Kt;
             m->Du[SLEW_OUT_CURRENT] = m->Du[SLEW_OUT_TORQUE] = 0.0;
         }
+    } else if (m->kind == SLEW_MODEL_OPEN_VOLTAGE) {
+        /* Voltage input e_a: i_a = (e_a - Kb N_g hub') / Ra, torque
+         * N_g Kt i_a; with La the current is the last state. */
+        m->Du[SLEW_OUT_VOLTAGE] = 1.0;
+        if (ns > 2 * n) {
+            C[SLEW_OUT_CURRENT + 2 * n * no] = 1.0;
+            C[SLEW_OUT_TORQUE + 2 * n * no] = ng * s->Kt;
+        } else {
+            for (size_t j = 0; j < n; j++) {
+                double iv = 0.0 - s->Kb * ng * hp[j] / s->Ra;
+                C[SLEW_OUT_CURRENT + (n + j) * no] = iv;
+                C[SLEW_OUT_TORQUE + (n + j) * no] = ng * s->Kt * iv;
+            }
+            m->Du[SLEW_OUT_CURRENT] = 1.0 / s->Ra;
+            m->Du[SLEW_OUT_TORQUE] = ng * s->Kt / s->Ra;
+        }
     } else {
         /* Torque input tau = N_g Kt i_a: the current that makes it, and the
          * voltage that drives that current against the back-emf,
@@ -337,13 +368,16 @@ static void electrical_state(slew_model *m, const double *hub)
         m->A[(n + i) + e * ns] = m->Bu[n + i];
         m->Bu[n + i] = 0.0;
     }
-    double kv = s->Kv + s->Kb * s->gear_ratio;
+    /* The voltage plant: La i' = e_a - Kb N_g hub' - Ra i, e_a the input */
+    const int volt = m->kind == SLEW_MODEL_OPEN_VOLTAGE;
+    double kp = volt ? 0.0 : s->Kp;
+    double kv = (volt ? 0.0 : s->Kv) + s->Kb * s->gear_ratio;
     for (size_t j = 0; j < n; j++) {
-        m->A[e + j * ns] = 0.0 - s->Kp * hub[j] / s->La;
+        m->A[e + j * ns] = 0.0 - kp * hub[j] / s->La;
         m->A[e + (n + j) * ns] = 0.0 - kv * hub[j] / s->La;
     }
     m->A[e + e * ns] = -s->Ra / s->La;
-    m->Bu[e] = s->Kp / s->La;
+    m->Bu[e] = (volt ? 1.0 : s->Kp) / s->La;
 }
 
 /* The acceleration outputs c^T q'' = c^T (rows n.. of A x + Bu u), once A
@@ -539,10 +573,11 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     /* The armature inductance makes the current a state of the closed
      * loop. A torque input takes the current as given, so its voltage
      * output would miss La di/dt: refused. */
+    const int volt = kind == SLEW_MODEL_OPEN_VOLTAGE;
     const int closed = kind != SLEW_MODEL_OPEN_CLAMPED &&
-                       kind != SLEW_MODEL_OPEN_PINNED;
+                       kind != SLEW_MODEL_OPEN_PINNED && !volt;
     const int elec = sys->La > 0;
-    if (elec && !closed)
+    if (elec && !closed && !volt)
         return SLEW_ERR_UNSUPPORTED;
 
     slew_bc bc;
@@ -614,7 +649,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
      * paper's models and servo without a shaft and inductance (k_root =
      * k_b = k) and for the open loops (k_b = 0, or Gamma = 0). */
     const double kb = bc.kind != SLEW_BC_SPRING ? 0.0
-                      : l.shaft                 ? bc.ratio * sys->EI / L
+                      : l.shaft || volt         ? bc.ratio * sys->EI / L
                                                 : k;
     /* With La the servo's spring and its electrical damping act through
      * the current (a state), not as a stiffness and a damper. */
@@ -624,9 +659,13 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
      * beam root carries J_h only. */
     const double dj = (!l.theta && l.shaft) ? 0.0 - d.J_motor : 0.0;
     const double T = sys->kelvin_voigt, zeta = sys->modal_damping;
-    const double b_hub = closed && !elec
-                             ? d.b_v
-                             : sys->cv * sys->gear_ratio * sys->gear_ratio;
+    /* The hub damper: the servo's (closed loops), the back-emf's through
+     * Ra (the voltage plant without La; with La it acts through the
+     * current), the bearing's alone (torque input). */
+    const double ng2 = sys->gear_ratio * sys->gear_ratio;
+    const double b_hub = closed && !elec ? d.b_v
+                         : volt && !elec ? (sys->cv + sys->Kb * sys->Kt / sys->Ra) * ng2
+                                         : sys->cv * ng2;
 
     double *M = m->M, *D = m->D, *K = m->K, *B = m->B;
     for (size_t i = 0; i < nf; i++) {
@@ -695,7 +734,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
         for (size_t j = 0; j < n; j++)
             if (j != g) /* the shaft pulls theta_g towards the root */
                 K[g + j * n] = K[j + g * n] = 0.0 - ks * root[j];
-        B[g] = closed ? k_mech : 1.0;
+        B[g] = closed ? k_mech : volt ? sys->gear_ratio * sys->Kt / sys->Ra : 1.0;
         hub[g] = 1.0;
     } else {
         for (size_t j = 0; j < n; j++)
@@ -706,10 +745,11 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
                 for (size_t j = 0; j < n; j++)
                     B[j] = 0.0 + k_mech * hub[j];
             else
-                B[l.t] = 1.0;
-        } else {
+                B[l.t] = 1.0; /* per N m of torque */
+        } else { /* servo's theta_ref, the voltage plant's volts */
+            double per = volt ? sys->gear_ratio * sys->Kt / sys->Ra : k;
             for (size_t j = 0; j < n; j++)
-                B[j] = 0.0 + k * hub[j];
+                B[j] = 0.0 + per * hub[j];
         }
     }
     if (l.shaft && l.theta)

@@ -5,7 +5,7 @@
 
 static int open_loop(slew_model_kind k)
 {
-    return k == SLEW_MODEL_OPEN_CLAMPED || k == SLEW_MODEL_OPEN_PINNED;
+    return slew_model_is_open_loop(k);
 }
 
 /* Per model and mode count: `solves` (closed loops) or `open_solves`

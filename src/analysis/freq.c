@@ -275,11 +275,10 @@ static slew_status prepare(const slew_system *sys,
                                 "needs the beam's thickness ([sensor] "
                                 "thickness, and gauge_at for the station)");
     for (size_t j = 0; j < nc; j++)
-        if (!choices[j].exact &&
-            (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||
-             choices[j].kind == SLEW_MODEL_OPEN_PINNED))
+        if (!choices[j].exact && slew_model_is_open_loop(choices[j].kind))
             return slew_detail_set_(detail, SLEW_ERR_ARG, "'%s' is an "
-                                    "open-loop model (torque input); "
+                                    "open-loop model (torque or voltage "
+                                    "input); "
                                     "responses are to theta_ref",
                                     slew_model_name(choices[j].kind));
     slew_freqresp *r = calloc(1, sizeof *r);

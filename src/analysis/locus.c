@@ -299,8 +299,7 @@ slew_status slew_analysis_locus(const slew_system *sys, slew_locus_param prm,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "%s must be >= 0",
                                 slew_locus_param_name(prm));
     for (size_t j = 0; j < n; j++)
-        if (!choices[j].exact && (choices[j].kind == SLEW_MODEL_OPEN_CLAMPED ||
-                                  choices[j].kind == SLEW_MODEL_OPEN_PINNED))
+        if (!choices[j].exact && slew_model_is_open_loop(choices[j].kind))
             return slew_detail_set_(detail, SLEW_ERR_ARG, "%s is an open "
                                     "loop: no gain acts on it",
                                     slew_model_name(choices[j].kind));

@@ -37,8 +37,7 @@ slew_status slew_analysis_map(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "the map needs Kt > 0 "
                                 "(kL/EI is swept through Kp)");
     for (size_t j = 0; j < nk; j++)
-        if (kinds[j] == SLEW_MODEL_OPEN_CLAMPED ||
-            kinds[j] == SLEW_MODEL_OPEN_PINNED)
+        if (slew_model_is_open_loop(kinds[j]))
             return slew_detail_set_(detail, SLEW_ERR_ARG, "the map sweeps the "
                                     "servo stiffness; '%s' is an open-loop "
                                     "model", slew_model_name(kinds[j]));

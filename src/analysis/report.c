@@ -8,7 +8,7 @@
 
 static int closed_loop_kind(slew_model_kind k)
 {
-    return k != SLEW_MODEL_OPEN_CLAMPED && k != SLEW_MODEL_OPEN_PINNED;
+    return !slew_model_is_open_loop(k);
 }
 
 /* The ranking of a row: its worse response error. */

@@ -226,9 +226,11 @@ static slew_status setup(const slew_system *sys, const slew_time_spec *spec,
         st = slew_analysis_model(sys, kinds[i], spec->modes, &m[i], detail);
         if (st != SLEW_OK)
             return st;
-        if (m[i]->closed_loop != m[0]->closed_loop)
+        if (m[i]->closed_loop != m[0]->closed_loop ||
+            (m[i]->kind == SLEW_MODEL_OPEN_VOLTAGE) !=
+                (m[0]->kind == SLEW_MODEL_OPEN_VOLTAGE))
             return slew_detail_set_(detail, SLEW_ERR_ARG, "%s and %s have "
-                                    "different inputs (torque, theta_ref): "
+                                    "different inputs (theta_ref, torque, voltage): "
                                     "run them separately",
                                     slew_model_name(m[0]->kind),
                                     slew_model_name(m[i]->kind));

@@ -41,7 +41,9 @@ static slew_status write_json(FILE *fp, const slew_model *m)
           json_object_set_new(root, "ndof", json_integer((json_int_t)n)) ||
           json_object_set_new(root, "input",
                               json_string(m->closed_loop ? "theta_ref"
-                                                         : "torque")) ||
+                                          : m->kind == SLEW_MODEL_OPEN_VOLTAGE
+                                              ? "voltage"
+                                              : "torque")) ||
           json_object_set_new(root, "rcond_M", slew_json_real_(m->rcond_M)) ||
           json_object_set_new(root, "M", rows_json(m->M, n, n)) ||
           json_object_set_new(root, "Dmp", rows_json(m->D, n, n)) ||
@@ -85,7 +87,10 @@ static void label(const slew_model *m, label_kind k, size_t i, char *buf,
         snprintf(buf, len, "i_a");
         break;
     default:
-        snprintf(buf, len, "%s", m->closed_loop ? "theta_ref" : "torque");
+        snprintf(buf, len, "%s",
+                 m->closed_loop                         ? "theta_ref"
+                 : m->kind == SLEW_MODEL_OPEN_VOLTAGE ? "voltage"
+                                                        : "torque");
         break;
     }
 }
@@ -127,7 +132,9 @@ static void write_text(FILE *fp, const slew_model *m, int csv)
             "Model %s, %zu basis modes: %zu degrees of freedom, %zu states, "
             "input %s\n",
             slew_model_name(m->kind), m->modes, n, ns,
-            m->closed_loop ? "theta_ref [rad]" : "torque at the beam [N m]");
+            m->closed_loop ? "theta_ref [rad]"
+            : m->kind == SLEW_MODEL_OPEN_VOLTAGE ? "armature voltage [V]"
+                                                 : "torque at the beam [N m]");
     fprintf(fp, "kL/EI = %.6g (paper case %d); rcond(M) = %.3g\n",
             m->derived.ratio, m->derived.paper_case, m->rcond_M);
     fputs("Units: theta [rad], q [sqrt(kg) m]; M, Dmp, K in SI; outputs: "

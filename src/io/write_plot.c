@@ -652,8 +652,7 @@ static void draw_compare(const slew_report *r, FILE *gp)
     free(worst);
     fputs("plot ", gp);
     for (size_t k = 0; k < nk; k++) {
-        int open = kinds[k] == SLEW_MODEL_OPEN_CLAMPED ||
-                   kinds[k] == SLEW_MODEL_OPEN_PINNED;
+        int open = slew_model_is_open_loop(kinds[k]);
         fprintf(gp, "%s$c%zu using 1:2 with linespoints lw 2 %s lc rgb '%s' "
                     "title '%s%s'",
                 k ? ", " : "", k, open ? "dt 3" : "", colour[k % 8],

@@ -11,10 +11,20 @@
 
 /* The input column is theta_ref [rad] for closed loops, the motor torque
  * [N m] for the open loops (a run holds one kind only). */
-static const char *col_name(int c, int closed)
+/* The input column: theta_ref [rad] for closed loops, the motor torque
+ * [N m] or the armature voltage [V] for the open loops (a run holds one
+ * kind of input). */
+static const char *input_name(const slew_time_series *sr)
+{
+    return sr->closed_loop                         ? "theta_ref"
+           : sr->kind == SLEW_MODEL_OPEN_VOLTAGE ? "voltage_in"
+                                                   : "torque_in";
+}
+
+static const char *col_name(int c, const slew_time_series *sr)
 {
     if (c == 0)
-        return closed ? "theta_ref" : "torque_in";
+        return input_name(sr);
     return slew_output_name((slew_output)(c - 1));
 }
 
@@ -101,7 +111,7 @@ static slew_status write_json(FILE *fp, const slew_time_response *r)
         fputs("],\n \"series\": {", fp);
         for (int col = 0; col < NCOL; col++) {
             fprintf(fp, "%s\n  \"%s\": [", col ? "," : "",
-                    col_name(col, sr->closed_loop));
+                    col_name(col, sr));
             for (size_t k = 0; k < r->samples; k++)
                 fprintf(fp, "%s%.17g", k ? ", " : "", col_value(sr, col, k));
             fputc(']', fp);
@@ -115,16 +125,18 @@ static slew_status write_json(FILE *fp, const slew_time_response *r)
 static void header(FILE *fp, const slew_time_response *r, int csv)
 {
     const int several = r->nseries > 1, closed = r->series[0].closed_loop;
+    const int volt = r->series[0].kind == SLEW_MODEL_OPEN_VOLTAGE;
     const slew_profile *p = &r->profile;
     if (csv) {
         fprintf(fp, "%st", several ? "model," : "");
         for (int col = 0; col < NCOL; col++)
-            fprintf(fp, ",%s", col_name(col, closed));
+            fprintf(fp, ",%s", col_name(col, &r->series[0]));
         fputc('\n', fp);
         return;
     }
     fprintf(fp, "# slew step: %s profile, %s %g %s", slew_profile_name(p->kind),
-            closed ? "angle" : "torque", p->angle, closed ? "rad" : "N m");
+            closed ? "angle" : volt ? "voltage" : "torque", p->angle,
+            closed ? "rad" : volt ? "V" : "N m");
     if (has_duration(p))
         fprintf(fp, ", duration %g s", p->duration);
     fprintf(fp, "; dt %g s, %zu samples, %zu basis modes\n", r->window.dt,
@@ -151,7 +163,10 @@ static void header(FILE *fp, const slew_time_response *r, int csv)
         [1 + SLEW_OUT_PAYLOAD_POSITION] = "payload [m]"};
     if (several)
         fprintf(fp, "%-13s", "model");
-    fprintf(fp, "%12s %14s", "t [s]", closed ? heads[0] : "torque_in [N m]");
+    fprintf(fp, "%12s %14s", "t [s]",
+            closed ? heads[0]
+            : r->series[0].kind == SLEW_MODEL_OPEN_VOLTAGE ? "voltage_in [V]"
+                                                           : "torque_in [N m]");
     for (int col = 1; col < NCOL; col++)
         fprintf(fp, " %14s", heads[col]);
     fputc('\n', fp);

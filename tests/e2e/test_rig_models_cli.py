@@ -75,16 +75,26 @@ rc, out, err = run("bode", "--model", "servo", "--output", "moment", "--at", "1,
 check(rc == 0 and "moment [N m/rad]" in out, f"bode --output moment: {err.strip()}")
 # the exact solution has them too: the servo model converges to it
 bad(["bode", "--output", "strain", "--at", "1"], "thickness")
-ALL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "ref", "rig", "all.ini")
+RIG_ALL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "ref", "rig",
+                       "all.ini")
 for sig in ("root", "moment", "strain", "tipacc", "payload"):
-    e = run_json("bode", ALL, "--model", "exact", "--output", sig, "--at", "1,30")
-    m = run_json("bode", ALL, "--model", "servo", "--modes", "24", "--output", sig,
+    e = run_json("bode", RIG_ALL, "--model", "exact", "--output", sig, "--at", "1,30")
+    m = run_json("bode", RIG_ALL, "--model", "servo", "--modes", "24", "--output", sig,
                  "--at", "1,30")
     if e and m:
         for i in range(2):
             close(m["series"][0]["mag_db"][i], e["series"][0]["mag_db"][i], 0, 1e-3,
                   what=f"bode {sig}: servo (24 modes) against exact, dB")
 bad(["bode", "--output", "nonsense", "--at", "1"], "payload")  # the list names them
+# the voltage plant: its input is the armature voltage, in every format
+dv = run_json("model", "--model", "open-voltage", "--modes", "2")
+check(dv is not None and dv.get("input") == "voltage", "open-voltage: input voltage")
+RIG_ALL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "ref", "rig",
+                       "all.ini")
+rc, out, err = run("step", RIG_ALL, "--model", "open-voltage", "--modes", "2", "--time", "0.05",
+                   "--dt", "0.01", "--format", "csv")
+check(rc == 0 and out.startswith("t,voltage_in,"), f"open-voltage step CSV: {err.strip()}")
+bad(["step", "--model", "open-voltage,servo", "--time", "0.05"], "different inputs")
 # a torque input with an inductance: refused, naming the key
 bad(["model", inductive, "--model", "open-pinned"], "motor.La")
 
