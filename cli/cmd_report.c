@@ -150,10 +150,16 @@ static void gather_eigen(report *r)
 {
     const double beam[3] = {r->m.sys.length, r->m.sys.EI, r->m.sys.rho};
     const double j = r->m.der.hub_inertia_nd;
-    const slew_bc bc[SLEW_REPORT_NEIG] = {{.kind = SLEW_BC_PINNED, .ratio = 0, .hub_inertia = 0},
-                              {.kind = SLEW_BC_SPRING, .ratio = r->m.der.ratio, .hub_inertia = 0},
-                              {.kind = SLEW_BC_SPRING, .ratio = r->m.der.ratio, .hub_inertia = j},
-                              {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0}};
+    /* every root condition carries the rig's tip payload */
+    const double mu = r->m.der.tip_mass_nd, io = r->m.der.tip_inertia_nd,
+                 c = r->m.der.tip_offset_nd;
+#define PAY_ .tip_mass = mu, .tip_inertia = io, .tip_offset = c
+    const slew_bc bc[SLEW_REPORT_NEIG] = {
+        {.kind = SLEW_BC_PINNED, PAY_},
+        {.kind = SLEW_BC_SPRING, .ratio = r->m.der.ratio, PAY_},
+        {.kind = SLEW_BC_SPRING, .ratio = r->m.der.ratio, .hub_inertia = j, PAY_},
+        {.kind = SLEW_BC_CLAMPED, PAY_}};
+#undef PAY_
     size_t n = r->m.modes > SLEW_REPORT_EIGEN_ROWS ? r->m.modes : SLEW_REPORT_EIGEN_ROWS;
     for (int e = 0; e < SLEW_REPORT_NEIG; e++) {
         if (e == SLEW_REPORT_EIG_SPRING_J && !(j > 0))

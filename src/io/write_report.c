@@ -297,6 +297,12 @@ static void write_eigen(FILE *fp, const slew_report *r)
        "held by this servo (pinned on a rotational spring k); each "
        "spring-free value lies between the pinned-free and clamped-free ones "
        "(the paper's Table 2). Data: eigen-*.json.\n\n");
+    if (r->der.tip_mass_nd > 0 || r->der.tip_inertia_nd > 0)
+        md(fp, "Every column carries this rig's tip payload (m/(ρL) = %s, "
+           "J_p/(ρL³) = %s, c/L = %s): it lowers every frequency, and the "
+           "modes are normalized with it (docs/physics.md §16).\n\n",
+           N4(r->der.tip_mass_nd), N4(r->der.tip_inertia_nd),
+           N4(r->der.tip_offset_nd));
     int hub = r->eig[SLEW_REPORT_EIG_SPRING_J] != NULL || r->der.hub_inertia_nd > 0;
     int sp = spring_set(r);
     md(fp, "| mode | pinned-free β (f) | spring-free β (f) |%s clamped-free β "
