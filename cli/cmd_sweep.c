@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "work_limits.h"
 #include "slew_sweep.h"
 
 static const char *help =
@@ -315,6 +316,14 @@ int cmd_sweep(int argc, char **argv)
 
     size_t first, count;
     slew_sweep_shard(sw, shard_i, shard_n, &first, &count);
+    if (count > SWEEP_MAX_POINTS) {
+        slew_sweep_free(&sw);
+        return cli_error("sweep: %zu points in one run, more than %zu: spread "
+                         "them with --shard I/N (N >= %zu)", count,
+                         SWEEP_MAX_POINTS,
+                         (count + SWEEP_MAX_POINTS - 1) / SWEEP_MAX_POINTS),
+               CLI_EXIT_USAGE;
+    }
     slew_sweep_row *rows = NULL;
     size_t block = count < BLOCK ? (count ? count : 1) : BLOCK;
     cli_file f;

@@ -28,6 +28,12 @@
 #define MODES_MAX_VALUES ((size_t)10000000) /* modes x points */
 #define SLOPE_MAX_POINTS ((size_t)100000)
 
+/* slew sweep: points of one run (one shard). A sweep is meant to run long
+ * (1e6 points of five exact poles take about 40 s on two cores), so this
+ * bounds it at about a day of a 2-core machine; a bigger study is spread
+ * with --shard. */
+#define SWEEP_MAX_POINTS ((size_t)1000000000)
+
 /* slew bode: frequencies of --points or --at, models of --model. */
 #define BODE_MAX_POINTS ((size_t)1000000)
 /* The points bode adds around the resonances of the band (about 13 for

@@ -123,6 +123,8 @@ bad(["sweep", "--vary", "Kp=1:2:3", "--monte-carlo", "3", "--dist", "EI=normal(1
 bad(["sweep", "--monte-carlo", "3", "--dist", "EI=normal(1,-1)", "--compute", "poles"],
     "SD > 0")
 bad(["sweep", "--vary", "Kp=1:2:3", "--compute", "poles", "--shard", "4/3"], "I/N")
+bad(["sweep", "--vary", "Kp=1:2:100000", "--vary", "EI=1:2:100000", "--compute", "poles"],
+    "--shard")
 bad(["sweep", "--samples", os.path.join(TMP, "none.csv"), "--compute", "poles"],
     "no such file")
 
