@@ -241,6 +241,33 @@ static void gather_compare(report *r)
         slew_map_free(&r->m.map);
 }
 
+static slew_status w_locus(FILE *fp, const void *a)
+{
+    return slew_write_locus(fp, a, SLEW_FORMAT_JSON);
+}
+
+/* The design view: the exact loop and servo as Kp goes from a hundredth
+ * to a hundred times the system's (nothing to vary without a Kp). */
+static void gather_locus(report *r)
+{
+    slew_detail d;
+    slew_status st;
+    double kp = r->m.sys.Kp;
+    if (!(kp > 0)) {
+        st = SLEW_ERR_ARG;
+        snprintf(d.text, sizeof d.text, "Kp = 0: no position gain to vary");
+    } else {
+        const slew_model_choice ch[2] = {{1, SLEW_MODEL_AUTO},
+                                         {0, SLEW_MODEL_SERVO}};
+        size_t modes = r->m.modes < 6 ? r->m.modes : 6;
+        st = slew_analysis_locus(&r->m.sys, SLEW_LOCUS_KP, kp / 100, kp * 100,
+                                 60, ch, 2, modes, &r->m.set, &r->m.locus, &d);
+    }
+    if (!part_kept(r, &r->m.locus_part, "locus.json", st, &d, "locus.json",
+                   w_locus, r->m.locus))
+        slew_locus_free(&r->m.locus);
+}
+
 /* The model the comparison rates closest to the exact solution (among
  * those whose static gains are right, when there is one), or -1. */
 static void best_model(report *r)
@@ -365,6 +392,7 @@ static void report_free(report *r)
     slew_compare_free(&r->m.compare);
     slew_map_free(&r->m.map);
     slew_time_response_free(&r->m.step);
+    slew_locus_free(&r->m.locus);
     slew_outdir_abort(r->outdir);
     free((char *)r->m.dir);
     free(r);
@@ -484,6 +512,7 @@ int cmd_report(int argc, char **argv)
     best_model(r);
     cli_progress("report", 0.6);
     gather_step(r);
+    gather_locus(r);
     cli_progress("report", 0.7);
     report_figures(r);
     for (int k = 0; k < SLEW_REPORT_NFIG; k++)

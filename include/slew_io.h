@@ -204,11 +204,12 @@ enum {
     SLEW_REPORT_FIG_MANEUVER,
     SLEW_REPORT_FIG_COMPARE,
     SLEW_REPORT_FIG_MAP,
+    SLEW_REPORT_FIG_LOCUS,
     SLEW_REPORT_NFIG
 };
 #define SLEW_REPORT_FIGURE_NAMES                                               \
     {"modes", "poles", "bode-hub", "bode-tip", "maneuver", "compare",          \
-     "compare-map"}
+     "compare-map", "locus"}
 
 /** One part of a report: whether it is there, and why not. */
 typedef struct {
@@ -250,6 +251,8 @@ typedef struct {
     slew_report_part map_part;
     slew_time_response *step;
     slew_report_part step_part;
+    slew_locus *locus;      /**< the exact loop's root locus in Kp */
+    slew_report_part locus_part;
     const char *step_why[SLEW_TIME_MAX_MODELS]; /**< why each is shown */
     /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
      *  closest to the exact solution, -1 for none; best_static_ok: among

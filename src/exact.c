@@ -629,13 +629,16 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
         double R;
         size_t take;
         if (n > 0) {
-            if (rs.n < n + 1)
-                continue;
-            double a = cabs(rs.r[n - 1]), c = cabs(rs.r[n]);
-            if (!(c > a * (1 + 1e-9)))
-                continue;
-            R = 0.5 * (a + c);
+            /* the circle goes through the first clear gap from the n-th
+             * root on: two roots of (nearly) one modulus are counted
+             * together, and the list keeps the first n */
             take = n;
+            while (take < rs.n &&
+                   !(cabs(rs.r[take]) > cabs(rs.r[take - 1]) * (1 + 1e-6)))
+                take++;
+            if (take >= rs.n)
+                continue;
+            R = 0.5 * (cabs(rs.r[take - 1]) + cabs(rs.r[take]));
         } else {
             R = bound;
             take = 0;
@@ -655,7 +658,8 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
         }
         if (z < 0 && n > 0) {
             /* contour too close to a root: move it */
-            R = cabs(rs.r[n - 1]) + 0.37 * (cabs(rs.r[n]) - cabs(rs.r[n - 1]));
+            R = cabs(rs.r[take - 1]) +
+                0.37 * (cabs(rs.r[take]) - cabs(rs.r[take - 1]));
             z = count_zeros(&p, &ct, R, &ns);
         }
         if (z < 0) {
@@ -670,8 +674,9 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
             st = SLEW_ERR_RANGE;
             break;
         }
-        memcpy(out, rs.r, take * sizeof *out);
-        *found = take;
+        size_t keep = n > 0 ? n : take;
+        memcpy(out, rs.r, keep * sizeof *out);
+        *found = keep;
         st = SLEW_OK;
         break;
     }

@@ -589,14 +589,19 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
                 }
                 continue;
             }
-            double a = cabs(rs.r[n - 1]);
-            double c = rs.n > n ? fmin(cabs(rs.r[n]), rlim) : rlim;
-            if (rs.n == n && rlim == INFINITY)
+            /* through the first clear gap from the n-th root on (two
+             * roots of nearly one modulus are counted together) */
+            take = n;
+            while (take < rs.n && cabs(rs.r[take]) < rlim &&
+                   !(cabs(rs.r[take]) > cabs(rs.r[take - 1]) * (1 + 1e-6)))
+                take++;
+            double a = cabs(rs.r[take - 1]);
+            double c = rs.n > take ? fmin(cabs(rs.r[take]), rlim) : rlim;
+            if (rs.n == take && rlim == INFINITY)
                 continue;
             if (!(c > a * (1 + 1e-9)))
                 continue;
             R = 0.5 * (a + c);
-            take = n;
         } else {
             R = bound;
             take = 0;
@@ -608,8 +613,8 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
             expect += mult(&r, rs.r[i]);
         long z = count_zeros(&r, R);
         if (z < 0 && n > 0) {
-            double a = cabs(rs.r[n - 1]);
-            double c = rs.n > n ? fmin(cabs(rs.r[n]), rlim) : rlim;
+            double a = cabs(rs.r[take - 1]);
+            double c = rs.n > take ? fmin(cabs(rs.r[take]), rlim) : rlim;
             R = a + 0.37 * (c - a);
             z = count_zeros(&r, R);
         }
@@ -621,17 +626,18 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
             st = SLEW_ERR_COUNT;
             continue;
         }
-        if (take > cap) {
+        if (n == 0 && take > cap) {
             st = SLEW_ERR_RANGE;
             break;
         }
-        for (size_t i = 0; i < take; i++)
+        size_t keep = n > 0 ? n : take;
+        for (size_t i = 0; i < keep; i++)
             out[i] = rs.r[i] / d.tau0;
-        if (!slew_all_finite_complex_(out, take)) {
+        if (!slew_all_finite_complex_(out, keep)) {
             st = SLEW_ERR_RANGE;
             break;
         }
-        *found = take;
+        *found = keep;
         if (counted)
             *counted = take;
         st = SLEW_OK;

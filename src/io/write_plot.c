@@ -710,6 +710,7 @@ slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure)
     case SLEW_REPORT_FIG_MANEUVER: draw_maneuver(r, gp); break;
     case SLEW_REPORT_FIG_COMPARE: draw_compare(r, gp); break;
     case SLEW_REPORT_FIG_MAP: draw_map(r, gp); break;
+    case SLEW_REPORT_FIG_LOCUS: return slew_plot_locus(gp, r->locus);
     }
     return slew_write_status_(gp);
 }

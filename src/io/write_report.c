@@ -700,6 +700,35 @@ static void write_compare(FILE *fp, const slew_report *r)
        m->modes, PL(m->modes));
 }
 
+static void write_design(FILE *fp, const slew_report *r)
+{
+    md(fp, "## 8. Design: the position gain\n\n");
+    const slew_locus *l = r->locus;
+    if (!l) {
+        unavailable(fp, "Root locus", &r->locus_part);
+        return;
+    }
+    const slew_locus_series *ex = &l->series[0];
+    md(fp, "How the exact closed loop's poles move as the position gain K_p "
+       "goes from %s to %s V/rad (this system: %s), with the `servo` model "
+       "beside it; %zu values, added where a branch moves fast, each branch "
+       "followed continuously (`slew locus`). The first flexible mode is "
+       "damped best, ζ = %s, at **K_p = %s V/rad** (kL/EI = %s).",
+       N4(l->values[0]), N4(l->values[l->nvalues - 1]), N4(r->sys.Kp),
+       l->nvalues, N4(l->best_zeta), N4(l->best_value),
+       N4(l->best_value / r->sys.Kp * r->der.ratio));
+    if (l->unstable)
+        md(fp, " The loop is **unstable** for K_p from %s to %s V/rad.",
+           N4(l->unstable_from), N4(l->unstable_to));
+    else
+        md(fp, " It stays stable over the whole range.");
+    md(fp, " Of the %zu exact branches, the first flexible one is branch %zu."
+       "\n\n", ex->npoles, l->flex_branch + 1);
+    figure(fp, r, SLEW_REPORT_FIG_LOCUS, "Root locus in K_p");
+    md(fp, "*The s-plane: the exact poles (black) and the servo model's as "
+       "K_p varies. Data: [locus.json](locus.json).*\n\n");
+}
+
 static void write_summary(FILE *fp, const slew_report *r)
 {
     static const char *const case_words[] = {
@@ -890,6 +919,13 @@ static void write_files(FILE *fp, const slew_report *r)
     md_command(fp, r, "compare", args, "compare.json");
     snprintf(args, sizeof args, "--map --modes %zu", r->modes);
     md_command(fp, r, "compare", args, "compare-map.json");
+    if (r->locus) {
+        snprintf(args, sizeof args, "--param Kp --from %.17g --to %.17g "
+                 "--points 60 --model exact,servo --modes %zu",
+                 r->locus->values[0], r->locus->values[r->locus->nvalues - 1],
+                 r->modes < 6 ? r->modes : (size_t)6);
+        md_command(fp, r, "locus", args, "locus.json");
+    }
     if (r->step) {
         const slew_time_response *t = r->step;
         int n = snprintf(args, sizeof args, "--model ");
@@ -932,6 +968,7 @@ slew_status slew_write_report(FILE *fp, const slew_report *r)
     write_bode(fp, r);
     write_step(fp, r);
     write_compare(fp, r);
+    write_design(fp, r);
     write_files(fp, r);
     return slew_write_status_(fp);
 }

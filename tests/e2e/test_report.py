@@ -104,7 +104,7 @@ def well_formed(d, md, ext):
     present = {f: os.path.getsize(os.path.join(d, f)) for f in os.listdir(d) if f != ".slew-report"}
     check(listed == present, f"manifest {sorted(listed)} vs directory {sorted(present)}")
     figs = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    check(len(figs) == 7, f"{d}: {len(figs)} figures referenced, expected 7")
+    check(len(figs) == 8, f"{d}: {len(figs)} figures referenced, expected 8")
     for f in figs:
         p = os.path.join(d, f)
         check(f.endswith(ext) and os.path.isfile(p), f"{d}: figure {f} missing or not {ext}")
@@ -138,6 +138,22 @@ def wording(base):
     check("quasi-static lag deflection" in md, "a lag deflection is not called one")
 
 
+def locus_matches(d, sysfile):
+    """The report's locus.json is what `slew locus` prints for the same
+    command (the design section's numbers have one definition)."""
+    with open(os.path.join(d, "report.md")) as fp:
+        md = fp.read()
+    m = re.search(r"slew locus (.*?) --format json -o \S+", md)
+    if not check(m is not None, "the report names the locus command"):
+        return
+    args = m.group(1).split()
+    if sysfile:
+        args = [a for a in args if a != sysfile]
+    rc, out, err = run("locus", *([sysfile] if sysfile else []), *args, "--format", "json")
+    with open(os.path.join(d, "locus.json")) as fp:
+        check(rc == 0 and out == fp.read(), f"locus.json = slew locus: {err.strip()}")
+
+
 def main():
     base = tmpdir()
     # The default system into a fresh directory whose parent must be made.
@@ -146,6 +162,7 @@ def main():
     if md:
         numbers_are_the_subcommands(d)
         well_formed(d, md, ".svg")
+        locus_matches(d, None)
     # An example with PNG figures; a trailing slash names the directory.
     p = os.path.join(base, "png")
     md = report(p + "/", EXAMPLE, "--modes", "2", "--figures", "png")
