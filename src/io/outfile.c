@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include "outfile_internal.h"
@@ -62,14 +63,48 @@ static size_t ntemps, cap_temps;
 static const int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP};
 enum { NCLEANUP = sizeof cleanup_signals / sizeof cleanup_signals[0] };
 
+/* Removes whatever is left in a temporary directory of ours, with calls
+ * that are safe in a signal handler (getdents64 through syscall, not
+ * readdir, which may allocate): a file that appeared after the list was
+ * last changed, say one a child gnuplot opened as we exited, must not
+ * keep the directory. */
+static void empty_dir(const char *path)
+{
+    int fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    char buf[4096] __attribute__((aligned(8)));
+    for (int round = 0; round < 64; round++) {
+        long n = syscall(SYS_getdents64, fd, buf, sizeof buf);
+        if (n <= 0)
+            break;
+        for (long off = 0; off < n;) {
+            /* struct linux_dirent64: ino (8), off (8), reclen (2), type
+             * (1), name */
+            unsigned short reclen;
+            memcpy(&reclen, buf + off + 16, sizeof reclen);
+            const char *name = buf + off + 19;
+            if (!(name[0] == '.' &&
+                  (name[1] == '\0' || (name[1] == '.' && name[2] == '\0'))))
+                unlinkat(fd, name, 0);
+            if (reclen == 0)
+                break;
+            off += reclen;
+        }
+    }
+    close(fd);
+}
+
 static void remove_temps(void)
 {
     for (size_t i = ntemps; i-- > 0;)
         if (!temps[i].dir)
             unlink(temps[i].path);
     for (size_t i = ntemps; i-- > 0;)
-        if (temps[i].dir)
+        if (temps[i].dir && rmdir(temps[i].path) != 0) {
+            empty_dir(temps[i].path);
             rmdir(temps[i].path);
+        }
 }
 
 static void on_cleanup_signal(int sig)
