@@ -84,9 +84,7 @@ int cmd_locus(int argc, char **argv)
         }
         }
     }
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_locus_param prm;
     if (!param)
@@ -108,26 +106,10 @@ int cmd_locus(int argc, char **argv)
     if (prm != SLEW_LOCUS_KV && from < 0)
         return cli_error("locus: --from: %s must be >= 0", param),
                CLI_EXIT_USAGE;
-    /* exact and the models of the list */
     slew_model_choice ch[SLEW_FREQRESP_MAX_SERIES];
     size_t nch = 0;
-    char **items = NULL;
-    size_t ni = 0;
-    if (cli_list_split("--model", models, &items, &ni) != 0)
+    if (cli_model_choices(models, SLEW_FREQRESP_MAX_SERIES, ch, &nch) != 0)
         return CLI_EXIT_USAGE;
-    for (size_t i = 0; i < ni; i++) {
-        if (nch == SLEW_FREQRESP_MAX_SERIES ||
-            slew_model_choice_parse(items[i], &ch[nch]) != SLEW_OK) {
-            cli_error("locus: --model: '%s' is %s", items[i],
-                      nch == SLEW_FREQRESP_MAX_SERIES
-                          ? "one model too many"
-                          : "not exact or a model name");
-            free(items);
-            return CLI_EXIT_USAGE;
-        }
-        nch++;
-    }
-    free(items);
     if (plotfile && cli_plot_check(plotfile) != 0)
         return CLI_EXIT_USAGE;
     slew_system sys;
