@@ -29,6 +29,24 @@ typedef struct {
     double value;
 } row;
 
+#define N_(a) (sizeof a / sizeof a[0])
+
+/* Rows of a table or CSV (JSON has them all); the rig's extensions only
+ * where present (skip_zero). */
+static void print_rows(FILE *fp, const row *r, size_t n, int csv,
+                       int skip_zero)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (skip_zero && r[i].value == 0)
+            continue;
+        if (csv)
+            fprintf(fp, "%s,%.17g,%s\n", r[i].key, r[i].value, r[i].unit);
+        else
+            fprintf(fp, "%-16s %-28s %14.6g  %s\n", r[i].key, r[i].what,
+                    r[i].value, r[i].unit);
+    }
+}
+
 /* The unit slips slew_system_plausibility flags: their JSON names (the
  * field at fault) and one warning line each. */
 static const struct {
@@ -111,7 +129,10 @@ int cmd_info(int argc, char **argv)
          pl.rotating_inertia},
         {"f1_clamped", "Hz", "1st clamped-free frequency", pl.f1_clamped},
     };
-    const size_t nrows = sizeof rows / sizeof rows[0];
+    const size_t nrows = N_(rows);
+    const row rig_rows[] = {
+        {"I_payload", "kg m^2", "payload about the hub", d.I_payload},
+    };
     const row inputs[] = {
         {"length", "m", "beam length", sys.length},
         {"EI", "N m^2", "flexural rigidity", sys.EI},
@@ -126,9 +147,9 @@ int cmd_info(int argc, char **argv)
         {"Kp", "V/rad", "position gain", sys.Kp},
         {"Kv", "V s/rad", "velocity gain", sys.Kv},
     };
-    const size_t ninputs = sizeof inputs / sizeof inputs[0];
+    const size_t ninputs = N_(inputs);
     /* The rig's extensions: always in JSON, in the tables when present. */
-    const row rig[] = {
+    const row rig_inputs[] = {
         {"payload_mass", "kg", "tip payload mass", sys.payload_mass},
         {"payload_inertia", "kg m^2", "payload inertia (own centre)",
          sys.payload_inertia},
@@ -136,15 +157,14 @@ int cmd_info(int argc, char **argv)
          sys.payload_offset},
         {"shaft_stiffness", "N m/rad", "shaft/clamp stiffness",
          sys.shaft_stiffness},
-        {"kelvin_voigt", "s", "structural damping time T", sys.kelvin_voigt},
+        {"kelvin_voigt", "s", "structural damping time T",
+         sys.kelvin_voigt},
         {"modal_damping", "-", "modal damping (models only)",
          sys.modal_damping},
         {"La", "H", "armature inductance", sys.La},
         {"gauge_at", "m", "strain gauge station", sys.gauge_at},
         {"thickness", "m", "beam thickness (strain)", sys.thickness},
-        {"I_payload", "kg m^2", "payload about the hub", d.I_payload},
     };
-    const size_t nrig = sizeof rig / sizeof rig[0];
 
     if (fmt == CLI_FMT_JSON) {
         json_t *root = json_object(), *js = json_object();
@@ -164,9 +184,12 @@ int cmd_info(int argc, char **argv)
         for (size_t i = 0; i < ninputs && !bad; i++)
             bad = json_object_set_new(js, inputs[i].key,
                                       cli_json_real(inputs[i].value)) != 0;
-        for (size_t i = 0; i < nrig && !bad; i++)
-            bad = json_object_set_new(i + 1 < nrig ? js : root, rig[i].key,
-                                      cli_json_real(rig[i].value)) != 0;
+        for (size_t i = 0; i < N_(rig_inputs) && !bad; i++)
+            bad = json_object_set_new(js, rig_inputs[i].key,
+                                      cli_json_real(rig_inputs[i].value)) != 0;
+        for (size_t i = 0; i < N_(rig_rows) && !bad; i++)
+            bad = json_object_set_new(root, rig_rows[i].key,
+                                      cli_json_real(rig_rows[i].value)) != 0;
         bad = bad || json_object_set(root, "system", js) != 0;
         int rc = cli_json_emit(root, bad, argv[0], out);
         json_decref(js);
@@ -178,39 +201,21 @@ int cmd_info(int argc, char **argv)
         return CLI_EXIT_FAIL;
     if (fmt == CLI_FMT_CSV) {
         fputs("quantity,value,unit\n", f.fp);
-        for (size_t i = 0; i < ninputs; i++)
-            fprintf(f.fp, "%s,%.17g,%s\n", inputs[i].key, inputs[i].value,
-                    inputs[i].unit);
-        for (size_t i = 0; i + 1 < nrig; i++)
-            if (rig[i].value != 0)
-                fprintf(f.fp, "%s,%.17g,%s\n", rig[i].key, rig[i].value,
-                        rig[i].unit);
-        for (size_t i = 0; i < nrows; i++)
-            fprintf(f.fp, "%s,%.17g,%s\n", rows[i].key, rows[i].value,
-                    rows[i].unit);
-        if (d.I_payload != 0)
-            fprintf(f.fp, "%s,%.17g,%s\n", rig[nrig - 1].key, d.I_payload,
-                    rig[nrig - 1].unit);
+        print_rows(f.fp, inputs, ninputs, 1, 0);
+        print_rows(f.fp, rig_inputs, N_(rig_inputs), 1, 1);
+        print_rows(f.fp, rows, nrows, 1, 0);
+        print_rows(f.fp, rig_rows, N_(rig_rows), 1, 1);
         fprintf(f.fp, "case,%d,-\n", d.paper_case);
     } else {
         fprintf(f.fp, "System: %s\n\n", path ? path : "(embedded default)");
         fprintf(f.fp, "%-16s %-28s %14s  %s\n", "parameter", "meaning",
                 "value", "unit");
-        for (size_t i = 0; i < ninputs; i++)
-            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", inputs[i].key,
-                    inputs[i].what, inputs[i].value, inputs[i].unit);
-        for (size_t i = 0; i + 1 < nrig; i++)
-            if (rig[i].value != 0)
-                fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rig[i].key,
-                        rig[i].what, rig[i].value, rig[i].unit);
+        print_rows(f.fp, inputs, ninputs, 0, 0);
+        print_rows(f.fp, rig_inputs, N_(rig_inputs), 0, 1);
         fprintf(f.fp, "\n%-16s %-28s %14s  %s\n", "derived", "meaning",
                 "value", "unit");
-        for (size_t i = 0; i < nrows; i++)
-            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rows[i].key,
-                    rows[i].what, rows[i].value, rows[i].unit);
-        if (d.I_payload != 0)
-            fprintf(f.fp, "%-16s %-28s %14.6g  %s\n", rig[nrig - 1].key,
-                    rig[nrig - 1].what, d.I_payload, rig[nrig - 1].unit);
+        print_rows(f.fp, rows, nrows, 0, 0);
+        print_rows(f.fp, rig_rows, N_(rig_rows), 0, 1);
         static const char *const region[] = {"", "kL/EI > 10",
                                               "1 <= kL/EI <= 10", "kL/EI < 1"};
         fprintf(f.fp, "%-16s %-28s %14d  (%s)\n", "case", "the paper's case",
