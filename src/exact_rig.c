@@ -393,13 +393,19 @@ static void add_root(rootset *rs, double complex s)
  * Newton can also stall just beside it, at 1e-45 say. Such a "root" is
  * dropped when it lies far below the slowest genuine one, the hub's real
  * pole -(b_e + b_m) / (inertia), or below 1e-12 without damping. */
+/* The rig turning rigidly about the hub (beam, payload, hub, motor),
+ * nondimensional: the inertia of the lumped servo pair. */
+static double rigid_inertia(const rig *r)
+{
+    return 1.0 / 3 + r->jm + r->jh + r->mu * (1 + r->C) * (1 + r->C) +
+           r->iota;
+}
+
 static int beside_zero(const rig *r, double complex s)
 {
     if (r->kappa != 0)
         return 0;
-    double inert = 1.0 / 3 + r->jm + r->jh +
-                   r->mu * (1 + r->C) * (1 + r->C) + r->iota;
-    double slow = (r->be + r->bm) / inert;
+    double slow = (r->be + r->bm) / rigid_inertia(r);
     return cabs(s) < (slow > 0 ? 1e-6 * slow : 1e-12);
 }
 
@@ -495,8 +501,7 @@ static void search(const rig *r, rootset *rs, double smax, int thorough)
     if (r->kappa == 0)
         add_root(rs, 0.0);
     /* the lumped pair: (1/3 + j + payload) s^2 + b s + kappa */
-    double inert = 1.0 / 3 + r->jm + r->jh + r->mu * (1 + r->C) * (1 + r->C) +
-                   r->iota;
+    double inert = rigid_inertia(r);
     double complex disc = csqrt((double complex)(bt * bt - 4 * inert * r->kappa));
     double complex q[6] = {(-bt + disc) / (2 * inert), (-bt - disc) / (2 * inert)};
     int nq = 2;
