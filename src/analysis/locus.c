@@ -196,9 +196,9 @@ static slew_status follow(const slew_system *sys, slew_locus_param prm,
             target = v[t->nv - 1] + 0.5 * step;
         } else {
             v[t->nv++] = target;
-            if (target == grid[gi] && ++gi < ng)
-                target = grid[gi];
-            else if (gi < ng)
+            if (target == grid[gi])
+                gi++; /* a grid value reached, not an inserted one */
+            if (gi < ng)
                 target = grid[gi];
         }
         slew_poles_free(&q);
