@@ -67,6 +67,7 @@ set(SLEW_CORE_SOURCES
   src/poles.c
   src/profile.c
   src/sim.c
+  src/spin.c
   src/status.c
   src/system.c
   src/analysis/cost.c

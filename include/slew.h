@@ -554,6 +554,19 @@ void slew_model_free(slew_model **m);
 slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
                                   size_t len);
 
+/**
+ * Centripetal stiffening (docs/physics.md §19): the ndof x ndof matrix G
+ * (column-major, SI, symmetric) such that the beam slewing at the rate
+ * Omega [rad/s] has the stiffness K + Omega^2 G in the coordinates of m:
+ * the geometric stiffness of the centrifugal tension minus the in-plane
+ * softening, both acting on the beam's deflection from the hub line (rows
+ * and columns of a rigid coordinate are zero). The nonlinear simulation
+ * adds Omega^2 G q with Omega the root angle's rate (slew sim
+ * --stiffening); at constant Omega the first clamped-free frequency rises
+ * as w^2 = w_0^2 + (K_S - 1) Omega^2 (Southwell, in-plane bending).
+ */
+slew_status slew_model_spin_stiffness(const slew_model *m, double *G);
+
 /* ------------------------------------------------------------------------ */
 /** @name Poles                                                              */
 /* ------------------------------------------------------------------------ */
