@@ -174,6 +174,7 @@ if(SLEW_BUILD_CLI)
   set(SLEW_CLI_SOURCES
     cli/cmd_bench_eigen.c
     cli/cmd_bench_step.c
+    cli/cmd_bench_locus.c
     cli/cmd_bode.c
     cli/cmd_compare.c
     cli/cmd_eigen.c

@@ -102,6 +102,7 @@ bench: build
 	@echo "== slew bench eigen"; $(BUILD)/slew bench eigen
 	@for f in modal dense; do echo "== slew bench step --form $$f"; \
 	  $(BUILD)/slew bench step --form $$f; done
+	@echo "== slew bench locus"; $(BUILD)/slew bench locus
 	@for b in $(BUILD)/bench_*; do echo "== $$b"; $$b; done
 	@echo "== bench/sweep.sh"; bench/sweep.sh $(BUILD)/slew
 

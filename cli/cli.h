@@ -25,6 +25,7 @@ int cmd_modes(int argc, char **argv);
 int cmd_slope(int argc, char **argv);
 int cmd_bench_eigen(int argc, char **argv);
 int cmd_bench_step(int argc, char **argv);
+int cmd_bench_locus(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_model(int argc, char **argv);
 int cmd_poles(int argc, char **argv);
@@ -251,6 +252,9 @@ int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 int cli_plot_compare(const char *path, const slew_compare *c);
 int cli_plot_map(const char *path, const slew_map *m);
 int cli_plot_time(const char *path, const slew_time_response *r);
+
+/* A monotonic clock in seconds, for the benchmarks. */
+double cli_seconds(void);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */

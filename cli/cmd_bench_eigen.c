@@ -3,7 +3,6 @@
  * (same checksum, recorded in tests/e2e/test_eigen_cli.py). */
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "cli.h"
 #include "work_limits.h"
@@ -25,13 +24,6 @@ static const char *help =
     "  --modes N         1..100000 (default 1000); M N <= 2e8\n" CLI_FORMAT_HELP
     "  -o, --output FILE write to FILE instead of standard output\n"
     "  -h, --help        this text\n";
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int cmd_bench_eigen(int argc, char **argv)
 {
@@ -83,13 +75,13 @@ int cmd_bench_eigen(int argc, char **argv)
     const double MIN_SECONDS = 0.2;
     double sum = 0.0, dt = 0.0;
     size_t passes = 0;
-    double t_start = now();
+    double t_start = cli_seconds();
     /* Progress on a terminal for a pass of about a second or more, at most
      * 100 lines, so that it does not weigh on the timing. */
     const int slow = roots > 1.5e7;
     const size_t every = M / 100 + 1;
     for (int timed = 0;; timed = 1) {
-        double t0 = now(), pass_sum = 0.0;
+        double t0 = cli_seconds(), pass_sum = 0.0;
         for (size_t i = 0; i < M; i++) {
             if (slow && i % every == 0)
                 cli_progress("bench eigen", (double)i / (double)M);
@@ -103,7 +95,7 @@ int cmd_bench_eigen(int argc, char **argv)
             for (size_t k = 0; k < N; k++)
                 pass_sum += beta[k];
         }
-        double t1 = now();
+        double t1 = cli_seconds();
         sum = pass_sum;
         if (!timed && t1 - t0 >= MIN_SECONDS) {
             dt = t1 - t0; /* long enough to time as it is */

@@ -3,7 +3,6 @@
  * all six outputs computed at every step into a buffer, as lsim does. */
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 #include "work_limits.h"
@@ -20,13 +19,6 @@ static const char help[] =
     "              S x states <= 1e10 (about 20 s)\n"
     "  --form F    stepping form (default auto: modal when well conditioned)\n"
     "  -o FILE     write the line to FILE\n";
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int cmd_bench_step(int argc, char **argv)
 {
@@ -110,20 +102,20 @@ int cmd_bench_step(int argc, char **argv)
         return cli_error("bench step: out of memory");
     }
     double check = 0;
-    const double t0 = now();
+    const double t0 = cli_seconds();
     double last = t0;
     for (size_t done = 0; done < steps && st == SLEW_OK;) {
         size_t n = steps - done < CHUNK ? steps - done : CHUNK;
         st = slew_sim_run(s, n, t, u, y, NULL);
         check += y[(n - 1) * SLEW_OUT_COUNT];
         done += n;
-        double tn = now();
+        double tn = cli_seconds();
         if (tn - last > 0.25) {
             cli_progress("bench step", (double)done / (double)steps);
             last = tn;
         }
     }
-    const double sec = now() - t0;
+    const double sec = cli_seconds() - t0;
     if (last > t0)
         cli_progress("bench step", 1.0);
     free(t);

@@ -27,7 +27,7 @@ static const command commands[] = {
     {"locus", cmd_locus, "root loci of the exact system and the models"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},
     {"sweep-merge", cmd_sweep_merge, "joins the shards of a sweep"},
-    {"bench", NULL, "benchmarks: 'bench eigen', 'bench step'"},
+    {"bench", NULL, "benchmarks: 'bench eigen', 'bench step', 'bench locus'"},
 };
 
 static void usage(FILE *fp)
@@ -44,16 +44,18 @@ static void usage(FILE *fp)
 static int bench(int argc, char **argv)
 {
     if (argc < 2)
-        return cli_error("bench: which benchmark? 'eigen' or 'step'");
+        return cli_error("bench: which benchmark? 'eigen', 'step' or 'locus'");
     if (strcmp(argv[1], "eigen") == 0)
         return cmd_bench_eigen(argc - 1, argv + 1);
     if (strcmp(argv[1], "step") == 0)
         return cmd_bench_step(argc - 1, argv + 1);
+    if (strcmp(argv[1], "locus") == 0)
+        return cmd_bench_locus(argc - 1, argv + 1);
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-        puts("usage: slew bench eigen|step [OPTIONS]  (see --help of each)");
+        puts("usage: slew bench eigen|step|locus [OPTIONS]  (see --help of each)");
         return CLI_EXIT_OK;
     }
-    return cli_error("bench: unknown benchmark '%s' (expected eigen|step)",
+    return cli_error("bench: unknown benchmark '%s' (expected eigen|step|locus)",
                      argv[1]);
 }
 

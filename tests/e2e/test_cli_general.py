@@ -21,7 +21,8 @@ SUBCOMMANDS = {
     "step": ["--model", "case1", "--modes", "2"],
     "report": None,  # writes a directory: see test_report.py
 }
-BENCH = {"eigen": ["--ratios", "3", "--modes", "10"], "step": ["--modes", "2", "--steps", "1000"]}
+BENCH = {"eigen": ["--ratios", "3", "--modes", "10"], "step": ["--modes", "2", "--steps", "1000"],
+         "locus": ["--points", "20", "--modes", "3"]}
 
 
 def help_ok(args):
