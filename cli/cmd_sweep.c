@@ -164,6 +164,25 @@ static int parse_compute(const char *text, unsigned *what)
     return rc;
 }
 
+/* Writes each block of rows as it is computed, with the progress. */
+typedef struct {
+    FILE *fp;
+    const slew_sweep *sw;
+    slew_sweep_format fmt;
+    size_t done, count;
+} row_sink;
+
+static slew_status write_rows(void *ctx, const slew_sweep_row *rows,
+                              size_t n, size_t first)
+{
+    (void)first;
+    row_sink *k = ctx;
+    slew_status st = slew_write_sweep_rows(k->fp, k->sw, k->fmt, rows, n);
+    k->done += n;
+    cli_progress("sweep", (double)k->done / (double)k->count);
+    return st;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -324,29 +343,17 @@ int cmd_sweep(int argc, char **argv)
                          (count + SWEEP_MAX_POINTS - 1) / SWEEP_MAX_POINTS),
                CLI_EXIT_USAGE;
     }
-    slew_sweep_row *rows = NULL;
-    size_t block = count < BLOCK ? (count ? count : 1) : BLOCK;
     cli_file f;
-    if (slew_sweep_rows_alloc(sw, block, &rows) != SLEW_OK) {
-        slew_sweep_free(&sw);
-        return cli_fail(SLEW_ERR_NOMEM, "sweep: cannot allocate the rows");
-    }
     if (cli_file_open(&f, out) != 0) {
-        slew_sweep_rows_free(&rows, block);
         slew_sweep_free(&sw);
         return CLI_EXIT_FAIL;
     }
     slew_status st = slew_write_sweep_head(f.fp, sw, fmt, first, count,
                                            shard_i, shard_n);
-    for (size_t done = 0; st == SLEW_OK && done < count;) {
-        size_t m = count - done < block ? count - done : block;
-        st = slew_sweep_run(sw, first + done, m, (int)threads, rows);
-        if (st == SLEW_OK)
-            st = slew_write_sweep_rows(f.fp, sw, fmt, rows, m);
-        done += m;
-        cli_progress("sweep", (double)done / (double)count);
-    }
-    slew_sweep_rows_free(&rows, block);
+    row_sink sink = {f.fp, sw, fmt, 0, count};
+    if (st == SLEW_OK)
+        st = slew_sweep_stream(sw, first, count, (int)threads, BLOCK,
+                               write_rows, &sink);
     slew_sweep_free(&sw);
     if (st != SLEW_OK) {
         cli_file_discard(&f);

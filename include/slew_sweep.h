@@ -160,6 +160,25 @@ void slew_sweep_rows_free(slew_sweep_row **rows, size_t count);
 slew_status slew_sweep_run(const slew_sweep *sw, size_t first, size_t count,
                            int threads, slew_sweep_row *rows);
 
+/** Receives the rows of one block, in point order (slew_sweep_stream):
+ *  rows[0..count-1] are points first .. first + count - 1. A status other
+ *  than SLEW_OK stops the stream and is returned by it. */
+typedef slew_status (*slew_sweep_sink)(void *ctx, const slew_sweep_row *rows,
+                                       size_t count, size_t first);
+
+/**
+ * Computes points first .. first + count - 1 in blocks of `block` rows and
+ * hands each block to sink in order, on up to `threads` threads (0:
+ * OpenMP's default). The sink of block k runs on one thread while the
+ * others (and then that one) compute block k + 1, so writing the rows does
+ * not idle the cores: a serial writer would cap the speed-up on two cores
+ * at about 1.8x (formatting a row costs a tenth of computing its poles).
+ * The rows are those of slew_sweep_run, bit for bit. Allocates two blocks.
+ */
+slew_status slew_sweep_stream(const slew_sweep *sw, size_t first, size_t count,
+                              int threads, size_t block, slew_sweep_sink sink,
+                              void *ctx);
+
 /** The points of shard i of n (1 <= i <= n): a contiguous range
  *  [*first, *first + *count), the n ranges in order covering every point
  *  once. */

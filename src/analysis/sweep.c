@@ -534,6 +534,46 @@ void slew_sweep_rows_free(slew_sweep_row **rows, size_t count)
     *rows = NULL;
 }
 
+/* Per-thread buffers of compute_point: a generator and the poles. */
+typedef struct {
+    gsl_rng *rng;
+    slew_pole *poles;
+} point_scratch;
+
+static int scratch_alloc(const slew_sweep *sw, point_scratch *ps)
+{
+    ps->rng = gsl_rng_alloc(gsl_rng_taus2);
+    ps->poles = malloc((sw->modes ? sw->modes : 1) * sizeof *ps->poles);
+    return ps->rng && ps->poles;
+}
+
+static void scratch_free(point_scratch *ps)
+{
+    free(ps->poles);
+    if (ps->rng)
+        gsl_rng_free(ps->rng);
+}
+
+/* One point into its row; a thread without its buffers marks it failed. */
+static void point_into_row(const slew_sweep *sw, const point_scratch *ps,
+                           size_t p, slew_sweep_row *row)
+{
+    if (ps->rng && ps->poles)
+        compute_point(sw, p, ps->rng, row, ps->poles);
+    else
+        fail_row(row, SLEW_ERR_NOMEM, "sweep", "out of memory");
+}
+
+static int sweep_threads(int threads)
+{
+#ifdef _OPENMP
+    return threads > 0 ? threads : omp_get_max_threads();
+#else
+    (void)threads;
+    return 1;
+#endif
+}
+
 slew_status slew_sweep_run(const slew_sweep *sw, size_t first, size_t count,
                            int threads, slew_sweep_row *rows)
 {
@@ -541,31 +581,88 @@ slew_status slew_sweep_run(const slew_sweep *sw, size_t first, size_t count,
         first > sw->npoints || count > sw->npoints - first || threads < 0)
         return SLEW_ERR_ARG;
     int nomem = 0;
-#ifdef _OPENMP
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-#else
-    int nt = 1;
-#endif
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(sweep_threads(threads))
     {
-        gsl_rng *rng = gsl_rng_alloc(gsl_rng_taus2);
-        slew_pole *poles = malloc((sw->modes ? sw->modes : 1) * sizeof *poles);
-        if (!rng || !poles) {
+        point_scratch ps;
+        if (!scratch_alloc(sw, &ps)) {
 #pragma omp atomic write
             nomem = 1;
         }
-        /* every thread takes part in the loop (a work-sharing construct);
-         * one without its buffers marks its points failed */
+        /* every thread takes part in the loop (a work-sharing construct) */
 #pragma omp for schedule(dynamic, 1)
-        for (size_t i = 0; i < count; i++) {
-            if (rng && poles)
-                compute_point(sw, first + i, rng, &rows[i], poles);
-            else
-                fail_row(&rows[i], SLEW_ERR_NOMEM, "sweep", "out of memory");
-        }
-        free(poles);
-        if (rng)
-            gsl_rng_free(rng);
+        for (size_t i = 0; i < count; i++)
+            point_into_row(sw, &ps, first + i, &rows[i]);
+        scratch_free(&ps);
     }
     return nomem ? SLEW_ERR_NOMEM : SLEW_OK;
+}
+
+slew_status slew_sweep_stream(const slew_sweep *sw, size_t first, size_t count,
+                              int threads, size_t block, slew_sweep_sink sink,
+                              void *ctx)
+{
+    if (!sw || !sink || sw->ncols == 0 || sw->mode == MODE_NONE ||
+        first > sw->npoints || count > sw->npoints - first || threads < 0 ||
+        block == 0)
+        return SLEW_ERR_ARG;
+    if (count == 0)
+        return SLEW_OK;
+    if (block > count)
+        block = count;
+    slew_sweep_row *buf[2] = {NULL, NULL};
+    if (slew_sweep_rows_alloc(sw, block, &buf[0]) != SLEW_OK ||
+        slew_sweep_rows_alloc(sw, block, &buf[1]) != SLEW_OK) {
+        slew_sweep_rows_free(&buf[0], block);
+        return SLEW_ERR_NOMEM;
+    }
+    const size_t nblocks = (count + block - 1) / block;
+    /* The sink of step k records its status in failed[k % 2]; every thread
+     * reads it after the barrier that ends step k, before any thread can
+     * write failed[(k + 1) % 2] (the barrier orders the accesses, so they
+     * need no atomics), and all threads leave the loop at the same step (a
+     * thread that left early would leave the others waiting at the
+     * barrier). */
+    int failed[2] = {SLEW_OK, SLEW_OK};
+    int nomem = 0;
+#pragma omp parallel num_threads(sweep_threads(threads))
+    {
+        point_scratch ps;
+        if (!scratch_alloc(sw, &ps)) {
+#pragma omp atomic write
+            nomem = 1;
+        }
+        /* Step k computes block k into buf[k % 2] while one thread hands
+         * block k - 1 (in the other buffer) to the sink; the barrier at the
+         * end of a step makes both complete before the buffers swap. */
+        for (size_t k = 0; k <= nblocks; k++) {
+            if (k > 0) {
+                if (failed[(k - 1) % 2] != SLEW_OK)
+                    break;
+#pragma omp single nowait
+                {
+                    size_t b0 = (k - 1) * block;
+                    size_t n = count - b0 < block ? count - b0 : block;
+                    failed[k % 2] =
+                        (int)sink(ctx, buf[(k - 1) % 2], n, first + b0);
+                }
+            }
+            if (k < nblocks) {
+                size_t b0 = k * block;
+                size_t n = count - b0 < block ? count - b0 : block;
+                slew_sweep_row *rows = buf[k % 2];
+#pragma omp for schedule(dynamic, 1) nowait
+                for (size_t i = 0; i < n; i++)
+                    point_into_row(sw, &ps, first + b0 + i, &rows[i]);
+            }
+#pragma omp barrier
+        }
+        scratch_free(&ps);
+    }
+    slew_status status =
+        (slew_status)(failed[0] != SLEW_OK ? failed[0] : failed[1]);
+    slew_sweep_rows_free(&buf[0], block);
+    slew_sweep_rows_free(&buf[1], block);
+    if (status == SLEW_OK && nomem)
+        status = SLEW_ERR_NOMEM;
+    return status;
 }

@@ -3,6 +3,7 @@
  * block split and shard. */
 #include <math.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "slew_sweep.h"
@@ -137,6 +138,74 @@ static void test_monte_carlo_is_deterministic(void **state)
     slew_sweep_free(&sw);
 }
 
+/* What the stream's sink saw: the rows copied in the order received, and a
+ * block at which it fails (SIZE_MAX: never). */
+typedef struct {
+    slew_sweep_row *rows;
+    size_t nc, received, calls, fail_at;
+} collected;
+
+static slew_status collect(void *ctx, const slew_sweep_row *rows, size_t n,
+                           size_t first)
+{
+    collected *c = ctx;
+    assert_int_equal(first, c->received);
+    if (c->calls++ == c->fail_at)
+        return SLEW_ERR_IO;
+    for (size_t i = 0; i < n; i++) {
+        slew_sweep_row *r = &c->rows[c->received + i];
+        r->point = rows[i].point;
+        r->status = rows[i].status;
+        memcpy(r->values, rows[i].values, c->nc * sizeof(double));
+    }
+    c->received += n;
+    return SLEW_OK;
+}
+
+/* The pipelined stream (one thread writes block k while the others compute
+ * block k + 1) hands over the rows of slew_sweep_run, bit for bit and in
+ * order, for a block that does not divide the points; a failing sink stops
+ * it with its status, on two threads (no thread left at a barrier). */
+static void test_stream_equals_run(void **state)
+{
+    (void)state;
+    slew_system s;
+    slew_system_default(&s);
+    slew_sweep *sw = NULL;
+    size_t kp;
+    assert_int_equal(slew_sweep_create(&s, &sw), SLEW_OK);
+    assert_int_equal(slew_system_key_find("Kp", &kp), SLEW_OK);
+    assert_int_equal(slew_sweep_grid(sw, kp, 0.5, 50, 101, 1), SLEW_OK);
+    assert_int_equal(slew_sweep_columns(sw, SLEW_SWEEP_POLES, 3), SLEW_OK);
+    size_t np = slew_sweep_points(sw), nc = slew_sweep_ncols(sw);
+    slew_sweep_row *a = NULL, *b = NULL;
+    assert_int_equal(slew_sweep_rows_alloc(sw, np, &a), SLEW_OK);
+    assert_int_equal(slew_sweep_rows_alloc(sw, np, &b), SLEW_OK);
+    assert_int_equal(slew_sweep_run(sw, 0, np, 1, a), SLEW_OK);
+    for (int threads = 1; threads <= 2; threads++) {
+        collected c = {b, nc, 0, 0, SIZE_MAX};
+        assert_int_equal(slew_sweep_stream(sw, 0, np, threads, 8, collect, &c),
+                         SLEW_OK);
+        assert_int_equal(c.received, np);
+        assert_int_equal(c.calls, (np + 7) / 8);
+        for (size_t p = 0; p < np; p++) {
+            assert_int_equal(b[p].point, p);
+            assert_int_equal(a[p].status, b[p].status);
+            assert_memory_equal(a[p].values, b[p].values, nc * sizeof(double));
+        }
+        collected f = {b, nc, 0, 0, 3};
+        assert_int_equal(slew_sweep_stream(sw, 0, np, threads, 8, collect, &f),
+                         SLEW_ERR_IO);
+        assert_int_equal(f.calls, 4);
+        assert_int_equal(f.received, 24);
+    }
+    assert_int_equal(slew_sweep_stream(sw, 0, np, 1, 0, collect, NULL),
+                     SLEW_ERR_ARG);
+    slew_sweep_rows_free(&a, np);
+    slew_sweep_rows_free(&b, np);
+    slew_sweep_free(&sw);
+}
+
 static void test_bad_sweeps(void **state)
 {
     (void)state;
@@ -166,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_keys),
         cmocka_unit_test(test_rows_are_single_points),
         cmocka_unit_test(test_monte_carlo_is_deterministic),
+        cmocka_unit_test(test_stream_equals_run),
         cmocka_unit_test(test_bad_sweeps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
