@@ -41,11 +41,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         sys.thickness = r[8];
     }
     size_t modes = 1 + tail[0] % 4;
-    unsigned kinds = tail[1] & ((1u << SLEW_MODEL_COUNT_) - 1);
+    unsigned kinds = tail[1] & ((1u << SLEW_MODEL_KIND_COUNT) - 1);
     if (!kinds)
-        kinds = (1u << SLEW_MODEL_COUNT_) - 1;
+        kinds = (1u << SLEW_MODEL_KIND_COUNT) - 1;
     slew_profile_kind profile =
-        (slew_profile_kind)(tail[2] % SLEW_PROFILE_COUNT_);
+        (slew_profile_kind)(tail[2] % SLEW_PROFILE_KIND_COUNT);
     fuzz_pipeline(&sys, modes, kinds, profile);
     return 0;
 }

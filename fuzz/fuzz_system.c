@@ -22,7 +22,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (msg[0])
         __builtin_trap();
-    fuzz_pipeline(&sys, 2, (1u << SLEW_MODEL_COUNT_) - 1,
+    fuzz_pipeline(&sys, 2, (1u << SLEW_MODEL_KIND_COUNT) - 1,
                   SLEW_PROFILE_CYCLOIDAL);
     return 0;
 }

@@ -166,8 +166,8 @@ void fuzz_pipeline(const slew_system *sys, size_t modes, unsigned kinds,
         REQUIRE(isfinite(mode[i].beta) && isfinite(mode[i].omega));
         REQUIRE(isfinite(mode[i].slope0) && isfinite(mode[i].tip));
         REQUIRE(isfinite(mode[i].inertia));
-        slew_mode_dim dim;
-        slew_status sd = slew_mode_si(&mode[i], sys->length, sys->EI,
+        slew_mode_si dim;
+        slew_status sd = slew_mode_to_si(&mode[i], sys->length, sys->EI,
                                       sys->rho, &dim);
         check_status(sd);
         if (sd == SLEW_OK)
@@ -178,7 +178,7 @@ void fuzz_pipeline(const slew_system *sys, size_t modes, unsigned kinds,
 
     double w[NW];
     frequencies(&d, w);
-    for (int k = 0; k < SLEW_MODEL_COUNT_; k++) {
+    for (int k = 0; k < SLEW_MODEL_KIND_COUNT; k++) {
         if (!(kinds >> k & 1u))
             continue;
         slew_model *m = NULL;

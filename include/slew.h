@@ -64,7 +64,7 @@ extern "C" {
     X(SLEW_ERR_NOCONV, -4, "iteration did not converge")                      \
     X(SLEW_ERR_ILLCOND, -5, "problem is singular or badly conditioned")       \
     X(SLEW_ERR_LAPACK, -6, "LAPACK routine failed")                           \
-    X(SLEW_ERR_COUNT, -7, "root count check failed")                          \
+    X(SLEW_ERR_ROOT_COUNT, -7, "root count check failed")                     \
     X(SLEW_ERR_IO, -8, "input/output error")                                  \
     X(SLEW_ERR_PARSE, -9, "parse error")                                      \
     X(SLEW_ERR_UNSUPPORTED, -10, "not supported for this model")
@@ -237,14 +237,14 @@ typedef struct {
     double tip;     /**< phi_dim(L) [1/sqrt(kg)] */
     double inertia; /**< I_i = sqrt(rho L^3) int xi phi dxi [sqrt(kg) m] */
     double tau0;    /**< time unit L^2 sqrt(rho / EI) [s] */
-} slew_mode_dim;
+} slew_mode_si;
 
 /** SI values of mode for a beam of length [m], EI [N m^2] and rho [kg/m]
  *  (each finite and > 0, else SLEW_ERR_ARG). SLEW_ERR_RANGE (and *out
  *  untouched) if a scale (tau0, sqrt(rho L)) or a result is not a
  *  positive finite double, e.g. a 5e-324 m beam. */
-slew_status slew_mode_si(const slew_mode *mode, double length, double EI,
-                         double rho, slew_mode_dim *out);
+slew_status slew_mode_to_si(const slew_mode *mode, double length, double EI,
+                         double rho, slew_mode_si *out);
 
 /* ------------------------------------------------------------------------ */
 /** @name Physical system and derived quantities (SI)                       */
@@ -435,7 +435,8 @@ typedef enum {
                                   inertia, like servo's (docs/physics.md
                                   §17) */
     SLEW_MODEL_AUTO,         /**< the paper's case for this kL/EI */
-    SLEW_MODEL_COUNT_
+    SLEW_MODEL_KIND_COUNT    /**< the number of kinds (every *_COUNT is the
+                                  number of an enum's values) */
 } slew_model_kind;
 
 /** "open-clamped", "open-pinned", "case1", "case2", "case3", "servo",
@@ -481,7 +482,7 @@ typedef enum {
                                   [1]; 0 when the thickness h is 0 */
     SLEW_OUT_TIP_ACCELERATION, /**< d^2 u(L)/dt^2 [m/s^2] */
     SLEW_OUT_PAYLOAD_POSITION, /**< payload centre u(L) + c u'(L) [m] */
-    SLEW_OUT_COUNT
+    SLEW_OUT_COUNT           /**< the number of outputs (rows of C) */
 } slew_output;
 
 /** "hub_angle", "tip_deflection", "tip_angle", "voltage", "current",
@@ -641,26 +642,31 @@ typedef struct {
 } slew_exact_count;
 
 /**
- * Exact closed-loop roots s (nondimensional, s tau0) of F(s) = kappa(s) N
- * - P, one per conjugate pair (Im s > 0) and per real root, sorted by |s|.
- * With n > 0: the first n (bound ignored). With n == 0: every root with
- * |s| < bound, at most cap of them (SLEW_ERR_RANGE if there are more).
- * *found receives the number written. The count is certified by the
- * argument principle on a circle enclosing exactly the roots returned plus
- * none other (SLEW_ERR_COUNT if the roots found do not add up); it is
- * described in *count (may be NULL). Relative accuracy about 1e-13 in s
- * (so damping ratios far below 1e-13 are not resolved). The double root
- * s = 0 (kappa = b = 0, the rigid mode) is returned once; with b = 0 every
- * root is exactly on the imaginary axis. Allocates nothing for lists up to
- * about 480 roots unless the fast search fails its count and the fallback
- * search (a grid of Newton starts) runs; n <= 100000 (0.5 s), and with
- * n == 0 a bound that holds at most about 100000 roots (SLEW_ERR_RANGE
+ * The first n >= 1 exact closed-loop roots s (nondimensional, s tau0) of
+ * F(s) = kappa(s) N - P, one per conjugate pair (Im s > 0) and per real
+ * root, sorted by |s|, into s[0..n-1] (cap >= n). *found receives the
+ * number written. The count is certified by the argument principle on a
+ * circle enclosing exactly the roots returned plus none other
+ * (SLEW_ERR_ROOT_COUNT if the roots found do not add up); it is described
+ * in *count (may be NULL). Relative accuracy about 1e-13 in s (so damping
+ * ratios far below 1e-13 are not resolved). The double root s = 0 (kappa
+ * = b = 0, the rigid mode) is returned once; with b = 0 every root is
+ * exactly on the imaginary axis. Allocates nothing for lists up to about
+ * 480 roots unless the fast search fails its count and the fallback search
+ * (a grid of Newton starts) runs; n <= 100000 (0.5 s; SLEW_ERR_RANGE
  * above, as for ratio and hub_inertia outside the bounds of
  * slew_bc_check).
  */
 slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
-                                double bound, double complex *s, size_t cap,
-                                size_t *found, slew_exact_count *count);
+                                double complex *s, size_t cap, size_t *found,
+                                slew_exact_count *count);
+
+/** Every root with |s| < bound (finite, > 0) as slew_exact_roots_nd does
+ *  for the first n, at most cap of them (SLEW_ERR_RANGE if there are more,
+ *  or if the bound holds more than about 100000 roots). */
+slew_status slew_exact_roots_below_nd(const slew_exact_nd *p, double bound,
+                                      double complex *s, size_t cap,
+                                      size_t *found, slew_exact_count *count);
 
 /**
  * The first n exact closed-loop poles of the distributed system sys (roots
@@ -669,7 +675,7 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
  * are counted with a guaranteed count (argument principle) over the region
  * searched; *counted (if not NULL) receives the number of pole entries in
  * that region, which equals the number of roots found there (else
- * SLEW_ERR_COUNT). n <= 100000.
+ * SLEW_ERR_ROOT_COUNT). n <= 100000.
  */
 slew_status slew_exact_poles(const slew_system *sys, size_t n,
                              slew_pole *poles, size_t *counted);
@@ -759,7 +765,7 @@ typedef struct {
  * the model's own hub damping. A model that cannot be built gets a row
  * with its status; only a failure of the exact solution fails the call.
  */
-slew_status slew_compare_run(const slew_system *sys,
+slew_status slew_compare_create(const slew_system *sys,
                              const slew_model_kind *kinds, size_t nkinds,
                              size_t modes_lo, size_t modes_hi,
                              slew_compare **out);
@@ -803,7 +809,7 @@ typedef enum {
     SLEW_PROFILE_SINE,      /**< angle sin(2 pi tau) for all t >= 0:
                                  period `duration` (frequency checks) */
     SLEW_PROFILE_FREE,      /**< zero input: free response from x0 */
-    SLEW_PROFILE_COUNT_
+    SLEW_PROFILE_KIND_COUNT /**< the number of kinds */
 } slew_profile_kind;
 
 /** "step", "ramp", "cycloidal", "quintic", "sine", "free". */

@@ -264,7 +264,7 @@ typedef struct {
     slew_mode *modes;    /**< n mass-normalized modes (nondimensional) */
     int has_si;          /**< 1: si, length, EI, rho are set */
     double length, EI, rho; /**< the beam [m], [N m^2], [kg/m] */
-    slew_mode_dim *si;   /**< n SI values (NULL without has_si) */
+    slew_mode_si *si;   /**< n SI values (NULL without has_si) */
 } slew_eigen_table;
 
 /** The first n modes for bc (1..SLEW_MAX_MODES) and, when beam is not
@@ -555,7 +555,7 @@ typedef struct {
 void slew_compare_verdict(const slew_compare_row *row,
                           const slew_analysis_settings *s, slew_verdict *v);
 
-/** slew_compare_run with settings (the band, grids, static probe); rows'
+/** slew_compare_create with settings (the band, grids, static probe); rows'
  *  legacy `verdict` text is filled by the writer's wording. */
 slew_status slew_analysis_compare(const slew_system *sys,
                                   const slew_model_kind *kinds, size_t nkinds,

@@ -208,7 +208,7 @@ void slew_compare_free(slew_compare **c)
     *c = NULL;
 }
 
-slew_status slew_compare_run(const slew_system *sys,
+slew_status slew_compare_create(const slew_system *sys,
                              const slew_model_kind *kinds, size_t nkinds,
                              size_t modes_lo, size_t modes_hi,
                              slew_compare **out)

@@ -550,9 +550,11 @@ static void search(const nd *p, const series_tab *ct, rootset *rs,
     }
 }
 
-slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
-                                double bound, double complex *out, size_t cap,
-                                size_t *found, slew_exact_count *count)
+/* The first n roots (n > 0, bound ignored) or those below the bound
+ * (n == 0): the two public searches share everything but the radius. */
+static slew_status exact_roots(const slew_exact_nd *par, size_t n,
+                               double bound, double complex *out, size_t cap,
+                               size_t *found, slew_exact_count *count)
 {
     if (!par || !out || !found)
         return SLEW_ERR_ARG;
@@ -607,7 +609,7 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
         if (!buf)
             return SLEW_ERR_NOMEM;
     }
-    slew_status st = SLEW_ERR_COUNT;
+    slew_status st = SLEW_ERR_ROOT_COUNT;
     for (int thorough = 0; thorough < 2; thorough++) {
         if (thorough) {
             size_t big = want + 9 * (size_t)(16 * (sqrt(smax) + 2) / M_PI + 2);
@@ -667,7 +669,7 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
             continue;
         }
         if (z != expect) {
-            st = SLEW_ERR_COUNT;
+            st = SLEW_ERR_ROOT_COUNT;
             continue;
         }
         if (n == 0 && take > cap) {
@@ -683,6 +685,25 @@ slew_status slew_exact_roots_nd(const slew_exact_nd *par, size_t n,
     if (buf != stackbuf)
         free(buf);
     return st;
+}
+
+slew_status slew_exact_roots_nd(const slew_exact_nd *p, size_t n,
+                                double complex *s, size_t cap, size_t *found,
+                                slew_exact_count *count)
+{
+    if (n == 0) {
+        if (found)
+            *found = 0;
+        return SLEW_ERR_ARG;
+    }
+    return exact_roots(p, n, 0.0, s, cap, found, count);
+}
+
+slew_status slew_exact_roots_below_nd(const slew_exact_nd *p, double bound,
+                                      double complex *s, size_t cap,
+                                      size_t *found, slew_exact_count *count)
+{
+    return exact_roots(p, 0, bound, s, cap, found, count);
 }
 
 slew_status slew_exact_params(const slew_system *sys, slew_exact_nd *p)
@@ -738,7 +759,7 @@ static slew_status poles_common(const slew_system *sys, size_t n,
     if (rig)
         st = slew_rig_poles_(sys, n, wmax, s, room, &found, &c.entries);
     else
-        st = slew_exact_roots_nd(&p, n, wmax * d.tau0, s, room, &found, &c);
+        st = exact_roots(&p, n, wmax * d.tau0, s, room, &found, &c);
     if (st == SLEW_OK) {
         for (size_t i = 0; i < found; i++) {
             to_pole(s[i], unit, &poles[i]);

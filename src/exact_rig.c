@@ -570,7 +570,7 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
     }
     size_t want = 16 * ((size_t)(sqrt(smax) / M_PI) + 8) + 64;
     double complex *buf = NULL;
-    st = SLEW_ERR_COUNT;
+    st = SLEW_ERR_ROOT_COUNT;
     for (int thorough = 0; thorough < 2; thorough++) {
         size_t room = want + (thorough ? 17 * (size_t)(16 * (sqrt(smax) + 2) / M_PI + 2) : 0);
         free(buf);
@@ -628,7 +628,7 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
             continue;
         }
         if (z != expect) {
-            st = SLEW_ERR_COUNT;
+            st = SLEW_ERR_ROOT_COUNT;
             continue;
         }
         if (n == 0 && take > cap) {

@@ -28,7 +28,7 @@
 #include "numcheck.h"
 #include "slew.h"
 
-static const char *const model_names[SLEW_MODEL_COUNT_] = {
+static const char *const model_names[SLEW_MODEL_KIND_COUNT] = {
     [SLEW_MODEL_OPEN_CLAMPED] = "open-clamped",
     [SLEW_MODEL_OPEN_PINNED] = "open-pinned",
     [SLEW_MODEL_CASE1] = "case1",
@@ -55,7 +55,7 @@ static const char *const output_names[SLEW_OUT_COUNT] = {
 
 const char *slew_model_name(slew_model_kind kind)
 {
-    if ((int)kind < 0 || kind >= SLEW_MODEL_COUNT_)
+    if ((int)kind < 0 || kind >= SLEW_MODEL_KIND_COUNT)
         return "unknown";
     return model_names[kind];
 }
@@ -64,7 +64,7 @@ slew_status slew_model_parse(const char *name, slew_model_kind *kind)
 {
     if (!name || !kind)
         return SLEW_ERR_ARG;
-    for (int i = 0; i < SLEW_MODEL_COUNT_; i++) {
+    for (int i = 0; i < SLEW_MODEL_KIND_COUNT; i++) {
         if (strcmp(name, model_names[i]) == 0) {
             *kind = (slew_model_kind)i;
             return SLEW_OK;
@@ -542,7 +542,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     if (!out)
         return SLEW_ERR_ARG;
     *out = NULL;
-    if (!sys || (int)kind < 0 || kind >= SLEW_MODEL_COUNT_ || modes < 1)
+    if (!sys || (int)kind < 0 || kind >= SLEW_MODEL_KIND_COUNT || modes < 1)
         return SLEW_ERR_ARG;
     if (modes > SLEW_MODEL_MAX_MODES)
         return SLEW_ERR_RANGE;

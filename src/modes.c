@@ -482,8 +482,8 @@ void slew_mode_eval_grid(const slew_mode *m, size_t np, double *phi)
     phi[0] = 0.0; /* phi(0) = 0 exactly */
 }
 
-slew_status slew_mode_si(const slew_mode *m, double length, double EI,
-                         double rho, slew_mode_dim *out)
+slew_status slew_mode_to_si(const slew_mode *m, double length, double EI,
+                         double rho, slew_mode_si *out)
 {
     if (!m || !out || !(length > 0) || !(EI > 0) || !(rho > 0) ||
         isinf(length) || isinf(EI) || isinf(rho))
@@ -495,7 +495,7 @@ slew_status slew_mode_si(const slew_mode *m, double length, double EI,
     if (!(tau0 > 0 && isfinite(tau0)) || !(srl > 0 && isfinite(srl)) ||
         !(srl * length > 0 && isfinite(srl * length)))
         return SLEW_ERR_RANGE;
-    slew_mode_dim d;
+    slew_mode_si d;
     d.omega = m->omega / tau0;
     d.freq = SLEW_HZ(d.omega);
     d.slope0 = m->slope0 / (length * srl);

@@ -8,12 +8,12 @@
 
 #define TWO_PI 6.283185307179586476925286766559
 
-static const char *const profile_names[SLEW_PROFILE_COUNT_] = {
+static const char *const profile_names[SLEW_PROFILE_KIND_COUNT] = {
     "step", "ramp", "cycloidal", "quintic", "sine", "free"};
 
 const char *slew_profile_name(slew_profile_kind kind)
 {
-    if ((int)kind < 0 || kind >= SLEW_PROFILE_COUNT_)
+    if ((int)kind < 0 || kind >= SLEW_PROFILE_KIND_COUNT)
         return "unknown";
     return profile_names[kind];
 }
@@ -22,7 +22,7 @@ slew_status slew_profile_parse(const char *name, slew_profile_kind *kind)
 {
     if (!name || !kind)
         return SLEW_ERR_ARG;
-    for (int i = 0; i < SLEW_PROFILE_COUNT_; i++) {
+    for (int i = 0; i < SLEW_PROFILE_KIND_COUNT; i++) {
         if (strcmp(name, profile_names[i]) == 0) {
             *kind = (slew_profile_kind)i;
             return SLEW_OK;
@@ -33,7 +33,7 @@ slew_status slew_profile_parse(const char *name, slew_profile_kind *kind)
 
 slew_status slew_profile_check(const slew_profile *p)
 {
-    if (!p || (int)p->kind < 0 || p->kind >= SLEW_PROFILE_COUNT_ ||
+    if (!p || (int)p->kind < 0 || p->kind >= SLEW_PROFILE_KIND_COUNT ||
         !isfinite(p->angle))
         return SLEW_ERR_ARG;
     int uses_duration = p->kind != SLEW_PROFILE_STEP &&

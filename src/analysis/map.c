@@ -66,7 +66,7 @@ slew_status slew_analysis_map(const slew_system *sys,
         for (size_t j = 0; j < nk; j++) {
             double e = NAN;
             st = slew_compare_first_two(sys, m->ratio[i], kinds[j], modes, &e);
-            if (st == SLEW_ERR_COUNT || st == SLEW_ERR_NOMEM ||
+            if (st == SLEW_ERR_ROOT_COUNT || st == SLEW_ERR_NOMEM ||
                 st == SLEW_ERR_NOCONV) {
                 slew_map_free(&m);
                 return slew_detail_set_(detail, st, "kL/EI = %g, model %s: %s",

@@ -49,7 +49,7 @@ slew_status slew_analysis_eigen(const slew_bc *bc, size_t n,
         t->rho = beam[2];
     }
     for (size_t i = 0; st == SLEW_OK && beam && i < n; i++)
-        st = slew_mode_si(&t->modes[i], beam[0], beam[1], beam[2], &t->si[i]);
+        st = slew_mode_to_si(&t->modes[i], beam[0], beam[1], beam[2], &t->si[i]);
     if (st != SLEW_OK) {
         slew_eigen_table_free(&t);
         return slew_detail_set_(detail, st, "cannot compute the modes: %s",
@@ -183,8 +183,8 @@ static slew_status grid_si(slew_mode_grid *g, double length, double EI,
     for (size_t q = 0; q < n * np; q++)
         g->phi_si[q] = g->phi[q] / scale;
     for (size_t i = 0; i < n; i++) {
-        slew_mode_dim d;
-        slew_status st = slew_mode_si(&g->modes[i], length, EI, rho, &d);
+        slew_mode_si d;
+        slew_status st = slew_mode_to_si(&g->modes[i], length, EI, rho, &d);
         if (st != SLEW_OK)
             return slew_detail_set_(detail, st, "mode %zu in SI: %s", i + 1,
                                     slew_status_str(st));

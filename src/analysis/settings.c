@@ -97,7 +97,7 @@ slew_status slew_analysis_check(const slew_analysis_settings *s,
     BAD_(s->maneuver_samples >= 2, "maneuver_samples");
     BAD_(s->default_samples >= 2 && s->max_samples >= s->default_samples,
          "default_samples/max_samples");
-    BAD_((unsigned)s->step_model < SLEW_MODEL_COUNT_, "step_model");
+    BAD_((unsigned)s->step_model < SLEW_MODEL_KIND_COUNT, "step_model");
 #undef BAD_
     return SLEW_OK;
 }

@@ -456,7 +456,7 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
     }
     if (sw->what & SLEW_SWEEP_COMPARE) {
         slew_compare *cmp = NULL;
-        st = slew_compare_run(&sys, compare_kinds, NCOMPARE, sw->modes,
+        st = slew_compare_create(&sys, compare_kinds, NCOMPARE, sw->modes,
                               sw->modes, &cmp);
         if (st != SLEW_OK) {
             fail_row(row, st, "compare", slew_status_str(st));

@@ -39,7 +39,7 @@ static slew_status eigen_json(FILE *fp, const slew_eigen_table *t)
     json_t *root = json_object(), *arr = json_array();
     int bad = !root || !arr || bc_json(root, &t->bc);
     const slew_mode *m = t->modes;
-    const slew_mode_dim *si = t->has_si ? t->si : NULL;
+    const slew_mode_si *si = t->has_si ? t->si : NULL;
     if (si && !bad) {
         json_t *s = json_object();
         bad = !s || json_object_set_new(root, "si", s) != 0;
@@ -78,7 +78,7 @@ slew_status slew_write_eigen(FILE *fp, const slew_eigen_table *t,
     if (fmt == SLEW_FORMAT_JSON)
         return eigen_json(fp, t);
     const slew_mode *m = t->modes;
-    const slew_mode_dim *si = t->has_si ? t->si : NULL;
+    const slew_mode_si *si = t->has_si ? t->si : NULL;
     if (fmt == SLEW_FORMAT_CSV) {
         fputs("index,beta,omega,slope0,tip,inertia", fp);
         if (si)

@@ -171,16 +171,16 @@ static void mode_scales_must_be_representable(void **state)
     slew_bc bc = {.kind = SLEW_BC_CLAMPED, .ratio = 0, .hub_inertia = 0};
     slew_mode mode;
     assert_int_equal(slew_modes(&bc, 1, &mode), SLEW_OK);
-    slew_mode_dim d, untouched;
+    slew_mode_si d, untouched;
     memset(&untouched, 0x5a, sizeof untouched);
     d = untouched;
     /* eigen --length 4.9e-324: tau0 = 0, omega = inf */
-    assert_int_equal(slew_mode_si(&mode, 4.9e-324, 1.0, 1.0, &d),
+    assert_int_equal(slew_mode_to_si(&mode, 4.9e-324, 1.0, 1.0, &d),
                      SLEW_ERR_RANGE);
     assert_memory_equal(&d, &untouched, sizeof d);
-    assert_int_equal(slew_mode_si(&mode, 1e200, 1e-300, 1e300, &d),
+    assert_int_equal(slew_mode_to_si(&mode, 1e200, 1e-300, 1e300, &d),
                      SLEW_ERR_RANGE);
-    assert_int_equal(slew_mode_si(&mode, 1.0, 7.875, 0.405, &d), SLEW_OK);
+    assert_int_equal(slew_mode_to_si(&mode, 1.0, 7.875, 0.405, &d), SLEW_OK);
     assert_true(isfinite(d.omega) && d.tau0 > 0);
 }
 
@@ -191,18 +191,18 @@ static void exact_roots_refuse_subnormal_ratio(void **state)
     slew_exact_nd p = {6e-313, 0.0, 0.1};
     double complex s[8];
     size_t found = 9;
-    assert_int_equal(slew_exact_roots_nd(&p, 4, 0, s, 8, &found, NULL),
+    assert_int_equal(slew_exact_roots_nd(&p, 4, s, 8, &found, NULL),
                      SLEW_ERR_RANGE);
     assert_int_equal(found, 0);
     /* a huge damping with a small kappa puts the real root below 1e-300:
      * the search may fail its count but must not overflow the grid */
     p = (slew_exact_nd){1e-290, 0.0, 1e100};
-    slew_status st = slew_exact_roots_nd(&p, 2, 0, s, 8, &found, NULL);
+    slew_status st = slew_exact_roots_nd(&p, 2, s, 8, &found, NULL);
     for (size_t i = 0; st == SLEW_OK && i < found; i++)
         assert_true(isfinite(creal(s[i])) && isfinite(cimag(s[i])));
     /* a bound holding more roots than any list */
     p = (slew_exact_nd){1.0, 0.0, 0.0};
-    assert_int_equal(slew_exact_roots_nd(&p, 0, 1e29, s, (size_t)-1, &found,
+    assert_int_equal(slew_exact_roots_below_nd(&p, 1e29, s, (size_t)-1, &found,
                                          NULL),
                      SLEW_ERR_RANGE);
 }

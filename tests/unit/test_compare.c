@@ -194,7 +194,7 @@ static void test_compare_run(void **state)
     slew_model_kind k[3] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO,
                             SLEW_MODEL_OPEN_CLAMPED};
     slew_compare *c = NULL;
-    assert_int_equal(slew_compare_run(&s, k, 3, 2, 5, &c), SLEW_OK);
+    assert_int_equal(slew_compare_create(&s, k, 3, 2, 5, &c), SLEW_OK);
     assert_non_null(c);
     assert_int_equal(c->nrows, 12);
     assert_int_equal(c->nexact, 7);
@@ -233,11 +233,11 @@ static void test_compare_run(void **state)
     slew_compare_free(&c);
     assert_null(c);
     slew_compare_free(&c);
-    assert_int_equal(slew_compare_run(&s, k, 3, 5, 2, &c), SLEW_ERR_ARG);
-    assert_int_equal(slew_compare_run(&s, k, 0, 1, 2, &c), SLEW_ERR_ARG);
-    assert_int_equal(slew_compare_run(&s, k, 3, 0, 2, &c), SLEW_ERR_ARG);
+    assert_int_equal(slew_compare_create(&s, k, 3, 5, 2, &c), SLEW_ERR_ARG);
+    assert_int_equal(slew_compare_create(&s, k, 0, 1, 2, &c), SLEW_ERR_ARG);
+    assert_int_equal(slew_compare_create(&s, k, 3, 0, 2, &c), SLEW_ERR_ARG);
     s.EI = 0;
-    assert_int_equal(slew_compare_run(&s, k, 3, 1, 2, &c), SLEW_ERR_ARG);
+    assert_int_equal(slew_compare_create(&s, k, 3, 1, 2, &c), SLEW_ERR_ARG);
 }
 
 /* The map: kL/EI is moved through Kp only (j and b stay), so it agrees

@@ -37,7 +37,7 @@ static void test_roots_first_n(void **state)
         double complex s[64];
         size_t found = 0;
         slew_exact_count cnt;
-        slew_status st = slew_exact_roots_nd(&p, n, 0, s, 64, &found, &cnt);
+        slew_status st = slew_exact_roots_nd(&p, n, s, 64, &found, &cnt);
         print_message("case %s: status %d found %zu zeros %zu samples %zu\n",
                       json_string_value(json_object_get(c, "what")), st,
                       found, cnt.zeros, cnt.samples);
@@ -76,7 +76,7 @@ static void test_roots_below_bound(void **state)
         double complex s[64];
         size_t found = 0;
         slew_exact_count cnt;
-        assert_int_equal(slew_exact_roots_nd(&p, 0, R, s, 64, &found, &cnt),
+        assert_int_equal(slew_exact_roots_below_nd(&p, R, s, 64, &found, &cnt),
                          SLEW_OK);
         assert_int_equal(found, n);
         assert_int_equal(cnt.zeros, (size_t)json_integer_value(
@@ -86,7 +86,7 @@ static void test_roots_below_bound(void **state)
             assert_true(cabs(s[i] - r) <= 1e-12 * (cabs(r) > 0 ? cabs(r) : 1));
         }
         /* too small a buffer is refused, not truncated */
-        assert_int_equal(slew_exact_roots_nd(&p, 0, R, s, n - 1, &found, NULL),
+        assert_int_equal(slew_exact_roots_below_nd(&p, R, s, n - 1, &found, NULL),
                          SLEW_ERR_RANGE);
     }
     json_decref(ref);
@@ -206,7 +206,7 @@ static void test_si_outputs(void **state)
     assert_int_equal(counted, 5);
     double complex s[5];
     size_t found;
-    assert_int_equal(slew_exact_roots_nd(&p, 5, 0, s, 5, &found, NULL), SLEW_OK);
+    assert_int_equal(slew_exact_roots_nd(&p, 5, s, 5, &found, NULL), SLEW_OK);
     for (int i = 0; i < 5; i++) {
         assert_close(pl[i].re, creal(s[i]) / d.tau0, 1e-15, 0);
         assert_close(pl[i].im, cimag(s[i]) / d.tau0, 1e-15, 0);
@@ -234,7 +234,7 @@ static void test_many_roots(void **state)
     for (int c = 0; c < 5; c++) {
         size_t found = 0, n = c == 4 ? 5000 : 500;
         slew_exact_count cnt;
-        assert_int_equal(slew_exact_roots_nd(&cases[c], n, 0, s, 5000, &found,
+        assert_int_equal(slew_exact_roots_nd(&cases[c], n, s, 5000, &found,
                                              &cnt), SLEW_OK);
         assert_int_equal(found, n);
         size_t zeros = 0;
@@ -260,7 +260,7 @@ static void test_undamped_equals_spring_free(void **state)
         slew_exact_nd p = {kap[c], 0, 0};
         double complex s[40];
         size_t found;
-        assert_int_equal(slew_exact_roots_nd(&p, 30, 0, s, 40, &found, NULL),
+        assert_int_equal(slew_exact_roots_nd(&p, 30, s, 40, &found, NULL),
                          SLEW_OK);
         slew_bc bc = {.kind = kap[c] == 0 ? SLEW_BC_PINNED : SLEW_BC_SPRING,
                       .ratio = kap[c]};
@@ -280,12 +280,14 @@ static void test_errors(void **state)
     double complex s[4];
     size_t f;
     slew_exact_nd ok = {1, 0, 0}, bad = {-1, 0, 0}, nanp = {NAN, 0, 0};
-    assert_int_equal(slew_exact_roots_nd(&bad, 2, 0, s, 4, &f, NULL), SLEW_ERR_ARG);
-    assert_int_equal(slew_exact_roots_nd(&nanp, 2, 0, s, 4, &f, NULL), SLEW_ERR_ARG);
-    assert_int_equal(slew_exact_roots_nd(&ok, 5, 0, s, 4, &f, NULL), SLEW_ERR_ARG);
-    assert_int_equal(slew_exact_roots_nd(&ok, 0, -1, s, 4, &f, NULL), SLEW_ERR_ARG);
-    assert_int_equal(slew_exact_roots_nd(&ok, 0, INFINITY, s, 4, &f, NULL), SLEW_ERR_ARG);
-    assert_int_equal(slew_exact_roots_nd(NULL, 2, 0, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_nd(&bad, 2, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_nd(&nanp, 2, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_nd(&ok, 5, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_below_nd(&ok, -1, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_below_nd(&ok, INFINITY, s, 4, &f, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_exact_roots_nd(NULL, 2, s, 4, &f, NULL), SLEW_ERR_ARG);
+    /* the first n means n >= 1: no switch to a bound search on n == 0 */
+    assert_int_equal(slew_exact_roots_nd(&ok, 0, s, 4, &f, NULL), SLEW_ERR_ARG);
     slew_system sys;
     slew_system_default(&sys);
     double w = NAN;

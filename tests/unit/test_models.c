@@ -477,7 +477,7 @@ static void bad_arguments(void **state)
     assert_int_equal(slew_model_create(&s, SLEW_MODEL_CASE2,
                                        SLEW_MODEL_MAX_MODES + 1, &m, NULL),
                      SLEW_ERR_RANGE);
-    assert_int_equal(slew_model_create(&s, SLEW_MODEL_COUNT_, 3, &m, NULL),
+    assert_int_equal(slew_model_create(&s, SLEW_MODEL_KIND_COUNT, 3, &m, NULL),
                      SLEW_ERR_ARG);
     assert_int_equal(slew_model_create(NULL, SLEW_MODEL_CASE2, 3, &m, NULL),
                      SLEW_ERR_ARG);

@@ -263,8 +263,8 @@ static void test_si(void **state)
     assert_int_equal(slew_modes(&bc, 3, md), SLEW_OK);
     /* L = 0.8 m, EI = 12 N m^2, rho = 0.45 kg/m. */
     double L = 0.8, EI = 12.0, rho = 0.45;
-    slew_mode_dim d;
-    assert_int_equal(slew_mode_si(&md[1], L, EI, rho, &d), SLEW_OK);
+    slew_mode_si d;
+    assert_int_equal(slew_mode_to_si(&md[1], L, EI, rho, &d), SLEW_OK);
     /* omega = (a_i)^2 sqrt(EI / rho) with a_i = beta / L. */
     double a = md[1].beta / L;
     assert_close(d.omega, a * a * sqrt(EI / rho), 1e-15, 0);
@@ -273,12 +273,12 @@ static void test_si(void **state)
     assert_close(d.tip, md[1].tip / sqrt(rho * L), 1e-15, 0);
     assert_close(d.slope0, md[1].slope0 / (L * sqrt(rho * L)), 1e-15, 0);
     assert_close(d.inertia, md[1].inertia * sqrt(rho * L * L * L), 1e-15, 0);
-    assert_int_equal(slew_mode_si(&md[1], 0.0, EI, rho, &d), SLEW_ERR_ARG);
-    assert_int_equal(slew_mode_si(&md[1], L, -1.0, rho, &d), SLEW_ERR_ARG);
-    assert_int_equal(slew_mode_si(&md[1], L, EI, NAN, &d), SLEW_ERR_ARG);
-    assert_int_equal(slew_mode_si(&md[1], INFINITY, EI, rho, &d), SLEW_ERR_ARG);
-    assert_int_equal(slew_mode_si(NULL, L, EI, rho, &d), SLEW_ERR_ARG);
-    assert_int_equal(slew_mode_si(&md[1], L, EI, rho, NULL), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(&md[1], 0.0, EI, rho, &d), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(&md[1], L, -1.0, rho, &d), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(&md[1], L, EI, NAN, &d), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(&md[1], INFINITY, EI, rho, &d), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(NULL, L, EI, rho, &d), SLEW_ERR_ARG);
+    assert_int_equal(slew_mode_to_si(&md[1], L, EI, rho, NULL), SLEW_ERR_ARG);
 }
 
 static void test_errors(void **state)

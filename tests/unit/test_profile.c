@@ -10,7 +10,7 @@
 static void names_round_trip(void **state)
 {
     (void)state;
-    for (int k = 0; k < SLEW_PROFILE_COUNT_; k++) {
+    for (int k = 0; k < SLEW_PROFILE_KIND_COUNT; k++) {
         slew_profile_kind back;
         assert_int_equal(slew_profile_parse(slew_profile_name(k), &back),
                          SLEW_OK);
@@ -20,7 +20,7 @@ static void names_round_trip(void **state)
     assert_int_equal(slew_profile_parse("Step", &kk), SLEW_ERR_ARG);
     assert_int_equal(slew_profile_parse("", &kk), SLEW_ERR_ARG);
     assert_int_equal(slew_profile_parse(NULL, &kk), SLEW_ERR_ARG);
-    assert_string_equal(slew_profile_name(SLEW_PROFILE_COUNT_), "unknown");
+    assert_string_equal(slew_profile_name(SLEW_PROFILE_KIND_COUNT), "unknown");
 }
 
 static void rest_to_rest(void **state)

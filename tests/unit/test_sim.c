@@ -667,7 +667,7 @@ static void errors(void **state)
     q.angle = INFINITY;
     assert_int_equal(slew_sim_create(m, &q, 0.1, NULL, 0, &s), SLEW_ERR_ARG);
     q = p;
-    q.kind = SLEW_PROFILE_COUNT_;
+    q.kind = SLEW_PROFILE_KIND_COUNT;
     assert_int_equal(slew_sim_create(m, &q, 0.1, NULL, 0, &s), SLEW_ERR_ARG);
     double x0[8] = {0, 0, NAN, 0, 0, 0, 0, 0};
     assert_int_equal(slew_sim_create(m, &p, 0.1, x0, 0, &s), SLEW_ERR_ARG);
