@@ -540,11 +540,15 @@ typedef struct {
     slew_pole *poles;
 } point_scratch;
 
-static int scratch_alloc(const slew_sweep *sw, point_scratch *ps)
+/* Called by every thread of a team; sets *nomem if this one failed. */
+static void scratch_alloc(const slew_sweep *sw, point_scratch *ps, int *nomem)
 {
     ps->rng = gsl_rng_alloc(gsl_rng_taus2);
     ps->poles = malloc((sw->modes ? sw->modes : 1) * sizeof *ps->poles);
-    return ps->rng && ps->poles;
+    if (!ps->rng || !ps->poles) {
+#pragma omp atomic write
+        *nomem = 1;
+    }
 }
 
 static void scratch_free(point_scratch *ps)
@@ -584,10 +588,7 @@ slew_status slew_sweep_run(const slew_sweep *sw, size_t first, size_t count,
 #pragma omp parallel num_threads(sweep_threads(threads))
     {
         point_scratch ps;
-        if (!scratch_alloc(sw, &ps)) {
-#pragma omp atomic write
-            nomem = 1;
-        }
+        scratch_alloc(sw, &ps, &nomem);
         /* every thread takes part in the loop (a work-sharing construct) */
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < count; i++)
@@ -627,10 +628,7 @@ slew_status slew_sweep_stream(const slew_sweep *sw, size_t first, size_t count,
 #pragma omp parallel num_threads(sweep_threads(threads))
     {
         point_scratch ps;
-        if (!scratch_alloc(sw, &ps)) {
-#pragma omp atomic write
-            nomem = 1;
-        }
+        scratch_alloc(sw, &ps, &nomem);
         /* Step k computes block k into buf[k % 2] while one thread hands
          * block k - 1 (in the other buffer) to the sink; the barrier at the
          * end of a step makes both complete before the buffers swap. */
