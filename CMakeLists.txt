@@ -50,6 +50,7 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_io.h
   include/slew_analysis.h
   include/slew_sweep.h
+  include/slew_fit.h
 )
 
 # libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
@@ -71,6 +72,7 @@ set(SLEW_CORE_SOURCES
   src/status.c
   src/system.c
   src/analysis/cost.c
+  src/analysis/fit.c
   src/analysis/freq.c
   src/analysis/locus.c
   src/analysis/map.c
@@ -88,6 +90,7 @@ set(SLEW_CORE_SOURCES
 
 # libslew_io: the file formats (slew_io.h); links libslew, inih, matio.
 set(SLEW_IO_SOURCES
+  src/io/fit_files.c
   src/io/ini.c
   src/io/mat.c
   src/io/number.c
@@ -177,6 +180,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_bode.c
     cli/cmd_compare.c
     cli/cmd_eigen.c
+    cli/cmd_fit.c
     cli/cmd_info.c
     cli/cmd_locus.c
     cli/cmd_model.c
@@ -283,6 +287,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
+    tests/unit/test_fit.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
@@ -321,6 +326,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_eigen_cli.py
       tests/e2e/test_eigen_payload_cli.py
       tests/e2e/test_exact_cli.py
+      tests/e2e/test_fit_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_info_cli.py
       tests/e2e/test_models_cli.py

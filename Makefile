@@ -19,13 +19,14 @@ SLEW       := $(BUILD)/slew
 # interoperability tests; libslicot-dev: MB05OD matrix exponential for the
 # exact zero-order hold; python3-mpmath: the reference generators in tests/ref.
 # clang and libclang-rt-dev: libFuzzer and clang's sanitizers for fuzz/.
-# libgsl-dev: Monte Carlo generators of slew sweep; libomp-dev: OpenMP for
+# libgsl-dev: Monte Carlo generators of slew sweep and the least squares
+# (multifit_nlinear) of slew fit; libomp-dev: OpenMP for
 # clang (the fuzz build; gcc brings its own libgomp). libsundials-dev: CVODE
-# for slew sim's nonlinear events; libcminpack-dev: least squares of slew fit.
+# for slew sim's nonlinear events.
 DEBIAN_PACKAGES := build-essential cmake pkg-config python3 python3-scipy python3-mpmath \
 	liblapacke-dev libopenblas-pthread-dev libinih-dev libjansson-dev \
 	libmatio-dev libcmocka-dev libslicot-dev gnuplot-nox octave octave-control \
-	clang libclang-rt-dev libgsl-dev libomp-dev libsundials-dev libcminpack-dev
+	clang libclang-rt-dev libgsl-dev libomp-dev libsundials-dev
 
 .PHONY: all deps build build-asan build-fuzz run test test-release test-asan test-fuzz \
 	fuzz bench clean

@@ -1,0 +1,306 @@
+/* slew fit: calibration of a system file to a measured frequency response
+ * (the exact model) or time record (slew_fit.h). Parse -> fit -> write:
+ * the result to standard output, the fitted system file to -o, the plot
+ * to --plot. */
+#include <complex.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "slew_fit.h"
+#include "slew_sweep.h"
+
+static const char *help =
+    "usage: slew fit START.ini (--frf FILE.csv | --response FILE.csv)\n"
+    "                [--signal hub|tip|tipdef|strain|...] --free NAME[,NAME...]\n"
+    "                [--weights relative|absolute] [--format table|json]\n"
+    "                [-o FITTED.ini] [--plot FILE.svg|.png]\n"
+    "                [--profile P] [--angle RAD] [--duration T] [--modes N]\n"
+    "\n"
+    "Fits the keys NAME of the system file START.ini (section.key or the bare\n"
+    "key where unique: EI, Kp, cv, hub.inertia, payload.mass,\n"
+    "shaft.stiffness, beam.kelvin_voigt, ...) to a measurement, by nonlinear\n"
+    "least squares (GSL's Levenberg-Marquardt, log-scaled keys), starting\n"
+    "from the file's values; prints the fitted values, their standard\n"
+    "errors, the correlation matrix and any combination the data cannot\n"
+    "identify.\n"
+    "  --frf FILE.csv       a frequency response per unit theta_ref of the\n"
+    "                       exact distributed model: header w,re,im (rad/s)\n"
+    "                       or f_hz,mag_db,phase_deg\n"
+    "  --response FILE.csv  a time record t,<signal> of the profile below,\n"
+    "                       fitted with the servo model at --modes modes\n"
+    "                       (default 24)\n"
+    "  --signal S           the measured output (default hub): hub, tip,\n"
+    "                       tipdef, voltage, current, torque, root, moment,\n"
+    "                       strain, tipacc, payload\n"
+    "  --free LIST          the keys to fit (1 to 8)\n"
+    "  --weights W          relative (default): complex error relative to\n"
+    "                       the measured |H|; absolute: relative to max |H|\n"
+    "  --profile P, --angle A, --duration T\n"
+    "                       the reference of --response (default a 1 rad\n"
+    "                       step)\n"
+    "  -o, --output FILE    START.ini with the fitted values replaced\n"
+    "                       (comments and order kept)\n"
+    "  --plot FILE          measured, start and fitted response (--frf)\n"
+    CLI_FORMAT_HELP
+    "  -h, --help           this text\n";
+
+static slew_output find_signal(const char *s)
+{
+    for (int o = 0; o < SLEW_OUT_COUNT; o++)
+        if (strcmp(s, slew_output_short_name((slew_output)o)) == 0 ||
+            strcmp(s, slew_output_name((slew_output)o)) == 0)
+            return (slew_output)o;
+    return SLEW_OUT_COUNT;
+}
+
+static int parse_free(const char *text, size_t *keys, size_t *n)
+{
+    char **items = NULL;
+    size_t ni = 0;
+    if (cli_list_split("--free", text, &items, &ni) != 0)
+        return -1;
+    int rc = 0;
+    if (ni > SLEW_FIT_MAX_FREE)
+        rc = cli_error("fit: --free: %zu keys, at most %d", ni,
+                       SLEW_FIT_MAX_FREE);
+    for (size_t i = 0; i < ni && rc == 0; i++) {
+        char msg[256];
+        if (slew_system_key_lookup(items[i], &keys[i], msg, sizeof msg) !=
+            SLEW_OK)
+            rc = cli_error("fit: --free: %s", msg);
+    }
+    *n = ni;
+    free(items);
+    return rc;
+}
+
+static slew_status write_fit(FILE *fp, const void *f, slew_format fmt)
+{
+    return slew_write_fit(fp, f, fmt);
+}
+
+/* The fitted system file: refused when a combination is unidentifiable
+ * (its values along it are arbitrary). */
+static int write_fitted(const char *out, const char *start,
+                        const slew_fit *f)
+{
+    if (f->nunidentifiable)
+        return cli_error("fit: -o %s: not written: the fit has an "
+                         "unidentifiable combination (fix one of its keys)",
+                         out), -1;
+    cli_file cf;
+    if (cli_file_open(&cf, out) != 0)
+        return -1;
+    char msg[512];
+    slew_status st = slew_fit_update_ini(cf.fp, start, f, msg, sizeof msg);
+    if (st != SLEW_OK) {
+        cli_file_discard(&cf);
+        cli_fail(st, "fit: %s", msg);
+        return -1;
+    }
+    return cli_file_close(&cf);
+}
+
+typedef struct {
+    const slew_fit *f;
+    const slew_fit_file *m;
+    const double complex *start, *fitted;
+} fit_plot;
+
+static slew_status draw_fit(FILE *gp, const void *p)
+{
+    const fit_plot *d = p;
+    return slew_plot_fit(gp, d->f, d->m->x, d->m->n, d->m->H, d->start,
+                         d->fitted);
+}
+
+static int plot_fit(const char *path, const slew_fit *f,
+                    const slew_fit_file *m)
+{
+    double complex *H = malloc(2 * m->n * sizeof *H);
+    if (!H)
+        return cli_fail(SLEW_ERR_NOMEM, "fit: --plot"), -1;
+    slew_detail detail;
+    slew_status st = slew_fit_model_frf(&f->start, f->output, m->x, m->n, H,
+                                        &detail);
+    if (st == SLEW_OK)
+        st = slew_fit_model_frf(&f->fitted, f->output, m->x, m->n, H + m->n,
+                                &detail);
+    int rc = -1;
+    if (st != SLEW_OK)
+        cli_analysis_fail("fit: --plot", st, &detail);
+    else
+        rc = cli_plot_with(path, draw_fit,
+                           &(fit_plot){f, m, H, H + m->n});
+    free(H);
+    return rc;
+}
+
+int cmd_fit(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"frf", required_argument, NULL, 'F'},
+        {"response", required_argument, NULL, 'R'},
+        {"signal", required_argument, NULL, 'S'},
+        {"free", required_argument, NULL, 'x'},
+        {"weights", required_argument, NULL, 'w'},
+        {"profile", required_argument, NULL, 'p'},
+        {"angle", required_argument, NULL, 'a'},
+        {"duration", required_argument, NULL, 'd'},
+        {"modes", required_argument, NULL, 'n'},
+        {"plot", required_argument, NULL, 'P'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL, *plot = NULL, *frf = NULL,
+               *resp = NULL;
+    cli_format fmt = CLI_FMT_DEFAULT;
+    slew_fit_settings set;
+    slew_fit_defaults(&set);
+    slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
+    int have_duration = 0;
+    size_t keys[SLEW_FIT_MAX_FREE], nkeys = 0;
+    int c, rc = CLI_EXIT_USAGE;
+    slew_fit_file *data = NULL;
+    slew_fit *fit = NULL;
+    while ((c = cli_getopt(argc, argv, "F:R:S:x:w:p:a:d:n:P:f:o:h",
+                           longopts)) != -1) {
+        switch (c) {
+        case 'F':
+        case 'R':
+            if (frf || resp) {
+                cli_error("fit: give one of --frf and --response, once");
+                goto done;
+            }
+            *(c == 'F' ? &frf : &resp) = optarg;
+            if (cli_claim(argv[0], c == 'F' ? "--frf" : "--response",
+                          optarg) != 0)
+                goto done;
+            break;
+        case 'S':
+            if ((set.output = find_signal(optarg)) == SLEW_OUT_COUNT) {
+                cli_error("fit: --signal: unknown signal '%s' (expected hub, "
+                          "tip, tipdef, voltage, current, torque, root, "
+                          "moment, strain, tipacc or payload)", optarg);
+                goto done;
+            }
+            break;
+        case 'x':
+            if (parse_free(optarg, keys, &nkeys) != 0)
+                goto done;
+            break;
+        case 'w':
+            if (strcmp(optarg, "relative") == 0)
+                set.weighting = SLEW_FIT_RELATIVE;
+            else if (strcmp(optarg, "absolute") == 0)
+                set.weighting = SLEW_FIT_ABSOLUTE;
+            else {
+                cli_error("fit: --weights: unknown weighting '%s' (expected "
+                          "relative or absolute)", optarg);
+                goto done;
+            }
+            break;
+        case 'p':
+            if (slew_profile_parse(optarg, &prof.kind) != SLEW_OK ||
+                prof.kind == SLEW_PROFILE_FREE) {
+                cli_error("fit: --profile: unknown profile '%s' (expected "
+                          "step, ramp, cycloidal, quintic or sine)", optarg);
+                goto done;
+            }
+            break;
+        case 'a':
+            if (cli_double("--angle", optarg, -1e6, 1e6, 0, &prof.angle))
+                goto done;
+            break;
+        case 'd':
+            if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
+                           &prof.duration))
+                goto done;
+            have_duration = 1;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES,
+                         &set.modes))
+                goto done;
+            break;
+        case 'P':
+            plot = optarg;
+            break;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMT_TABLE | CLI_FMT_JSON,
+                                      &fmt, &out);
+            if (r != CLI_OPT_TAKEN) {
+                rc = CLI_OPT_EXIT(r);
+                goto done;
+            }
+            break;
+        }
+        }
+    }
+    if (cli_system_operand(argc, argv, &path) != 0)
+        goto done;
+    if (!path) {
+        cli_error("fit: give the START.ini system file");
+        goto done;
+    }
+    if (!frf && !resp) {
+        cli_error("fit: give the measurement: --frf FILE.csv or --response "
+                  "FILE.csv");
+        goto done;
+    }
+    if (nkeys == 0) {
+        cli_error("fit: give the keys to fit: --free NAME[,NAME...]");
+        goto done;
+    }
+    if (frf && have_duration) {
+        cli_error("fit: --duration: for --response only");
+        goto done;
+    }
+    if (resp && plot) {
+        cli_error("fit: --plot: for --frf only");
+        goto done;
+    }
+    if (plot && cli_plot_check(plot) != 0)
+        goto done;
+    slew_system start;
+    if (cli_load_system(path, &start) != 0)
+        goto done;
+    char msg[512];
+    slew_status st = frf ? slew_fit_read_frf(frf, &data, msg, sizeof msg)
+                         : slew_fit_read_time(resp, &data, msg, sizeof msg);
+    if (st != SLEW_OK) {
+        rc = st == SLEW_ERR_NOMEM ? cli_fail(st, "fit: %s", msg)
+                                  : cli_error("%s", msg);
+        goto done;
+    }
+    slew_detail detail;
+    if (frf) {
+        slew_fit_frf_data d = {data->n, data->x, data->H};
+        st = slew_fit_frf(&start, keys, nkeys, &d, &set, &fit, &detail);
+    } else {
+        slew_fit_time_data d = {data->n, data->x, data->y, prof};
+        st = slew_fit_time(&start, keys, nkeys, &d, &set, &fit, &detail);
+    }
+    if (st != SLEW_OK) {
+        rc = cli_analysis_fail(argv[0], st, &detail);
+        goto done;
+    }
+    /* the files first: a failure there must not leave a result printed */
+    rc = CLI_EXIT_FAIL;
+    if (plot && plot_fit(plot, fit, data) != 0)
+        goto done;
+    if (out && write_fitted(out, path, fit) != 0)
+        goto done;
+    rc = cli_write(NULL, write_fit, fit,
+                   fmt == CLI_FMT_DEFAULT ? CLI_FMT_TABLE : fmt, argv[0]);
+    if (rc == CLI_EXIT_OK && !fit->converged)
+        fprintf(stderr, "slew: fit: warning: the solver stopped after %zu "
+                        "iterations without converging\n", fit->iterations);
+done:
+    slew_fit_free(&fit);
+    slew_fit_file_free(&data);
+    return rc;
+}
