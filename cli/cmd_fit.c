@@ -54,7 +54,9 @@ static slew_output find_signal(const char *s)
     return SLEW_OUT_COUNT;
 }
 
-static int parse_free(const char *text, size_t *keys, size_t *n)
+/* The keys of --free and their spelling (for the output's names). */
+static int parse_free(const char *text, size_t *keys, size_t *n,
+                      char names[][40])
 {
     char **items = NULL;
     size_t ni = 0;
@@ -69,6 +71,8 @@ static int parse_free(const char *text, size_t *keys, size_t *n)
         if (slew_system_key_lookup(items[i], &keys[i], msg, sizeof msg) !=
             SLEW_OK)
             rc = cli_error("fit: --free: %s", msg);
+        else
+            snprintf(names[i], 40, "%.39s", items[i]);
     }
     *n = ni;
     free(items);
@@ -85,10 +89,11 @@ static slew_status write_fit(FILE *fp, const void *f, slew_format fmt)
 static int write_fitted(const char *out, const char *start,
                         const slew_fit *f)
 {
-    if (f->nunidentifiable)
-        return cli_error("fit: -o %s: not written: the fit has an "
-                         "unidentifiable combination (fix one of its keys)",
-                         out), -1;
+    if (f->nunidentifiable) {
+        cli_error("fit: -o %s: not written: the fit has an unidentifiable "
+                  "combination (fix one of its keys)", out);
+        return -1;
+    }
     cli_file cf;
     if (cli_file_open(&cf, out) != 0)
         return -1;
@@ -119,8 +124,10 @@ static int plot_fit(const char *path, const slew_fit *f,
                     const slew_fit_file *m)
 {
     double complex *H = malloc(2 * m->n * sizeof *H);
-    if (!H)
-        return cli_fail(SLEW_ERR_NOMEM, "fit: --plot"), -1;
+    if (!H) {
+        cli_fail(SLEW_ERR_NOMEM, "fit: --plot");
+        return -1;
+    }
     slew_detail detail;
     slew_status st = slew_fit_model_frf(&f->start, f->output, m->x, m->n, H,
                                         &detail);
@@ -163,6 +170,7 @@ int cmd_fit(int argc, char **argv)
     slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
     int have_duration = 0;
     size_t keys[SLEW_FIT_MAX_FREE], nkeys = 0;
+    char names[SLEW_FIT_MAX_FREE][40];
     int c, rc = CLI_EXIT_USAGE;
     slew_fit_file *data = NULL;
     slew_fit *fit = NULL;
@@ -189,7 +197,7 @@ int cmd_fit(int argc, char **argv)
             }
             break;
         case 'x':
-            if (parse_free(optarg, keys, &nkeys) != 0)
+            if (parse_free(optarg, keys, &nkeys, names) != 0)
                 goto done;
             break;
         case 'w':
@@ -288,6 +296,9 @@ int cmd_fit(int argc, char **argv)
         rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
+    for (size_t j = 0; j < nkeys; j++)
+        snprintf(fit->params[j].name, sizeof fit->params[j].name, "%.39s",
+                 names[j]);
     /* the files first: a failure there must not leave a result printed */
     rc = CLI_EXIT_FAIL;
     if (plot && plot_fit(plot, fit, data) != 0)

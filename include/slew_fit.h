@@ -138,9 +138,11 @@ typedef struct {
 /** One free key's result. */
 typedef struct {
     size_t key;         /**< index of slew_system_key_name */
-    const char *name;   /**< its short name: the bare key where unique
+    char name[40];      /**< the name the writers print: the bare key
+                             of [beam], [motor], [gear] and [servo]
                              ("EI", "Kp"), else section.key
-                             ("hub.inertia") */
+                             ("hub.inertia", "payload.mass"); a program
+                             may overwrite it with the user's spelling */
     int log_scaled;     /**< 1: x = log(v) */
     double start;       /**< the start file's value */
     double value;       /**< fitted */

@@ -8,6 +8,7 @@
  * the scaled coordinates of the free keys. */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -506,10 +507,9 @@ static slew_status solve(problem *P, double *x, const slew_fit_settings *s,
         q->start = slew_system_key_get(&P->base, P->key[j]);
         const char *full = slew_system_key_name(P->key[j]);
         const char *bare = strchr(full, '.') + 1;
-        size_t k;
-        q->name = slew_system_key_find(bare, &k) == SLEW_OK && k == P->key[j]
-                      ? bare
-                      : full;
+        int core = !strncmp(full, "beam.", 5) || !strncmp(full, "motor.", 6) ||
+                   !strncmp(full, "gear.", 5) || !strncmp(full, "servo.", 6);
+        snprintf(q->name, sizeof q->name, "%s", core ? bare : full);
     }
     slew_status st = eval(P, x, r);
     if (st != SLEW_OK) {

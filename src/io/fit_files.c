@@ -167,6 +167,8 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
         goto done;
     }
     /* the header */
+    char head[80];
+    snprintf(head, sizeof head, "%s", trim(r.buf));
     char *cell[4];
     size_t nc = split(r.buf, cell, 3);
     double probe;
@@ -178,7 +180,8 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
     int ncols = kind == CSV_TIME ? 2 : 3;
     if (kind == CSV_TIME) {
         if (nc != 2 || strcasecmp(cell[0], "t") != 0 || !*cell[1]) {
-            msgf(msg, len, "%s:%d: header is not %s", path, r.line, want);
+            msgf(msg, len, "%s:%d: header '%s' is not %s", path, r.line, head,
+                 want);
             goto done;
         }
         snprintf(f->signal, sizeof f->signal, "%s", cell[1]);
@@ -193,7 +196,8 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
                 !strcasecmp(cell[2], h[k][2]))
                 which = k;
         if (which < 0) {
-            msgf(msg, len, "%s:%d: header is not %s", path, r.line, want);
+            msgf(msg, len, "%s:%d: header '%s' is not %s", path, r.line, head,
+                 want);
             goto done;
         }
         kind = which == 0 ? CSV_W_RE_IM : CSV_F_DB_DEG;
@@ -202,13 +206,16 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
     }
     /* the rows */
     int prev_line = 0;
+    double prev = 0; /* the previous row's first cell, as written */
     while ((rc = next_content(&r, msg, len)) == 1) {
         nc = split(r.buf, cell, 3);
         if (nc != (size_t)ncols) {
-            msgf(msg, len, "%s:%d: %s%zu cells, expected %d (%s)", path,
-                 r.line, nc > (size_t)ncols ? "more than " : "",
-                 nc > (size_t)ncols ? (size_t)ncols : nc, ncols,
-                 kind == CSV_TIME ? "t,SIGNAL" : names[0]);
+            msgf(msg, len, "%s:%d: column %zu: %s%zu cells, expected %d "
+                 "(%s,%s%s%s)", path, r.line,
+                 nc > (size_t)ncols ? (size_t)ncols + 1 : nc + 1,
+                 nc > (size_t)ncols ? "more than " : "",
+                 nc > (size_t)ncols ? (size_t)ncols : nc, ncols, names[0],
+                 names[1], ncols > 2 ? "," : "", ncols > 2 ? names[2] : "");
             goto done;
         }
         double v[3];
@@ -219,12 +226,15 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
                            !strcasecmp(cell[c], "inf") ||
                            !strcasecmp(cell[c], "-inf") ||
                            !strcasecmp(cell[c], "infinity");
-                msgf(msg, len, "%s:%d: column %d (%s): '%s' is %s", path,
-                     r.line, c + 1, names[c], cell[c],
-                     !*cell[c]            ? "empty"
-                     : word               ? "not a finite number"
-                     : ps == SLEW_ERR_RANGE ? "out of range"
-                                          : "not a number");
+                if (!*cell[c])
+                    msgf(msg, len, "%s:%d: column %d (%s): empty cell", path,
+                         r.line, c + 1, names[c]);
+                else
+                    msgf(msg, len, "%s:%d: column %d (%s): '%s' is %s", path,
+                         r.line, c + 1, names[c], cell[c],
+                         word                   ? "not a finite number"
+                         : ps == SLEW_ERR_RANGE ? "out of range"
+                                                : "not a number");
                 goto done;
             }
         }
@@ -238,10 +248,10 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
                  path, r.line, cell[0]);
             goto done;
         }
-        if (f->n > 0 && !(v[0] > f->x[f->n - 1])) {
+        if (f->n > 0 && !(v[0] > prev)) {
             msgf(msg, len, "%s:%d: column 1 (%s): %s %s the previous row's "
                  "(line %d): the %s must be strictly ascending", path, r.line,
-                 names[0], cell[0], v[0] == f->x[f->n - 1] ? "repeats" :
+                 names[0], cell[0], v[0] == prev ? "repeats" :
                  "is below", prev_line,
                  kind == CSV_TIME ? "times" : "frequencies");
             goto done;
@@ -288,6 +298,7 @@ static slew_status read_table(const char *path, int kind, slew_fit_file **out,
             f->H[f->n] = CMPLX(mag * cos(ph), mag * sin(ph));
         }
         f->n++;
+        prev = v[0];
         prev_line = r.line;
     }
     if (rc < 0) {
@@ -645,8 +656,15 @@ slew_status slew_fit_update_ini(FILE *fp, const char *path, const slew_fit *f,
         for (size_t j = 0; j < f->nfree && !done; j++) {
             size_t v0, v1;
             if (at[j] == i && key_of(s, key[j], &v0, &v1)) {
-                fprintf(mem, "%.*s%.17g%s\n", (int)v0, s, f->params[j].value,
-                        s + v1);
+                /* the comment after the value stays in its column when
+                 * there is room */
+                char num[32];
+                int nl = snprintf(num, sizeof num, "%.17g",
+                                  f->params[j].value);
+                size_t sp = strspn(s + v1, " \t");
+                int pad = s[v1 + sp] ? (int)(v1 - v0 + sp) - nl : 0;
+                fprintf(mem, "%.*s%s%*s%s\n", (int)v0, s, num,
+                        s[v1 + sp] ? (pad > 1 ? pad : 1) : 0, "", s + v1 + sp);
                 done = 1;
             }
         }
@@ -705,24 +723,32 @@ slew_status slew_plot_fit(FILE *gp, const slew_fit *f, const double *w,
         return SLEW_ERR_ARG;
     const double complex *H[3] = {measured, start, fitted};
     double prev[3] = {0, 0, 0};
+    /* thinned to SLEW_PLOT_MAX_POINTS in all (the phase is unwrapped on
+     * every point, so a skipped one does not break it) */
+    size_t stride = (3 * n + SLEW_PLOT_MAX_POINTS - 1) / SLEW_PLOT_MAX_POINTS;
     fputs("$d << EOD\n", gp);
     for (size_t i = 0; i < n; i++) {
-        fprintf(gp, "%.10g", SLEW_HZ(w[i]));
+        double mag[3], ph[3];
         for (int j = 0; j < 3; j++) {
             /* phase unwrapped along w, principal at the first point */
             double p = carg(H[j][i]) * (180 / M_PI);
             if (i > 0)
                 p -= 360 * floor((p - prev[j] + 180) / 360);
-            prev[j] = p;
-            fprintf(gp, " %.8g %.8g", 20 * log10(fmax(cabs(H[j][i]), 1e-300)),
-                    p);
+            prev[j] = ph[j] = p;
+            mag[j] = 20 * log10(fmax(cabs(H[j][i]), 1e-300));
         }
+        if (i % stride != 0 && i + 1 != n)
+            continue;
+        fprintf(gp, "%.10g", SLEW_HZ(w[i]));
+        for (int j = 0; j < 3; j++)
+            fprintf(gp, " %.8g %.8g", mag[j], ph[j]);
         fputc('\n', gp);
     }
     fputs("EOD\n", gp);
     char title[160];
-    snprintf(title, sizeof title, "Fit of the exact %s to the measurement",
-             slew_output_name(f->output));
+    snprintf(title, sizeof title, "Fit of the exact response: %s [%s] per "
+             "unit theta_{ref}", slew_output_short_name(f->output),
+             slew_output_unit(f->output));
     fputs("set multiplot layout 2,1 title ", gp);
     slew_gnuplot_string(gp, title);
     fputs("\nset logscale x\nset format x '10^{%L}'\nset key outside right\n"
