@@ -390,12 +390,31 @@ done:
 /* ---------------------------------------------------------------------- */
 /* The driver                                                              */
 
+/* The checks and the problem both fits share: *s the settings (the
+ * defaults into *def when NULL), n the data points the caller has checked
+ * for NULL arrays (have_data). */
 static slew_status setup(problem *P, const slew_system *start,
                          const size_t *keys, size_t nkeys, int time_domain,
-                         const slew_fit_settings *s, double *x,
-                         slew_detail *detail)
+                         const slew_fit_settings **s_io,
+                         slew_fit_settings *def, int have_data, size_t n,
+                         slew_fit **out, double *x, slew_detail *detail)
 {
-    if (!start || !keys || !s || nkeys == 0 || nkeys > SLEW_FIT_MAX_FREE)
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *out = NULL;
+    if (!*s_io) {
+        slew_fit_defaults(def);
+        *s_io = def;
+    }
+    const slew_fit_settings *s = *s_io;
+    if (!have_data || n < SLEW_FIT_MIN_POINTS || n > SLEW_FIT_MAX_POINTS)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "give %d to %zu "
+                                "measured %s", SLEW_FIT_MIN_POINTS,
+                                SLEW_FIT_MAX_POINTS,
+                                time_domain ? "samples" : "frequencies");
+    if (!start || !keys || nkeys == 0 || nkeys > SLEW_FIT_MAX_FREE)
         return slew_detail_set_(detail, SLEW_ERR_ARG, "give 1 to %d keys to "
                                 "fit", SLEW_FIT_MAX_FREE);
     if ((unsigned)s->output >= SLEW_OUT_COUNT || s->max_iter == 0 ||
@@ -610,26 +629,14 @@ slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
                          const slew_fit_settings *s, slew_fit **out,
                          slew_detail *detail)
 {
-    if (detail)
-        detail->text[0] = '\0';
-    if (!out)
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
-    *out = NULL;
     slew_fit_settings def;
-    if (!s) {
-        slew_fit_defaults(&def);
-        s = &def;
-    }
     problem P;
     double x[SLEW_FIT_MAX_FREE];
-    slew_status st = setup(&P, start, keys, nkeys, 0, s, x, detail);
+    slew_status st = setup(&P, start, keys, nkeys, 0, &s, &def,
+                           data && data->w && data->H, data ? data->n : 0,
+                           out, x, detail);
     if (st != SLEW_OK)
         return st;
-    if (!data || !data->w || !data->H || data->n < SLEW_FIT_MIN_POINTS ||
-        data->n > SLEW_FIT_MAX_POINTS)
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "give %d to %zu "
-                                "measured frequencies", SLEW_FIT_MIN_POINTS,
-                                SLEW_FIT_MAX_POINTS);
     double hmax = 0;
     for (size_t i = 0; i < data->n; i++) {
         if (!(isfinite(data->w[i]) && data->w[i] > 0) ||
@@ -672,26 +679,14 @@ slew_status slew_fit_time(const slew_system *start, const size_t *keys,
                           const slew_fit_settings *s, slew_fit **out,
                           slew_detail *detail)
 {
-    if (detail)
-        detail->text[0] = '\0';
-    if (!out)
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
-    *out = NULL;
     slew_fit_settings def;
-    if (!s) {
-        slew_fit_defaults(&def);
-        s = &def;
-    }
     problem P;
     double x[SLEW_FIT_MAX_FREE];
-    slew_status st = setup(&P, start, keys, nkeys, 1, s, x, detail);
+    slew_status st = setup(&P, start, keys, nkeys, 1, &s, &def,
+                           data && data->t && data->y, data ? data->n : 0,
+                           out, x, detail);
     if (st != SLEW_OK)
         return st;
-    if (!data || !data->t || !data->y || data->n < SLEW_FIT_MIN_POINTS ||
-        data->n > SLEW_FIT_MAX_POINTS)
-        return slew_detail_set_(detail, SLEW_ERR_ARG, "give %d to %zu "
-                                "samples", SLEW_FIT_MIN_POINTS,
-                                SLEW_FIT_MAX_POINTS);
     if (slew_profile_check(&data->profile) != SLEW_OK)
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad profile");
     double dt = (data->t[data->n - 1] - data->t[0]) / (double)(data->n - 1);

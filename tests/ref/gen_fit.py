@@ -109,6 +109,25 @@ def ini(name, what, sysd):
         + "\n"
 
 
+def truth_and_start(changes, keys, factors):
+    """The true system and the start (the free keys times factors)."""
+    truth = rig.with_(rig.BASE, **changes)
+    start = truth
+    for k, f in zip(keys, factors):
+        start = key_set(start, k, "%.6g" % (float(key_get(truth, k)) * f))
+    return truth, start
+
+
+def write_systems(label, what, truth, start):
+    """truth.ini and start.ini of a case; its directory."""
+    d = os.path.join(OUTDIR, label)
+    os.makedirs(d, exist_ok=True)
+    write(os.path.join(d, "truth.ini"), ini(label, what, truth))
+    write(os.path.join(d, "start.ini"), ini(label, what + " (start: the "
+                                             "free keys 30 % off)", start))
+    return d
+
+
 def grid(q, wmax):
     """Log grid plus points across each resonance below wmax."""
     tau0 = float(q["tau0"])
@@ -135,10 +154,7 @@ def frf_case(case, seed=None, label=None):
     if seed is not None:
         noise = seed
     label = label or name
-    truth = rig.with_(rig.BASE, **changes)
-    start = truth
-    for k, f in zip(keys, factors):
-        start = key_set(start, k, "%.6g" % (float(key_get(truth, k)) * f))
+    truth, start = truth_and_start(changes, keys, factors)
     p = rig.params(truth)
     q = rig.scaled(p)
     ws = grid(q, wmax)
@@ -151,11 +167,7 @@ def frf_case(case, seed=None, label=None):
             g = rng.standard_normal(2)
             h *= 1 + 0.01 * complex(g[0], g[1]) / np.sqrt(2)
         rows.append("%.17g,%.17g,%.17g" % (w, h.real, h.imag))
-    d = os.path.join(OUTDIR, label)
-    os.makedirs(d, exist_ok=True)
-    write(os.path.join(d, "truth.ini"), ini(label, what, truth))
-    write(os.path.join(d, "start.ini"), ini(label, what + " (start: the "
-                                             "free keys 30 % off)", start))
+    d = write_systems(label, what, truth, start)
     write(os.path.join(d, "frf.csv"), "\n".join(rows) + "\n")
     return {"dir": "fit/" + label, "what": what, "signal": signal,
             "free": keys, "truth": [float(key_get(truth, k)) for k in keys],
@@ -180,10 +192,7 @@ def residue(p, q, s0, out):
 
 def decay_case():
     name, what, changes, signal, keys, factors = DECAY
-    truth = rig.with_(rig.BASE, **changes)
-    start = truth
-    for k, f in zip(keys, factors):
-        start = key_set(start, k, "%.6g" % (float(key_get(truth, k)) * f))
+    truth, start = truth_and_start(changes, keys, factors)
     p = rig.params(truth)
     q = rig.scaled(p)
     out = SHORT[signal]
@@ -215,11 +224,7 @@ def decay_case():
     print("decay: %d poles, the last one's term at t0 %.1e of max |y|"
           % (len(terms), conv))
     assert conv < 1e-8, conv
-    d = os.path.join(OUTDIR, name)
-    os.makedirs(d, exist_ok=True)
-    write(os.path.join(d, "truth.ini"), ini(name, what, truth))
-    write(os.path.join(d, "start.ini"), ini(name, what + " (start: the "
-                                            "free keys 30 % off)", start))
+    d = write_systems(name, what, truth, start)
     write(os.path.join(d, "response.csv"), "t,%s\n" % out + "".join(
         "%.17g,%.17g\n" % (t, float(v)) for t, v in zip(ts, ys)))
     return {"dir": "fit/" + name, "what": what, "signal": signal,
