@@ -41,7 +41,7 @@ static const char *help =
     "                       step)\n"
     "  -o, --output FILE    START.ini with the fitted values replaced\n"
     "                       (comments and order kept)\n"
-    "  --plot FILE          measured, start and fitted response (--frf)\n"
+    "  --plot FILE          measured, start and fitted response\n"
     CLI_FORMAT_HELP
     "  -h, --help           this text\n";
 
@@ -118,6 +118,47 @@ static slew_status draw_fit(FILE *gp, const void *p)
     const fit_plot *d = p;
     return slew_plot_fit(gp, d->f, d->m->x, d->m->n, d->m->H, d->start,
                          d->fitted);
+}
+
+typedef struct {
+    const slew_fit *f;
+    const slew_fit_file *m;
+    const double *start, *fitted;
+} fit_time_plot;
+
+static slew_status draw_fit_time(FILE *gp, const void *p)
+{
+    const fit_time_plot *d = p;
+    return slew_plot_fit_time(gp, d->f, d->m->x, d->m->n, d->m->y, d->start,
+                              d->fitted);
+}
+
+/* A time fit's plot: the model at the start and fitted values on the
+ * record's times. */
+static int plot_fit_time(const char *path, const slew_fit *f,
+                         const slew_fit_file *m, const slew_profile *prof,
+                         const slew_fit_settings *set)
+{
+    double *y = malloc(2 * m->n * sizeof *y);
+    if (!y) {
+        cli_fail(SLEW_ERR_NOMEM, "fit: --plot");
+        return -1;
+    }
+    slew_fit_time_data d = {m->n, m->x, m->y, *prof};
+    slew_detail detail;
+    slew_status st = slew_fit_model_time(&f->start, f->output, &d, set, y,
+                                         &detail);
+    if (st == SLEW_OK)
+        st = slew_fit_model_time(&f->fitted, f->output, &d, set, y + m->n,
+                                 &detail);
+    int rc = -1;
+    if (st != SLEW_OK)
+        cli_analysis_fail("fit: --plot", st, &detail);
+    else
+        rc = cli_plot_with(path, draw_fit_time,
+                           &(fit_time_plot){f, m, y, y + m->n});
+    free(y);
+    return rc;
 }
 
 static int plot_fit(const char *path, const slew_fit *f,
@@ -267,10 +308,6 @@ int cmd_fit(int argc, char **argv)
         cli_error("fit: --duration: for --response only");
         goto done;
     }
-    if (resp && plot) {
-        cli_error("fit: --plot: for --frf only");
-        goto done;
-    }
     if (plot && cli_plot_check(plot) != 0)
         goto done;
     slew_system start;
@@ -301,7 +338,8 @@ int cmd_fit(int argc, char **argv)
                  names[j]);
     /* the files first: a failure there must not leave a result printed */
     rc = CLI_EXIT_FAIL;
-    if (plot && plot_fit(plot, fit, data) != 0)
+    if (plot && (frf ? plot_fit(plot, fit, data)
+                     : plot_fit_time(plot, fit, data, &prof, &set)) != 0)
         goto done;
     if (out && write_fitted(out, path, fit) != 0)
         goto done;

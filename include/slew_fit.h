@@ -216,6 +216,13 @@ slew_status slew_fit_model_frf(const slew_system *sys, slew_output out,
                                const double *w, size_t n, double complex *H,
                                slew_detail *detail);
 
+/** The time fit's model (the servo model at s->modes modes; s NULL: the
+ *  defaults) for sys: output out at the record's times into y[0..n-1]. */
+slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
+                                const slew_fit_time_data *data,
+                                const slew_fit_settings *s, double *y,
+                                slew_detail *detail);
+
 /* ------------------------------------------------------------------------ */
 /** @name Files (libslew_io)                                                 */
 /* ------------------------------------------------------------------------ */
@@ -277,6 +284,12 @@ slew_status slew_plot_fit(FILE *gp, const slew_fit *f, const double *w,
                           size_t n, const double complex *measured,
                           const double complex *start,
                           const double complex *fitted);
+
+/** The same for a time record: the measured samples and the model's at
+ *  the start and fitted values against t [s], one panel. */
+slew_status slew_plot_fit_time(FILE *gp, const slew_fit *f, const double *t,
+                               size_t n, const double *measured,
+                               const double *start, const double *fitted);
 
 #ifdef __cplusplus
 }

@@ -154,16 +154,17 @@ static slew_status frf_residuals(problem *P, const slew_system *sys,
 /* The time response of the model behind a time fit: the truncated servo
  * model, simulated exactly at the record's step. The one place to put
  * the exact time response in instead. */
-static slew_status model_time_response(problem *P, const slew_system *sys,
+static slew_status model_time_response(const slew_system *sys, size_t modes,
+                                       const slew_profile *profile, double dt,
                                        size_t rows, double *y)
 {
     slew_model *m = NULL;
-    slew_status st = slew_model_create(sys, SLEW_MODEL_SERVO, P->modes, &m,
+    slew_status st = slew_model_create(sys, SLEW_MODEL_SERVO, modes, &m,
                                        NULL);
     if (st != SLEW_OK)
         return st;
     slew_sim *sim = NULL;
-    st = slew_sim_create(m, &P->profile, P->dt, NULL, SLEW_SIM_AUTO, &sim);
+    st = slew_sim_create(m, profile, dt, NULL, SLEW_SIM_AUTO, &sim);
     slew_model_free(&m);
     if (st == SLEW_OK)
         st = slew_sim_run(sim, rows, NULL, NULL, y, NULL);
@@ -174,7 +175,8 @@ static slew_status model_time_response(problem *P, const slew_system *sys,
 static slew_status time_residuals(problem *P, const slew_system *sys,
                                   double *r)
 {
-    slew_status st = model_time_response(P, sys, P->skip + P->n, P->ybuf);
+    slew_status st = model_time_response(sys, P->modes, &P->profile, P->dt,
+                                         P->skip + P->n, P->ybuf);
     if (st != SLEW_OK)
         return st;
     for (size_t k = 0; k < P->n; k++)
@@ -674,19 +676,13 @@ slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
     return st;
 }
 
-slew_status slew_fit_time(const slew_system *start, const size_t *keys,
-                          size_t nkeys, const slew_fit_time_data *data,
-                          const slew_fit_settings *s, slew_fit **out,
-                          slew_detail *detail)
+/* The step dt and the samples before the first (*skip) of a record, and
+ * the sum of its squares; SLEW_ERR_ARG for a record that is not finite,
+ * uniform, on a multiple of its step, or zero. */
+static slew_status record_grid(const slew_fit_time_data *data, double *dt_out,
+                               size_t *skip, double *ss_out,
+                               slew_detail *detail)
 {
-    slew_fit_settings def;
-    problem P;
-    double x[SLEW_FIT_MAX_FREE];
-    slew_status st = setup(&P, start, keys, nkeys, 1, &s, &def,
-                           data && data->t && data->y, data ? data->n : 0,
-                           out, x, detail);
-    if (st != SLEW_OK)
-        return st;
     if (slew_profile_check(&data->profile) != SLEW_OK)
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad profile");
     double dt = (data->t[data->n - 1] - data->t[0]) / (double)(data->n - 1);
@@ -708,10 +704,31 @@ slew_status slew_fit_time(const slew_system *start, const size_t *keys,
     if (!(ss > 0))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "the record is zero "
                                 "everywhere");
+    *dt_out = dt;
+    *skip = (size_t)nearbyint(k0);
+    *ss_out = ss;
+    return SLEW_OK;
+}
+
+slew_status slew_fit_time(const slew_system *start, const size_t *keys,
+                          size_t nkeys, const slew_fit_time_data *data,
+                          const slew_fit_settings *s, slew_fit **out,
+                          slew_detail *detail)
+{
+    slew_fit_settings def;
+    problem P;
+    double x[SLEW_FIT_MAX_FREE];
+    slew_status st = setup(&P, start, keys, nkeys, 1, &s, &def,
+                           data && data->t && data->y, data ? data->n : 0,
+                           out, x, detail);
+    if (st != SLEW_OK)
+        return st;
+    double dt, ss;
+    if ((st = record_grid(data, &dt, &P.skip, &ss, detail)) != SLEW_OK)
+        return st;
     P.residuals = time_residuals;
     P.profile = data->profile;
     P.dt = dt;
-    P.skip = (size_t)nearbyint(k0);
     P.ym = data->y;
     P.n = data->n;
     P.m = data->n;
@@ -734,4 +751,41 @@ slew_status slew_fit_model_frf(const slew_system *sys, slew_output out,
     if (st != SLEW_OK)
         return slew_exact_fail_(sys, st, detail, "the exact response");
     return SLEW_OK;
+}
+
+slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
+                                const slew_fit_time_data *data,
+                                const slew_fit_settings *s, double *y,
+                                slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    slew_fit_settings def;
+    if (!s) {
+        slew_fit_defaults(&def);
+        s = &def;
+    }
+    if (!sys || !data || !data->t || !data->y || !y || data->n < 2 ||
+        data->n > SLEW_FIT_MAX_POINTS || (unsigned)out >= SLEW_OUT_COUNT ||
+        s->modes == 0 || s->modes > SLEW_MODEL_MAX_MODES)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    double dt, ss;
+    size_t skip;
+    slew_status st = record_grid(data, &dt, &skip, &ss, detail);
+    if (st != SLEW_OK)
+        return st;
+    double *buf = malloc((skip + data->n) * SLEW_OUT_COUNT * sizeof *buf);
+    if (!buf)
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    st = model_time_response(sys, s->modes, &data->profile, dt,
+                             skip + data->n, buf);
+    for (size_t k = 0; k < data->n && st == SLEW_OK; k++)
+        y[k] = buf[(skip + k) * SLEW_OUT_COUNT + out];
+    free(buf);
+    if (st == SLEW_OK && !slew_all_finite_(y, data->n))
+        st = SLEW_ERR_RANGE;
+    return st != SLEW_OK ? slew_detail_set_(detail, st, "cannot simulate the "
+                                            "servo model: %s",
+                                            slew_status_str(st))
+                         : SLEW_OK;
 }

@@ -772,3 +772,33 @@ slew_status slew_plot_fit(FILE *gp, const slew_fit *f, const double *w,
     fputs("unset multiplot\n", gp);
     return slew_write_status_(gp);
 }
+
+slew_status slew_plot_fit_time(FILE *gp, const slew_fit *f, const double *t,
+                               size_t n, const double *measured,
+                               const double *start, const double *fitted)
+{
+    if (!gp || !f || !t || !measured || !start || !fitted || n == 0)
+        return SLEW_ERR_ARG;
+    size_t stride = (3 * n + SLEW_PLOT_MAX_POINTS - 1) / SLEW_PLOT_MAX_POINTS;
+    fputs("$d << EOD\n", gp);
+    for (size_t i = 0; i < n; i++)
+        if (i % stride == 0 || i + 1 == n)
+            fprintf(gp, "%.10g %.8g %.8g %.8g\n", t[i], measured[i], start[i],
+                    fitted[i]);
+    fputs("EOD\n", gp);
+    char title[160];
+    snprintf(title, sizeof title, "Fit of the servo model: %s [%s]",
+             slew_output_short_name(f->output),
+             slew_output_unit(f->output));
+    fputs("set title ", gp);
+    slew_gnuplot_string(gp, title);
+    fputs("\nset key outside right\nset xlabel 'time [s]'\nset ylabel ", gp);
+    slew_gnuplot_string(gp, slew_output_short_name(f->output));
+    fputs("\nset lmargin 12\nset rmargin 22\nset autoscale xfix\n"
+          "plot $d using 1:2 with points pt 7 ps 0.4 lc rgb '#444444' "
+          "title 'measured', $d using 1:3 with lines lw 2 dt 2 lc rgb "
+          "'#d95f02' title 'start', $d using 1:4 with lines lw 2 lc rgb "
+          "'#1b9e77' title 'fitted'\n",
+          gp);
+    return slew_write_status_(gp);
+}

@@ -130,6 +130,12 @@ if shutil.which("gnuplot"):
     rc, out, err = run("fit", start, "--frf", frf, "--free", "EI,Kp",
                        "--plot", svg)
     check(rc == 0 and os.path.getsize(svg) > 1000, f"--plot: rc {rc} {err!r}")
+    start, resp = case_files("decay", "response.csv")
+    svg = os.path.join(tmp, "decay.svg")
+    rc, out, err = run("fit", start, "--response", resp, "--signal", "tipdef",
+                       "--free", "EI,kelvin_voigt", "--plot", svg)
+    check(rc == 0 and os.path.getsize(svg) > 1000,
+          f"--plot of a time fit: rc {rc} {err!r}")
 
 # --- bad input: one line each, naming file, line and column
 BAD = {
@@ -166,8 +172,8 @@ bad(["fit", start, "--frf", frf, "--free", "La"], "positive start")
 bad(["fit", start, "--frf", frf, "--free", "EI", "--signal", "foo"], "foo")
 bad(["fit", start, "--frf", frf, "--free", "EI", "--weights", "foo"], "foo")
 bad(["fit", start, "--frf", frf, "--free", "EI", "--format", "csv"], "csv")
-bad(["fit", start, "--response", frf, "--free", "EI", "--plot",
-     os.path.join(tmp, "x.svg")], "--plot")
+bad(["fit", start, "--frf", frf, "--free", "EI", "--plot",
+     os.path.join(tmp, "x.pdf")], "x.pdf")
 bad(["fit", start, "--frf", os.path.join(tmp, "missing.csv"), "--free", "EI"],
     "missing.csv")
 shutil.rmtree(tmp)
