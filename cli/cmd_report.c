@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "report.h"
+#include "slew_sweep.h"
 
 #define REPORT_DEFAULT_DIR "out/report"
 /* Samples of the maneuver per model for the default time step (the
@@ -224,6 +225,52 @@ static void gather_bode(report *r)
     }
 }
 
+/* The measured response, the exact one on its grid and the fit (--fit),
+ * a part of its own. The file itself was read before anything else. */
+static void gather_measured(report *r)
+{
+    const slew_fit_file *m = r->measured;
+    if (!m)
+        return;
+    r->m.measured = m;
+    r->m.fit_asked = r->nfit > 0;
+    r->measured_H = malloc(2 * m->n * sizeof *r->measured_H);
+    slew_detail d = {{0}};
+    slew_status st = r->measured_H ? SLEW_OK : SLEW_ERR_NOMEM;
+    if (st == SLEW_OK)
+        st = slew_fit_model_frf(&r->m.sys, r->m.measured_out, m->x, m->n,
+                                r->measured_H, &d);
+    if (st != SLEW_OK) {
+        part_failed(r, &r->m.fit_part, "measured response",
+                    *d.text ? d.text : slew_status_str(st));
+        r->m.measured = NULL;
+        return;
+    }
+    r->m.measured_exact = r->measured_H;
+    if (!r->nfit)
+        return;
+    slew_fit_settings set;
+    slew_fit_defaults(&set);
+    set.output = r->m.measured_out;
+    slew_fit_frf_data data = {m->n, m->x, m->H};
+    st = slew_fit_frf(&r->m.sys, r->fit_keys, r->nfit, &data, &set, &r->fit,
+                      &d);
+    if (st == SLEW_OK)
+        st = slew_fit_model_frf(&r->fit->fitted, r->m.measured_out, m->x,
+                                m->n, r->measured_H + m->n, &d);
+    if (st != SLEW_OK) {
+        part_failed(r, &r->m.fit_part, "fit",
+                    *d.text ? d.text : slew_status_str(st));
+        slew_fit_free(&r->fit);
+        return;
+    }
+    for (size_t j = 0; j < r->nfit; j++)
+        snprintf(r->fit->params[j].name, sizeof r->fit->params[j].name, "%s",
+                 r->fit_names[j]);
+    r->m.fit = r->fit;
+    r->m.measured_fitted = r->measured_H + m->n;
+}
+
 static void gather_compare(report *r)
 {
     w_settings = &r->m.set;
@@ -375,6 +422,12 @@ static void usage(void)
           "                      of slew step, two periods of the slowest "
           "pole)\n"
           "  --figures svg|png   figure format (default svg)\n"
+          "  --measured FILE.csv a measured frequency response (w,re,im or\n"
+          "                      f_hz,mag_db,phase_deg) overlaid on the Bode\n"
+          "                      figure of --measured-signal hub|tip (default\n"
+          "                      hub)\n"
+          "  --fit NAME[,NAME..] keys fitted to it (as slew fit --free), the\n"
+          "                      fitted values beside the nominal ones\n"
           "  -h, --help          this text\n",
           stdout);
 }
@@ -393,6 +446,9 @@ static void report_free(report *r)
     slew_map_free(&r->m.map);
     slew_time_response_free(&r->m.step);
     slew_locus_free(&r->m.locus);
+    slew_fit_file_free(&r->measured);
+    slew_fit_free(&r->fit);
+    free(r->measured_H);
     slew_outdir_abort(r->outdir);
     free((char *)r->m.dir);
     free(r);
@@ -406,6 +462,9 @@ static int parse_args(report *r, int argc, char **argv)
         {"angle", required_argument, NULL, 'a'},
         {"duration", required_argument, NULL, 'd'},
         {"figures", required_argument, NULL, 'f'},
+        {"measured", required_argument, NULL, 'M'},
+        {"measured-signal", required_argument, NULL, 'S'},
+        {"fit", required_argument, NULL, 'F'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     const char *dir = REPORT_DEFAULT_DIR;
@@ -439,6 +498,39 @@ static int parse_args(report *r, int argc, char **argv)
                                  "(expected svg|png)",
                                  optarg);
             break;
+        case 'M':
+            r->m.measured_path = optarg;
+            if (cli_claim("report", "--measured", optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'S':
+            if (strcmp(optarg, "hub") && strcmp(optarg, "tip"))
+                return cli_error("report: --measured-signal: '%s' is not hub "
+                                 "or tip (the report's Bode figures)", optarg);
+            r->m.measured_out = *optarg == 'h' ? SLEW_OUT_HUB_ANGLE
+                                               : SLEW_OUT_TIP_ANGLE;
+            break;
+        case 'F': {
+            char **items = NULL;
+            if (cli_list_split("--fit", optarg, &items, &r->nfit) != 0)
+                return CLI_EXIT_USAGE;
+            int bad = r->nfit > SLEW_FIT_MAX_FREE;
+            if (bad)
+                cli_error("report: --fit: %zu keys, at most %d", r->nfit,
+                          SLEW_FIT_MAX_FREE);
+            for (size_t i = 0; i < r->nfit && !bad; i++) {
+                char msg[256];
+                bad = slew_system_key_lookup(items[i], &r->fit_keys[i], msg,
+                                             sizeof msg) != SLEW_OK;
+                if (bad)
+                    cli_error("report: --fit: %s", msg);
+                snprintf(r->fit_names[i], 40, "%.39s", items[i]);
+            }
+            free(items);
+            if (bad)
+                return CLI_EXIT_USAGE;
+            break;
+        }
         case 'h':
             usage();
             return -1;
@@ -452,6 +544,9 @@ static int parse_args(report *r, int argc, char **argv)
         return cli_error("report: unexpected argument '%s' (one SYSTEM file "
                          "at most)",
                          argv[optind]);
+    if (r->nfit && !r->m.measured_path)
+        return cli_error("report: --fit: give the measurement (--measured "
+                         "FILE.csv)");
     if (!*dir)
         return cli_error("report: -o: empty directory name");
     char *d = strdup(dir);
@@ -496,6 +591,14 @@ int cmd_report(int argc, char **argv)
         return cli_fail(st, "report: derived quantities");
     }
     char msg[1024];
+    if (r->m.measured_path &&
+        (st = slew_fit_read_frf(r->m.measured_path, &r->measured, msg,
+                                sizeof msg)) != SLEW_OK) {
+        rc = st == SLEW_ERR_NOMEM ? cli_fail(st, "report: %s", msg)
+                                  : cli_error("%s", msg);
+        report_free(r);
+        return rc;
+    }
     r->outdir = slew_outdir_open(r->m.dir, msg, sizeof msg);
     if (!r->outdir) {
         cli_error("report: %s", msg);
@@ -507,6 +610,7 @@ int cmd_report(int argc, char **argv)
     cli_progress("report", 0.1);
     gather_eigen(r);
     gather_bode(r);
+    gather_measured(r);
     cli_progress("report", 0.3);
     gather_compare(r);
     best_model(r);

@@ -4,10 +4,12 @@
 #ifndef SLEW_CLI_REPORT_H
 #define SLEW_CLI_REPORT_H
 
+#include <complex.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "slew_analysis.h"
+#include "slew_fit.h"
 
 struct report;
 /* name inside the report's temporary directory (malloc'ed). */
@@ -23,6 +25,13 @@ typedef struct report {
     double angle;    /* maneuver angle [rad] */
     double duration; /* maneuver duration [s], NAN: the policy's */
     slew_outdir *outdir;
+    /* --measured, --measured-signal, --fit: the measured response and
+     * what is fitted to it (owned here; the slew_report points at them) */
+    slew_fit_file *measured;
+    slew_fit *fit;
+    double complex *measured_H; /* exact, then fitted, on its grid */
+    size_t fit_keys[SLEW_FIT_MAX_FREE], nfit;
+    char fit_names[SLEW_FIT_MAX_FREE][40];
 } report;
 
 /* "modes", "poles", ...: SLEW_REPORT_FIGURE_NAMES. */

@@ -17,6 +17,7 @@
 
 #include "slew.h"
 #include "slew_analysis.h"
+#include "slew_fit.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -253,6 +254,19 @@ typedef struct {
     slew_report_part step_part;
     slew_locus *locus;      /**< the exact loop's root locus in Kp */
     slew_report_part locus_part;
+    /** A measured frequency response (NULL: none), drawn on the Bode
+     *  figure of its output measured_out (hub or tip angle) beside the
+     *  exact response on its grid (measured_exact); with a fit of the
+     *  keys the user named, the fit and the exact response at the fitted
+     *  values (measured_fitted; both NULL without one, fit_part says
+     *  why when it failed). */
+    const slew_fit_file *measured;
+    const char *measured_path;
+    slew_output measured_out;
+    const double complex *measured_exact, *measured_fitted;
+    const slew_fit *fit;
+    int fit_asked;
+    slew_report_part fit_part;
     const char *step_why[SLEW_TIME_MAX_MODELS]; /**< why each is shown */
     /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
      *  closest to the exact solution, -1 for none; best_static_ok: among

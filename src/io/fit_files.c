@@ -722,29 +722,26 @@ slew_status slew_plot_fit(FILE *gp, const slew_fit *f, const double *w,
     if (!gp || !f || !w || !measured || !start || !fitted || n == 0)
         return SLEW_ERR_ARG;
     const double complex *H[3] = {measured, start, fitted};
-    double prev[3] = {0, 0, 0};
+    double *pol = malloc(6 * n * sizeof *pol);
+    if (!pol)
+        return SLEW_ERR_NOMEM;
+    for (int j = 0; j < 3; j++)
+        slew_polar_unwrapped_(H[j], n, pol + 2 * j * n, pol + (2 * j + 1) * n);
     /* thinned to SLEW_PLOT_MAX_POINTS in all (the phase is unwrapped on
      * every point, so a skipped one does not break it) */
     size_t stride = (3 * n + SLEW_PLOT_MAX_POINTS - 1) / SLEW_PLOT_MAX_POINTS;
     fputs("$d << EOD\n", gp);
     for (size_t i = 0; i < n; i++) {
-        double mag[3], ph[3];
-        for (int j = 0; j < 3; j++) {
-            /* phase unwrapped along w, principal at the first point */
-            double p = carg(H[j][i]) * (180 / M_PI);
-            if (i > 0)
-                p -= 360 * floor((p - prev[j] + 180) / 360);
-            prev[j] = ph[j] = p;
-            mag[j] = 20 * log10(fmax(cabs(H[j][i]), 1e-300));
-        }
         if (i % stride != 0 && i + 1 != n)
             continue;
         fprintf(gp, "%.10g", SLEW_HZ(w[i]));
         for (int j = 0; j < 3; j++)
-            fprintf(gp, " %.8g %.8g", mag[j], ph[j]);
+            fprintf(gp, " %.8g %.8g", pol[2 * j * n + i],
+                    pol[(2 * j + 1) * n + i]);
         fputc('\n', gp);
     }
     fputs("EOD\n", gp);
+    free(pol);
     char title[160];
     snprintf(title, sizeof title, "Fit of the exact response: %s [%s] per "
              "unit theta_{ref}", slew_output_short_name(f->output),
@@ -787,8 +784,8 @@ slew_status slew_plot_fit_time(FILE *gp, const slew_fit *f, const double *t,
                     fitted[i]);
     fputs("EOD\n", gp);
     char title[160];
-    snprintf(title, sizeof title, "Fit of the servo model: %s [%s]",
-             slew_output_short_name(f->output),
+    snprintf(title, sizeof title, "Fit of the servo model: %s (per unit "
+             "theta_{ref}: %s)", slew_output_short_name(f->output),
              slew_output_unit(f->output));
     fputs("set title ", gp);
     slew_gnuplot_string(gp, title);
@@ -801,4 +798,17 @@ slew_status slew_plot_fit_time(FILE *gp, const slew_fit *f, const double *t,
           "'#1b9e77' title 'fitted'\n",
           gp);
     return slew_write_status_(gp);
+}
+
+void slew_polar_unwrapped_(const double complex *H, size_t n, double *mag_db,
+                           double *ph)
+{
+    double prev = 0;
+    for (size_t i = 0; i < n; i++) {
+        double p = carg(H[i]) * (180 / M_PI);
+        if (i > 0)
+            p -= 360 * floor((p - prev + 180) / 360);
+        ph[i] = prev = p;
+        mag_db[i] = 20 * log10(fmax(cabs(H[i]), 1e-300));
+    }
 }

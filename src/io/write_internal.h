@@ -18,6 +18,10 @@ json_t *slew_json_array_(const double *x, size_t n, size_t stride);
  * releases root: SLEW_OK, SLEW_ERR_RANGE (bad: a non-finite number or no
  * memory while building) or SLEW_ERR_IO. */
 slew_status slew_json_emit_(FILE *fp, json_t *root, int bad);
+/* 20 log10 |H| (floored at -6000 dB) and the phase in degrees unwrapped
+ * along the n points (principal at the first) into mag_db and ph. */
+void slew_polar_unwrapped_(const double _Complex *H, size_t n, double *mag_db,
+                           double *ph);
 /* SLEW_ERR_IO if fp has seen an error, else SLEW_OK. */
 slew_status slew_write_status_(FILE *fp);
 

@@ -2,6 +2,7 @@
  * every curve thinned to what a figure shows. What to plot is computed by
  * the analysis layer; these only draw it. Running gnuplot is the
  * caller's. */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -510,6 +511,46 @@ static void draw_poles(const slew_report *r, FILE *gp)
     fputc('\n', gp);
 }
 
+/* The measured response of a report on Bode figure k (hub 0, tip 1) as
+ * the data block $meas (Hz, measured dB and deg, fitted dB and deg): its
+ * phases shifted by whole turns to meet the exact curve's at its first
+ * frequency. 0: none for this figure; 1: measured; 2: and fitted. */
+static int measured_block(const slew_report *r, int k, FILE *gp)
+{
+    const slew_fit_file *m = r->measured;
+    slew_output want = k == 0 ? SLEW_OUT_HUB_ANGLE : SLEW_OUT_TIP_ANGLE;
+    if (!m || !r->measured_exact || r->measured_out != want || m->n == 0)
+        return 0;
+    int fitted = r->measured_fitted != NULL;
+    double *pol = malloc(6 * m->n * sizeof *pol);
+    if (!pol)
+        return 0;
+    const double complex *H[3] = {m->H, r->measured_exact,
+                                  fitted ? r->measured_fitted : m->H};
+    for (int j = 0; j < 3; j++)
+        slew_polar_unwrapped_(H[j], m->n, pol + 2 * j * m->n,
+                              pol + (2 * j + 1) * m->n);
+    /* the turn: the exact curve of the figure at the nearest grid point */
+    const slew_freqresp *b = r->bode[k];
+    size_t near = 0;
+    for (size_t i = 1; i < b->n; i++)
+        if (fabs(log(b->w[i] / m->x[0])) < fabs(log(b->w[near] / m->x[0])))
+            near = i;
+    double turn = 360 * nearbyint((b->series[0].phase_deg[near] -
+                                   pol[3 * m->n]) / 360);
+    size_t stride = (2 * m->n + SLEW_PLOT_MAX_POINTS / 2 - 1) /
+                    (SLEW_PLOT_MAX_POINTS / 2);
+    fputs("$meas << EOD\n", gp);
+    for (size_t i = 0; i < m->n; i++)
+        if (i % stride == 0 || i + 1 == m->n)
+            fprintf(gp, "%.10g %.8g %.8g %.8g %.8g\n", SLEW_HZ(m->x[i]),
+                    pol[i], pol[m->n + i] + turn, pol[4 * m->n + i],
+                    pol[5 * m->n + i] + turn);
+    fputs("EOD\n", gp);
+    free(pol);
+    return 1 + fitted;
+}
+
 static void draw_bode(const slew_report *r, int k, FILE *gp)
 {
     const slew_freqresp *b = r->bode[k];
@@ -536,6 +577,7 @@ static void draw_bode(const slew_report *r, int k, FILE *gp)
               columns_for(2 * b->nseries));
     }
     free(hz);
+    int meas = measured_block(r, k, gp);
     for (int panel = 0; panel < 2; panel++) {
         fprintf(gp, "set ylabel '%s'\n%s", panel ? "phase [deg]" : "gain [dB]",
                 panel ? "set xlabel 'frequency [Hz]'\nunset key\n"
@@ -549,6 +591,12 @@ static void draw_bode(const slew_report *r, int k, FILE *gp)
                     ex ? "lw 4" : "lw 2 dt 2", ex ? "black" : colour[s % 8],
                     b->series[s].label);
         }
+        if (meas)
+            fprintf(gp, ", $meas using 1:%d with points pt 7 ps 0.5 lc rgb "
+                        "'#444444' title 'measured'", 2 + panel);
+        if (meas > 1)
+            fprintf(gp, ", $meas using 1:%d with lines lw 2 lc rgb '#e7298a' "
+                        "title 'exact, fitted'", 4 + panel);
         fputc('\n', gp);
     }
     fputs("unset multiplot\n", gp);

@@ -498,6 +498,48 @@ static void write_bode(FILE *fp, const slew_report *r)
     md(fp, "\n\n");
 }
 
+/* The measured response beside the exact one, and the fit of the keys the
+ * user named (slew fit's numbers). */
+static void write_measured(FILE *fp, const slew_report *r)
+{
+    if (!r->measured)
+        return;
+    md(fp, "### Measured response\n\n");
+    md(fp, "*%s: %zu frequencies of the %s per commanded angle, drawn as "
+       "points on its figure above.*", r->measured_path, r->measured->n,
+       slew_output_name(r->measured_out));
+    if (!r->fit_asked) {
+        md(fp, "\n\n");
+        return;
+    }
+    if (!r->fit) {
+        md(fp, "\n\n");
+        unavailable(fp, "The fit", &r->fit_part);
+        return;
+    }
+    const slew_fit *f = r->fit;
+    md(fp, " The exact model at the nominal values misses it by %s rms "
+       "(complex error relative to the measured magnitude); fitting %zu "
+       "key%s (`slew fit`, docs/physics.md §22) %s it to %s rms%s.\n\n",
+       N4(f->start_rms), f->nfree, PL(f->nfree),
+       f->converged ? "brings" : "did not converge; it got", N4(f->residual_rms),
+       f->global_step ? " after a coarse global step" : "");
+    md(fp, "| key | nominal | fitted | standard error |\n| --- | ---: | ---: | "
+       "---: |\n");
+    for (size_t j = 0; j < f->nfree; j++) {
+        const slew_fit_param *q = &f->params[j];
+        md(fp, "| `%s` | %s | %s | %s |\n", q->name, N4(q->start),
+           N4(q->value), q->have_stderr ? N4(q->stderr_) : "unidentifiable");
+    }
+    if (f->nunidentifiable)
+        md(fp, "\n**%zu combination%s of these keys %s not fixed by the "
+           "measurement** (their values are arbitrary along it: fix one of "
+           "its keys; `slew fit` prints the combination).\n",
+           f->nunidentifiable, PL(f->nunidentifiable),
+           f->nunidentifiable == 1 ? "is" : "are");
+    md(fp, "\n");
+}
+
 static void write_step(FILE *fp, const slew_report *r)
 {
     md(fp, "## 6. A slew maneuver\n\n");
@@ -966,6 +1008,7 @@ slew_status slew_write_report(FILE *fp, const slew_report *r)
     write_eigen(fp, r);
     write_poles(fp, r);
     write_bode(fp, r);
+    write_measured(fp, r);
     write_step(fp, r);
     write_compare(fp, r);
     write_design(fp, r);

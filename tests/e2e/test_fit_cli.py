@@ -176,5 +176,21 @@ bad(["fit", start, "--frf", frf, "--free", "EI", "--plot",
      os.path.join(tmp, "x.pdf")], "x.pdf")
 bad(["fit", start, "--frf", os.path.join(tmp, "missing.csv"), "--free", "EI"],
     "missing.csv")
+# --- the report: the measurement overlaid, the fitted values beside the
+# nominal ones
+start, frf = case_files("payload3")
+rep = os.path.join(tmp, "report")
+rc, out, err = run("report", start, "--measured", frf, "--measured-signal",
+                   "tip", "--fit", "EI,payload.mass,hub.inertia", "-o", rep)
+check(rc == 0, f"report --measured: rc {rc}, {err!r}")
+if rc == 0:
+    md = open(os.path.join(rep, "report.md")).read()
+    sec = md[md.find("### Measured response"):]
+    check("### Measured response" in md and "| `EI` | 0.364 | 0.28 |" in sec
+          and "| `payload.mass` | 0.021 | 0.03 |" in sec,
+          f"report: the measured section: {sec[:600]!r}")
+bad(["report", start, "--measured", os.path.join(tmp, "nan.csv"), "-o", rep],
+    "nan.csv:3: column 3 (im)")
+bad(["report", start, "--fit", "EI", "-o", rep], "--measured")
 shutil.rmtree(tmp)
 finish()
