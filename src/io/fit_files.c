@@ -408,10 +408,15 @@ static slew_status write_table(FILE *fp, const slew_fit *f)
     for (size_t i = 0; i < f->nunidentifiable; i++) {
         char buf[256];
         combination_text(f, &f->unidentifiable[i], buf, sizeof buf);
+        char se[32];
+        if (f->unidentifiable[i].se >= 1e300)
+            snprintf(se, sizeof se, "unbounded");
+        else
+            snprintf(se, sizeof se, "%.3g", f->unidentifiable[i].se);
         fprintf(fp, "\nUnidentifiable: the data do not fix %s (singular "
-                    "value ratio %.3g, standard error %.3g in the scaled "
+                    "value ratio %.3g, standard error %s in the scaled "
                     "coordinates); fix one of its keys\n",
-                buf, f->unidentifiable[i].rcond, f->unidentifiable[i].se);
+                buf, f->unidentifiable[i].rcond, se);
     }
     return slew_write_status_(fp);
 }
