@@ -32,13 +32,16 @@
  * (an H1 estimate at constant coherence). SLEW_FIT_ABSOLUTE weighs the
  * plain complex difference, divided by max |H_meas|.
  *
- * Coarse global step: when the first measured resonance (the largest
- * interior maximum of |H_meas|) is more than SLEW_FIT_PEAK_TOL away from
- * the start model's on the same grid, every free key in turn is scanned
- * over [x0 - log 4, x0 + log 4] in 48 steps (linear keys: +-3 scales), the
- * best cost kept, before the local solver starts: a start 30 % off (a
+ * Coarse global step: when the measured resonance (the largest interior
+ * maximum of |H_meas|) is more than SLEW_FIT_PEAK_TOL away from the start
+ * model's on the same grid, or the start's residual rms exceeds
+ * SLEW_FIT_FAR_RMS, every free key in turn is scanned over
+ * [x0 - log 4, x0 + log 4] in 48 steps (linear keys: +-3 scales), the best
+ * cost kept (passes repeated while they gain, at most 4), and the solver
+ * runs on the lowest quarter of the band (in log w), then half, three
+ * quarters and all of it, each stage after a scan: a start 30 % off (a
  * resonance 15 % away, many half-power widths of a lightly damped mode)
- * lands in the right basin.
+ * lands in the right basin. A time fit always scans first.
  *
  * Uncertainty: J = U S V^T (SVD of the Jacobian in x at the solution), the
  * residual variance s^2 = sum r^2 / (m - p), cov(x) = s^2 V S^-2 V^T,
@@ -187,9 +190,9 @@ typedef struct {
  * measured response data of the exact distributed closed loop
  * (slew_exact_freqresp of s->output). SLEW_ERR_ARG with detail for a bad
  * argument: a key the exact model does not have (beam.modal_damping), a
- * log-scaled key whose start value is 0 ("give a positive start"), data
- * not ascending, not finite or fewer points than 2 nkeys + 1; the
- * failures of the start system's response passed on. A fit that stops on
+ * log-scaled key whose start value is 0 ("a positive start value"), data
+ * not ascending, not finite, or no more residuals (2 per frequency) than
+ * keys; the failures of the start system's response passed on. A fit that stops on
  * the iteration limit is a result with converged 0, not an error.
  */
 slew_status slew_fit_frf(const slew_system *start, const size_t *keys,

@@ -7,7 +7,7 @@ start.ini: the same with the free keys 30 % off; frf.csv or response.csv:
 the measurement) and tests/ref/fit.json (per case: the free keys, their
 true and start values, the signal, the noise, what the fit must find).
 Run with /usr/bin/python3 (Debian's python3-mpmath, -numpy, -scipy);
-about a minute.
+about 20 s.
 
 The exact frequency response is tests/ref/gen_rig.py's derivation (the
 6x6 boundary-value problem of the beam, hub, shaft, motor and armature at
