@@ -164,6 +164,18 @@ int cmd_info(int argc, char **argv)
         {"La", "H", "armature inductance", sys.La},
         {"gauge_at", "m", "strain gauge station", sys.gauge_at},
         {"thickness", "m", "beam thickness (strain)", sys.thickness},
+        /* Nonlinear elements: slew sim only (the rest is linear). */
+        {"friction_static", "N m", "breakaway friction (sim)",
+         sys.friction_static},
+        {"friction_coulomb", "N m", "Coulomb friction (sim)",
+         sys.friction_coulomb},
+        {"vmax", "V", "amplifier voltage limit (sim)", sys.vmax},
+        {"imax", "A", "amplifier current limit (sim)", sys.imax},
+        {"backlash", "rad", "gear backlash half-width (sim)", sys.backlash},
+        {"sample_rate", "Hz", "controller sample rate (sim)",
+         sys.sample_rate},
+        {"encoder_counts", "-", "encoder counts/rev (sim)",
+         sys.encoder_counts},
     };
 
     if (fmt == CLI_FMT_JSON) {
@@ -212,6 +224,9 @@ int cmd_info(int argc, char **argv)
                 "value", "unit");
         print_rows(f.fp, inputs, ninputs, 0, 0);
         print_rows(f.fp, rig_inputs, N_(rig_inputs), 0, 1);
+        if (slew_system_nonlinear(&sys))
+            fputs("(sim): nonlinear, in slew sim only; every other command "
+                  "analyses the linear part\n", f.fp);
         fprintf(f.fp, "\n%-16s %-28s %14s  %s\n", "derived", "meaning",
                 "value", "unit");
         print_rows(f.fp, rows, nrows, 0, 0);

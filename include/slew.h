@@ -286,7 +286,50 @@ typedef struct {
     double gauge_at;        /**< strain gauge station x_g [m], in [0, L] */
     double thickness;       /**< beam thickness h for the strain output
                                  [m], >= 0; 0: no strain output */
+    /* Nonlinear elements (docs/physics.md §18). 0 means absent. Only the
+     * nonlinear simulation (slew_nlsim_*, slew_nlsim.h) has them; every
+     * linear computation (models, poles, responses, step, report)
+     * analyses the linear part and ignores them. */
+    double friction_static;  /**< breakaway torque T_s at the beam side of
+                                  the gear [N m], >= 0; 0: equal to the
+                                  Coulomb torque; else >= friction_coulomb */
+    double friction_coulomb; /**< Coulomb (sliding) torque T_c at the beam
+                                  side [N m], >= 0 */
+    double vmax;             /**< amplifier voltage limit |e_a| [V], >= 0;
+                                  0: none */
+    double imax;             /**< amplifier current limit |i_a| [A], >= 0;
+                                  0: none */
+    double backlash;         /**< gear backlash half-width delta at the beam
+                                  side [rad], >= 0 (needs shaft_stiffness:
+                                  the mesh's stiffness once engaged) */
+    double sample_rate;      /**< digital controller's rate [Hz], >= 0; 0:
+                                  a continuous servo */
+    double encoder_counts;   /**< encoder counts per revolution of the
+                                  encoder (hub) angle, a whole number >= 0,
+                                  at most SLEW_ENCODER_COUNTS_MAX; 0: no
+                                  quantization */
 } slew_system;
+
+/** Largest encoder_counts accepted. */
+#define SLEW_ENCODER_COUNTS_MAX 1e12
+
+/** Nonlinear elements present in a system (bits of
+ *  slew_system_nonlinear). */
+typedef enum {
+    SLEW_NONLINEAR_FRICTION = 1 << 0,  /**< friction_static or _coulomb > 0 */
+    SLEW_NONLINEAR_AMPLIFIER = 1 << 1, /**< vmax or imax > 0 */
+    SLEW_NONLINEAR_BACKLASH = 1 << 2,  /**< backlash > 0 */
+    SLEW_NONLINEAR_SAMPLED = 1 << 3    /**< sample_rate > 0 (the encoder's
+                                            counts act only then) */
+} slew_nonlinear;
+
+/** The SLEW_NONLINEAR_ bits of sys (0: a linear system, or NULL). */
+unsigned slew_system_nonlinear(const slew_system *sys);
+
+/** The section.key of the lowest nonlinear element set in bits
+ *  ("friction.static", "amplifier.vmax", "gear.backlash",
+ *  "controller.sample_rate"); "" for 0. */
+const char *slew_nonlinear_name(unsigned bits);
 
 /** Rig extensions present in a system (bits of slew_system_features). */
 typedef enum {

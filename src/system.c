@@ -28,6 +28,32 @@ void slew_system_default(slew_system *sys)
     sys->payload_mass = sys->payload_inertia = sys->payload_offset = 0.0;
     sys->shaft_stiffness = sys->kelvin_voigt = sys->modal_damping = 0.0;
     sys->La = sys->gauge_at = sys->thickness = 0.0;
+    sys->friction_static = sys->friction_coulomb = 0.0;
+    sys->vmax = sys->imax = sys->backlash = 0.0;
+    sys->sample_rate = sys->encoder_counts = 0.0;
+}
+
+unsigned slew_system_nonlinear(const slew_system *s)
+{
+    if (!s)
+        return 0;
+    return (s->friction_static > 0 || s->friction_coulomb > 0
+                ? SLEW_NONLINEAR_FRICTION
+                : 0u) |
+           (s->vmax > 0 || s->imax > 0 ? SLEW_NONLINEAR_AMPLIFIER : 0u) |
+           (s->backlash > 0 ? SLEW_NONLINEAR_BACKLASH : 0u) |
+           (s->sample_rate > 0 ? SLEW_NONLINEAR_SAMPLED : 0u);
+}
+
+const char *slew_nonlinear_name(unsigned f)
+{
+    static const char *const names[] = {"friction.static", "amplifier.vmax",
+                                        "gear.backlash",
+                                        "controller.sample_rate"};
+    for (unsigned b = 0; b < sizeof names / sizeof names[0]; b++)
+        if (f & (1u << b))
+            return names[b];
+    return "";
 }
 
 unsigned slew_system_features(const slew_system *s)
@@ -80,6 +106,9 @@ static const field_rule rules[] = {
     SLEW_FIELD_(payload_offset, ANY), SLEW_FIELD_(shaft_stiffness, 0),
     SLEW_FIELD_(kelvin_voigt, 0), SLEW_FIELD_(modal_damping, 0),
     SLEW_FIELD_(La, 0), SLEW_FIELD_(gauge_at, 0), SLEW_FIELD_(thickness, 0),
+    SLEW_FIELD_(friction_static, 0), SLEW_FIELD_(friction_coulomb, 0),
+    SLEW_FIELD_(vmax, 0), SLEW_FIELD_(imax, 0), SLEW_FIELD_(backlash, 0),
+    SLEW_FIELD_(sample_rate, 0), SLEW_FIELD_(encoder_counts, 0),
 };
 
 static void derive_unchecked(const slew_system *s, slew_derived *d)
@@ -210,6 +239,14 @@ slew_status slew_system_check(const slew_system *sys, const char **bad_field)
                             ? "modal_damping (must be below 1)"
                         : !(sys->gauge_at <= sys->length)
                             ? "gauge_at (must lie on the beam, <= length)"
+                        : sys->friction_static > 0 &&
+                                sys->friction_static < sys->friction_coulomb
+                            ? "friction_static (the breakaway torque must "
+                              "be >= the Coulomb torque, or 0)"
+                        : !(sys->encoder_counts <= SLEW_ENCODER_COUNTS_MAX) ||
+                                sys->encoder_counts != floor(sys->encoder_counts)
+                            ? "encoder_counts (must be a whole number up to "
+                              "1e12)"
                             : NULL;
     if (bound) {
         if (bad_field)

@@ -51,6 +51,13 @@ static const key_def keys[] = {
     KEY_("shaft.stiffness", shaft_stiffness, "N m/rad"),
     KEY_("sensor.gauge_at", gauge_at, "m"),
     KEY_("sensor.thickness", thickness, "m"),
+    KEY_("friction.static", friction_static, "N m"),
+    KEY_("friction.coulomb", friction_coulomb, "N m"),
+    KEY_("amplifier.vmax", vmax, "V"),
+    KEY_("amplifier.imax", imax, "A"),
+    KEY_("gear.backlash", backlash, "rad"),
+    KEY_("controller.sample_rate", sample_rate, "Hz"),
+    KEY_("controller.encoder_counts", encoder_counts, "-"),
 };
 #define NKEYS (sizeof keys / sizeof keys[0])
 

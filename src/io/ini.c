@@ -22,10 +22,12 @@
 
 enum {
     SEC_BEAM, SEC_MOTOR, SEC_GEAR, SEC_HUB, SEC_SERVO,
-    SEC_PAYLOAD, SEC_SHAFT, SEC_SENSOR, SEC_COUNT
+    SEC_PAYLOAD, SEC_SHAFT, SEC_SENSOR, SEC_FRICTION, SEC_AMPLIFIER,
+    SEC_CONTROLLER, SEC_COUNT
 };
 static const char *const section_names[SEC_COUNT] = {
-    "beam", "motor", "gear", "hub", "servo", "payload", "shaft", "sensor"};
+    "beam", "motor", "gear", "hub", "servo", "payload", "shaft", "sensor",
+    "friction", "amplifier", "controller"};
 
 enum {
     K_LENGTH, K_EI, K_E, K_I, K_RHO, K_DENSITY, K_AREA,
@@ -36,6 +38,8 @@ enum {
     K_KELVIN_VOIGT, K_MODAL_DAMPING, K_LA,
     K_PAYLOAD_MASS, K_PAYLOAD_INERTIA, K_PAYLOAD_OFFSET,
     K_SHAFT_STIFFNESS, K_GAUGE_AT, K_THICKNESS,
+    K_FRICTION_STATIC, K_FRICTION_COULOMB, K_VMAX, K_IMAX, K_BACKLASH,
+    K_SAMPLE_RATE, K_ENCODER_COUNTS,
     K_COUNT
 };
 
@@ -71,6 +75,13 @@ static const key_spec keys[K_COUNT] = {
     [K_SHAFT_STIFFNESS] = {SEC_SHAFT, "stiffness", 0},
     [K_GAUGE_AT] = {SEC_SENSOR, "gauge_at", 0},
     [K_THICKNESS] = {SEC_SENSOR, "thickness", 0},
+    [K_FRICTION_STATIC] = {SEC_FRICTION, "static", 0},
+    [K_FRICTION_COULOMB] = {SEC_FRICTION, "coulomb", 0},
+    [K_VMAX] = {SEC_AMPLIFIER, "vmax", 0},
+    [K_IMAX] = {SEC_AMPLIFIER, "imax", 0},
+    [K_BACKLASH] = {SEC_GEAR, "backlash", 0},
+    [K_SAMPLE_RATE] = {SEC_CONTROLLER, "sample_rate", 0},
+    [K_ENCODER_COUNTS] = {SEC_CONTROLLER, "encoder_counts", 0},
 };
 
 /* Longest line handed to inih: its buffer is INI_MAX_LINE (200) bytes and
@@ -158,7 +169,8 @@ static int section_header(parser *p, char *s)
         }
     }
     fail(p, p->line,
-         "[%s]: unknown section (expected beam, motor, gear, hub or servo)",
+         "[%s]: unknown section (expected beam, motor, gear, hub, servo, "
+         "payload, shaft, sensor, friction, amplifier or controller)",
          name);
     return -1;
 }
@@ -403,6 +415,13 @@ static slew_status load_stream(FILE *fp, const char *name, slew_system *sys,
     s.shaft_stiffness = opt(&p, K_SHAFT_STIFFNESS, 0.0);
     s.gauge_at = opt(&p, K_GAUGE_AT, 0.0);
     s.thickness = opt(&p, K_THICKNESS, 0.0);
+    s.friction_static = opt(&p, K_FRICTION_STATIC, 0.0);
+    s.friction_coulomb = opt(&p, K_FRICTION_COULOMB, 0.0);
+    s.vmax = opt(&p, K_VMAX, 0.0);
+    s.imax = opt(&p, K_IMAX, 0.0);
+    s.backlash = opt(&p, K_BACKLASH, 0.0);
+    s.sample_rate = opt(&p, K_SAMPLE_RATE, 0.0);
+    s.encoder_counts = opt(&p, K_ENCODER_COUNTS, 0.0);
 
     const char *bad = NULL;
     slew_status st = slew_system_check(&s, &bad);
