@@ -50,6 +50,7 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_io.h
   include/slew_analysis.h
   include/slew_sweep.h
+  include/slew_nlsim.h
 )
 
 # libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
@@ -63,6 +64,7 @@ set(SLEW_CORE_SOURCES
   src/freqresp.c
   src/models.c
   src/modes.c
+  src/nlsim.c
   src/numcheck.c
   src/poles.c
   src/profile.c
@@ -76,6 +78,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/map.c
   src/analysis/metrics.c
   src/analysis/modes.c
+  src/analysis/nlsim.c
   src/analysis/plausibility.c
   src/analysis/paper.c
   src/analysis/poles.c
@@ -155,7 +158,9 @@ function(slew_add_library name)
 endfunction()
 
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
-  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot OpenMP::OpenMP_C m)
+  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot
+        slew_deps::sundials_cvode slew_deps::sundials_nvecserial
+        OpenMP::OpenMP_C m)
 # src/blas.c's constructor (OpenBLAS on one thread by default) is referenced
 # by nothing, so a static link must ask for it; slew.pc says the same.
 set(SLEW_STATIC_LINK_OPTION "-Wl,--undefined=slew_blas_threads_default_")
@@ -186,6 +191,7 @@ if(SLEW_BUILD_CLI)
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
+    cli/cmd_sim.c
     cli/cmd_sweep.c
     cli/cmd_table2.c
     cli/common.c
@@ -290,6 +296,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_metrics.c
     tests/unit/test_models.c
     tests/unit/test_models_rig.c
+    tests/unit/test_nlsim.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c

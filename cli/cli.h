@@ -35,6 +35,7 @@ int cmd_report(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_locus(int argc, char **argv);
 int cmd_sweep_merge(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

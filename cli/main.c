@@ -23,6 +23,7 @@ static const command commands[] = {
     {"bode", cmd_bode, "frequency responses, exact and truncated"},
     {"compare", cmd_compare, "every truncated model against the exact one"},
     {"step", cmd_step, "slew maneuvers in time"},
+    {"sim", cmd_sim, "nonlinear simulation: friction, limits, backlash"},
     {"report", cmd_report, "the main job: a report for one system"},
     {"locus", cmd_locus, "root loci of the exact system and the models"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},

@@ -54,6 +54,21 @@ function(slew_find_dependencies found_var missing_var)
       list(APPEND missing slicot)
     endif()
   endif()
+  # SUNDIALS (CVODE and its serial vectors): the nonlinear simulation
+  # (src/nlsim.c). Debian's libsundials-dev ships CMake files that want
+  # every SUNDIALS component; the two libraries are named directly.
+  foreach(lib sundials_cvode sundials_nvecserial)
+    if(NOT TARGET slew_deps::${lib})
+      find_library(SLEW_${lib}_LIBRARY ${lib})
+      if(SLEW_${lib}_LIBRARY)
+        add_library(slew_deps::${lib} UNKNOWN IMPORTED)
+        set_target_properties(slew_deps::${lib} PROPERTIES
+                              IMPORTED_LOCATION "${SLEW_${lib}_LIBRARY}")
+      else()
+        list(APPEND missing ${lib})
+      endif()
+    endif()
+  endforeach()
   if(missing)
     set(${found_var} FALSE PARENT_SCOPE)
   else()
