@@ -99,6 +99,7 @@ set(SLEW_IO_SOURCES
   src/io/sweep_files.c
   src/io/write_compare.c
   src/io/write_freqresp.c
+  src/io/write_friction_map.c
   src/io/write_json.c
   src/io/write_locus.c
   src/io/write_model.c
@@ -179,6 +180,7 @@ if(SLEW_BUILD_CLI)
   set(SLEW_CLI_SOURCES
     cli/cmd_bench_eigen.c
     cli/cmd_bench_step.c
+    cli/cmd_bench_sim.c
     cli/cmd_bode.c
     cli/cmd_compare.c
     cli/cmd_eigen.c
@@ -192,6 +194,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_slope.c
     cli/cmd_step.c
     cli/cmd_sim.c
+    cli/cmd_friction_map.c
     cli/cmd_sweep.c
     cli/cmd_table2.c
     cli/common.c

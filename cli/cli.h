@@ -25,6 +25,7 @@ int cmd_modes(int argc, char **argv);
 int cmd_slope(int argc, char **argv);
 int cmd_bench_eigen(int argc, char **argv);
 int cmd_bench_step(int argc, char **argv);
+int cmd_bench_sim(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_model(int argc, char **argv);
 int cmd_poles(int argc, char **argv);
@@ -36,6 +37,7 @@ int cmd_sweep(int argc, char **argv);
 int cmd_locus(int argc, char **argv);
 int cmd_sweep_merge(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
+int cmd_friction_map(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

@@ -43,7 +43,7 @@ static const char *help =
     "  --tip-deflection M  initial tip deflection [m] (release only)\n"
     "  --stiffening    centripetal stiffening Omega^2 G q, Omega the root\n"
     "                  angle's rate\n"
-    "  --rtol TOL      CVODE's relative tolerance (default 1e-12; absolute:\n"
+    "  --rtol TOL      CVODE's relative tolerance (default 1e-11; absolute:\n"
     "                  TOL times each state's scale)\n"
     "  --format F      table, csv, or json (default: from -o FILE, else\n"
     "                  table)\n"

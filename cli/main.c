@@ -24,11 +24,12 @@ static const command commands[] = {
     {"compare", cmd_compare, "every truncated model against the exact one"},
     {"step", cmd_step, "slew maneuvers in time"},
     {"sim", cmd_sim, "nonlinear simulation: friction, limits, backlash"},
+    {"friction-map", cmd_friction_map, "tip vibration against hub friction"},
     {"report", cmd_report, "the main job: a report for one system"},
     {"locus", cmd_locus, "root loci of the exact system and the models"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},
     {"sweep-merge", cmd_sweep_merge, "joins the shards of a sweep"},
-    {"bench", NULL, "benchmarks: 'bench eigen', 'bench step'"},
+    {"bench", NULL, "benchmarks: 'bench eigen', 'bench step', 'bench sim'"},
 };
 
 static void usage(FILE *fp)
@@ -45,16 +46,20 @@ static void usage(FILE *fp)
 static int bench(int argc, char **argv)
 {
     if (argc < 2)
-        return cli_error("bench: which benchmark? 'eigen' or 'step'");
+        return cli_error("bench: which benchmark? 'eigen', 'step' or 'sim'");
     if (strcmp(argv[1], "eigen") == 0)
         return cmd_bench_eigen(argc - 1, argv + 1);
     if (strcmp(argv[1], "step") == 0)
         return cmd_bench_step(argc - 1, argv + 1);
+    if (strcmp(argv[1], "sim") == 0)
+        return cmd_bench_sim(argc - 1, argv + 1);
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-        puts("usage: slew bench eigen|step [OPTIONS]  (see --help of each)");
+        puts("usage: slew bench eigen|step|sim [OPTIONS]  (see --help of "
+             "each)");
         return CLI_EXIT_OK;
     }
-    return cli_error("bench: unknown benchmark '%s' (expected eigen|step)",
+    return cli_error("bench: unknown benchmark '%s' (expected "
+                     "eigen|step|sim)",
                      argv[1]);
 }
 

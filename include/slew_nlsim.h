@@ -37,7 +37,7 @@ extern "C" {
 #endif
 
 /** Default relative tolerance of the integration. */
-#define SLEW_NLSIM_RTOL 1e-12
+#define SLEW_NLSIM_RTOL 1e-11
 
 /** Most switching events one run accepts (SLEW_ERR_NOCONV above: a
  *  chattering switch). */
@@ -77,6 +77,7 @@ typedef struct {
     size_t events;       /**< switches located (stick, slip, limits,
                               backlash) */
     size_t stick_events; /**< of which the hub stuck */
+    size_t slip_events;  /**< and a stuck hub broke away */
     size_t samples_ctl;  /**< controller samples (0: continuous) */
     double stuck_time;   /**< total time the hub was stuck [s] */
     double energy_start; /**< stored energy at t = 0 [J]: kinetic, the
@@ -90,9 +91,9 @@ typedef struct {
 /**
  * Simulates spec for sys into *out (one series, named by the model, with
  * its metrics; the input column is theta_ref). stats may be NULL.
- * SLEW_ERR_ARG for a bad spec (detail names it); SLEW_ERR_UNSUPPORTED for
- * a torque-input model, backlash without a shaft (the mesh's stiffness),
- * or --stiffening when slew_model_spin_stiffness is not available;
+ * SLEW_ERR_ARG for a bad spec (detail names it), a torque-input model or
+ * backlash without a shaft (the mesh's stiffness); SLEW_ERR_UNSUPPORTED
+ * for stiffening when slew_model_spin_stiffness is not available;
  * SLEW_ERR_NOCONV when CVODE fails or the switches chatter.
  */
 slew_status slew_analysis_nlsim(const slew_system *sys,
@@ -103,17 +104,18 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
 
 /** The dominant frequency [Hz] of output `out` of series `series` of r
  *  over t >= t0: the maximum of the Hann-windowed discrete-time Fourier
- *  transform of the samples (mean removed) over (0, Nyquist), refined by
+ *  transform of the samples (mean removed) over (0, fmax) (fmax 0 or
+ *  above: the Nyquist frequency), refined by
  *  golden-section search (a fraction of a percent for a decaying
  *  oscillation over a few tens of periods; robust to the higher modes that
  *  make zero crossings miscount). *hz = 0 for fewer than 8 samples or a
  *  constant signal. */
 slew_status slew_time_dominant_frequency(const slew_time_response *r,
                                          size_t series, slew_output out,
-                                         double t0, double *hz);
+                                         double t0, double fmax, double *hz);
 
 /** The paper's Discussion as a figure: the open loop (Kp = Kv = 0, the
- *  open-voltage model) released from a tip deflection, its residual tip
+ *  case-1 model: clamped-free modes and the hub's rotation) released from a tip deflection, its residual tip
  *  vibration's frequency against the hub's static friction. */
 typedef struct {
     size_t n;            /**< friction torques */
@@ -130,13 +132,14 @@ typedef struct {
     double root_moment;  /**< root moment at release [N m]: above it the
                               hub never slips */
     double transition;   /**< smallest torque of the map at which the hub
-                              stayed stuck throughout (0: none) [N m] */
+                              never slipped (0: none) [N m] */
     double tip_deflection; /**< initial tip deflection [m] */
     size_t modes;
     double tend;         /**< window [s] */
 } slew_friction_map;
 
-/** The map for T_s from..to (0 < from < to) at `points` (2..1000) values,
+/** The map for T_s from..to (0 < from < to; both NAN: 1e-3 to 10 times
+ *  the root moment at release) at `points` (2..1000) values,
  *  `modes` basis modes, released from a tip deflection of tip_deflection
  *  [m] (NAN: L / 100), over 20 clamped-free periods. */
 slew_status slew_analysis_friction_map(const slew_system *sys, double from,
@@ -151,6 +154,12 @@ void slew_friction_map_free(slew_friction_map **m);
  *  freq_hz, stuck_fraction}. */
 slew_status slew_write_friction_map(FILE *fp, const slew_friction_map *m,
                                     slew_format fmt);
+
+/** The gnuplot commands of the map (frequency against T_s, log axis), the
+ *  two frequencies as lines and the root moment at release as a mark (as
+ *  the slew_plot_* of slew_io.h: the caller runs gnuplot and sets its
+ *  terminal and output). In libslew_io. */
+slew_status slew_plot_friction_map(FILE *gp, const slew_friction_map *m);
 
 #ifdef __cplusplus
 }

@@ -568,6 +568,7 @@ slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
                     accel(&r, tret, yy, 1, &hold, NULL, NULL);
                     r.friction = FRICTION_SLIP;
                     r.slip_dir = hold >= 0 ? 1.0 : -1.0;
+                    st0.slip_events++;
                 } else if (friction_decide(&r, tret, yy)) {
                     st0.stick_events++;
                 }

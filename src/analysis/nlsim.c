@@ -212,7 +212,7 @@ static slew_status check_spec(const slew_system *sys,
                                 bad ? bad : "?");
     if (spec->kind == SLEW_MODEL_OPEN_CLAMPED ||
         spec->kind == SLEW_MODEL_OPEN_PINNED)
-        return slew_detail_set_(detail, SLEW_ERR_UNSUPPORTED, "model %s takes "
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "model %s takes "
                                 "a torque input; the simulation drives the "
                                 "motor through its amplifier (use servo, "
                                 "case1..3, auto or open-voltage)",
@@ -224,7 +224,7 @@ static slew_status check_spec(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "--profile release "
                                 "needs a finite --tip-deflection");
     if (sys->backlash > 0 && !(sys->shaft_stiffness > 0))
-        return slew_detail_set_(detail, SLEW_ERR_UNSUPPORTED, "gear.backlash "
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "gear.backlash "
                                 "needs shaft.stiffness (the gear mesh's "
                                 "stiffness once engaged, between the motor "
                                 "side and the hub)");
@@ -349,7 +349,7 @@ static double window_power(const double *y, size_t stride, size_t n,
 
 slew_status slew_time_dominant_frequency(const slew_time_response *r,
                                          size_t series, slew_output out,
-                                         double t0, double *hz)
+                                         double t0, double fmax_in, double *hz)
 {
     if (!r || !hz || series >= r->nseries || (int)out < 0 ||
         out >= SLEW_OUT_COUNT)
@@ -369,7 +369,7 @@ slew_status slew_time_dominant_frequency(const slew_time_response *r,
     mean /= (double)n;
     /* a grid at a quarter of the resolution 1 / T, then golden section */
     const double T = (double)(n - 1) * dt, df = 0.25 / T;
-    const double fmax = 0.5 / dt;
+    const double fmax = fmax_in > 0 ? fmin(fmax_in, 0.5 / dt) : 0.5 / dt;
     double best = 0, fbest = 0;
     for (double f = df; f < fmax; f += df) {
         double p = window_power(y, SLEW_OUT_COUNT, n, mean, dt, f);
@@ -396,4 +396,150 @@ slew_status slew_time_dominant_frequency(const slew_time_response *r,
     }
     *hz = 0.5 * (a + b);
     return SLEW_OK;
+}
+
+void slew_friction_map_free(slew_friction_map **m)
+{
+    if (!m || !*m)
+        return;
+    free((*m)->torque); /* one block */
+    free(*m);
+    *m = NULL;
+}
+
+/* The first clamped-free and the first flexible free-hub (spring-free,
+ * kL/EI = 0, the hub's inertia) frequencies [Hz], payload included. */
+static slew_status map_lines(const slew_system *sys, double *fc, double *fp)
+{
+    slew_derived d;
+    slew_status st = slew_system_derive(sys, &d);
+    slew_bc bc = {SLEW_BC_CLAMPED, 0, 0, d.tip_mass_nd, d.tip_inertia_nd,
+                  d.tip_offset_nd};
+    slew_mode md[2];
+    if (st == SLEW_OK)
+        st = slew_modes(&bc, 1, md);
+    if (st != SLEW_OK)
+        return st;
+    *fc = SLEW_HZ(md[0].omega / d.tau0);
+    bc.kind = SLEW_BC_SPRING;
+    bc.hub_inertia = d.hub_inertia_nd;
+    st = slew_modes(&bc, 2, md);
+    if (st == SLEW_OK)
+        *fp = SLEW_HZ(md[1].omega / d.tau0);
+    return st;
+}
+
+slew_status slew_analysis_friction_map(const slew_system *sys, double from,
+                                       double to, size_t points, size_t modes,
+                                       double tip_deflection,
+                                       slew_friction_map **out,
+                                       slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *out = NULL;
+    const int dflt = isnan(from) && isnan(to);
+    if (!sys || (!dflt && !(from > 0 && to > from && isfinite(to))) ||
+        points < 2 || points > 1000)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "the friction range "
+                                "needs 0 < from < to and 2..1000 points");
+    /* The open loop: no servo, no controller, the amplifier at 0 V (a
+     * shorted armature: the back-emf still damps the hub). */
+    slew_system s0 = *sys;
+    s0.Kp = s0.Kv = 0;
+    s0.vmax = s0.imax = s0.sample_rate = s0.encoder_counts = 0;
+    s0.backlash = 0;
+    const double ratio = sys->friction_static > 0
+                             ? sys->friction_coulomb / sys->friction_static
+                             : 1.0;
+    slew_friction_map *m = calloc(1, sizeof *m);
+    double *blk = calloc(3 * points, sizeof *blk);
+    if (!m || !blk) {
+        free(m);
+        free(blk);
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    }
+    m->n = points;
+    m->torque = blk;
+    m->freq_hz = blk + points;
+    m->stuck = blk + 2 * points;
+    m->modes = modes;
+    m->tip_deflection =
+        isfinite(tip_deflection) ? tip_deflection : sys->length / 100;
+    slew_status st = map_lines(&s0, &m->f_clamped, &m->f_pinned);
+    if (st != SLEW_OK) {
+        slew_detail_set_(detail, st, "cannot compute the clamped and free "
+                         "frequencies: %s", slew_status_str(st));
+        goto done;
+    }
+    /* 20 clamped-free periods, 50 samples per free-hub period */
+    m->tend = 20 / m->f_clamped;
+    slew_nlsim_spec spec;
+    slew_nlsim_spec_default(&spec);
+    /* clamped-free modes hold a stuck hub exactly and a free one well */
+    spec.kind = SLEW_MODEL_CASE1;
+    spec.modes = modes;
+    spec.release = 1;
+    spec.tip_deflection = m->tip_deflection;
+    spec.tend = m->tend;
+    spec.dt = 1 / (50 * fmax(m->f_pinned, m->f_clamped));
+    spec.rtol = 1e-9; /* frequencies, not samples to 1e-8 */
+    /* the root moment at release: the hold of the static shape */
+    {
+        slew_model *mo = NULL;
+        plant_owner po = {0};
+        st = slew_analysis_model(&s0, spec.kind, modes, &mo, detail);
+        double *x0 = mo ? calloc(mo->nstates, sizeof *x0) : NULL;
+        if (st == SLEW_OK && !x0)
+            st = slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+        if (st == SLEW_OK)
+            st = plant_of(mo, 0, &po, detail);
+        if (st == SLEW_OK)
+            st = release_state(&po.p, s0.length, m->tip_deflection, x0,
+                               &m->root_moment, detail);
+        m->root_moment = fabs(m->root_moment);
+        plant_free(&po);
+        free(x0);
+        slew_model_free(&mo);
+        if (st != SLEW_OK)
+            goto done;
+    }
+    if (dflt) { /* bracket the root moment at release */
+        from = 1e-3 * m->root_moment;
+        to = 10 * m->root_moment;
+        if (!(from > 0 && isfinite(to))) {
+            st = slew_detail_set_(detail, SLEW_ERR_RANGE, "no root moment at "
+                                  "release to scale the friction range by");
+            goto done;
+        }
+    }
+    for (size_t k = 0; k < points; k++) {
+        double T = from * pow(to / from, (double)k / (double)(points - 1));
+        if (k == points - 1)
+            T = to;
+        s0.friction_static = T;
+        s0.friction_coulomb = T * ratio;
+        slew_time_response *r = NULL;
+        slew_nlsim_stats stats;
+        st = slew_analysis_nlsim(&s0, &spec, NULL, &r, &stats, detail);
+        if (st == SLEW_OK)
+            st = slew_time_dominant_frequency(
+                r, 0, SLEW_OUT_TIP_DEFLECTION, 0,
+                4 * fmax(m->f_clamped, m->f_pinned), &m->freq_hz[k]);
+        slew_time_response_free(&r);
+        if (st != SLEW_OK)
+            goto done;
+        m->torque[k] = T;
+        m->stuck[k] = fmin(1.0, stats.stuck_time / m->tend);
+        if (m->transition == 0 && stats.slip_events == 0 &&
+            stats.stuck_time > 0)
+            m->transition = T;
+    }
+done:
+    if (st != SLEW_OK)
+        slew_friction_map_free(&m);
+    *out = m;
+    return st;
 }

@@ -243,7 +243,7 @@ static double frequency(const slew_time_response *r)
 {
     double f = 0;
     assert_int_equal(slew_time_dominant_frequency(r, 0, SLEW_OUT_TIP_DEFLECTION,
-                                                  0, &f),
+                                                  0, 0, &f),
                      SLEW_OK);
     return f;
 }
@@ -354,13 +354,13 @@ static void test_refusals(void **state)
     slew_detail d;
     sp.kind = SLEW_MODEL_OPEN_PINNED;
     assert_int_equal(slew_analysis_nlsim(&sys, &sp, NULL, &r, NULL, &d),
-                     SLEW_ERR_UNSUPPORTED);
+                     SLEW_ERR_ARG);
     assert_null(r);
     assert_true(d.text[0] != '\0');
     slew_nlsim_spec_default(&sp);
     sys.backlash = 1e-3; /* no shaft */
     assert_int_equal(slew_analysis_nlsim(&sys, &sp, NULL, &r, NULL, &d),
-                     SLEW_ERR_UNSUPPORTED);
+                     SLEW_ERR_ARG);
     sys.backlash = 0;
     sp.release = 1; /* no tip deflection */
     assert_int_equal(slew_analysis_nlsim(&sys, &sp, NULL, &r, NULL, &d),

@@ -1,0 +1,93 @@
+/* slew bench sim: speed of the nonlinear simulation. The default system
+ * with hub friction and a voltage limit, a servo model of N modes, a
+ * cycloidal slew over 10 s with stick-slip at its ends. */
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "slew_nlsim.h"
+
+static const char help[] =
+    "usage: slew bench sim [--modes N] [--rtol TOL] [-o FILE]\n"
+    "\n"
+    "Simulates the default system with hub friction (T_s = 0.05 N m,\n"
+    "T_c = 0.03 N m) and a 20 V amplifier, servo model with N modes, a\n"
+    "1 rad cycloidal slew in 1 s sampled every 10 ms to t = 10 s (the\n"
+    "hub sticks and slips as it comes to rest), and prints one line:\n"
+    "seconds=T steps=S steps_per_s=R events=E events_per_s=Q.\n"
+    "\n"
+    "  --modes N   basis modes 1..100 (default 10)\n"
+    "  --rtol TOL  CVODE's relative tolerance (default that of slew sim)\n"
+    "  -o FILE     write the line to FILE\n";
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int cmd_bench_sim(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"modes", required_argument, NULL, 'm'},
+        {"rtol", required_argument, NULL, 'r'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    slew_nlsim_spec spec;
+    slew_nlsim_spec_default(&spec);
+    spec.modes = 10;
+    const char *out = NULL;
+    cli_getopt_reset();
+    int c;
+    while ((c = cli_getopt(argc, argv, "m:r:o:h", opts)) != -1) {
+        switch (c) {
+        case 'm':
+            if (cli_size("--modes", optarg, 1, 100, &spec.modes) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'r':
+            if (cli_double("--rtol", optarg, 1e-13, 1e-3, 0, &spec.rtol))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        default:
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (optind < argc)
+        return cli_error("bench sim: unexpected argument '%s'", argv[optind]);
+    slew_system sys;
+    slew_system_default(&sys);
+    sys.friction_static = 0.05;
+    sys.friction_coulomb = 0.03;
+    sys.vmax = 20;
+    spec.profile = (slew_profile){SLEW_PROFILE_CYCLOIDAL, 1.0, 1.0};
+    spec.tend = 10;
+    spec.dt = 0.01;
+    slew_time_response *r = NULL;
+    slew_nlsim_stats st;
+    slew_detail detail;
+    const double t0 = now();
+    slew_status s = slew_analysis_nlsim(&sys, &spec, NULL, &r, &st, &detail);
+    const double sec = now() - t0;
+    slew_time_response_free(&r);
+    if (s != SLEW_OK)
+        return cli_analysis_fail("bench sim", s, &detail);
+    cli_file f;
+    if (cli_file_open(&f, out) != 0)
+        return CLI_EXIT_FAIL;
+    fprintf(f.fp,
+            "seconds=%.6f steps=%zu steps_per_s=%.0f events=%zu "
+            "events_per_s=%.0f rhs=%zu\n",
+            sec, st.steps, sec > 0 ? (double)st.steps / sec : 0.0, st.events,
+            sec > 0 ? (double)st.events / sec : 0.0, st.rhs_evals);
+    return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+}

@@ -1,0 +1,117 @@
+/* slew friction-map [SYSTEM]: the paper's Discussion as a figure. Parse,
+ * slew_analysis_friction_map, slew_write_friction_map (and the plot). */
+#include <math.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "slew_nlsim.h"
+
+static const char *help =
+    "usage: slew friction-map [SYSTEM] [--from T1 --to T2 --points P]\n"
+    "                         [--modes N] [--tip-deflection M]\n"
+    "                         [--format table|csv|json] [--plot FILE]\n"
+    "                         [-o FILE]\n"
+    "\n"
+    "The open loop (Kp = Kv = 0, the armature shorted through the\n"
+    "amplifier) released from the static shape of a tip load, simulated\n"
+    "for 20 clamped-free periods (slew sim --model case1 --profile\n"
+    "release) at each static friction torque T_s (T_c = T_s, or the\n"
+    "system's ratio T_c/T_s): the dominant frequency of the tip vibration\n"
+    "against T_s, with the clamped-free and the free-hub (kL/EI = 0, with\n"
+    "the hub's inertia) frequencies, the root moment at release and the\n"
+    "smallest T_s that held the hub throughout.\n"
+    "\n"
+    "  --from T1, --to T2  friction range [N m] (default: 1e-3 to 10 times\n"
+    "                  the root moment at release)\n"
+    "  --points P      log-spaced torques 2..1000 (default 25)\n"
+    "  --modes N       basis modes 1..100 (default 6)\n"
+    "  --tip-deflection M  initial tip deflection [m] (default L/100)\n"
+    "  --format F      table, csv, or json\n"
+    "  --plot FILE     the map (.svg or .png)\n"
+    "  -o, --output FILE   write to FILE instead of standard output\n"
+    "  -h, --help      this text\n";
+
+static slew_status write_map(FILE *fp, const void *m, slew_format fmt)
+{
+    return slew_write_friction_map(fp, m, fmt);
+}
+
+static slew_status draw_map(FILE *gp, const void *m)
+{
+    return slew_plot_friction_map(gp, m);
+}
+
+int cmd_friction_map(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"from", required_argument, NULL, 'F'},
+        {"to", required_argument, NULL, 'T'},
+        {"points", required_argument, NULL, 'p'},
+        {"modes", required_argument, NULL, 'n'},
+        {"tip-deflection", required_argument, NULL, 'd'},
+        {"format", required_argument, NULL, 'f'},
+        {"plot", required_argument, NULL, 'P'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL, *plot = NULL;
+    cli_format fmt = CLI_FMT_DEFAULT;
+    double from = NAN, to = NAN, defl = NAN;
+    size_t points = 25, modes = 6;
+    int c;
+    while ((c = cli_getopt(argc, argv, "F:T:p:n:d:P:f:o:h", longopts)) != -1) {
+        switch (c) {
+        case 'F':
+            if (cli_double("--from", optarg, 0, 1e12, CLI_LO_OPEN, &from))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'T':
+            if (cli_double("--to", optarg, 0, 1e12, CLI_LO_OPEN, &to))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'p':
+            if (cli_size("--points", optarg, 2, 1000, &points))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'n':
+            if (cli_size("--modes", optarg, 1, 100, &modes))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'd':
+            if (cli_double("--tip-deflection", optarg, 0, 1e6, CLI_LO_OPEN,
+                           &defl))
+                return CLI_EXIT_USAGE;
+            break;
+        case 'P':
+            plot = optarg;
+            break;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
+            break;
+        }
+        }
+    }
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
+        return CLI_EXIT_USAGE;
+    if (isfinite(from) && isfinite(to) && !(to > from))
+        return cli_error("--to %g must be above --from %g", to, from);
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
+    slew_detail detail;
+    slew_friction_map *m = NULL;
+    if (isfinite(from) != isfinite(to))
+        return cli_error("give both --from and --to, or neither");
+    slew_status st = slew_analysis_friction_map(&sys, from, to, points, modes,
+                                                defl, &m, &detail);
+    if (st != SLEW_OK)
+        return cli_analysis_fail(argv[0], st, &detail);
+    int rc = plot && cli_plot_with(plot, draw_map, m) != 0
+                 ? CLI_EXIT_FAIL
+                 : cli_write(out, write_map, m, fmt, argv[0]);
+    slew_friction_map_free(&m);
+    return rc;
+}
