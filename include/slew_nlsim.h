@@ -17,8 +17,11 @@
  *
  * Integration: CVODE, BDF with a dense direct linear solver (difference
  * quotient Jacobian), relative tolerance rtol (SLEW_NLSIM_RTOL) and
- * absolute tolerances rtol times the scale of each state (the angle
- * commanded or the initial deflection, times w_1 for rates). The switches
+ * absolute tolerances rtol / 100 times the scale of each state (the
+ * largest initial coordinate or the one the commanded angle needs, times
+ * the plant's frequency scale for rates). At the default rtol the linear
+ * limit meets slew_analysis_time to about 1e-8 of each output's peak
+ * (tests/unit/test_nlsim.c), the accelerations to about 1e-6. The switches
  * are located by CVODE's root finding and the integrator is restarted at
  * each: stick and slip of the hub, the voltage and current limits, the
  * two sides of the backlash; the controller's sample instants and the
