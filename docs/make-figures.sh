@@ -46,4 +46,7 @@ done
     --output tip --plot "$F/bode-soft-tip.svg" -o "$TMP/x"
 "$SLEW" bode "$TMP/damped.ini" --model exact,$MODELS --modes 4 \
     --output tipdef --plot "$F/bode-damped-tipdef.svg" -o "$TMP/x"
+# the paper's Discussion: tip vibration against hub friction (slew sim)
+"$SLEW" friction-map --points 13 -o "$F/friction-map.txt" \
+    --plot "$F/friction-map.svg"
 echo "figures written to $F"
