@@ -42,6 +42,9 @@ extern "C" {
 /** Default relative tolerance of the integration. */
 #define SLEW_NLSIM_RTOL 1e-11
 
+/** Most controller samples one run accepts (SLEW_ERR_RANGE above). */
+#define SLEW_NLSIM_MAX_SAMPLES 1e8
+
 /** Most switching events one run accepts (SLEW_ERR_NOCONV above: a
  *  chattering switch). */
 #define SLEW_NLSIM_MAX_EVENTS ((size_t)10000000)

@@ -258,6 +258,13 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
     st = slew_analysis_time_plan(sys, &ts, s, &win, detail);
     if (st != SLEW_OK)
         return st;
+    if (sys->sample_rate * win.tend > SLEW_NLSIM_MAX_SAMPLES)
+        return slew_detail_set_(detail, SLEW_ERR_RANGE, "controller."
+                                "sample_rate %g Hz over %g s is %.3g "
+                                "controller samples, above %.0e: a lower "
+                                "rate or a shorter --time", sys->sample_rate,
+                                win.tend, sys->sample_rate * win.tend,
+                                SLEW_NLSIM_MAX_SAMPLES);
     slew_model *m = NULL;
     st = slew_analysis_model(sys, spec->kind, spec->modes, &m, detail);
     if (st != SLEW_OK)

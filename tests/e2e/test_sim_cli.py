@@ -95,6 +95,8 @@ def info_and_keys():
     bad(["sim", system("[controller]\nencoder_counts = 10.5\n")],
         "encoder_counts")
     bad(["sim", system("", gear="backlash = 0.01\n")], "shaft.stiffness")
+    bad(["sim", system("[controller]\nsample_rate = 1e11\n"), "--time", "10"],
+        "controller samples")
 
 
 def errors():
