@@ -31,7 +31,7 @@ static const char *help =
     "                  open-voltage (the free beam on its hub inertia: the\n"
     "                  basis for Kp = 0)\n"
     "  --modes N       basis modes 1..100 (default 5)\n"
-    "  --profile P     step (default), ramp, cycloidal, quintic, sine (as\n"
+    "  --profile P     step (default), ramp, cycloidal, quintic, sine (as in\n"
     "                  step), or release: start at rest in the static shape\n"
     "                  of a tip load with the hub held, tip deflection\n"
     "                  --tip-deflection M from the hub line, released at\n"

@@ -270,6 +270,29 @@ static int friction_decide(run_ctx *r, double t, double *y)
     return 0;
 }
 
+/* After a jump of the input (a controller sample, a restart), switches
+ * whose root function is already past zero: CVODE only sees sign changes
+ * inside a step. Returns 1 when a stuck hub broke away. */
+static int recheck_modes(run_ctx *r, double t, double *y)
+{
+    const slew_system *s = &r->p->sys;
+    if (r->elec && r->current_limit) {
+        double e = clamp(command(r, t, y), s->vmax);
+        double di = e - s->Ra * y[2 * r->n] - back_emf(r, y);
+        if (di * r->current_limit < 0)
+            r->current_limit = 0;
+    }
+    if (r->friction != FRICTION_STUCK)
+        return 0;
+    double hold;
+    accel(r, t, y, 1, &hold, NULL, NULL);
+    if (fabs(hold) <= r->Ts)
+        return 0;
+    r->friction = FRICTION_SLIP;
+    r->slip_dir = hold >= 0 ? 1.0 : -1.0;
+    return 1;
+}
+
 static double quantize(double angle, double counts)
 {
     if (!(counts > 0))
@@ -612,6 +635,15 @@ slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
             k++;
         }
         if (restart) {
+            int was_stuck = r.friction == FRICTION_STUCK;
+            if (recheck_modes(&r, tret, yy)) {
+                st0.slip_events++;
+                st0.events++;
+            }
+            if (was_stuck && r.friction != FRICTION_STUCK && t_stuck_from >= 0) {
+                st0.stuck_time += tret - t_stuck_from;
+                t_stuck_from = -1;
+            }
             count_work(mem, &st0);
             if (CVodeReInit(mem, tret, yv) != CV_SUCCESS) {
                 status = slew_detail_set_(detail, SLEW_ERR_NOCONV, "cannot "

@@ -353,6 +353,29 @@ static void test_saturated_step_settles(void **state)
     slew_time_response_free(&r);
 }
 
+/* A stuck hub breaks away when the held voltage jumps at a controller
+ * sample (no root crosses there: the switch is checked at each restart). */
+static void test_breakaway_at_a_sample(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    sys.sample_rate = 2000;
+    sys.friction_static = 0.05, sys.friction_coulomb = 0.03;
+    const slew_profile step = {SLEW_PROFILE_STEP, 1.0, NAN};
+    slew_nlsim_spec sp = spec_of(SLEW_MODEL_CASE1, 3, step, 1.0, 2e-3);
+    sp.rtol = 1e-8;
+    slew_nlsim_stats st;
+    slew_time_response *r = nonlinear(&sys, &sp, &st);
+    assert_true(st.slip_events >= 1);
+    assert_true(st.samples_ctl >= 1999);
+    double top = 0;
+    for (size_t k = 0; k < r->samples; k++)
+        top = fmax(top, r->series[0].y[k * SLEW_OUT_COUNT]);
+    assert_true(top > 0.9);
+    slew_time_response_free(&r);
+}
+
 /* What the simulation refuses, with a detail. */
 static void test_refusals(void **state)
 {
@@ -422,6 +445,7 @@ int main(void)
         cmocka_unit_test(test_stick_and_slip_frequencies),
         cmocka_unit_test(test_energy_never_added),
         cmocka_unit_test(test_saturated_step_settles),
+        cmocka_unit_test(test_breakaway_at_a_sample),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_system_nonlinear_fields),
     };
