@@ -362,8 +362,9 @@ static void test_breakaway_at_a_sample(void **state)
     slew_system_default(&sys);
     sys.sample_rate = 2000;
     sys.friction_static = 0.05, sys.friction_coulomb = 0.03;
-    const slew_profile step = {SLEW_PROFILE_STEP, 1.0, NAN};
-    slew_nlsim_spec sp = spec_of(SLEW_MODEL_CASE1, 3, step, 1.0, 2e-3);
+    /* from rest at theta_ref = 0: stuck until the ramp's command is held */
+    const slew_profile ramp = {SLEW_PROFILE_RAMP, 1.0, 0.5};
+    slew_nlsim_spec sp = spec_of(SLEW_MODEL_CASE1, 3, ramp, 1.0, 2e-3);
     sp.rtol = 1e-8;
     slew_nlsim_stats st;
     slew_time_response *r = nonlinear(&sys, &sp, &st);
