@@ -51,6 +51,7 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_analysis.h
   include/slew_sweep.h
   include/slew_fit.h
+  include/slew_nlsim.h
 )
 
 # libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
@@ -64,6 +65,7 @@ set(SLEW_CORE_SOURCES
   src/freqresp.c
   src/models.c
   src/modes.c
+  src/nlsim.c
   src/numcheck.c
   src/poles.c
   src/profile.c
@@ -78,6 +80,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/map.c
   src/analysis/metrics.c
   src/analysis/modes.c
+  src/analysis/nlsim.c
   src/analysis/plausibility.c
   src/analysis/paper.c
   src/analysis/poles.c
@@ -99,6 +102,7 @@ set(SLEW_IO_SOURCES
   src/io/sweep_files.c
   src/io/write_compare.c
   src/io/write_freqresp.c
+  src/io/write_friction_map.c
   src/io/write_json.c
   src/io/write_locus.c
   src/io/write_model.c
@@ -158,7 +162,9 @@ function(slew_add_library name)
 endfunction()
 
 slew_add_library(slew SOURCES ${SLEW_CORE_SOURCES}
-  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot OpenMP::OpenMP_C m)
+  LINKS PkgConfig::SLEW_CORE_DEPS slew_deps::slicot
+        slew_deps::sundials_cvode slew_deps::sundials_nvecserial
+        OpenMP::OpenMP_C m)
 # src/blas.c's constructor (OpenBLAS on one thread by default) is referenced
 # by nothing, so a static link must ask for it; slew.pc says the same.
 set(SLEW_STATIC_LINK_OPTION "-Wl,--undefined=slew_blas_threads_default_")
@@ -178,6 +184,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_bench_eigen.c
     cli/cmd_bench_step.c
     cli/cmd_bench_locus.c
+    cli/cmd_bench_sim.c
     cli/cmd_bode.c
     cli/cmd_compare.c
     cli/cmd_eigen.c
@@ -191,6 +198,8 @@ if(SLEW_BUILD_CLI)
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
+    cli/cmd_sim.c
+    cli/cmd_friction_map.c
     cli/cmd_sweep.c
     cli/cmd_table2.c
     cli/common.c
@@ -296,6 +305,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_metrics.c
     tests/unit/test_models.c
     tests/unit/test_models_rig.c
+    tests/unit/test_nlsim.c
     tests/unit/test_modes.c
     tests/unit/test_number.c
     tests/unit/test_numcheck.c
@@ -337,6 +347,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_locus_cli.py
       tests/e2e/test_rig_models_cli.py
       tests/e2e/test_step_cli.py
+      tests/e2e/test_sim_cli.py
       tests/e2e/test_sweep_cli.py
     )
     foreach(src ${SLEW_E2E_TESTS})

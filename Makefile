@@ -104,6 +104,7 @@ bench: build
 	@for f in modal dense; do echo "== slew bench step --form $$f"; \
 	  $(BUILD)/slew bench step --form $$f; done
 	@echo "== slew bench locus"; $(BUILD)/slew bench locus
+	@echo "== slew bench sim"; $(BUILD)/slew bench sim
 	@for b in $(BUILD)/bench_*; do echo "== $$b"; $$b; done
 	@echo "== bench/sweep.sh"; bench/sweep.sh $(BUILD)/slew
 
