@@ -297,6 +297,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c
+    tests/unit/test_spin.c
     tests/unit/test_status.c
     tests/unit/test_sweep.c
     tests/unit/test_system.c

@@ -556,14 +556,22 @@ slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
 
 /**
  * Centripetal stiffening (docs/physics.md §19): the ndof x ndof matrix G
- * (column-major, SI, symmetric) such that the beam slewing at the rate
- * Omega [rad/s] has the stiffness K + Omega^2 G in the coordinates of m:
- * the geometric stiffness of the centrifugal tension minus the in-plane
- * softening, both acting on the beam's deflection from the hub line (rows
- * and columns of a rigid coordinate are zero). The nonlinear simulation
- * adds Omega^2 G q with Omega the root angle's rate (slew sim
- * --stiffening); at constant Omega the first clamped-free frequency rises
- * as w^2 = w_0^2 + (K_S - 1) Omega^2 (Southwell, in-plane bending).
+ * (column-major, symmetric) such that the beam slewing at the rate Omega
+ * [rad/s] has the stiffness K + Omega^2 G in the coordinates of m (so
+ * M q'' + D q' + (K + Omega^2 G) q = B u): the geometric stiffness of the
+ * centrifugal tension rho Omega^2 (L^2 - x^2)/2 + m Omega^2 (L + c) minus
+ * the in-plane softening of beam and payload, both acting on the beam's
+ * deflection from the root tangent, u = w - x w'(0). G per Omega^2 is
+ * dimensionless (q in sqrt(kg) m). Rows and columns of the rigid rotation
+ * theta and of a shaft coordinate are exactly zero (the energy does not
+ * change under a rigid rotation); every other entry is in the modal block.
+ * With clamped-free modes G_ii = K_i - 1, the Southwell coefficients of
+ * in-plane bending (K_1 = 1.19334): at constant Omega the first frequency
+ * of the hub-held beam rises as w^2 = w_0^2 + (K_1 - 1) Omega^2 to first
+ * order. The nonlinear simulation adds Omega^2 G q with Omega the root
+ * angle's rate (slew sim --stiffening). Allocates (the basis modes again
+ * and quadrature scratch; about 0.3 s at 400 modes). SLEW_ERR_ARG for NULL
+ * m or G, SLEW_ERR_RANGE should an entry not be finite.
  */
 slew_status slew_model_spin_stiffness(const slew_model *m, double *G);
 
