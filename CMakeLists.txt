@@ -330,6 +330,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_report.py
       tests/e2e/test_locus_cli.py
       tests/e2e/test_rig_models_cli.py
+      tests/e2e/test_spin_cli.py
       tests/e2e/test_step_cli.py
       tests/e2e/test_sweep_cli.py
     )

@@ -1,10 +1,11 @@
-/* slew poles [SYSTEM] --model NAME --modes N: poles of a truncated model
- * (eigenvalues of A) or of the exact distributed closed loop
- * (slew_analysis_poles, slew_write_poles). */
+/* slew poles [SYSTEM] --model NAME --modes N [--spin RATE]: poles of a
+ * truncated model (eigenvalues of A, with --spin linearized about a steady
+ * slew) or of the exact distributed closed loop
+ * (slew_analysis_poles_spinning, slew_write_poles). */
 #include "cli.h"
 
 static const char *help =
-    "usage: slew poles [SYSTEM] [--model NAME] [--modes N]\n"
+    "usage: slew poles [SYSTEM] [--model NAME] [--modes N] [--spin RATE]\n"
     "                  [--format table|csv|json] [-o FILE] [--plot FILE]\n"
     "\n"
     "Poles of a model, one per conjugate pair (im > 0) and per real pole,\n"
@@ -15,7 +16,10 @@ static const char *help =
     "                 auto (default: the paper's case for this kL/EI), or\n"
     "                 exact (the distributed closed loop, no truncation)\n"
     "  --modes N      basis modes 1..N (default 5); for exact, the number of\n"
-    "                 poles\n" CLI_FORMAT_HELP
+    "                 poles\n"
+    "  --spin RATE    linearized about a steady slew at RATE rad/s: the\n"
+    "                 stiffness K + RATE^2 G with the centripetal stiffening\n"
+    "                 (docs/physics.md §19); truncated models only\n" CLI_FORMAT_HELP
     "  -o, --output FILE   write the data to FILE instead of standard output\n"
     "  --plot FILE    pole map (.svg or .png)\n"
     "  -h, --help     this text\n";
@@ -35,6 +39,7 @@ int cmd_poles(int argc, char **argv)
     static const struct option longopts[] = {
         {"model", required_argument, NULL, 'm'},
         {"modes", required_argument, NULL, 'n'},
+        {"spin", required_argument, NULL, 's'},
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, 'o'},
         {"plot", required_argument, NULL, 'p'},
@@ -45,8 +50,9 @@ int cmd_poles(int argc, char **argv)
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_choice choice = {0, SLEW_MODEL_AUTO};
     size_t modes = 5;
+    double spin = 0.0;
     int c;
-    while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
+    while ((c = cli_getopt(argc, argv, "m:n:s:f:o:p:h", longopts)) != -1) {
         switch (c) {
         case 'm':
             if (slew_model_choice_parse(optarg, &choice) != SLEW_OK)
@@ -57,6 +63,10 @@ int cmd_poles(int argc, char **argv)
             break;
         case 'n':
             if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
+                return CLI_EXIT_USAGE;
+            break;
+        case 's':
+            if (cli_double("--spin", optarg, -1e150, 1e150, 0, &spin))
                 return CLI_EXIT_USAGE;
             break;
         case 'p':
@@ -72,6 +82,9 @@ int cmd_poles(int argc, char **argv)
     }
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
+    if (choice.exact && spin != 0)
+        return cli_error("--spin: the exact solution has no centripetal "
+                         "stiffening (choose a truncated --model)");
     /* refuse before any output is written */
     if (plotfile && cli_plot_check(plotfile) != 0)
         return CLI_EXIT_USAGE;
@@ -81,7 +94,8 @@ int cmd_poles(int argc, char **argv)
 
     slew_poles *p = NULL;
     slew_detail d;
-    slew_status st = slew_analysis_poles(&sys, choice, modes, NULL, &p, &d);
+    slew_status st =
+        slew_analysis_poles_spinning(&sys, choice, modes, spin, NULL, &p, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);
     int rc = cli_write(out, write_poles, p, fmt, "poles");

@@ -575,6 +575,18 @@ slew_status slew_model_state_name(const slew_model *m, size_t i, char *buf,
  */
 slew_status slew_model_spin_stiffness(const slew_model *m, double *G);
 
+/**
+ * The state matrix of m linearized about a steady slew at the constant
+ * rate `rate` [rad/s] (finite, either sign): m->A with the stiffness
+ * K + rate^2 G (slew_model_spin_stiffness), i.e. the rows of q'' less
+ * M^-1 rate^2 G q, into A (nstates x nstates). Its eigenvalues are the
+ * poles of small motions about the slew (slew poles --spin); m itself is
+ * not changed (C and Du keep the model at rest). Allocates. SLEW_ERR_ARG
+ * for NULL m or A or a rate that is not finite, SLEW_ERR_RANGE if an entry
+ * overflows.
+ */
+slew_status slew_model_spin_state(const slew_model *m, double rate, double *A);
+
 /* ------------------------------------------------------------------------ */
 /** @name Poles                                                              */
 /* ------------------------------------------------------------------------ */

@@ -390,6 +390,8 @@ typedef struct {
                           principle in the region searched */
     size_t n;        /**< entries of p */
     slew_pole *p;    /**< sorted by wn; one per pair and per real pole */
+    double spin_rate; /**< the steady slew rate they are linearized about
+                           [rad/s] (0: at rest) */
 } slew_poles;
 
 /** The poles of choice with `modes` basis modes (exact: the first `modes`
@@ -398,6 +400,18 @@ slew_status slew_analysis_poles(const slew_system *sys,
                                 slew_model_choice choice, size_t modes,
                                 const slew_analysis_settings *s,
                                 slew_poles **out, slew_detail *detail);
+
+/** The same for a truncated model linearized about a steady slew at
+ *  spin_rate [rad/s] (finite; 0 is slew_analysis_poles): the eigenvalues of
+ *  slew_model_spin_state, with the centripetal stiffening K + rate^2 G
+ *  (docs/physics.md §19). The exact solution has no stiffening: a rate
+ *  other than 0 with choice.exact is SLEW_ERR_UNSUPPORTED. */
+slew_status slew_analysis_poles_spinning(const slew_system *sys,
+                                         slew_model_choice choice,
+                                         size_t modes, double spin_rate,
+                                         const slew_analysis_settings *s,
+                                         slew_poles **out,
+                                         slew_detail *detail);
 void slew_poles_free(slew_poles **p);
 
 /** Index of the pole of p[0..n-1] nearest to target (n > 0), and the

@@ -29,6 +29,7 @@
 
 #include <cblas.h>
 #include <gsl/gsl_integration.h>
+#include <lapacke.h>
 
 #include "numcheck.h"
 #include "slew.h"
@@ -192,5 +193,43 @@ slew_status slew_model_spin_stiffness(const slew_model *m, double *G)
     }
     free(md);
     free(Gf);
+    return st;
+}
+
+slew_status slew_model_spin_state(const slew_model *m, double rate, double *A)
+{
+    if (!m || !A || !isfinite(rate))
+        return SLEW_ERR_ARG;
+    size_t n = m->ndof, ns = m->nstates;
+    lapack_int ln = (lapack_int)n;
+    double *G = malloc(n * n * sizeof *G), *Ms = malloc(n * n * sizeof *Ms);
+    double *scale = malloc(n * sizeof *scale);
+    slew_status st = G && Ms && scale ? SLEW_OK : SLEW_ERR_NOMEM;
+    if (st == SLEW_OK)
+        st = slew_model_spin_stiffness(m, G);
+    if (st == SLEW_OK) {
+        /* M^-1 rate^2 G = S (S M S)^-1 S rate^2 G, M scaled to a unit
+         * diagonal as when the model was built (docs/physics.md §10) */
+        for (size_t i = 0; i < n; i++)
+            scale[i] = 1.0 / sqrt(m->M[i + i * n]);
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++) {
+                Ms[i + j * n] = scale[i] * m->M[i + j * n] * scale[j];
+                G[i + j * n] *= rate * rate * scale[i];
+            }
+        if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'L', ln, ln, Ms, ln, G, ln) != 0)
+            st = SLEW_ERR_LAPACK; /* M was factored when m was built */
+    }
+    if (st == SLEW_OK) {
+        memcpy(A, m->A, ns * ns * sizeof *A);
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++)
+                A[(n + i) + j * ns] -= scale[i] * G[i + j * n];
+        if (!slew_all_finite_(A, ns * ns))
+            st = SLEW_ERR_RANGE;
+    }
+    free(G);
+    free(Ms);
+    free(scale);
     return st;
 }

@@ -19,6 +19,9 @@ static slew_status write_json(FILE *fp, const slew_poles *r)
     if (!bad && r->exact)
         bad = json_object_set_new(root, "counted",
                                   json_integer((json_int_t)r->counted));
+    if (!bad && r->spin_rate != 0)
+        bad = json_object_set_new(root, "spin_rate",
+                                  slew_json_real_(r->spin_rate));
     for (size_t i = 0; i < r->n && !bad; i++) {
         const slew_pole *p = &r->p[i];
         json_t *o = json_object();
@@ -56,6 +59,9 @@ slew_status slew_write_poles(FILE *fp, const slew_poles *r, slew_format fmt)
     if (r->exact)
         fprintf(fp, ", %zu roots counted by the argument principle",
                 r->counted);
+    if (r->spin_rate != 0)
+        fprintf(fp, ", slewing steadily at %.6g rad/s (centripetal "
+                "stiffening)", r->spin_rate);
     fputs("\n\n", fp);
     fprintf(fp, "%4s %15s %15s %15s %13s %11s  %s\n", "#", "re [rad/s]",
             "im [rad/s]", "wn [rad/s]", "f [Hz]", "zeta", "stability");

@@ -603,7 +603,7 @@ static void bad_input(void **state)
     assert_non_null(strstr(d.text, "verdict_tol"));
     /* writers refuse a non-finite JSON number instead of printing it */
     slew_pole bad = slew_pole_make(NAN, 1);
-    slew_poles pr = {"x", 0, 1, 0, 1, &bad};
+    slew_poles pr = {"x", 0, 1, 0, 1, &bad, 0};
     capture c;
     capture_open(&c);
     assert_int_equal(slew_write_poles(c.fp, &pr, SLEW_FORMAT_JSON),
