@@ -1,8 +1,9 @@
 /* Centripetal stiffening (docs/physics.md §19): slew_model_spin_stiffness
  * against the rotating cantilever solved directly at 40 digits
- * (tests/ref/gen_spin.py -> ref/spin.json), in every model's basis with
- * the hub held; symmetry, the zero rows of rigid coordinates, and the
- * quadrature's convergence. */
+ * (tests/ref/gen_spin.py -> ref/spin.json): the clamped basis with the hub
+ * held, every model on its own hub; the Southwell diagonal, the
+ * quadrature's convergence, symmetry, the zero rows of rigid coordinates,
+ * and the state matrix about a steady slew (slew_model_spin_state). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -326,6 +327,42 @@ static void test_symmetric_rigid_rows_zero(void **state)
         }
 }
 
+/* The state matrix about a steady slew: m->A itself at rate 0, and its
+ * poles those of the pencil K + rate^2 G, M (an undamped servo loop, with
+ * and without the armature current as a state). */
+static void test_spin_state(void **state)
+{
+    (void)state;
+    for (int elec = 0; elec < 2; elec++) {
+        slew_system s;
+        slew_system_default(&s);
+        s.Kb = s.Kv = s.cv = 0.0;
+        s.La = elec ? 1e-3 : 0.0;
+        slew_model *m = build(&s, SLEW_MODEL_SERVO, 6);
+        size_t ns = m->nstates;
+        double *A = malloc(ns * ns * sizeof *A);
+        assert_non_null(A);
+        assert_int_equal(slew_model_spin_state(m, 0.0, A), SLEW_OK);
+        assert_memory_equal(A, m->A, ns * ns * sizeof *A);
+        double rate = 3.0 / m->derived.tau0;
+        assert_int_equal(slew_model_spin_state(m, rate, A), SLEW_OK);
+        if (!elec) { /* undamped: the first pole is the pencil's */
+            double *G = spin_matrix(m);
+            slew_model spun = *m;
+            spun.A = A;
+            slew_pole p[16];
+            size_t np;
+            assert_int_equal(slew_model_poles(&spun, p, &np), SLEW_OK);
+            assert_close(p[0].wn, free_first_frequency(m, G, rate), 1e-12, 0);
+            free(G);
+        }
+        assert_int_equal(slew_model_spin_state(m, NAN, A), SLEW_ERR_ARG);
+        assert_int_equal(slew_model_spin_state(m, 1.0, NULL), SLEW_ERR_ARG);
+        free(A);
+        slew_model_free(&m);
+    }
+}
+
 static void test_bad_arguments(void **state)
 {
     (void)state;
@@ -346,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_southwell_diagonal),
         cmocka_unit_test(test_quadrature_converged),
         cmocka_unit_test(test_symmetric_rigid_rows_zero),
+        cmocka_unit_test(test_spin_state),
         cmocka_unit_test(test_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
