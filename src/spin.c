@@ -20,9 +20,9 @@
  * beta_max with polynomials of degree <= 2, so panels of width
  * h <= SPIN_PANEL_BETA / beta_max with SPIN_GAUSS_POINTS nodes each meet
  * the rule's error bound far below rounding (e^(a t) on a panel, a = beta_max
- * h = 4: (a)^32 2^33 (16!)^4 / (33 (32!)^3) ~ 1e-24). Measured: doubling
- * the panels moves no entry by more than a few ulps of the largest in its
- * row (tests/unit/test_spin.c). */
+ * h = 4: a^32 2^33 (16!)^4 / (33 (32!)^3) ~ 1e-24). Measured: the 60-mode
+ * block of a 240-mode G, integrated on four times the points, agrees to
+ * 7e-15 of sqrt(G_ii G_jj) + 1 (tests/unit/test_spin.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -157,7 +157,8 @@ static slew_status flexible_block(const slew_mode *md, size_t nf,
             Gf[i + j * nf] = Gf[j + i * nf];
     st = SLEW_OK;
 done:
-    gsl_integration_glfixed_table_free(gl);
+    if (gl)
+        gsl_integration_glfixed_table_free(gl);
     free(xi);
     free(wt);
     free(Up);
