@@ -313,6 +313,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_poles.c
     tests/unit/test_profile.c
     tests/unit/test_sim.c
+    tests/unit/test_spin.c
     tests/unit/test_status.c
     tests/unit/test_sweep.c
     tests/unit/test_system.c
@@ -346,6 +347,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_report.py
       tests/e2e/test_locus_cli.py
       tests/e2e/test_rig_models_cli.py
+      tests/e2e/test_spin_cli.py
       tests/e2e/test_step_cli.py
       tests/e2e/test_sim_cli.py
       tests/e2e/test_sweep_cli.py
