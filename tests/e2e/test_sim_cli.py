@@ -100,8 +100,6 @@ def info_and_keys():
 
 
 def errors():
-    bad(["sim", "--stiffening", "--modes", "2", "--time", "0.1"],
-        "stiffening")
     bad(["sim", "--profile", "release"], "--tip-deflection")
     bad(["sim", "--tip-deflection", "0.01"], "release")
     bad(["sim", "--profile", "free"], "--profile")
@@ -124,7 +122,31 @@ def friction_map():
     check(got["transition"] > 0, "a torque held the hub")
 
 
+def stiffening():
+    """--stiffening adds Omega^2 G q: a term cubic in the slew, so its effect
+    on the tip deflection vanishes for slow slews and grows like the cube of
+    the angle (at a fixed duration) for small ones."""
+    args = ["--model", "case1", "--modes", "4", "--profile", "cycloidal",
+            "--duration", "0.5", "--time", "1", "--dt", "0.002"]
+
+    def effect(angle):
+        lin = run_json("sim", *args, "--angle", str(angle))
+        stiff = run_json("sim", *args, "--angle", str(angle), "--stiffening")
+        if lin is None or stiff is None:
+            return None, None
+        a, b = lin["series"]["tip_deflection"], stiff["series"]["tip_deflection"]
+        return max(abs(x - y) for x, y in zip(a, b)), max(abs(v) for v in a)
+
+    d1, p1 = effect(0.05)
+    d2, p2 = effect(0.1)
+    if d1 is None or d2 is None:
+        return
+    check(0 < d1 < 1e-3 * p1, f"--stiffening at a slow slew: {d1:.3g} of {p1:.3g}")
+    close(d2 / d1, 8.0, 0.05, 0, "--stiffening: effect ~ angle^3")
+
+
 linear_limit()
+stiffening()
 voltage_limit()
 release()
 info_and_keys()
