@@ -27,6 +27,7 @@
 
 #include "numcheck.h"
 #include "slew.h"
+#include "models_internal.h"
 
 static const char *const model_names[SLEW_MODEL_KIND_COUNT] = {
     [SLEW_MODEL_OPEN_CLAMPED] = "open-clamped",
@@ -162,9 +163,9 @@ static double series_spring(double a, double b)
  * compute, how many leading ones to skip. Every basis carries the payload
  * at the tip. Behind a compliant shaft the spring the beam sees at rest is
  * the servo's and the shaft's in series (docs/physics.md §17). */
-static void basis_of(slew_model_kind kind, const slew_derived *d,
-                     size_t modes, slew_bc *bc, size_t *ncompute,
-                     size_t *skip)
+void slew_model_basis_(slew_model_kind kind, const slew_derived *d,
+                       size_t modes, slew_bc *bc, size_t *ncompute,
+                       size_t *skip)
 {
     memset(bc, 0, sizeof *bc);
     bc->tip_mass = d->tip_mass_nd;
@@ -582,7 +583,7 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
 
     slew_bc bc;
     size_t ncompute, skip;
-    basis_of(kind, &d, modes, &bc, &ncompute, &skip);
+    slew_model_basis_(kind, &d, modes, &bc, &ncompute, &skip);
     size_t nf = ncompute - skip; /* flexible coordinates */
     layout l = layout_of(kind, sys, nf);
     size_t n = l.q0 + nf, ns = 2 * n + (elec ? 1 : 0), no = SLEW_OUT_COUNT;

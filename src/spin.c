@@ -33,57 +33,12 @@
 
 #include "numcheck.h"
 #include "slew.h"
+#include "models_internal.h"
 
 #define SPIN_GAUSS_POINTS 16
 #define SPIN_PANEL_BETA 4.0
 /* Quadrature points per BLAS update (bounds the scratch memory). */
 #define SPIN_CHUNK_PANELS 32
-
-/* The basis of m (the eigenproblem of its modes and the leading ones it
- * skips), as slew_model_create chooses it (src/models.c, basis_of;
- * docs/physics.md §8, §9, §17). */
-static void model_basis(const slew_model *m, slew_bc *bc, size_t *ncompute,
-                        size_t *skip)
-{
-    const slew_derived *d = &m->derived;
-    memset(bc, 0, sizeof *bc);
-    bc->tip_mass = d->tip_mass_nd;
-    bc->tip_inertia = d->tip_inertia_nd;
-    bc->tip_offset = d->tip_offset_nd;
-    *ncompute = m->modes;
-    *skip = 0;
-    /* Behind a shaft the beam sees the servo and shaft springs in series */
-    double spring = d->ratio;
-    if (d->shaft_nd > 0 && d->ratio > 0)
-        spring = d->ratio / (1.0 + d->ratio / d->shaft_nd);
-    switch (m->kind) {
-    case SLEW_MODEL_OPEN_CLAMPED:
-    case SLEW_MODEL_CASE1:
-        bc->kind = SLEW_BC_CLAMPED;
-        return;
-    case SLEW_MODEL_OPEN_PINNED: /* its rigid mode is theta */
-        bc->kind = SLEW_BC_PINNED;
-        *ncompute = m->modes + 1;
-        *skip = 1;
-        return;
-    case SLEW_MODEL_CASE3: /* case 2's basis without q_1 */
-        *skip = 1;
-        /* fall through */
-    case SLEW_MODEL_CASE2:
-        bc->kind = SLEW_BC_SPRING;
-        bc->ratio = spring;
-        return;
-    case SLEW_MODEL_OPEN_VOLTAGE:
-        bc->kind = SLEW_BC_SPRING;
-        bc->hub_inertia = d->hub_inertia_nd;
-        return;
-    default: /* SERVO */
-        bc->kind = SLEW_BC_SPRING;
-        bc->ratio = spring;
-        bc->hub_inertia = d->hub_inertia_nd;
-        return;
-    }
-}
 
 /* Rows k of the scaled deflections at the nodes of one chunk:
  * Up[k + i np] = sqrt(w_k p(xi_k)) u_i'(xi_k), U[..] = sqrt(w_k) u_i(xi_k). */
@@ -172,7 +127,7 @@ slew_status slew_model_spin_stiffness(const slew_model *m, double *G)
         return SLEW_ERR_ARG;
     slew_bc bc;
     size_t ncompute, skip;
-    model_basis(m, &bc, &ncompute, &skip);
+    slew_model_basis_(m->kind, &m->derived, m->modes, &bc, &ncompute, &skip);
     size_t nf = ncompute - skip, n = m->ndof;
     if (nf > n)
         return SLEW_ERR_ARG; /* not a model of slew_model_create */
