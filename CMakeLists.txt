@@ -61,6 +61,7 @@ set(SLEW_CORE_SOURCES
   src/eigen.c
   src/eigen_payload.c
   src/exact.c
+  src/exact_response.c
   src/exact_rig.c
   src/freqresp.c
   src/models.c
