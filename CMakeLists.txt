@@ -71,6 +71,7 @@ set(SLEW_CORE_SOURCES
   src/status.c
   src/system.c
   src/analysis/cost.c
+  src/analysis/exact_time.c
   src/analysis/freq.c
   src/analysis/locus.c
   src/analysis/map.c
@@ -81,6 +82,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/poles.c
   src/analysis/report.c
   src/analysis/settings.c
+  src/analysis/shape.c
   src/analysis/sweep.c
   src/analysis/time.c
   src/analysis/verdict.c
@@ -104,6 +106,7 @@ set(SLEW_IO_SOURCES
   src/io/write_plot.c
   src/io/write_poles.c
   src/io/write_report.c
+  src/io/write_shape.c
   src/io/write_sweep.c
   src/io/write_time.c
 )
@@ -183,6 +186,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
+    cli/cmd_shape.c
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
@@ -283,6 +287,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_eigen_random.c
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
+    tests/unit/test_exact_time.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
@@ -296,6 +301,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_outfile.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
+    tests/unit/test_shape.c
     tests/unit/test_sim.c
     tests/unit/test_status.c
     tests/unit/test_sweep.c
@@ -321,6 +327,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_eigen_cli.py
       tests/e2e/test_eigen_payload_cli.py
       tests/e2e/test_exact_cli.py
+      tests/e2e/test_exact_time_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_info_cli.py
       tests/e2e/test_models_cli.py

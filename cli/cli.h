@@ -34,6 +34,7 @@ int cmd_step(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_locus(int argc, char **argv);
+int cmd_shape(int argc, char **argv);
 int cmd_sweep_merge(int argc, char **argv);
 
 /* One line "slew: <message>" on stderr; returns CLI_EXIT_USAGE. */
@@ -84,6 +85,10 @@ const char *cli_extension(const char *path);
 int cli_model_list(const char *text, size_t max, slew_model_kind *k,
                    size_t *n);
 /* The same for choices that may name the exact solution ("exact"). */
+/* --shaper NAME and --modes-to-cancel LIST (cli/cmd_shape.c, shared with
+ * slew step): 0, or -1 after one stderr line. */
+int cli_shaper_option(const char *text, slew_shaper_kind *kind);
+int cli_modes_option(const char *text, size_t *modes, size_t *n);
 int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
                       size_t *n);
 

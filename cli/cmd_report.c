@@ -314,9 +314,10 @@ static void gather_step(report *r)
                     "no closed-loop model can be built");
         return;
     }
-    slew_time_spec spec = {kinds, nk, r->m.modes,
-                           {SLEW_PROFILE_CYCLOIDAL, r->angle, r->duration},
-                           NAN, NAN, NULL, 0};
+    slew_time_spec spec = {
+        .kinds = kinds, .nkinds = nk, .modes = r->m.modes,
+        .profile = {SLEW_PROFILE_CYCLOIDAL, r->angle, r->duration},
+        .tend = NAN, .dt = NAN};
     /* The maneuver is shown for tail_periods after the profile: waiting
      * for a lightly damped mode to settle (slew step's default, up to
      * settle_max_periods) would leave the figure a flat line of hundreds of

@@ -13,19 +13,23 @@ static const char *help =
     "usage: slew step [SYSTEM] [--model NAME[,NAME...]] [--modes N]\n"
     "                 [--profile step|ramp|cycloidal|quintic|sine|free]\n"
     "                 [--angle RAD] [--duration T] [--time T_END] [--dt DT]\n"
-    "                 [--x0 LIST] [--format table|csv|json] [--plot FILE]\n"
-    "                 [-o FILE]\n"
+    "                 [--x0 LIST] [--poles N] [--no-residual]\n"
+    "                 [--shaper zv|zvd|ei [--modes-to-cancel LIST]]\n"
+    "                 [--format table|csv|json] [--plot FILE] [-o FILE]\n"
     "\n"
-    "Time response of truncated models to a reference profile theta_ref(t)\n"
-    "from rest, by an exact discretization (matrix exponential, cubic\n"
+    "Time response of truncated models (and of the exact distributed\n"
+    "system) to a reference profile theta_ref(t) from rest, by an exact\n"
+    "discretization (matrix exponential, cubic\n"
     "Hermite hold of the profile: exact for step and ramp, within\n"
     "dt^4 max|u''''|/384 for the smooth profiles), sampled at t_k = k dt,\n"
     "t_0 = 0 included. Outputs: hub_angle [rad], tip_deflection [m],\n"
     "tip_angle [rad], voltage [V], current [A], torque [N m], and theta_ref.\n"
     "\n"
     "  --model LIST    comma-separated models (default servo, the most\n"
-    "                  accurate): open-clamped, open-pinned, case1, case2,\n"
-    "                  case3, servo, open-voltage (the plant from the armature\n"
+    "                  accurate): exact (the distributed closed loop, from\n"
+    "                  its poles and residues with a quasi-static tail; the\n"
+    "                  table header and JSON state its error), open-clamped,\n"
+    "                  open-pinned, case1, case2, case3, servo, open-voltage (the plant from the armature\n"
     "                  voltage), auto (the paper's case for the kL/EI),\n"
     "                  all on one time grid. For the open loops the input is the\n"
     "                  motor torque [N m] (column torque_in, --angle gives\n"
@@ -50,6 +54,16 @@ static const char *help =
     "                  samples (they stay exact): a warning says so\n"
     "  --x0 LIST       initial state, nstates values in the order of 'slew\n"
     "                  model' (one model only)\n"
+    "  --poles N       exact: sum N poles (1..1024; default: the fewest of\n"
+    "                  16, 32, .. 1024 within 1e-10 rad of the angle)\n"
+    "  --shaper S      shape the profile (zv, zvd or ei, see slew shape):\n"
+    "                  the sum of its copies shifted and scaled by the\n"
+    "                  shaper's impulses, designed on the exact poles\n"
+    "  --modes-to-cancel LIST  the shaper's modes (default 1, the slowest\n"
+    "                  oscillating exact pole)\n"
+    "  --no-residual   servo: without its static residual, whose feedthrough\n"
+    "                  makes the hub angle jump at t = 0 for a step (the\n"
+    "                  exact one is continuous)\n"
     "  --format F      table, csv, or json (default: from -o FILE's .txt,\n"
     "                  .csv or .json, else table)\n"
     "  --plot FILE     hub angle, tip deflection and voltage against time\n"
@@ -98,6 +112,10 @@ int cmd_step(int argc, char **argv)
         {"time", required_argument, NULL, 't'},
         {"dt", required_argument, NULL, 's'},
         {"x0", required_argument, NULL, 'x'},
+        {"poles", required_argument, NULL, 'N'},
+        {"no-residual", no_argument, NULL, 'R'},
+        {"shaper", required_argument, NULL, 'S'},
+        {"modes-to-cancel", required_argument, NULL, 'C'},
         {"format", required_argument, NULL, 'f'},
         {"plot", required_argument, NULL, 'P'},
         {"output", required_argument, NULL, 'o'},
@@ -106,19 +124,41 @@ int cmd_step(int argc, char **argv)
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    slew_model_kind kinds[STEP_MAX_MODELS];
-    slew_time_spec spec = {NULL, 0, 5, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN,
-                           NAN, NULL, 0};
+    slew_model_choice choices[STEP_MAX_MODELS];
+    slew_time_spec spec = {.modes = 5,
+                           .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
+                           .tend = NAN, .dt = NAN};
     double *x0 = NULL;
-    int c, rc = CLI_EXIT_USAGE, have_angle = 0;
-    while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:x:P:f:o:h",
+    int c, rc = CLI_EXIT_USAGE, have_angle = 0, shaped = 0;
+    slew_shaper_kind shaper_kind = SLEW_SHAPER_ZVD;
+    size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1;
+    slew_shaper shaper;
+    while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:x:N:RS:C:P:f:o:h",
                            longopts)) != -1) {
         switch (c) {
         case 'm':
-            spec.nkinds = 0;
-            if (cli_model_list(optarg, STEP_MAX_MODELS, kinds, &spec.nkinds) != 0)
+            spec.nchoices = 0;
+            if (cli_model_choices(optarg, STEP_MAX_MODELS, choices,
+                                  &spec.nchoices) != 0)
                 goto done;
-            spec.kinds = kinds;
+            spec.choices = choices;
+            break;
+        case 'N':
+            if (cli_size("--poles", optarg, 1, SLEW_EXACT_TIME_MAX_POLES,
+                         &spec.exact_poles))
+                goto done;
+            break;
+        case 'R':
+            spec.no_residual = 1;
+            break;
+        case 'S':
+            if (cli_shaper_option(optarg, &shaper_kind) != 0)
+                goto done;
+            shaped = 1;
+            break;
+        case 'C':
+            if (cli_modes_option(optarg, cancel, &ncancel) != 0)
+                goto done;
             break;
         case 'n':
             if (cli_size("--modes", optarg, 1, STEP_MAX_MODES, &spec.modes))
@@ -171,7 +211,7 @@ int cmd_step(int argc, char **argv)
     }
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
-    const size_t nm = spec.kinds ? spec.nkinds : 1;
+    const size_t nm = spec.choices ? spec.nchoices : 1;
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         goto done;
     if (x0 && pk != SLEW_PROFILE_FREE) {
@@ -194,14 +234,31 @@ int cmd_step(int argc, char **argv)
                   "models)");
         goto done;
     }
+    if (ncancel != 1 && !shaped) {
+        cli_error("--modes-to-cancel: give the --shaper too");
+        goto done;
+    }
+    if (shaped && pk == SLEW_PROFILE_FREE) {
+        cli_error("--shaper: the free profile has no input to shape");
+        goto done;
+    }
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         goto done;
+    slew_detail detail;
+    if (shaped) {
+        slew_status sst = slew_analysis_shaper(&sys, shaper_kind, cancel,
+                                               ncancel, &shaper, &detail);
+        if (sst != SLEW_OK) {
+            rc = cli_analysis_fail(argv[0], sst, &detail);
+            goto done;
+        }
+        spec.shaper = &shaper;
+    }
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
     cli_progress_attach(&set, "step");
     set.max_samples = SIZE_MAX; /* bounded below for all models together */
-    slew_detail detail;
     slew_time_window win;
     slew_status st = slew_analysis_time_plan(&sys, &spec, &set, &win, &detail);
     if (st != SLEW_OK) {

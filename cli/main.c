@@ -25,6 +25,7 @@ static const command commands[] = {
     {"step", cmd_step, "slew maneuvers in time"},
     {"report", cmd_report, "the main job: a report for one system"},
     {"locus", cmd_locus, "root loci of the exact system and the models"},
+    {"shape", cmd_shape, "input shapers from the exact poles"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},
     {"sweep-merge", cmd_sweep_merge, "joins the shards of a sweep"},
     {"bench", NULL, "benchmarks: 'bench eigen', 'bench step'"},

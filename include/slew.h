@@ -890,6 +890,25 @@ slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
                             double dt, const double *x0, slew_sim_form form,
                             slew_sim **out);
 
+/** Largest number of copies of a shaped profile. */
+#define SLEW_SIM_MAX_COPIES ((size_t)1024)
+
+/**
+ * slew_sim_create for the shaped profile sum_c scale[c] p(t - shift[c])
+ * (input shaping: c = 0..ncopies-1, 0 <= shift[0] <= shift[1] <= ...,
+ * finite scales; at most SLEW_SIM_MAX_COPIES). Every copy's start and end
+ * is a breakpoint: one that falls between samples splits its step into
+ * substeps with their own maps, one within 1e-9 dt of a sample is moved
+ * onto it, so the samples stay exact. hold_error scales with sum |scale|.
+ * info.breakpoint is the first split step. slew_sim_create is this with
+ * one copy (shift 0, scale 1).
+ */
+slew_status slew_sim_create_shaped(const slew_model *m, const slew_profile *p,
+                                   const double *shift, const double *scale,
+                                   size_t ncopies, double dt,
+                                   const double *x0, slew_sim_form form,
+                                   slew_sim **out);
+
 /** Releases a simulation and nulls *s. NULL and *s == NULL are fine. */
 void slew_sim_free(slew_sim **s);
 

@@ -695,6 +695,115 @@ slew_status slew_time_metrics_compute(const double *t, const double *y,
                                       const slew_analysis_settings *s,
                                       slew_time_metrics *m);
 
+/** Pole entries of an exact time response when none are asked: the
+ *  fewest of 16, 32, .. SLEW_EXACT_TIME_MAX_POLES whose tail error is
+ *  within SLEW_EXACT_TIME_TOL of the angle (hub and tip angle: |a|, tip
+ *  deflection: |a| L). */
+#define SLEW_EXACT_TIME_TOL 1e-10
+#define SLEW_EXACT_TIME_MAX_POLES ((size_t)1024)
+
+/**
+ * How an exact time response was summed (docs/physics.md §20): the
+ * residues of the first `poles` exact poles in closed form against the
+ * profile, the rest of the transfer function by its Taylor polynomial of
+ * degree `order` at s = 0 applied to the profile's derivatives (the
+ * quasi-static tail: order 0 for step and free, 1 for ramp and sine, 3
+ * for cycloidal and quintic and their shaped forms). What is left, per
+ * output, is sum over the omitted poles of R_k / p_k^(order+1) times an
+ * integral of the profile's derivative of that order, so that
+ * error[o] = TV(u^(order)) sum_(k > poles) |R_k,o| / |p_k|^(order+1)
+ * (x2 per conjugate pair; TV the total variation over the window), the
+ * sum extrapolated from the last two octaves of computed poles as a
+ * geometric series in the octaves.
+ */
+typedef struct {
+    size_t poles;   /**< pole entries summed (a pair or a real pole each) */
+    int order;      /**< degree of the quasi-static tail */
+    int estimated;  /**< 0: the computed terms did not decay enough to
+                         extrapolate; error[] is then not a bound */
+    double error[SLEW_OUT_COUNT]; /**< bound on |y - y_exact| [output
+                                        units] over the window */
+} slew_exact_tail;
+
+/* ------------------------------------------------------------------------ */
+/** @name Input shaping (docs/physics.md §21)                                */
+/* ------------------------------------------------------------------------ */
+
+/** Zero-vibration shapers: a profile becomes the sum of copies of itself
+ *  shifted by t_i and scaled by A_i (sum A_i = 1), so that the chosen
+ *  modes' residual vibration cancels. */
+typedef enum {
+    SLEW_SHAPER_ZV,  /**< two impulses, half a damped period apart */
+    SLEW_SHAPER_ZVD, /**< three, also zero slope in frequency */
+    SLEW_SHAPER_EI   /**< three, extra-insensitive: residual
+                          SLEW_SHAPER_EI_VTOL at the design frequency,
+                          wider band below it */
+} slew_shaper_kind;
+
+/** Residual vibration an EI shaper allows at its design frequency. */
+#define SLEW_SHAPER_EI_VTOL 0.05
+/** Modes a shaper can cancel together (one shaper per mode, convolved). */
+#define SLEW_SHAPER_MAX_MODES 4
+/** Impulses of the convolution of SLEW_SHAPER_MAX_MODES three-impulse
+ *  shapers. */
+#define SLEW_SHAPER_MAX_IMPULSES 81
+
+/** "zv", "zvd", "ei"; NULL for an unknown kind. */
+const char *slew_shaper_name(slew_shaper_kind kind);
+/** Parses slew_shaper_name(); SLEW_ERR_ARG if unknown. */
+slew_status slew_shaper_parse(const char *name, slew_shaper_kind *kind);
+
+/** A shaper: impulses at t[0] = 0 < t[1] < ... [s] of amplitudes a[]. */
+typedef struct {
+    slew_shaper_kind kind;
+    size_t nmodes;                        /**< modes designed for */
+    slew_pole modes[SLEW_SHAPER_MAX_MODES]; /**< their poles [rad/s] */
+    size_t mode_index[SLEW_SHAPER_MAX_MODES]; /**< 1-based numbers among
+                                               the oscillating exact poles
+                                               (0 when not from them) */
+    size_t n;                             /**< impulses */
+    double t[SLEW_SHAPER_MAX_IMPULSES];
+    double a[SLEW_SHAPER_MAX_IMPULSES];
+} slew_shaper;
+
+/**
+ * The shaper of `kind` cancelling the oscillating poles modes[0..n-1]
+ * (im > 0, 0 <= zeta < 1), the convolution of one shaper per mode (equal
+ * times merged). SLEW_ERR_ARG for n = 0 or above SLEW_SHAPER_MAX_MODES or
+ * a pole that does not oscillate.
+ */
+slew_status slew_shaper_design(slew_shaper_kind kind, const slew_pole *modes,
+                               size_t n, slew_shaper *out);
+
+/**
+ * Residual vibration of a mode of natural frequency wn [rad/s] and damping
+ * ratio zeta in [0, 1) after the shaper's last impulse, per unit of the
+ * unshaped step's (closed form: e^{-zeta wn t_n} |sum a_i e^{(zeta wn +
+ * i wd) t_i}|, wd = wn sqrt(1 - zeta^2)).
+ */
+double slew_shaper_residual(const slew_shaper *sh, double wn, double zeta);
+
+/**
+ * The shaper of `kind` for the exact closed loop of sys cancelling its
+ * oscillating poles number modes[0..n-1] (1-based, by frequency; real
+ * poles are not counted). SLEW_ERR_ARG (detail says why) for a number
+ * out of range.
+ */
+slew_status slew_analysis_shaper(const slew_system *sys,
+                                 slew_shaper_kind kind, const size_t *modes,
+                                 size_t n, slew_shaper *out,
+                                 slew_detail *detail);
+
+/** Points of the sensitivity curves of slew_write_shaper. */
+#define SLEW_SHAPER_CURVE_POINTS 121
+
+/** Table (impulses, then the residual vibration of each mode at a
+ *  frequency error of -30 % .. +30 %) or JSON {shaper, modes: [{mode,
+ *  wn, zeta}], impulses: [{t, a}], duration, sensitivity: {ratio: [...],
+ *  residual: [[...] per mode]}}. */
+slew_status slew_write_shaper(FILE *fp, const slew_shaper *sh,
+                              slew_format fmt);
+
 /** One model's simulated samples. */
 typedef struct {
     slew_model_kind kind; /**< resolved */
@@ -707,6 +816,9 @@ typedef struct {
     double *u;            /**< samples values of the input */
     double *y;            /**< samples x SLEW_OUT_COUNT (row-major) */
     slew_time_metrics metrics;
+    int exact;            /**< 1: the exact distributed response (name
+                               "exact", kind and info unused, nstates 0) */
+    slew_exact_tail tail; /**< exact only: how it was summed */
 } slew_time_series;
 
 /** Largest number of models of a time response. */
@@ -735,6 +847,18 @@ typedef struct {
                                        values; NULL = rest at the
                                        equilibrium of theta_ref = angle */
     size_t nx0;                   /**< values in x0 */
+    const slew_model_choice *choices; /**< non-NULL: the models instead
+                                       of kinds, "exact" among them (the
+                                       exact response needs a closed loop
+                                       and no x0) */
+    size_t nchoices;              /**< entries of choices */
+    size_t exact_poles;           /**< pole entries of the exact response
+                                       (0: by SLEW_EXACT_TIME_TOL) */
+    const slew_shaper *shaper;    /**< NULL, or the profile is shaped:
+                                       sum_i a_i u(t - t_i) */
+    int no_residual;              /**< 1: the servo model without its
+                                       static residual on the angle and
+                                       deflection outputs (their Du = 0) */
 } slew_time_spec;
 
 /**

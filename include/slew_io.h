@@ -296,6 +296,9 @@ slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz);
 slew_status slew_plot_compare(FILE *gp, const slew_compare *c);
 slew_status slew_plot_map(FILE *gp, const slew_map *m);
 slew_status slew_plot_time(FILE *gp, const slew_time_response *r);
+/** The sensitivity curves of a shaper (slew shape --plot): each cancelled
+ *  mode's residual vibration against the frequency error, +-30 %. */
+slew_status slew_plot_shaper(FILE *gp, const slew_shaper *sh);
 slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure);
 /** The same for slew poles (the poles in the complex plane, both members
  *  of a pair), slew slope (the paper's Fig. 6), slew modes (the first 10

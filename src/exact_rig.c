@@ -658,15 +658,23 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
 slew_status slew_rig_response_(const slew_system *sys, double w,
                                double complex *H)
 {
+    if (!isfinite(w))
+        return SLEW_ERR_ARG;
+    return slew_rig_response_at_(sys, I * w, H);
+}
+
+slew_status slew_rig_response_at_(const slew_system *sys, double complex ssi,
+                                  double complex *H)
+{
     slew_derived d;
     slew_status st = slew_system_derive(sys, &d);
     if (st != SLEW_OK)
         return st;
     rig r;
-    if (!rig_from_system(sys, &d, &r) || !isfinite(w))
+    if (!rig_from_system(sys, &d, &r) || !isfinite(creal(ssi)) ||
+        !isfinite(cimag(ssi)))
         return SLEW_ERR_ARG;
-    double complex s = I * w * d.tau0;
-    double complex ssi = I * w; /* SI */
+    double complex s = ssi * d.tau0;
     beam_vals b;
     hub_poly h;
     beam_eval(&r, s, &b);

@@ -27,6 +27,11 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
 slew_status slew_rig_response_(const slew_system *sys, double w,
                                double complex *H);
 
+/* The same at any complex s [rad/s] away from the poles (the exact time
+ * response takes residues and Taylor coefficients from it). */
+slew_status slew_rig_response_at_(const slew_system *sys, double complex s,
+                                  double complex *H);
+
 /* Sorts r[0..*n-1] by modulus and removes repeats within rel_tol |s|
  * (a repeat has nearly the same modulus, so only neighbours are
  * compared); in src/exact.c, shared by both root searches. */

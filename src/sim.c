@@ -67,14 +67,30 @@ typedef struct {
     double *E;
 } step_map;
 
+/* An interval [k, k+1] split at the breakpoints bp[first .. first+nbp-1]
+ * into nbp + 1 substeps with their own maps. */
+typedef struct {
+    size_t k, first, nbp;
+    step_map *maps;
+} split_step;
+
 struct slew_sim {
     size_t n;
     int modal;
     double dt;
     slew_profile prof;
+    /* The input: sum_c ca[c] prof(t - ct[c]) (one copy at 0 unless
+     * shaped). Its breakpoints (each copy's start and end) either fall
+     * between samples (bp[], splitting their intervals) or onto one
+     * (snap_k[], at the exact times snap_t[]), both ascending. */
+    size_t ncopies;
+    double *ct, *ca;
+    size_t nbp, nsplit, nsnap;
+    double *bp;
+    split_step *split;
+    size_t *snap_k;
+    double *snap_t;
     size_t k;       /* next sample index */
-    size_t kb;      /* interval [kb, kb+1] split at t = duration */
-    size_t ka;      /* sample onto which the breakpoint was snapped */
     size_t k_const; /* intervals from here on have a constant input */
     double u_const; /* ... equal to this */
     double *x;      /* current state, working coordinates */
@@ -86,7 +102,6 @@ struct slew_sim {
     double *Cw;     /* C in working coordinates, NOUT x n column-major */
     double Du[NOUT];
     double *T, *Tinv; /* modal only: x = T z */
-    step_map sub[2];  /* [t_kb, T] and [T, t_kb+1], physical coordinates */
     double *x0;       /* initial state, physical */
     /* Constant-input phase: stepping the deviation from the exact
      * equilibrium x* keeps the final value exact; stepping x itself would
@@ -488,58 +503,177 @@ void slew_sim_free(slew_sim **sp)
     free(s->x0);
     free(s->xs_w);
     free(s->xs_p);
-    map_free(&s->sub[0]);
-    map_free(&s->sub[1]);
+    for (size_t j = 0; j < s->nsplit; j++) {
+        for (size_t i = 0; s->split[j].maps && i <= s->split[j].nbp; i++)
+            map_free(&s->split[j].maps[i]);
+        free(s->split[j].maps);
+    }
+    free(s->split);
+    free(s->bp);
+    free(s->snap_k);
+    free(s->snap_t);
+    free(s->ct);
+    free(s->ca);
     free(s);
     *sp = NULL;
 }
 
-/* Where the profile's end falls relative to the samples. */
-static void place_breakpoint(slew_sim *s)
+/* The shaped input (sum of the copies) at t, one-sided as
+ * slew_profile_eval. */
+static void input_eval(const slew_sim *s, double t, int side, double d[4])
 {
-    s->kb = s->ka = SIZE_MAX;
-    s->info.breakpoint = SIZE_MAX;
+    d[0] = d[1] = d[2] = d[3] = 0.0;
+    const double T = s->prof.duration;
+    for (size_t c = 0; c < s->ncopies; c++) {
+        double dc[4], tau = t - s->ct[c];
+        /* a breakpoint t = ct + T (or ct) comes back from the subtraction
+         * within rounding: put it exactly on the copy's end (start), so
+         * that the one-sided limit is the one asked for */
+        const double ulp = 4 * DBL_EPSILON * (fabs(t) + fabs(T));
+        if (fabs(tau - T) <= ulp)
+            tau = T;
+        else if (fabs(tau) <= ulp)
+            tau = 0;
+        slew_profile_eval(&s->prof, tau, side, dc);
+        for (int j = 0; j < 4; j++)
+            d[j] += s->ca[c] * dc[j];
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Index of a snapped breakpoint at sample k, or SIZE_MAX. */
+static size_t snap_at(const slew_sim *s, size_t k)
+{
+    size_t lo = 0, hi = s->nsnap;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (s->snap_k[mid] < k)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < s->nsnap && s->snap_k[lo] == k ? lo : SIZE_MAX;
+}
+
+/* The split of interval [k, k+1], or NULL. */
+static const split_step *split_at(const slew_sim *s, size_t k)
+{
+    size_t lo = 0, hi = s->nsplit;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (s->split[mid].k < k)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < s->nsplit && s->split[lo].k == k ? &s->split[lo] : NULL;
+}
+
+/* Distinct values of the sorted t[0..n-1]. */
+static size_t nt_unique(const double *t, size_t n)
+{
+    size_t u = 0;
+    for (size_t i = 0; i < n; i++)
+        u += i == 0 || t[i] != t[i - 1];
+    return u;
+}
+
+/* Where the breakpoints (each copy's start after t = 0 and its end) fall
+ * relative to the samples, and from which sample on the input is
+ * constant. Fills bp, snap_k, snap_t, split[].k/first/nbp. */
+static slew_status place_breakpoints(slew_sim *s)
+{
     const slew_profile *p = &s->prof;
-    switch (p->kind) {
-    case SLEW_PROFILE_STEP:
-        s->k_const = 0;
-        s->u_const = p->angle;
-        return;
-    case SLEW_PROFILE_FREE:
-        s->k_const = 0;
-        s->u_const = 0.0;
-        return;
-    case SLEW_PROFILE_SINE:
+    const int ends = p->kind != SLEW_PROFILE_STEP &&
+                     p->kind != SLEW_PROFILE_FREE &&
+                     p->kind != SLEW_PROFILE_SINE;
+    s->info.breakpoint = SIZE_MAX;
+    double total = 0;
+    for (size_t c = 0; c < s->ncopies; c++)
+        total += s->ca[c];
+    s->u_const = p->kind == SLEW_PROFILE_FREE ? 0.0 : p->angle * total;
+    size_t cap = 2 * s->ncopies, nt = 0;
+    double *t = malloc(cap * sizeof *t);
+    s->bp = malloc(cap * sizeof *s->bp);
+    s->snap_k = malloc(cap * sizeof *s->snap_k);
+    s->snap_t = malloc(cap * sizeof *s->snap_t);
+    s->split = calloc(cap, sizeof *s->split);
+    if (!t || !s->bp || !s->snap_k || !s->snap_t || !s->split) {
+        free(t);
+        return SLEW_ERR_NOMEM;
+    }
+    for (size_t c = 0; c < s->ncopies; c++) {
+        if (s->ct[c] > 0)
+            t[nt++] = s->ct[c];
+        if (ends)
+            t[nt++] = s->ct[c] + p->duration;
+    }
+    qsort(t, nt, sizeof *t, cmp_double);
+    double last = 0;
+    size_t used = 0;
+    for (size_t i = 0; i < nt; i++) {
+        if (i > 0 && t[i] == t[i - 1])
+            continue;
+        const double r = t[i] / s->dt, kr = nearbyint(r);
+        if (r >= 4.0 / DBL_EPSILON)
+            continue; /* beyond any run that can be produced */
+        last = t[i];
+        used++;
+        if (kr >= 1 && fabs(r - kr) <= SNAP_FRAC) {
+            s->snap_k[s->nsnap] = (size_t)kr;
+            s->snap_t[s->nsnap++] = t[i];
+            continue;
+        }
+        const size_t k = (size_t)floor(r);
+        if (s->nsplit == 0 || s->split[s->nsplit - 1].k != k)
+            s->split[s->nsplit++] = (split_step){k, s->nbp, 0, NULL};
+        s->split[s->nsplit - 1].nbp++;
+        s->bp[s->nbp++] = t[i];
+    }
+    const size_t unique = nt_unique(t, nt);
+    free(t);
+    if (s->nsplit > 0)
+        s->info.breakpoint = s->split[0].k;
+    /* the input is constant from the sample after the last breakpoint on
+     * (a sine never is; a copy's end beyond any run neither) */
+    if (p->kind == SLEW_PROFILE_SINE || used < unique)
         s->k_const = SIZE_MAX;
-        s->u_const = 0.0;
-        return;
-    default:
-        break;
-    }
-    s->u_const = p->angle;
-    const double r = p->duration / s->dt;
-    const double kr = nearbyint(r);
-    if (r >= 4.0 / DBL_EPSILON) {
-        /* The maneuver outlasts any run that can be produced. */
-        s->k_const = SIZE_MAX;
-        return;
-    }
-    if (kr >= 1 && fabs(r - kr) <= SNAP_FRAC) {
-        s->ka = (size_t)kr;
-        s->k_const = s->ka;
-    } else {
-        s->kb = (size_t)floor(r);
-        s->k_const = s->kb + 1;
-        s->info.breakpoint = s->kb;
-    }
+    else if (nt == 0)
+        s->k_const = 0;
+    else if (s->nsnap > 0 && s->snap_t[s->nsnap - 1] == last)
+        s->k_const = s->snap_k[s->nsnap - 1];
+    else
+        s->k_const = s->split[s->nsplit - 1].k + 1;
+    return SLEW_OK;
 }
 
 slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
                             double dt, const double *x0, slew_sim_form form,
                             slew_sim **out)
 {
+    const double zero = 0.0, one = 1.0;
+    return slew_sim_create_shaped(m, p, &zero, &one, 1, dt, x0, form, out);
+}
+
+slew_status slew_sim_create_shaped(const slew_model *m, const slew_profile *p,
+                                   const double *shift, const double *scale,
+                                   size_t ncopies, double dt,
+                                   const double *x0, slew_sim_form form,
+                                   slew_sim **out)
+{
     if (!out)
         return SLEW_ERR_ARG;
+    if (!shift || !scale || ncopies == 0 || ncopies > SLEW_SIM_MAX_COPIES)
+        return SLEW_ERR_ARG;
+    for (size_t c = 0; c < ncopies; c++)
+        if (!(shift[c] >= (c ? shift[c - 1] : 0.0)) || !isfinite(shift[c]) ||
+            !isfinite(scale[c]))
+            return SLEW_ERR_ARG;
     *out = NULL;
     if (p && slew_profile_check(p) == SLEW_ERR_RANGE)
         return SLEW_ERR_RANGE;
@@ -555,6 +689,17 @@ slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
     s->n = n;
     s->dt = dt;
     s->prof = *p;
+    s->ncopies = ncopies;
+    s->ct = malloc(ncopies * sizeof *s->ct);
+    s->ca = malloc(ncopies * sizeof *s->ca);
+    if (!s->ct || !s->ca) {
+        free(s->ct);
+        free(s->ca);
+        free(s);
+        return SLEW_ERR_NOMEM;
+    }
+    memcpy(s->ct, shift, ncopies * sizeof *shift);
+    memcpy(s->ca, scale, ncopies * sizeof *scale);
     s->x = malloc(n * sizeof(double));
     s->xn = malloc(n * sizeof(double));
     s->xp = malloc(n * sizeof(double));
@@ -606,26 +751,38 @@ slew_status slew_sim_create(const slew_model *m, const slew_profile *p,
     s->info.nyquist_ratio *= dt / 3.14159265358979323846;
     for (size_t i = 0; i < n; i++)
         s->Ec[i] = s->E[i] + s->E[2 * n + i];
+    double ascale = 0;
+    for (size_t c = 0; c < ncopies; c++)
+        ascale += fabs(scale[c]);
     s->info.hold_error =
-        slew_profile_max_d4(p) * dt * dt * dt * dt / 384.0;
+        ascale * slew_profile_max_d4(p) * dt * dt * dt * dt / 384.0;
     if (!isfinite(s->info.hold_error)) {
         st = SLEW_ERR_RANGE; /* dt far beyond the profile's time scale */
         goto fail;
     }
-    place_breakpoint(s);
-    if (s->kb != SIZE_MAX) {
-        const double h1 = p->duration - (double)s->kb * dt;
-        const double h2 = (double)(s->kb + 1) * dt - p->duration;
-        if (map_alloc(&s->sub[0], n) != SLEW_OK ||
-            map_alloc(&s->sub[1], n) != SLEW_OK) {
+    st = place_breakpoints(s);
+    if (st != SLEW_OK)
+        goto fail;
+    for (size_t j = 0; j < s->nsplit; j++) {
+        split_step *sp = &s->split[j];
+        sp->maps = calloc(sp->nbp + 1, sizeof *sp->maps);
+        if (!sp->maps) {
             st = SLEW_ERR_NOMEM;
             goto fail;
         }
-        st = discretize(m, h1, &s->sub[0], NULL);
-        if (st == SLEW_OK)
-            st = discretize(m, h2, &s->sub[1], NULL);
-        if (st != SLEW_OK)
-            goto fail;
+        double ta = (double)sp->k * dt;
+        for (size_t i = 0; i <= sp->nbp; i++) {
+            double tb = i < sp->nbp ? s->bp[sp->first + i]
+                                    : (double)(sp->k + 1) * dt;
+            if (map_alloc(&sp->maps[i], n) != SLEW_OK) {
+                st = SLEW_ERR_NOMEM;
+                goto fail;
+            }
+            st = discretize(m, tb - ta, &sp->maps[i], NULL);
+            if (st != SLEW_OK)
+                goto fail;
+            ta = tb;
+        }
     }
     if (s->k_const != SIZE_MAX && s->u_const != 0.0) {
         s->xs_w = malloc(n * sizeof(double));
@@ -720,14 +877,14 @@ static void advance(slew_sim *s, const double *w, double c)
 }
 
 /* Hermite data for one (sub)step from ta to tb of length h. */
-static void hermite(const slew_profile *p, double ta, double tb, double h,
+static void hermite(const slew_sim *s, double ta, double tb, double h,
                     double w[4])
 {
     double d[4];
-    slew_profile_eval(p, ta, +1, d);
+    input_eval(s, ta, +1, d);
     w[0] = d[0];
     w[1] = h * d[1];
-    slew_profile_eval(p, tb, -1, d);
+    input_eval(s, tb, -1, d);
     w[2] = d[0];
     w[3] = h * d[1];
 }
@@ -743,19 +900,21 @@ static void apply_map(const step_map *map, size_t n, const double *x,
             xn[i] += map->Phi[i + j * n] * x[j];
 }
 
-/* The step across the breakpoint, as two substeps in physical
- * coordinates. */
-static void advance_split(slew_sim *s)
+/* A step across breakpoints, as substeps in physical coordinates (the
+ * left end is a sample that may carry a snapped breakpoint). */
+static void advance_split(slew_sim *s, const split_step *sp, double t0)
 {
     const size_t n = s->n;
-    const double T = s->prof.duration;
-    const double ta = (double)s->kb * s->dt, tb = (double)(s->kb + 1) * s->dt;
-    double w[4];
+    double w[4], ta = t0;
     to_physical(s, s->x, s->xp);
-    hermite(&s->prof, ta, T, s->sub[0].h, w);
-    apply_map(&s->sub[0], n, s->xp, w, s->xn);
-    hermite(&s->prof, T, tb, s->sub[1].h, w);
-    apply_map(&s->sub[1], n, s->xn, w, s->xp);
+    for (size_t i = 0; i <= sp->nbp; i++) {
+        const double tb = i < sp->nbp ? s->bp[sp->first + i]
+                                      : (double)(sp->k + 1) * s->dt;
+        hermite(s, ta, tb, sp->maps[i].h, w);
+        apply_map(&sp->maps[i], n, s->xp, w, s->xn);
+        memcpy(s->xp, s->xn, n * sizeof *s->xp);
+        ta = tb;
+    }
     to_working(s, s->xp, s->x);
 }
 
@@ -806,7 +965,6 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
         return SLEW_ERR_ARG;
     const size_t n = s->n;
     const double dt = s->dt;
-    const slew_profile *p = &s->prof;
     for (size_t r = 0; r < nrows; r++) {
         /* Once in the constant phase (and shifted, when there is an
          * equilibrium), the rest of the rows go through the fast loop. */
@@ -824,7 +982,10 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
                 s->x[i] -= s->xs_w[i];
             s->shifted = 1;
         }
-        /* The input at the sample (right limit: a step at t = 0 shows). */
+        /* The input at the sample (right limit: a step at t = 0 shows);
+         * a breakpoint snapped onto it is evaluated at its own time. */
+        const size_t sk = k < s->k_const ? snap_at(s, k) : SIZE_MAX;
+        const double tl = sk != SIZE_MAX ? s->snap_t[sk] : tk;
         double uk;
         if (k >= s->k_const) {
             uk = s->u_const;
@@ -832,7 +993,7 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
             uk = s->cu;
         } else {
             double d[4];
-            slew_profile_eval(p, k == s->ka ? p->duration : tk, +1, d);
+            input_eval(s, tl, +1, d);
             uk = d[0];
         }
         if (t)
@@ -859,23 +1020,24 @@ slew_status slew_sim_run(slew_sim *s, size_t nrows, double *t, double *u,
                     x[r * n + i] += s->xs_p[i];
         }
         /* On to sample k + 1. */
+        const split_step *sp = k < s->k_const ? split_at(s, k) : NULL;
         if (k >= s->k_const) {
             advance(s, NULL, s->shifted ? 0.0 : s->u_const);
-        } else if (k == s->kb) {
-            advance_split(s);
+        } else if (sp) {
+            advance_split(s, sp, tl);
         } else {
             double w[4], d[4];
             if (k == s->ck) {
                 w[0] = s->cu;
                 w[1] = dt * s->cdu;
             } else {
-                slew_profile_eval(p, tk, +1, d);
+                input_eval(s, tl, +1, d);
                 w[0] = d[0];
                 w[1] = dt * d[1];
             }
-            const int end = k + 1 == s->ka;
-            slew_profile_eval(p, end ? p->duration : (double)(k + 1) * dt, -1,
-                              d);
+            const size_t se = snap_at(s, k + 1);
+            const int end = se != SIZE_MAX;
+            input_eval(s, end ? s->snap_t[se] : (double)(k + 1) * dt, -1, d);
             w[2] = d[0];
             w[3] = dt * d[1];
             if (!end) {

@@ -475,8 +475,8 @@ static void compute_point(const slew_sweep *sw, size_t p, gsl_rng *rng,
         slew_compare_free(&cmp);
     }
     if (sw->what & SLEW_SWEEP_METRICS) {
-        slew_time_spec spec = {NULL, 0, sw->modes, sw->profile, NAN, NAN,
-                               NULL, 0};
+        slew_time_spec spec = {.modes = sw->modes, .profile = sw->profile,
+                               .tend = NAN, .dt = NAN};
         slew_time_response *tr = NULL;
         slew_detail det;
         st = slew_analysis_time(&sys, &spec, NULL, &tr, &det);

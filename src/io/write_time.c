@@ -85,6 +85,21 @@ static void table_metrics(FILE *fp, const slew_time_series *sr)
             m->peak_voltage, m->peak_current);
 }
 
+/* The exact response's poles and tail error (per output). */
+static void json_tail(FILE *fp, const slew_exact_tail *t)
+{
+    fprintf(fp, "\"poles\": %zu, \"tail_order\": %d, \"tail_error\": ",
+            t->poles, t->order);
+    if (!t->estimated) {
+        fputs("null,\n ", fp);
+        return;
+    }
+    for (int o = 0; o < SLEW_OUT_COUNT; o++)
+        fprintf(fp, "%s\"%s\": %.17g", o ? ", " : "{",
+                slew_output_name((slew_output)o), t->error[o]);
+    fputs("},\n ", fp);
+}
+
 static slew_status write_json(FILE *fp, const slew_time_response *r)
 {
     const int several = r->nseries > 1;
@@ -99,11 +114,13 @@ static slew_status write_json(FILE *fp, const slew_time_response *r)
                 slew_profile_name(p->kind), p->angle);
         if (has_duration(p))
             fprintf(fp, "\"duration\": %.17g, ", p->duration);
-        fprintf(fp,
-                "\"dt\": %.17g, \"samples\": %zu, \"modal\": %s, "
-                "\"hold_error\": %.17g,\n ",
-                r->window.dt, r->samples, sr->info.modal ? "true" : "false",
-                sr->info.hold_error);
+        fprintf(fp, "\"dt\": %.17g, \"samples\": %zu, ", r->window.dt,
+                r->samples);
+        if (sr->exact)
+            json_tail(fp, &sr->tail);
+        else
+            fprintf(fp, "\"modal\": %s, \"hold_error\": %.17g,\n ",
+                    sr->info.modal ? "true" : "false", sr->info.hold_error);
         json_metrics(fp, &sr->metrics);
         fputs("\"t\": [", fp);
         for (size_t k = 0; k < r->samples; k++)
@@ -143,9 +160,24 @@ static void header(FILE *fp, const slew_time_response *r, int csv)
             r->samples, r->modes);
     for (size_t i = 0; i < r->nseries; i++) {
         const slew_time_series *sr = &r->series[i];
-        fprintf(fp, "# %s: %zu states, %s stepping, input hold error <= %.2g\n",
-                sr->name, sr->nstates, sr->info.modal ? "modal" : "dense",
-                sr->info.hold_error);
+        if (sr->exact) {
+            const slew_exact_tail *t = &sr->tail;
+            fprintf(fp, "# exact: %zu poles and residues, quasi-static tail "
+                        "of order %d, ", t->poles, t->order);
+            if (t->estimated)
+                fprintf(fp, "tail error <= %.2g rad hub, %.2g m tip "
+                            "deflection, %.2g rad tip angle\n",
+                        t->error[SLEW_OUT_HUB_ANGLE],
+                        t->error[SLEW_OUT_TIP_DEFLECTION],
+                        t->error[SLEW_OUT_TIP_ANGLE]);
+            else
+                fputs("tail error not estimated (the residues do not "
+                      "decay yet: more --poles)\n", fp);
+        } else {
+            fprintf(fp, "# %s: %zu states, %s stepping, input hold error "
+                        "<= %.2g\n", sr->name, sr->nstates,
+                    sr->info.modal ? "modal" : "dense", sr->info.hold_error);
+        }
         table_metrics(fp, sr);
     }
     static const char *const heads[NCOL] = {

@@ -240,10 +240,12 @@ static void writers_time(void **state)
     slew_system_default(&sys);
     const slew_model_kind one[1] = {SLEW_MODEL_CASE1};
     const slew_model_kind two[2] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
-    slew_time_spec a = {one, 1, 2, {SLEW_PROFILE_STEP, 1.0, NAN}, 0.05, 0.01,
-                        NULL, 0};
-    slew_time_spec b = {two, 2, 2, {SLEW_PROFILE_CYCLOIDAL, 1.0, 0.02}, 0.03,
-                        0.01, NULL, 0};
+    slew_time_spec a = {.kinds = one, .nkinds = 1, .modes = 2,
+                        .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
+                        .tend = 0.05, .dt = 0.01};
+    slew_time_spec b = {.kinds = two, .nkinds = 2, .modes = 2,
+                        .profile = {SLEW_PROFILE_CYCLOIDAL, 1.0, 0.02},
+                        .tend = 0.03, .dt = 0.01};
     for (int f = 0; f < 3; f++) {
         slew_time_response *r = NULL;
         assert_int_equal(slew_analysis_time(&sys, &a, NULL, &r, NULL), SLEW_OK);
@@ -548,8 +550,9 @@ static void default_step_settles(void **state)
                        .Kt = 0.00768, .Kb = 0.00768, .Ra = 2.6, .Im = 3.9e-7,
                        .cv = 0, .gear_ratio = 70, .hub_inertia = 0,
                        .Kp = 1.65, .Kv = 0};
-    slew_time_spec spec = {NULL, 0, 3, {SLEW_PROFILE_STEP, 1.0, NAN}, NAN, NAN,
-                           NULL, 0};
+    slew_time_spec spec = {.modes = 3,
+                           .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
+                           .tend = NAN, .dt = NAN};
     slew_time_response *r = NULL;
     slew_detail d;
     slew_status st = slew_analysis_time(&sys, &spec, NULL, &r, &d);
@@ -866,8 +869,9 @@ static void progress_callback(void **state)
     slew_system sys;
     slew_system_default(&sys);
     const slew_model_kind two[2] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
-    slew_time_spec spec = {two, 2, 2, {SLEW_PROFILE_STEP, 1.0, NAN}, 0.05,
-                           0.01, NULL, 0};
+    slew_time_spec spec = {.kinds = two, .nkinds = 2, .modes = 2,
+                           .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
+                           .tend = 0.05, .dt = 0.01};
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
     progress_log log = {{0}, 0};

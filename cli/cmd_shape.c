@@ -1,0 +1,120 @@
+/* slew shape [SYSTEM] --shaper zv|zvd|ei --modes-to-cancel LIST: an input
+ * shaper from the exact poles (slew_analysis_shaper, slew_write_shaper). */
+#include <stdlib.h>
+
+#include "cli.h"
+
+static const char *help =
+    "usage: slew shape [SYSTEM] [--shaper zv|zvd|ei] [--modes-to-cancel LIST]\n"
+    "                  [--format table|csv|json] [-o FILE] [--plot FILE]\n"
+    "\n"
+    "Input shaper for the exact closed loop: impulse times [s] and\n"
+    "amplitudes (sum 1) whose convolution with any profile cancels the\n"
+    "residual vibration of the chosen modes, and the residual vibration of\n"
+    "each mode (per unit of the unshaped step's) against a frequency error\n"
+    "of -30 % .. +30 % (closed form). Apply it with slew step --shaper.\n"
+    "\n"
+    "  --shaper S          zv (2 impulses), zvd (3, default: flat at the\n"
+    "                      design frequency), ei (3, extra-insensitive: 5 %\n"
+    "                      at the design frequency, a wider band)\n"
+    "  --modes-to-cancel L comma-separated numbers of the oscillating exact\n"
+    "                      poles, 1 = the slowest (default 1; at most 4: one\n"
+    "                      shaper each, convolved)\n" CLI_FORMAT_HELP
+    "  -o, --output FILE   write to FILE instead of standard output\n"
+    "  --plot FILE         the sensitivity curves (.svg or .png)\n"
+    "  -h, --help          this text\n";
+
+static slew_status write_shaper(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_shaper(fp, (const slew_shaper *)r, fmt);
+}
+
+static slew_status draw_shaper(FILE *gp, const void *sh)
+{
+    return slew_plot_shaper(gp, sh);
+}
+
+int cli_shaper_option(const char *text, slew_shaper_kind *kind)
+{
+    if (slew_shaper_parse(text, kind) == SLEW_OK)
+        return 0;
+    return cli_error("--shaper: unknown shaper '%s' (expected zv, zvd or ei)",
+                     text);
+}
+
+int cli_modes_option(const char *text, size_t *modes, size_t *n)
+{
+    double *v = NULL;
+    size_t nv = 0;
+    if (cli_double_list("--modes-to-cancel", text, 1, 1000, 0, &v, &nv) != 0)
+        return -1;
+    int rc = 0;
+    if (nv > SLEW_SHAPER_MAX_MODES)
+        rc = cli_error("--modes-to-cancel: at most %d modes",
+                       SLEW_SHAPER_MAX_MODES);
+    for (size_t i = 0; i < nv && rc == 0; i++) {
+        if (v[i] != (double)(size_t)v[i])
+            rc = cli_error("--modes-to-cancel: '%g' is not a mode number",
+                           v[i]);
+        modes[i] = (size_t)v[i];
+    }
+    *n = nv;
+    free(v);
+    return rc;
+}
+
+int cmd_shape(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"shaper", required_argument, NULL, 's'},
+        {"modes-to-cancel", required_argument, NULL, 'm'},
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"plot", required_argument, NULL, 'p'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    cli_getopt_reset();
+    const char *out = NULL, *path = NULL, *plotfile = NULL;
+    cli_format fmt = CLI_FMT_DEFAULT;
+    slew_shaper_kind kind = SLEW_SHAPER_ZVD;
+    size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1;
+    int c;
+    while ((c = cli_getopt(argc, argv, "s:m:p:f:o:h", longopts)) != -1) {
+        switch (c) {
+        case 's':
+            if (cli_shaper_option(optarg, &kind) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'm':
+            if (cli_modes_option(optarg, modes, &nmodes) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'p':
+            plotfile = optarg;
+            break;
+        default: {
+            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
+            if (r != CLI_OPT_TAKEN)
+                return CLI_OPT_EXIT(r);
+            break;
+        }
+        }
+    }
+    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
+        return CLI_EXIT_USAGE;
+    if (plotfile && cli_plot_check(plotfile) != 0)
+        return CLI_EXIT_USAGE;
+    slew_system sys;
+    if (cli_load_system(path, &sys) != 0)
+        return CLI_EXIT_USAGE;
+    slew_shaper sh;
+    slew_detail d;
+    slew_status st = slew_analysis_shaper(&sys, kind, modes, nmodes, &sh, &d);
+    if (st != SLEW_OK)
+        return cli_analysis_fail(argv[0], st, &d);
+    int rc = cli_write(out, write_shaper, &sh, fmt, "shape");
+    if (rc == CLI_EXIT_OK && plotfile)
+        rc = cli_plot_with(plotfile, draw_shaper, &sh) == 0 ? CLI_EXIT_OK
+                                                           : CLI_EXIT_FAIL;
+    return rc;
+}

@@ -1,0 +1,107 @@
+/* Writer of slew_shaper: `slew shape`'s impulses and sensitivity curves
+ * (residual vibration of each cancelled mode against a frequency error of
+ * -30 % .. +30 %, closed form). */
+#include <stdio.h>
+
+#include "slew_io.h"
+#include "write_internal.h"
+
+#define SPAN 0.3
+
+static double ratio_at(size_t i)
+{
+    return 1 - SPAN + 2 * SPAN * (double)i / (SLEW_SHAPER_CURVE_POINTS - 1);
+}
+
+static double residual_at(const slew_shaper *sh, size_t m, size_t i)
+{
+    return slew_shaper_residual(sh, ratio_at(i) * sh->modes[m].wn,
+                                sh->modes[m].zeta);
+}
+
+slew_status slew_write_shaper(FILE *fp, const slew_shaper *sh,
+                              slew_format fmt)
+{
+    if (!fp || !sh || sh->n == 0)
+        return SLEW_ERR_ARG;
+    const double dur = sh->t[sh->n - 1];
+    if (fmt == SLEW_FORMAT_JSON) {
+        fprintf(fp, "{\"shaper\": \"%s\", \"modes\": [",
+                slew_shaper_name(sh->kind));
+        for (size_t m = 0; m < sh->nmodes; m++)
+            fprintf(fp, "%s{\"mode\": %zu, \"wn\": %.17g, \"zeta\": %.17g}",
+                    m ? ", " : "", sh->mode_index[m], sh->modes[m].wn,
+                    sh->modes[m].zeta);
+        fputs("],\n \"impulses\": [", fp);
+        for (size_t i = 0; i < sh->n; i++)
+            fprintf(fp, "%s{\"t\": %.17g, \"a\": %.17g}", i ? ", " : "",
+                    sh->t[i], sh->a[i]);
+        fprintf(fp, "],\n \"duration\": %.17g,\n \"sensitivity\": "
+                    "{\"ratio\": [", dur);
+        for (size_t i = 0; i < SLEW_SHAPER_CURVE_POINTS; i++)
+            fprintf(fp, "%s%.17g", i ? ", " : "", ratio_at(i));
+        fputs("],\n  \"residual\": [", fp);
+        for (size_t m = 0; m < sh->nmodes; m++) {
+            fputs(m ? ",\n   [" : "[", fp);
+            for (size_t i = 0; i < SLEW_SHAPER_CURVE_POINTS; i++)
+                fprintf(fp, "%s%.17g", i ? ", " : "", residual_at(sh, m, i));
+            fputc(']', fp);
+        }
+        fputs("]}}\n", fp);
+        return slew_write_status_(fp);
+    }
+    if (fmt == SLEW_FORMAT_CSV) {
+        fputs("t,a\n", fp);
+        for (size_t i = 0; i < sh->n; i++)
+            fprintf(fp, "%.17g,%.17g\n", sh->t[i], sh->a[i]);
+        return slew_write_status_(fp);
+    }
+    fprintf(fp, "# slew shape: %s shaper, %zu impulses over %.6g s, "
+                "cancelling", slew_shaper_name(sh->kind), sh->n, dur);
+    for (size_t m = 0; m < sh->nmodes; m++)
+        fprintf(fp, "%s mode %zu (wn %.6g rad/s, zeta %.4g)", m ? "," : "",
+                sh->mode_index[m], sh->modes[m].wn, sh->modes[m].zeta);
+    fputs("\n   #          t [s]      amplitude\n", fp);
+    for (size_t i = 0; i < sh->n; i++)
+        fprintf(fp, "%4zu %14.8g %14.8g\n", i + 1, sh->t[i], sh->a[i]);
+    fputs("\n# residual vibration per unit of the unshaped step's, against "
+          "the frequency error\n# w/w_design", fp);
+    for (size_t m = 0; m < sh->nmodes; m++)
+        fprintf(fp, "     mode %zu", sh->mode_index[m]);
+    fputc('\n', fp);
+    for (size_t i = 0; i < SLEW_SHAPER_CURVE_POINTS; i += 10) {
+        fprintf(fp, "%12.3f", ratio_at(i));
+        for (size_t m = 0; m < sh->nmodes; m++)
+            fprintf(fp, " %11.4g", residual_at(sh, m, i));
+        fputc('\n', fp);
+    }
+    return slew_write_status_(fp);
+}
+
+slew_status slew_plot_shaper(FILE *gp, const slew_shaper *sh)
+{
+    if (!gp || !sh || sh->n == 0)
+        return SLEW_ERR_ARG;
+    char title[160];
+    snprintf(title, sizeof title, "Residual vibration of the %s shaper "
+             "(%zu impulses over %.4g s) against a frequency error",
+             slew_shaper_name(sh->kind), sh->n, sh->t[sh->n - 1]);
+    fputs("set title ", gp);
+    slew_gnuplot_string(gp, title);
+    fputs("\nset xlabel 'actual / design frequency'\nset ylabel 'residual "
+          "vibration / unshaped step'\nset key top center\nset grid\n"
+          "set yrange [0:*]\n$d << EOD\n", gp);
+    for (size_t i = 0; i < SLEW_SHAPER_CURVE_POINTS; i++) {
+        fprintf(gp, "%.10g", ratio_at(i));
+        for (size_t m = 0; m < sh->nmodes; m++)
+            fprintf(gp, " %.10g", residual_at(sh, m, i));
+        fputc('\n', gp);
+    }
+    fputs("EOD\nplot ", gp);
+    for (size_t m = 0; m < sh->nmodes; m++)
+        fprintf(gp, "%s$d using 1:%zu with lines lw 2 title 'mode %zu "
+                    "(%.4g rad/s)'",
+                m ? ", " : "", m + 2, sh->mode_index[m], sh->modes[m].wn);
+    fputc('\n', gp);
+    return slew_write_status_(gp);
+}
