@@ -798,9 +798,11 @@ slew_status slew_analysis_shaper(const slew_system *sys,
 #define SLEW_SHAPER_CURVE_POINTS 121
 
 /** Table (impulses, then the residual vibration of each mode at a
- *  frequency error of -30 % .. +30 %) or JSON {shaper, modes: [{mode,
- *  wn, zeta}], impulses: [{t, a}], duration, sensitivity: {ratio: [...],
- *  residual: [[...] per mode]}}. */
+ *  frequency error of -30 % .. +30 %), CSV (t, a) or JSON {shaper, modes:
+ *  [{mode, wn, zeta}], impulses: [{t, a}], duration,
+ *  cycloid_zero_durations (cycloidal slews of 2, 3, 4 damped periods of
+ *  the first mode, which leave it at rest unshaped), sensitivity: {ratio:
+ *  [...], residual: [[...] per mode]}}. */
 slew_status slew_write_shaper(FILE *fp, const slew_shaper *sh,
                               slew_format fmt);
 

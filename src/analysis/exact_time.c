@@ -194,16 +194,10 @@ static double complex measure_response(const measure *m, double complex p,
 /* ---------------------------------------------------------------------- */
 /* Residues and Taylor coefficients                                        */
 
-/* Every output of H at s [rad/s]. */
-static slew_status response_at(const slew_system *sys, double complex s,
-                               double complex *H)
-{
-    return slew_rig_response_at_(sys, s, H);
-}
-
-/* (1/2 pi i) contour integral of H(s) (s - c)^-(j+1) ds over |s - c| = r
- * for j = 0..jmax (residues: j = 0 of H (s - c)^... with jmax = -1 means
- * the plain integral of H): out[j * SLEW_OUT_COUNT + o]. */
+/* Trapezoidal rule on the circle |s - c| = r (npts points) for every
+ * output o: residue != 0: the residue (1/2 pi i) int H ds into out[o];
+ * else the Taylor coefficients (1/2 pi i) int H (s - c)^-(j+1) ds,
+ * j = 0..jmax, into out[j * SLEW_OUT_COUNT + o]. */
 static slew_status circle_moments(const slew_system *sys, double complex c,
                                   double r, int npts, int jmax, int residue,
                                   double complex *out)
@@ -214,7 +208,7 @@ static slew_status circle_moments(const slew_system *sys, double complex c,
     for (int l = 0; l < npts; l++) {
         double th = TWO_PI * (l + 0.5) / npts;
         double complex e = cexp(I * th), H[SLEW_OUT_COUNT];
-        slew_status st = response_at(sys, c + r * e, H);
+        slew_status st = slew_rig_response_at_(sys, c + r * e, H);
         if (st != SLEW_OK)
             return st;
         if (residue) {

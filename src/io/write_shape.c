@@ -1,6 +1,7 @@
 /* Writer of slew_shaper: `slew shape`'s impulses and sensitivity curves
  * (residual vibration of each cancelled mode against a frequency error of
  * -30 % .. +30 %, closed form). */
+#include <math.h>
 #include <stdio.h>
 
 #include "slew_io.h"
@@ -11,6 +12,17 @@
 static double ratio_at(size_t i)
 {
     return 1 - SPAN + 2 * SPAN * (double)i / (SLEW_SHAPER_CURVE_POINTS - 1);
+}
+
+/* The cycloid's acceleration is one period of a sine, whose spectrum
+ * vanishes at w T = 2 pi n, n >= 2: a cycloidal slew of that duration
+ * leaves an undamped mode w at rest by itself (the first is two of its
+ * periods, slew step's default duration for the slowest mode). */
+#define CYCLOID_ZEROS 3
+
+static double cycloid_zero(const slew_shaper *sh, int k)
+{
+    return 2 * M_PI * (k + 2) / sh->modes[0].im;
 }
 
 static double residual_at(const slew_shaper *sh, size_t m, size_t i)
@@ -36,8 +48,11 @@ slew_status slew_write_shaper(FILE *fp, const slew_shaper *sh,
         for (size_t i = 0; i < sh->n; i++)
             fprintf(fp, "%s{\"t\": %.17g, \"a\": %.17g}", i ? ", " : "",
                     sh->t[i], sh->a[i]);
-        fprintf(fp, "],\n \"duration\": %.17g,\n \"sensitivity\": "
-                    "{\"ratio\": [", dur);
+        fprintf(fp, "],\n \"duration\": %.17g,\n \"cycloid_zero_durations\""
+                    ": [", dur);
+        for (int k = 0; k < CYCLOID_ZEROS; k++)
+            fprintf(fp, "%s%.17g", k ? ", " : "", cycloid_zero(sh, k));
+        fputs("],\n \"sensitivity\": {\"ratio\": [", fp);
         for (size_t i = 0; i < SLEW_SHAPER_CURVE_POINTS; i++)
             fprintf(fp, "%s%.17g", i ? ", " : "", ratio_at(i));
         fputs("],\n  \"residual\": [", fp);
@@ -64,6 +79,9 @@ slew_status slew_write_shaper(FILE *fp, const slew_shaper *sh,
     fputs("\n   #          t [s]      amplitude\n", fp);
     for (size_t i = 0; i < sh->n; i++)
         fprintf(fp, "%4zu %14.8g %14.8g\n", i + 1, sh->t[i], sh->a[i]);
+    fprintf(fp, "# cycloidal slews of %.6g, %.6g or %.6g s leave mode %zu at "
+                "rest unshaped\n", cycloid_zero(sh, 0), cycloid_zero(sh, 1),
+            cycloid_zero(sh, 2), sh->mode_index[0]);
     fputs("\n# residual vibration per unit of the unshaped step's, against "
           "the frequency error\n# w/w_design", fp);
     for (size_t m = 0; m < sh->nmodes; m++)

@@ -138,6 +138,16 @@ def shaping():
         if (m, True) in runs and (m, False) in runs:
             check(runs[m, True] < 0.01 * runs[m, False],
                   f"{m}: shaped residual {runs[m, True]} vs {runs[m, False]}")
+    # the cycloid's own zero: a slew of two periods of mode 1
+    one = run_json("shape")
+    if one and ("exact", False) in runs:
+        d = one["cycloid_zero_durations"][0]
+        cyc = run_json("step", "--model", "exact", "--profile", "cycloidal",
+                       "--duration", d, "--time", "15", "--dt", "0.002")
+        if cyc:
+            v = cyc["metrics"]["residual_tip_vibration"]
+            check(v < 0.01 * runs["exact", False],
+                  f"cycloid of {d} s: residual {v}")
     bad(["shape", "--shaper", "zz"], "--shaper")
     bad(["shape", "--modes-to-cancel", "0"], "--modes-to-cancel")
     bad(["shape", "--modes-to-cancel", "1.5"], "mode number")

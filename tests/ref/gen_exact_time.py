@@ -178,9 +178,11 @@ def closed_part(p, o, q, kind, t):
 
 
 def invert(p, q, samples, gamma, n, o, kind, t):
-    """y_o(t) for the base profile v (step, or the unbounded cycloid)."""
-    if t < 0:
-        return mp.mpf(0)
+    """y_o(t) for the base profile v (step, or the unbounded cycloid),
+    with its aliased images: at t < 0 (the cycloid's second copy before
+    it starts) the sum is the images alone, which then cancel those of the
+    first copy (y_v(t + 2P) - y_v(t - T + 2P) = y(t + 2P) is bounded, while
+    y_v grows like t / T)."""
     tot = mp.mpf(0)
     for k in range(n + 1):
         s = mp.mpc(gamma, k * mp.pi / P)

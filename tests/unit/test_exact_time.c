@@ -84,7 +84,13 @@ static double deviation(const slew_system *s, const json_t *pj,
             double want = json_number_value(json_array_get(col, k));
             double got = sr->y[i * SLEW_OUT_COUNT + outs[o]];
             double err = fabs(got - want);
-            if (check_bound && !(err <= sr->tail.error[outs[o]] + 1e-12)) {
+            /* the reference's own accuracy (its N vs N/2 and gamma
+             * deviations, "self_check") on top of the stated bound */
+            double slack = json_number_value(json_object_get(pj, "self_check"));
+            if (outs[o] == SLEW_OUT_TIP_DEFLECTION)
+                slack *= s->length;
+            if (check_bound &&
+                !(err <= sr->tail.error[outs[o]] + 2 * slack + 1e-13)) {
                 print_error("%s at t = %g: error %.3g above the stated "
                             "bound %.3g (%zu poles)\n", out_names[o], t, err,
                             sr->tail.error[outs[o]], sr->tail.poles);
@@ -189,7 +195,7 @@ static void test_step_continuous_at_zero(void **state)
 static void test_matches_converged_servo(void **state)
 {
     (void)state;
-    const slew_profile_kind kinds[] = {SLEW_PROFILE_RAMP,
+    const slew_profile_kind kinds[] = {SLEW_PROFILE_STEP, SLEW_PROFILE_RAMP,
                                        SLEW_PROFILE_QUINTIC,
                                        SLEW_PROFILE_SINE,
                                        SLEW_PROFILE_CYCLOIDAL};
@@ -199,11 +205,12 @@ static void test_matches_converged_servo(void **state)
         char msg[256];
         assert_int_equal(slew_system_load(systems[sy], &s, msg, sizeof msg),
                          SLEW_OK);
-        for (size_t k = 0; k < 4; k++) {
+        for (size_t k = 0; k < 5; k++) {
             const slew_model_choice ch[2] = {{1, SLEW_MODEL_SERVO},
                                              {0, SLEW_MODEL_SERVO}};
             slew_time_spec spec = {.modes = 40,
-                                   .profile = {kinds[k], 1.0, 0.3},
+                                   .profile = {kinds[k], 1.0,
+                                               k ? 0.3 : NAN},
                                    .tend = 0.6, .dt = 0.002, .choices = ch,
                                    .nchoices = 2};
             slew_time_response *r = NULL;
