@@ -129,7 +129,7 @@ int cmd_step(int argc, char **argv)
                            .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
                            .tend = NAN, .dt = NAN};
     double *x0 = NULL;
-    int c, rc = CLI_EXIT_USAGE, have_angle = 0, shaped = 0;
+    int c, rc = CLI_EXIT_USAGE, have_angle = 0, shaped = 0, have_cancel = 0;
     slew_shaper_kind shaper_kind = SLEW_SHAPER_ZVD;
     size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1;
     slew_shaper shaper;
@@ -159,6 +159,7 @@ int cmd_step(int argc, char **argv)
         case 'C':
             if (cli_modes_option(optarg, cancel, &ncancel) != 0)
                 goto done;
+            have_cancel = 1;
             break;
         case 'n':
             if (cli_size("--modes", optarg, 1, STEP_MAX_MODES, &spec.modes))
@@ -234,7 +235,7 @@ int cmd_step(int argc, char **argv)
                   "models)");
         goto done;
     }
-    if (ncancel != 1 && !shaped) {
+    if (have_cancel && !shaped) {
         cli_error("--modes-to-cancel: give the --shaper too");
         goto done;
     }
