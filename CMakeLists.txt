@@ -76,6 +76,7 @@ set(SLEW_CORE_SOURCES
   src/system.c
   src/analysis/cost.c
   src/analysis/fit.c
+  src/analysis/exact_time.c
   src/analysis/freq.c
   src/analysis/locus.c
   src/analysis/map.c
@@ -87,6 +88,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/poles.c
   src/analysis/report.c
   src/analysis/settings.c
+  src/analysis/shape.c
   src/analysis/sweep.c
   src/analysis/time.c
   src/analysis/verdict.c
@@ -112,6 +114,7 @@ set(SLEW_IO_SOURCES
   src/io/write_plot.c
   src/io/write_poles.c
   src/io/write_report.c
+  src/io/write_shape.c
   src/io/write_sweep.c
   src/io/write_time.c
 )
@@ -196,6 +199,7 @@ if(SLEW_BUILD_CLI)
     cli/cmd_modes.c
     cli/cmd_poles.c
     cli/cmd_report.c
+    cli/cmd_shape.c
     cli/report_figures.c
     cli/cmd_slope.c
     cli/cmd_step.c
@@ -299,6 +303,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
     tests/unit/test_fit.c
+    tests/unit/test_exact_time.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
@@ -313,6 +318,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_outfile.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
+    tests/unit/test_shape.c
     tests/unit/test_sim.c
     tests/unit/test_spin.c
     tests/unit/test_status.c
@@ -340,6 +346,7 @@ if(SLEW_BUILD_TESTS)
       tests/e2e/test_eigen_payload_cli.py
       tests/e2e/test_exact_cli.py
       tests/e2e/test_fit_cli.py
+      tests/e2e/test_exact_time_cli.py
       tests/e2e/test_mat_octave.py
       tests/e2e/test_info_cli.py
       tests/e2e/test_models_cli.py

@@ -250,8 +250,9 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
         return st;
     slew_analysis_settings tmp;
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
-    slew_time_spec ts = {&spec->kind, 1, spec->modes, spec->profile,
-                         spec->tend, spec->dt, NULL, 0};
+    slew_time_spec ts = {.kinds = &spec->kind, .nkinds = 1,
+                         .modes = spec->modes, .profile = spec->profile,
+                         .tend = spec->tend, .dt = spec->dt};
     if (spec->release)
         ts.profile = (slew_profile){SLEW_PROFILE_FREE, 0.0, NAN};
     slew_time_window win;

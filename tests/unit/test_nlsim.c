@@ -28,7 +28,8 @@ static slew_time_response *linear(const slew_system *sys, slew_model_kind kind,
                                   size_t modes, slew_profile prof, double tend,
                                   double dt)
 {
-    slew_time_spec spec = {&kind, 1, modes, prof, tend, dt, NULL, 0};
+    slew_time_spec spec = {.kinds = &kind, .nkinds = 1, .modes = modes,
+                           .profile = prof, .tend = tend, .dt = dt};
     slew_time_response *r = NULL;
     slew_detail d;
     assert_int_equal(slew_analysis_time(sys, &spec, NULL, &r, &d), SLEW_OK);
