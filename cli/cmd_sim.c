@@ -15,6 +15,7 @@ static const char *help =
     "                [--profile step|ramp|cycloidal|quintic|sine|release]\n"
     "                [--angle RAD] [--duration T] [--time T_END] [--dt DT]\n"
     "                [--tip-deflection M] [--stiffening] [--rtol TOL]\n"
+    "                [--shaper zv|zvd|ei [--modes-to-cancel LIST]]\n"
     "                [--format table|csv|json] [--plot FILE] [-o FILE]\n"
     "\n"
     "Nonlinear time response: the model's plant with its servo opened, the\n"
@@ -43,6 +44,9 @@ static const char *help =
     "  --tip-deflection M  initial tip deflection [m] (release only)\n"
     "  --stiffening    centripetal stiffening Omega^2 G q, Omega the root\n"
     "                  angle's rate\n"
+    "  --shaper S      shape the profile as 'slew step --shaper' does (the\n"
+    "                  shaper designed on the exact poles of the linear loop)\n"
+    "  --modes-to-cancel LIST  the shaper's modes (default 1)\n"
     "  --rtol TOL      CVODE's relative tolerance (default 1e-11; absolute:\n"
     "                  TOL times each state's scale)\n"
     "  --format F      table, csv, or json (default: from -o FILE, else\n"
@@ -71,6 +75,8 @@ int cmd_sim(int argc, char **argv)
         {"tip-deflection", required_argument, NULL, 'T'},
         {"stiffening", no_argument, NULL, 'S'},
         {"rtol", required_argument, NULL, 'r'},
+        {"shaper", required_argument, NULL, 'Z'},
+        {"modes-to-cancel", required_argument, NULL, 'C'},
         {"format", required_argument, NULL, 'f'},
         {"plot", required_argument, NULL, 'P'},
         {"output", required_argument, NULL, 'o'},
@@ -81,7 +87,10 @@ int cmd_sim(int argc, char **argv)
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_nlsim_spec spec;
     slew_nlsim_spec_default(&spec);
-    int c, have_angle = 0;
+    int c, have_angle = 0, shaped = 0, have_cancel = 0;
+    slew_shaper_kind shaper_kind = SLEW_SHAPER_ZVD;
+    size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1;
+    slew_shaper shaper;
     while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:T:Sr:P:f:o:h",
                            longopts)) != -1) {
         switch (c) {
@@ -131,6 +140,16 @@ int cmd_sim(int argc, char **argv)
                            &spec.tip_deflection))
                 return CLI_EXIT_USAGE;
             break;
+        case 'Z':
+            if (cli_shaper_option(optarg, &shaper_kind) != 0)
+                return CLI_EXIT_USAGE;
+            shaped = 1;
+            break;
+        case 'C':
+            if (cli_modes_option(optarg, cancel, &ncancel) != 0)
+                return CLI_EXIT_USAGE;
+            have_cancel = 1;
+            break;
         case 'S':
             spec.stiffening = 1;
             break;
@@ -164,13 +183,24 @@ int cmd_sim(int argc, char **argv)
         return cli_error("--duration: the %s profile has no maneuver time "
                          "(use --time for the end of the run)",
                          spec.release ? "release" : slew_profile_name(pk));
+    if (have_cancel && !shaped)
+        return cli_error("--modes-to-cancel: give the --shaper too");
+    if (shaped && spec.release)
+        return cli_error("--shaper: the release has no input to shape");
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
+    slew_detail detail;
+    if (shaped) {
+        slew_status sst = slew_analysis_shaper(&sys, shaper_kind, cancel,
+                                               ncancel, &shaper, &detail);
+        if (sst != SLEW_OK)
+            return cli_analysis_fail(argv[0], sst, &detail);
+        spec.shaper = &shaper;
+    }
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
     set.max_samples = (size_t)STEP_MAX_SAMPLES;
-    slew_detail detail;
     slew_time_response *res = NULL;
     slew_status st = slew_analysis_nlsim(&sys, &spec, &set, &res, NULL,
                                          &detail);

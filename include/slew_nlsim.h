@@ -70,6 +70,10 @@ typedef struct {
     int stiffening;       /**< 1: add Omega^2 G q (slew_model_spin_stiffness)
                                with Omega the root angle's rate */
     double rtol;          /**< 0: SLEW_NLSIM_RTOL; else in [1e-13, 1e-3] */
+    const slew_shaper *shaper; /**< NULL, or theta_ref is the profile shaped
+                               by it (the sum of the copies a_i p(t - t_i),
+                               as slew step --shaper; every copy's start
+                               and end is a stop time); not with release */
 } slew_nlsim_spec;
 
 /** Defaults: servo, 5 modes, a 1 rad step, default window. */

@@ -37,6 +37,7 @@ enum { FRICTION_NONE, FRICTION_SLIP, FRICTION_STUCK };
 typedef struct {
     const slew_nl_plant_ *p;
     const slew_profile *prof;
+    const slew_shaper *shaper; /* NULL: the profile as it is */
     size_t n, ns;
     int elec;            /* La > 0: the current is state 2n */
     int sampled;         /* a digital controller */
@@ -69,8 +70,16 @@ static double clamp(double x, double lim)
 static double ref_at(const run_ctx *r, double t)
 {
     double d[4];
-    slew_profile_eval(r->prof, t, 1, d);
-    return d[0];
+    if (!r->shaper) {
+        slew_profile_eval(r->prof, t, 1, d);
+        return d[0];
+    }
+    double sum = 0.0;
+    for (size_t c = 0; c < r->shaper->n; c++) {
+        slew_profile_eval(r->prof, t - r->shaper->t[c], 1, d);
+        sum += r->shaper->a[c] * d[0];
+    }
+    return sum;
 }
 
 /* The controller's command before the amplifier: the continuous law, or
@@ -409,21 +418,31 @@ static void count_work(void *mem, slew_nlsim_stats *st)
     st->rhs_evals += (size_t)(nfe + nfels);
 }
 
-/* The stop times: the controller's next sample, the profile's end. */
+/* The stop times: the controller's next sample, the start of a shaped
+ * profile's next copy and the end of each copy (of the profile itself when
+ * it is not shaped). */
 static double next_stop(const run_ctx *r, size_t jctl, double t, double far)
 {
     double ts = far;
     if (r->sampled)
         ts = fmin(ts, (double)(jctl + 1) / r->p->sys.sample_rate);
     const slew_profile *pr = r->prof;
-    if (pr->kind != SLEW_PROFILE_STEP && pr->kind != SLEW_PROFILE_FREE &&
-        pr->kind != SLEW_PROFILE_SINE && pr->duration > t)
-        ts = fmin(ts, pr->duration);
+    const int ends = pr->kind != SLEW_PROFILE_STEP &&
+                     pr->kind != SLEW_PROFILE_FREE &&
+                     pr->kind != SLEW_PROFILE_SINE;
+    const size_t copies = r->shaper ? r->shaper->n : 1;
+    for (size_t c = 0; c < copies; c++) {
+        double t0 = r->shaper ? r->shaper->t[c] : 0.0;
+        if (t0 > t)
+            ts = fmin(ts, t0);
+        if (ends && t0 + pr->duration > t)
+            ts = fmin(ts, t0 + pr->duration);
+    }
     return ts;
 }
 
 slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
-                         const double *x0, double dt, size_t samples,
+                         const slew_shaper *shaper, const double *x0, double dt, size_t samples,
                          double rtol, double *t, double *u, double *y,
                          double *energy, slew_nlsim_stats *stats,
                          slew_detail *detail)
@@ -432,7 +451,8 @@ slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
         !(rtol > 0))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     const size_t n = p->n;
-    run_ctx r = {.p = p, .prof = prof, .n = n, .elec = p->sys.La > 0};
+    run_ctx r = {.p = p, .prof = prof, .shaper = shaper, .n = n,
+                 .elec = p->sys.La > 0};
     r.ns = 2 * n + (r.elec ? 1 : 0);
     r.sampled = p->sys.sample_rate > 0;
     r.Tc = p->sys.friction_coulomb;

@@ -35,12 +35,13 @@ typedef struct {
     slew_system sys; /* gains, motor, amplifier, friction, controller */
 } slew_nl_plant_;
 
-/* Simulates p from x0 (2n values, 2n + 1 with La > 0) for profile prof,
+/* Simulates p from x0 (2n values, 2n + 1 with La > 0) for profile prof
+ * (shaped by shaper unless NULL),
  * `samples` samples t_k = k dt into t, u (theta_ref), y (samples x
  * SLEW_OUT_COUNT) and, if not NULL, energy (the stored energy
  * 1/2 q'^T M q' + the springs' + 1/2 La i^2 at each sample). */
 slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
-                         const double *x0, double dt, size_t samples,
+                         const slew_shaper *shaper, const double *x0, double dt, size_t samples,
                          double rtol, double *t, double *u, double *y,
                          double *energy, slew_nlsim_stats *stats,
                          slew_detail *detail);

@@ -25,7 +25,8 @@ void slew_nlsim_spec_default(slew_nlsim_spec *spec)
                               .tend = NAN,
                               .dt = NAN,
                               .stiffening = 0,
-                              .rtol = 0};
+                              .rtol = 0,
+                              .shaper = NULL};
 }
 
 /* A plant and the arrays it points to (one block). */
@@ -223,6 +224,10 @@ static slew_status check_spec(const slew_system *sys,
     if (spec->release && !isfinite(spec->tip_deflection))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "--profile release "
                                 "needs a finite --tip-deflection");
+    if (spec->shaper && (spec->release ||
+                         spec->profile.kind == SLEW_PROFILE_FREE))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "--shaper: the "
+                                "release has no input to shape");
     if (sys->backlash > 0 && !(sys->shaft_stiffness > 0))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "gear.backlash "
                                 "needs shaft.stiffness (the gear mesh's "
@@ -252,7 +257,8 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
     const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
     slew_time_spec ts = {.kinds = &spec->kind, .nkinds = 1,
                          .modes = spec->modes, .profile = spec->profile,
-                         .tend = spec->tend, .dt = spec->dt};
+                         .tend = spec->tend, .dt = spec->dt,
+                         .shaper = spec->shaper};
     if (spec->release)
         ts.profile = (slew_profile){SLEW_PROFILE_FREE, 0.0, NAN};
     slew_time_window win;
@@ -309,8 +315,9 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
         goto done;
     }
     double rtol = spec->rtol > 0 ? spec->rtol : SLEW_NLSIM_RTOL;
-    st = slew_nl_run_(&po.p, &r->profile, x0, win.dt, r->samples, rtol, r->t,
-                      sr->u, sr->y, NULL, stats, detail);
+    st = slew_nl_run_(&po.p, &r->profile, spec->shaper, x0, win.dt,
+                      r->samples, rtol, r->t, sr->u, sr->y, NULL, stats,
+                      detail);
     if (st != SLEW_OK)
         goto done;
     const slew_profile *prof = &r->profile;
@@ -319,6 +326,8 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
                            prof->kind == SLEW_PROFILE_FREE
                        ? 0.0
                        : prof->duration;
+    if (spec->shaper)
+        t_end += slew_shaper_duration_(spec->shaper);
     if (r->samples >= 2)
         st = slew_time_metrics_compute(r->t, sr->y, r->samples, SLEW_OUT_COUNT,
                                        prof->angle, t_end, 1, s, &sr->metrics);

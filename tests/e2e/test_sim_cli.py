@@ -145,7 +145,26 @@ def stiffening():
     close(d2 / d1, 8.0, 0.05, 0, "--stiffening: effect ~ angle^3")
 
 
+def shaped():
+    """--shaper: the linear limit of a shaped step is step --shaper's (every
+    copy's jump a stop time of the integrator)."""
+    args = ["--modes", "4", "--time", "1.5", "--dt", "0.002", "--shaper",
+            "zvd", "--modes-to-cancel", "1,2"]
+    step = run_json("step", *args)
+    sim = run_json("sim", *args)
+    if step is None or sim is None:
+        return
+    for s in SHAPE:
+        a, b = step["series"][s], sim["series"][s]
+        peak = max(abs(v) for v in a)
+        err = max(abs(x - y) for x, y in zip(a, b))
+        check(err <= 1e-7 * peak, f"sim --shaper {s}: {err:.3g} from step (peak {peak:.3g})")
+    bad(["sim", "--modes-to-cancel", "1"], "--shaper")
+    bad(["sim", "--profile", "release", "--tip-deflection", "0.01", "--shaper", "zv"], "--shaper")
+
+
 linear_limit()
+shaped()
 stiffening()
 voltage_limit()
 release()

@@ -228,7 +228,7 @@ static void test_coulomb_oscillator(void **state)
     double *en = malloc(ns * sizeof *en);
     slew_nlsim_stats st;
     slew_detail d;
-    assert_int_equal(slew_nl_run_(&p, &free_, x0, dt, ns, 1e-12, t, u, y, en,
+    assert_int_equal(slew_nl_run_(&p, &free_, NULL, x0, dt, ns, 1e-12, t, u, y, en,
                                   &st, &d),
                      SLEW_OK);
     double worst = 0;
