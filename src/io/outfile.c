@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,8 +108,33 @@ static void remove_temps(void)
         }
 }
 
+/* Who may touch the list. Blocking the signals keeps the handler off the
+ * thread that changes the list, but a process-directed signal that thread
+ * blocks is delivered to another one that does not (OpenBLAS starts its
+ * workers when it is loaded, before any mask is set), which would then
+ * clean up from a list that misses the temporary just created. So the list
+ * is also guarded by a state: LIST_FREE; LIST_BUSY while the files' thread
+ * changes the list (the handler then leaves the signal in pending_signal
+ * for the end of the change); LIST_CLEANING once a handler owns it (for
+ * good: it exits). */
+enum { LIST_FREE, LIST_BUSY, LIST_CLEANING };
+static atomic_int list_state = LIST_FREE;
+static atomic_int pending_signal;
+static int hold_depth; /* holds nest; only the files' thread holds */
+
 static void on_cleanup_signal(int sig)
 {
+    /* Record the signal before looking at the state: if the list is busy,
+     * its release, which comes after this look, then sees it. */
+    atomic_store(&pending_signal, sig);
+    int expected = LIST_FREE;
+    if (!atomic_compare_exchange_strong(&list_state, &expected,
+                                        LIST_CLEANING)) {
+        if (expected == LIST_CLEANING)
+            for (;;)
+                pause(); /* another thread is cleaning up and exits */
+        return; /* LIST_BUSY: the release cleans up */
+    }
     remove_temps();
     _exit(128 + sig);
 }
@@ -144,10 +170,29 @@ void slew_signals_hold_(sigset_t *old)
     for (int i = 0; i < NCLEANUP; i++)
         sigaddset(&s, cleanup_signals[i]);
     sigprocmask(SIG_BLOCK, &s, old);
+    if (hold_depth++ == 0) {
+        int expected = LIST_FREE;
+        if (!atomic_compare_exchange_strong(&list_state, &expected,
+                                            LIST_BUSY))
+            for (;;)
+                pause(); /* a handler is cleaning up and exits */
+    }
 }
 
 void slew_signals_release_(const sigset_t *old)
 {
+    if (--hold_depth == 0) {
+        atomic_store(&list_state, LIST_FREE);
+        int sig = atomic_load(&pending_signal);
+        /* a signal came while the list was busy: clean up now (unless a
+         * handler that came after the release already does) */
+        int expected = LIST_FREE;
+        if (sig && atomic_compare_exchange_strong(&list_state, &expected,
+                                                  LIST_CLEANING)) {
+            remove_temps();
+            _exit(128 + sig);
+        }
+    }
     sigprocmask(SIG_SETMASK, old, NULL);
 }
 

@@ -11,11 +11,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmocka.h>
 
 #include "slew_io.h"
+#include "io/outfile_internal.h"
 
 static char dir[64];
 
@@ -234,6 +238,66 @@ static void report_of_failed_parts(void **state)
     free(r);
 }
 
+/* A thread that never blocks the cleanup signals (as OpenBLAS's workers,
+ * started when the library is loaded). */
+static void *bystander(void *arg)
+{
+    (void)arg;
+    for (;;)
+        pause();
+    return NULL;
+}
+
+/* A signal that arrives while the files' thread holds the signals back
+ * (creating a temporary, renaming one into place) is delivered by the
+ * kernel to another thread that does not block it. Its handler must not
+ * clean up from the list being changed, nor exit in the middle: the
+ * signal is acted on when the hold ends, the temporaries made meanwhile
+ * removed. (The first version cleaned up at once on the other thread and
+ * left such a temporary behind: e2e.test_output_safety's SIGHUP check
+ * caught it under load.) Run in a child, which the signal ends. */
+static void signal_during_a_hold_waits_for_its_end(void **state)
+{
+    (void)state;
+    const char *target = in_dir("out.txt"), *marker = in_dir("reached");
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        pthread_t th;
+        if (pthread_create(&th, NULL, bystander, NULL) != 0)
+            _exit(3);
+        sigset_t held;
+        slew_signals_hold_(&held);
+        kill(getpid(), SIGTERM); /* blocked here: the bystander takes it */
+        usleep(200000);          /* its handler has run by now */
+        slew_outfile *f = NULL;
+        FILE *fp = slew_outfile_open(target, &f, NULL, 0);
+        if (!fp)
+            _exit(4);
+        fputs("partial", fp);
+        FILE *m = fopen(marker, "w"); /* the hold was not cut short */
+        if (m)
+            fclose(m);
+        slew_signals_release_(&held); /* the signal is acted on here */
+        _exit(5);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + SIGTERM);
+    struct stat sb;
+    assert_int_equal(stat(marker, &sb), 0);
+    assert_int_not_equal(stat(target, &sb), 0); /* never committed */
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    int temps = 0;
+    while ((e = readdir(d)) != NULL)
+        temps += strstr(e->d_name, ".tmp-") != NULL;
+    closedir(d);
+    assert_int_equal(temps, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +308,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(same_file_by_any_name, make_dir,
                                         remove_dir),
         cmocka_unit_test_setup_teardown(directory_replaced_only_when_safe,
+                                        make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(signal_during_a_hold_waits_for_its_end,
                                         make_dir, remove_dir),
         cmocka_unit_test(report_of_failed_parts),
     };
