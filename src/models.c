@@ -786,3 +786,40 @@ slew_status slew_model_create(const slew_system *sys, slew_model_kind kind,
     *out = m;
     return SLEW_OK;
 }
+
+/* The steady state of a model (slew.h): A x = -Bu u. */
+slew_status slew_model_equilibrium(const slew_model *m, double u, double *x)
+{
+    if (!m || !m->A || !m->Bu || !x || !isfinite(u) ||
+        m->ndof == 0 ||
+        (m->nstates != 2 * m->ndof && m->nstates != 2 * m->ndof + 1))
+        return SLEW_ERR_ARG;
+    const size_t n = m->nstates;
+    if (!slew_all_finite_(m->A, n * n) || !slew_all_finite_(m->Bu, n))
+        return SLEW_ERR_ARG;
+    double *LU = malloc(n * n * sizeof *LU);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    if (!LU || !ipiv) {
+        free(LU);
+        free(ipiv);
+        return SLEW_ERR_NOMEM;
+    }
+    memcpy(LU, m->A, n * n * sizeof *LU);
+    double rcond;
+    int rc = slew_lu_rcond_(LU, n, ipiv, &rcond);
+    slew_status st = SLEW_OK;
+    if (rc != 0 || !(rcond > 1e3 * DBL_EPSILON)) {
+        st = SLEW_ERR_ILLCOND;
+    } else {
+        for (size_t i = 0; i < n; i++)
+            x[i] = -m->Bu[i] * u;
+        if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, LU,
+                           (lapack_int)n, ipiv, x, (lapack_int)n) != 0)
+            st = SLEW_ERR_LAPACK;
+        else if (!slew_all_finite_(x, n))
+            st = SLEW_ERR_RANGE;
+    }
+    free(LU);
+    free(ipiv);
+    return st;
+}

@@ -57,3 +57,17 @@ int slew_all_finite_complex_(const double complex *z, size_t n)
             return 0;
     return 1;
 }
+
+int slew_lu_rcond_(double *a, size_t n, void *ipiv, double *rcond)
+{
+    const lapack_int ln = (lapack_int)n;
+    double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', ln, ln, a, ln);
+    lapack_int rc = LAPACKE_dgetrf(LAPACK_COL_MAJOR, ln, ln, a, ln,
+                                   (lapack_int *)ipiv);
+    *rcond = 0.0;
+    if (rc == 0)
+        rc = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', ln, a, ln, anorm, rcond);
+    if (!isfinite(*rcond))
+        *rcond = 0.0;
+    return (int)rc;
+}

@@ -21,4 +21,9 @@ int slew_all_finite_(const double *x, size_t n);
 /* The same for complex values. */
 int slew_all_finite_complex_(const double complex *z, size_t n);
 
+/* LU factors of the n x n column-major a in place (LAPACK dgetrf, pivots
+ * in ipiv[n], a lapack_int array) and the reciprocal 1-norm condition
+ * number into *rcond (dgecon; 0 when singular). 0, or LAPACK's info. */
+int slew_lu_rcond_(double *a, size_t n, void *ipiv, double *rcond);
+
 #endif

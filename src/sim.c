@@ -314,15 +314,9 @@ static slew_status setup_modal(slew_sim *s, const slew_model *m,
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++)
             LU[i + j * n] = T[i + j * n] * rs[i];
-    double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', (lapack_int)n,
-                                  (lapack_int)n, LU, (lapack_int)n);
-    lapack_int rc = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)n,
-                                   (lapack_int)n, LU, (lapack_int)n, ipiv);
-    double rcond = 0.0;
-    if (rc == 0)
-        rc = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', (lapack_int)n, LU,
-                            (lapack_int)n, anorm, &rcond);
-    s->info.rcond_modal = (rc == 0 && isfinite(rcond)) ? rcond : 0.0;
+    double rcond;
+    int rc = slew_lu_rcond_(LU, n, ipiv, &rcond);
+    s->info.rcond_modal = rc == 0 ? rcond : 0.0;
     if (rc != 0 || !(rcond >= SLEW_SIM_RCOND_MODAL)) {
         free(rs);
         st = SLEW_ERR_ILLCOND;
@@ -390,44 +384,6 @@ static int model_ok(const slew_model *m)
     size_t n = m->nstates;
     return slew_all_finite_(m->A, n * n) && slew_all_finite_(m->Bu, n) &&
            slew_all_finite_(m->C, NOUT * n) && slew_all_finite_(m->Du, NOUT);
-}
-
-slew_status slew_model_equilibrium(const slew_model *m, double u, double *x)
-{
-    if (!model_ok(m) || !x || !isfinite(u))
-        return SLEW_ERR_ARG;
-    const size_t n = m->nstates;
-    double *LU = malloc(n * n * sizeof *LU);
-    lapack_int *ipiv = malloc(n * sizeof *ipiv);
-    if (!LU || !ipiv) {
-        free(LU);
-        free(ipiv);
-        return SLEW_ERR_NOMEM;
-    }
-    memcpy(LU, m->A, n * n * sizeof *LU);
-    double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', (lapack_int)n,
-                                  (lapack_int)n, LU, (lapack_int)n);
-    lapack_int rc = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)n,
-                                   (lapack_int)n, LU, (lapack_int)n, ipiv);
-    double rcond = 0;
-    if (rc == 0)
-        rc = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', (lapack_int)n, LU,
-                            (lapack_int)n, anorm, &rcond);
-    slew_status st = SLEW_OK;
-    if (rc != 0 || !(rcond > 1e3 * DBL_EPSILON)) {
-        st = SLEW_ERR_ILLCOND;
-    } else {
-        for (size_t i = 0; i < n; i++)
-            x[i] = -m->Bu[i] * u;
-        if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, LU,
-                           (lapack_int)n, ipiv, x, (lapack_int)n) != 0)
-            st = SLEW_ERR_LAPACK;
-        else if (!slew_all_finite_(x, n))
-            st = SLEW_ERR_RANGE;
-    }
-    free(LU);
-    free(ipiv);
-    return st;
 }
 
 /* y = X x for an n x n column-major X, or y = x when X is NULL (dense
