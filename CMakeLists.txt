@@ -26,6 +26,9 @@ option(SLEW_FUZZ "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wformat=2)
+# Always an error: a call to an undeclared function compiles under some
+# compilers and fails only at link time (clang without CMPLX from numcheck.h).
+add_compile_options(-Werror=implicit-function-declaration)
 if(SLEW_WERROR)
   add_compile_options(-Werror)
 endif()

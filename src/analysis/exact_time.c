@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "analysis_internal.h"
+#include "numcheck.h"
 #include "exact_rig.h"
 
 #define TWO_PI 6.283185307179586476925286766559

@@ -15,6 +15,7 @@
 #include "slew_fit.h"
 #include "slew_io.h"
 #include "slew_sweep.h"
+#include "numcheck.h"
 #include "write_internal.h"
 
 /* Longest line of a data or system file read here. */
