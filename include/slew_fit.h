@@ -112,10 +112,9 @@ typedef struct {
                                        small */
     int global_step;              /**< 1: the coarse step when the first
                                        resonance is off (see above) */
-    size_t modes;                 /**< 24: basis modes of the servo model of
-                                       time fits (its truncation error is
-                                       far below a record's resolution:
-                                       README "Calibration") */
+    size_t modes;                 /**< 24: basis modes of the servo model
+                                       of the time fits the exact response
+                                       refuses (see slew_fit_time) */
 } slew_fit_settings;
 
 void slew_fit_defaults(slew_fit_settings *s);
@@ -181,6 +180,10 @@ typedef struct {
     double rcond;           /**< S_min / S_max of the Jacobian in x */
     size_t nunidentifiable;
     slew_fit_combination unidentifiable[SLEW_FIT_MAX_FREE];
+    size_t exact_poles;     /**< time fits: pole entries of the exact
+                                 model (fixed at the start's count); 0:
+                                 the servo model at modes modes, where
+                                 the exact one refuses the system */
     slew_system start;      /**< the start system */
     slew_system fitted;     /**< with the fitted values */
 } slew_fit;
@@ -201,10 +204,15 @@ slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
                          slew_detail *detail);
 
 /**
- * The same for a time record: the model is the truncated servo model with
- * s->modes modes (slew_model_create, simulated exactly by slew_sim_*), the
- * residual (y(t_k) - y_meas(t_k)) / rms(y_meas). Written so that the
- * exact time response can replace the model (one function in fit.c).
+ * The same for a time record, the residual (y(t_k) - y_meas(t_k)) /
+ * rms(y_meas). The model is the exact distributed closed loop (the poles
+ * and residues of slew_step's "exact", docs/physics.md §20), its pole
+ * count chosen at the start system by SLEW_EXACT_TIME_TOL and kept fixed
+ * (a smooth residual). The truncated servo model at s->modes modes
+ * (simulated exactly by slew_sim_*) takes its place where the exact
+ * response refuses the start: Kp = 0, a tail it cannot bound (estimated
+ * 0), or beam.modal_damping set or fitted (the exact model has none);
+ * result->exact_poles says which ran.
  */
 slew_status slew_fit_time(const slew_system *start, const size_t *keys,
                           size_t nkeys, const slew_fit_time_data *data,
@@ -219,8 +227,9 @@ slew_status slew_fit_model_frf(const slew_system *sys, slew_output out,
                                const double *w, size_t n, double complex *H,
                                slew_detail *detail);
 
-/** The time fit's model (the servo model at s->modes modes; s NULL: the
- *  defaults) for sys: output out at the record's times into y[0..n-1]. */
+/** The time fit's model for sys (chosen as slew_fit_time chooses it at
+ *  its start; s NULL: the defaults): output out at the record's times
+ *  into y[0..n-1]. */
 slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
                                 const slew_fit_time_data *data,
                                 const slew_fit_settings *s, double *y,

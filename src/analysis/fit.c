@@ -62,6 +62,22 @@ void slew_fit_free(slew_fit **f)
 /* ---------------------------------------------------------------------- */
 /* The problem                                                             */
 
+/* The model behind a time fit, output at the record's times: the exact
+ * distributed closed loop (§20) with `poles` pole entries, or, where the
+ * exact response refuses the system (poles 0), the truncated servo model
+ * at `modes` modes simulated exactly at the record's step. */
+typedef struct {
+    slew_profile profile;
+    double dt;
+    size_t skip;     /* samples before the record's first */
+    size_t n;
+    size_t modes;
+    size_t poles;    /* 0: the servo model */
+    double *t;       /* n: the record's times (skip + k) dt */
+    double *u;       /* n */
+    double *y;       /* (skip + n) x SLEW_OUT_COUNT: row k the record's k */
+} time_model;
+
 typedef struct problem {
     slew_system base;
     size_t nfree;
@@ -81,13 +97,9 @@ typedef struct problem {
     double complex *H;  /* work: n model values */
     size_t n;
     /* time records */
-    slew_profile profile;
-    double dt;
-    size_t skip;        /* samples before the record's first */
     const double *ym;
     double yscale;
-    double *ybuf;       /* (skip + n) x SLEW_OUT_COUNT */
-    size_t modes;
+    time_model tm;
 } problem;
 
 /* Which keys a fit may free and how they are scaled: 1 log, 0 linear, -1
@@ -151,37 +163,81 @@ static slew_status frf_residuals(problem *P, const slew_system *sys,
     return SLEW_OK;
 }
 
-/* The time response of the model behind a time fit: the truncated servo
- * model, simulated exactly at the record's step. The one place to put
- * the exact time response in instead. */
-static slew_status model_time_response(const slew_system *sys, size_t modes,
-                                       const slew_profile *profile, double dt,
-                                       size_t rows, double *y)
+static slew_status time_model_init(time_model *tm, const slew_profile *p,
+                                   double dt, size_t skip, size_t n,
+                                   size_t modes)
 {
+    *tm = (time_model){*p, dt, skip, n, modes, 0, NULL, NULL, NULL};
+    tm->t = malloc(n * sizeof *tm->t);
+    tm->u = malloc(n * sizeof *tm->u);
+    tm->y = malloc((skip + n) * SLEW_OUT_COUNT * sizeof *tm->y);
+    if (!tm->t || !tm->u || !tm->y)
+        return SLEW_ERR_NOMEM;
+    for (size_t k = 0; k < n; k++)
+        tm->t[k] = (double)(skip + k) * dt;
+    return SLEW_OK;
+}
+
+static void time_model_free(time_model *tm)
+{
+    free(tm->t);
+    free(tm->u);
+    free(tm->y);
+}
+
+static slew_status time_model_eval(time_model *tm, const slew_system *sys)
+{
+    if (tm->poles) {
+        slew_exact_tail tail;
+        return slew_exact_time_(sys, &tm->profile, NULL, tm->poles, tm->t,
+                                tm->n, tm->t[tm->n - 1], tm->u, tm->y, &tail,
+                                NULL);
+    }
     slew_model *m = NULL;
-    slew_status st = slew_model_create(sys, SLEW_MODEL_SERVO, modes, &m,
+    slew_status st = slew_model_create(sys, SLEW_MODEL_SERVO, tm->modes, &m,
                                        NULL);
     if (st != SLEW_OK)
         return st;
     slew_sim *sim = NULL;
-    st = slew_sim_create(m, profile, dt, NULL, SLEW_SIM_AUTO, &sim);
+    st = slew_sim_create(m, &tm->profile, tm->dt, NULL, SLEW_SIM_AUTO, &sim);
     slew_model_free(&m);
     if (st == SLEW_OK)
-        st = slew_sim_run(sim, rows, NULL, NULL, y, NULL);
+        st = slew_sim_run(sim, tm->skip + tm->n, NULL, NULL, tm->y, NULL);
     slew_sim_free(&sim);
+    if (st == SLEW_OK)
+        memmove(tm->y, tm->y + tm->skip * SLEW_OUT_COUNT,
+                tm->n * SLEW_OUT_COUNT * sizeof *tm->y);
     return st;
+}
+
+/* Chooses the model for sys (the start of a fit): the exact response,
+ * its pole count the one SLEW_EXACT_TIME_TOL asks at sys, kept fixed
+ * through the iterations so that the residual is a smooth function of
+ * the keys; the servo model where the exact one refuses the system (no
+ * position feedback, a rig feature it does not build), cannot bound its
+ * omitted poles' part (tail not estimated), or would ignore a modal
+ * damping that is set or fitted. */
+static void time_model_choose(time_model *tm, const slew_system *sys,
+                              int modal_damping_free)
+{
+    tm->poles = 0;
+    if (modal_damping_free || sys->modal_damping > 0)
+        return;
+    slew_exact_tail tail;
+    if (slew_exact_time_(sys, &tm->profile, NULL, 0, tm->t, tm->n,
+                         tm->t[tm->n - 1], tm->u, tm->y, &tail,
+                         NULL) == SLEW_OK && tail.estimated)
+        tm->poles = tail.poles;
 }
 
 static slew_status time_residuals(problem *P, const slew_system *sys,
                                   double *r)
 {
-    slew_status st = model_time_response(sys, P->modes, &P->profile, P->dt,
-                                         P->skip + P->n, P->ybuf);
+    slew_status st = time_model_eval(&P->tm, sys);
     if (st != SLEW_OK)
         return st;
     for (size_t k = 0; k < P->n; k++)
-        r[k] = (P->ybuf[(P->skip + k) * SLEW_OUT_COUNT + P->out] - P->ym[k]) /
-               P->yscale;
+        r[k] = (P->tm.y[k * SLEW_OUT_COUNT + P->out] - P->ym[k]) / P->yscale;
     return SLEW_OK;
 }
 
@@ -432,7 +488,6 @@ static slew_status setup(problem *P, const slew_system *start,
     P->base = *start;
     P->nfree = nkeys;
     P->out = s->output;
-    P->modes = s->modes;
     for (size_t j = 0; j < nkeys; j++) {
         if (keys[j] >= slew_system_key_count())
             return slew_detail_set_(detail, SLEW_ERR_ARG, "unknown key");
@@ -545,8 +600,15 @@ static slew_status solve(problem *P, double *x, const slew_fit_settings *s,
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     int gst = GSL_SUCCESS;
     if (time_domain) {
-        if (s->global_step)
+        /* the scan (a few hundred responses, far from the truth) on the
+         * servo model, tens of times cheaper than the exact one and within
+         * 1e-8 of it: only the local solve needs the exact model */
+        if (s->global_step) {
+            const size_t poles = P->tm.poles;
+            P->tm.poles = 0;
             f->global_step = coarse_step(P, x);
+            P->tm.poles = poles;
+        }
         gst = local_solve(P, x, s, &f->iterations);
     } else {
         /* continuation in bandwidth: the lower part of the band first
@@ -724,20 +786,28 @@ slew_status slew_fit_time(const slew_system *start, const size_t *keys,
     if (st != SLEW_OK)
         return st;
     double dt, ss;
-    if ((st = record_grid(data, &dt, &P.skip, &ss, detail)) != SLEW_OK)
+    size_t skip;
+    if ((st = record_grid(data, &dt, &skip, &ss, detail)) != SLEW_OK)
         return st;
     P.residuals = time_residuals;
-    P.profile = data->profile;
-    P.dt = dt;
     P.ym = data->y;
     P.n = data->n;
     P.m = data->n;
     P.yscale = sqrt(ss / (double)data->n);
-    P.ybuf = malloc((P.skip + P.n) * SLEW_OUT_COUNT * sizeof *P.ybuf);
-    if (!P.ybuf)
-        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
-    st = solve(&P, x, s, 1, out, detail);
-    free(P.ybuf);
+    st = time_model_init(&P.tm, &data->profile, dt, skip, data->n, s->modes);
+    if (st == SLEW_OK) {
+        int md_free = 0;
+        for (size_t j = 0; j < nkeys; j++)
+            md_free |= !strcmp(slew_system_key_name(keys[j]),
+                               "beam.modal_damping");
+        time_model_choose(&P.tm, start, md_free);
+        st = solve(&P, x, s, 1, out, detail);
+        if (st == SLEW_OK)
+            (*out)->exact_poles = P.tm.poles;
+    } else {
+        st = slew_detail_set_(detail, st, "out of memory");
+    }
+    time_model_free(&P.tm);
     return st;
 }
 
@@ -774,18 +844,21 @@ slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
     slew_status st = record_grid(data, &dt, &skip, &ss, detail);
     if (st != SLEW_OK)
         return st;
-    double *buf = malloc((skip + data->n) * SLEW_OUT_COUNT * sizeof *buf);
-    if (!buf)
-        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
-    st = model_time_response(sys, s->modes, &data->profile, dt,
-                             skip + data->n, buf);
+    time_model tm;
+    st = time_model_init(&tm, &data->profile, dt, skip, data->n, s->modes);
+    if (st == SLEW_OK) {
+        time_model_choose(&tm, sys, 0);
+        st = time_model_eval(&tm, sys);
+    }
     for (size_t k = 0; k < data->n && st == SLEW_OK; k++)
-        y[k] = buf[(skip + k) * SLEW_OUT_COUNT + out];
-    free(buf);
+        y[k] = tm.y[k * SLEW_OUT_COUNT + out];
+    const size_t poles = tm.poles;
+    time_model_free(&tm);
     if (st == SLEW_OK && !slew_all_finite_(y, data->n))
         st = SLEW_ERR_RANGE;
-    return st != SLEW_OK ? slew_detail_set_(detail, st, "cannot simulate the "
-                                            "servo model: %s",
+    return st != SLEW_OK ? slew_detail_set_(detail, st, "cannot compute the "
+                                            "%s time response: %s",
+                                            poles ? "exact" : "servo model's",
                                             slew_status_str(st))
                          : SLEW_OK;
 }

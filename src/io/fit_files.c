@@ -371,7 +371,7 @@ static void combination_text(const slew_fit *f, const slew_fit_combination *c,
 static slew_status write_table(FILE *fp, const slew_fit *f)
 {
     fprintf(fp, "Fit of the %s %s to %zu measured %s (%zu residuals)\n",
-            f->time_domain ? "servo model's" : "exact",
+            f->time_domain && !f->exact_poles ? "servo model's" : "exact",
             slew_output_name(f->output),
             f->time_domain ? f->points : f->points / 2,
             f->time_domain ? "samples" : "frequencies", f->points);
@@ -789,8 +789,9 @@ slew_status slew_plot_fit_time(FILE *gp, const slew_fit *f, const double *t,
                     fitted[i]);
     fputs("EOD\n", gp);
     char title[160];
-    snprintf(title, sizeof title, "Fit of the servo model: %s (per unit "
-             "theta_{ref}: %s)", slew_output_short_name(f->output),
+    snprintf(title, sizeof title, "Fit of the %s: %s (per unit "
+             "theta_{ref}: %s)", f->exact_poles ? "exact model" : "servo model",
+             slew_output_short_name(f->output),
              slew_output_unit(f->output));
     fputs("set title ", gp);
     slew_gnuplot_string(gp, title);

@@ -119,8 +119,8 @@ start, resp = case_files("decay", "response.csv")
 j = run_json("fit", start, "--response", resp, "--signal", "tipdef",
              "--free", "EI,kelvin_voigt")
 if j:
-    close(j["params"]["EI"], c["truth"][0], 1e-6, what="decay EI")
-    close(j["params"]["kelvin_voigt"], c["truth"][1], 1e-6, what="decay T")
+    close(j["params"]["EI"], c["truth"][0], 1e-9, what="decay EI")
+    close(j["params"]["kelvin_voigt"], c["truth"][1], 1e-9, what="decay T")
     check(j["domain"] == "time", "decay: domain")
 
 # --- the plot

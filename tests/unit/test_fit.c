@@ -97,6 +97,7 @@ static void recover(const char *name, double tol)
         assert_true(f->params[j].have_stderr);
         assert_true(fabs(f->params[j].start / truth(c, j) - 1) > 0.29);
     }
+    assert_true(!f->time_domain || f->exact_poles > 0);
     slew_fit_free(&f);
     json_decref(root);
 }
@@ -120,12 +121,47 @@ static void test_recover_four(void **state)
 }
 
 /* The free-decay record: EI and the Kelvin-Voigt damping of the beam from
- * the tip's ringing after a step (the servo model at 24 modes against the
- * exact poles and residues). */
+ * the tip's ringing after a step, on the exact model (its poles and
+ * residues, as the reference's): no truncation bias, so 1e-9 (the servo
+ * model at 24 modes reached 1e-6; the exact one lands within 2e-11). */
 static void test_recover_time(void **state)
 {
     (void)state;
-    recover("decay", 1e-6);
+    recover("decay", 1e-9);
+}
+
+/* A fitted modal damping exists in the truncated models only: the time
+ * fit takes the servo model for it (exact_poles 0) and still converges,
+ * EI near the truth (the modal damping stands in for Kelvin-Voigt's). */
+static void test_time_modal_damping_on_servo(void **state)
+{
+    (void)state;
+    char msg[512];
+    slew_system start;
+    assert_int_equal(slew_system_load("ref/fit/decay/start.ini", &start, msg,
+                                      sizeof msg), SLEW_OK);
+    start.kelvin_voigt = 0;
+    start.modal_damping = 1e-3;
+    slew_fit_file *data = NULL;
+    assert_int_equal(slew_fit_read_time("ref/fit/decay/response.csv", &data,
+                                        msg, sizeof msg), SLEW_OK);
+    slew_fit_time_data d = {data->n, data->x, data->y,
+                            {SLEW_PROFILE_STEP, 1.0, 1.0}};
+    size_t keys[2];
+    assert_int_equal(slew_system_key_find("EI", &keys[0]), SLEW_OK);
+    assert_int_equal(slew_system_key_find("modal_damping", &keys[1]), SLEW_OK);
+    slew_fit_settings set;
+    slew_fit_defaults(&set);
+    set.output = SLEW_OUT_TIP_DEFLECTION;
+    slew_fit *f = NULL;
+    slew_detail detail;
+    assert_int_equal(slew_fit_time(&start, keys, 2, &d, &set, &f, &detail),
+                     SLEW_OK);
+    assert_int_equal(f->exact_poles, 0);
+    assert_true(f->converged);
+    assert_close(f->params[0].value, 0.28, 0.05, 0);
+    slew_fit_free(&f);
+    slew_fit_file_free(&data);
 }
 
 /* Without the coarse step and the continuation the 4-key start does not
@@ -367,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_recover_three),
         cmocka_unit_test(test_recover_four),
         cmocka_unit_test(test_recover_time),
+        cmocka_unit_test(test_time_modal_damping_on_servo),
         cmocka_unit_test(test_global_step_matters),
         cmocka_unit_test(test_noise_within_three_se),
         cmocka_unit_test(test_unidentifiable_kt_ra),
