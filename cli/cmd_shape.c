@@ -1,11 +1,13 @@
 /* slew shape [SYSTEM] --shaper zv|zvd|ei --modes-to-cancel LIST: an input
  * shaper from the exact poles (slew_analysis_shaper, slew_write_shaper). */
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "cli.h"
 
 static const char *help =
     "usage: slew shape [SYSTEM] [--shaper zv|zvd|ei] [--modes-to-cancel LIST]\n"
+    "                  [--slew-times FROM:TO:N]\n"
     "                  [--format table|csv|json] [-o FILE] [--plot FILE]\n"
     "\n"
     "Input shaper for the exact closed loop: impulse times [s] and\n"
@@ -19,9 +21,14 @@ static const char *help =
     "                      at the design frequency, a wider band)\n"
     "  --modes-to-cancel L comma-separated numbers of the oscillating exact\n"
     "                      poles, 1 = the slowest (default 1; at most 4: one\n"
-    "                      shaper each, convolved)\n" CLI_FORMAT_HELP
+    "                      shaper each, convolved)\n"
+    "  --slew-times F:T:N  instead: the residual tip vibration [m/rad] after\n"
+    "                      cycloidal slews of N durations F..T [s], unshaped\n"
+    "                      and shaped by zv, zvd and ei for those modes (servo\n"
+    "                      model, 8 modes); --plot draws it\n" CLI_FORMAT_HELP
     "  -o, --output FILE   write to FILE instead of standard output\n"
-    "  --plot FILE         the sensitivity curves (.svg or .png)\n"
+    "  --plot FILE         the sensitivity curves (.svg or .png), or the\n"
+    "                      residuals against slew time\n"
     "  -h, --help          this text\n";
 
 static slew_status write_shaper(FILE *fp, const void *r, slew_format fmt)
@@ -32,6 +39,29 @@ static slew_status write_shaper(FILE *fp, const void *r, slew_format fmt)
 static slew_status draw_shaper(FILE *gp, const void *sh)
 {
     return slew_plot_shaper(gp, sh);
+}
+
+static slew_status write_slew_times(FILE *fp, const void *r, slew_format fmt)
+{
+    return slew_write_slew_times(fp, r, fmt);
+}
+
+static slew_status draw_slew_times(FILE *gp, const void *r)
+{
+    return slew_plot_slew_times(gp, r);
+}
+
+/* --slew-times FROM:TO:N */
+static int slew_times_option(const char *text, double *from, double *to,
+                             size_t *n)
+{
+    char a[64], b[64], c[64];
+    if (sscanf(text, "%63[^:]:%63[^:]:%63s", a, b, c) != 3)
+        return cli_error("--slew-times: expected FROM:TO:N, got '%s'", text);
+    return cli_double("--slew-times FROM", a, 1e-9, 1e9, 0, from) ||
+           cli_double("--slew-times TO", b, *from, 1e9, 0, to) ||
+           cli_size("--slew-times N", c, *to > *from ? 2 : 1,
+                    SLEW_SLEW_TIMES_MAX, n) ? -1 : 0;
 }
 
 int cli_shaper_option(const char *text, slew_shaper_kind *kind)
@@ -71,13 +101,15 @@ int cmd_shape(int argc, char **argv)
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, 'o'},
         {"plot", required_argument, NULL, 'p'},
+        {"slew-times", required_argument, NULL, 'T'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_shaper_kind kind = SLEW_SHAPER_ZVD;
-    size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1;
+    size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1, nslews = 0;
+    double slew_from = 0, slew_to = 0;
     int c;
     while ((c = cli_getopt(argc, argv, "s:m:p:f:o:h", longopts)) != -1) {
         switch (c) {
@@ -91,6 +123,10 @@ int cmd_shape(int argc, char **argv)
             break;
         case 'p':
             plotfile = optarg;
+            break;
+        case 'T':
+            if (slew_times_option(optarg, &slew_from, &slew_to, &nslews))
+                return CLI_EXIT_USAGE;
             break;
         default: {
             int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
@@ -107,8 +143,22 @@ int cmd_shape(int argc, char **argv)
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
-    slew_shaper sh;
     slew_detail d;
+    if (nslews) {
+        slew_slew_times *r = NULL;
+        slew_status st = slew_analysis_slew_times(&sys, modes, nmodes,
+                                                  slew_from, slew_to, nslews,
+                                                  &r, &d);
+        if (st != SLEW_OK)
+            return cli_analysis_fail(argv[0], st, &d);
+        int rc = cli_write(out, write_slew_times, r, fmt, "shape");
+        if (rc == CLI_EXIT_OK && plotfile)
+            rc = cli_plot_with(plotfile, draw_slew_times, r) == 0
+                     ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+        slew_slew_times_free(&r);
+        return rc;
+    }
+    slew_shaper sh;
     slew_status st = slew_analysis_shaper(&sys, kind, modes, nmodes, &sh, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);

@@ -753,6 +753,7 @@ typedef enum {
                           SLEW_SHAPER_EI_VTOL at the design frequency,
                           wider band below it */
 } slew_shaper_kind;
+#define SLEW_SHAPER_KIND_COUNT 3
 
 /** Residual vibration an EI shaper allows at its design frequency. */
 #define SLEW_SHAPER_EI_VTOL 0.05
@@ -807,6 +808,50 @@ slew_status slew_analysis_shaper(const slew_system *sys,
                                  slew_shaper_kind kind, const size_t *modes,
                                  size_t n, slew_shaper *out,
                                  slew_detail *detail);
+
+/** Modes of the servo model behind slew_analysis_slew_times. */
+#define SLEW_SLEW_TIMES_MODES 8
+/** Durations of a slew_analysis_slew_times call, at most. */
+#define SLEW_SLEW_TIMES_MAX 1000
+
+/** Residual tip vibration against slew time (docs/physics.md §21): for
+ *  each duration, cycloidal slews of 1 rad unshaped and shaped by the zv,
+ *  zvd and ei shapers (slew_shaper_kind order) of the same modes. */
+typedef struct {
+    size_t n;                         /**< durations */
+    double *duration;                 /**< n cycloid durations [s] */
+    double *residual;                 /**< n x (1 + SLEW_SHAPER_KIND_COUNT)
+                                           row-major: unshaped, zv, zvd,
+                                           ei: max |tip deflection| [m per
+                                           rad of slew] once the shaped
+                                           profile has ended, over two
+                                           periods of the slowest mode
+                                           cancelled */
+    slew_shaper shapers[SLEW_SHAPER_KIND_COUNT];
+} slew_slew_times;
+
+/**
+ * The residual tip vibration of cycloidal slews of n durations from t_from
+ * to t_to [s] (0 < t_from <= t_to, n = 1..SLEW_SLEW_TIMES_MAX; evenly
+ * spaced), unshaped and shaped by each shaper of the exact modes
+ * modes[0..nmodes-1] (slew_analysis_shaper), simulated exactly on the
+ * servo model at SLEW_SLEW_TIMES_MODES modes (a truncated model: the
+ * exact sum costs a pole search per slew). The unshaped cycloid leaves a
+ * mode at rest at 2, 3, 4, ... damped periods (slew_write_shaper's
+ * cycloid_zero_durations).
+ */
+slew_status slew_analysis_slew_times(const slew_system *sys,
+                                     const size_t *modes, size_t nmodes,
+                                     double t_from, double t_to, size_t n,
+                                     slew_slew_times **out,
+                                     slew_detail *detail);
+void slew_slew_times_free(slew_slew_times **r);
+
+/** Table, CSV (duration, unshaped, zv, zvd, ei) or JSON {modes: [...],
+ *  duration: [...], residual: {unshaped: [...], zv: [...], zvd: [...],
+ *  ei: [...]}}. */
+slew_status slew_write_slew_times(FILE *fp, const slew_slew_times *r,
+                                  slew_format fmt);
 
 /** Points of the sensitivity curves of slew_write_shaper. */
 #define SLEW_SHAPER_CURVE_POINTS 121

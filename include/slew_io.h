@@ -313,6 +313,9 @@ slew_status slew_plot_time(FILE *gp, const slew_time_response *r);
 /** The sensitivity curves of a shaper (slew shape --plot): each cancelled
  *  mode's residual vibration against the frequency error, +-30 %. */
 slew_status slew_plot_shaper(FILE *gp, const slew_shaper *sh);
+/** Residual tip vibration against slew time (slew shape --slew-times
+ *  --plot): the unshaped cycloid and each shaper, log scale. */
+slew_status slew_plot_slew_times(FILE *gp, const slew_slew_times *r);
 slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure);
 /** The same for slew poles (the poles in the complex plane, both members
  *  of a pair), slew slope (the paper's Fig. 6), slew modes (the first 10

@@ -186,3 +186,89 @@ slew_status slew_analysis_shaper(const slew_system *sys,
         out->mode_index[m] = modes[m];
     return SLEW_OK;
 }
+
+/* The largest |tip deflection| of a cycloidal slew of 1 rad and duration
+ * T, shaped by sh (NULL: none), from the end of the shaped profile over
+ * `window` seconds. */
+static slew_status slew_residual(const slew_system *sys, double T,
+                                 const slew_shaper *sh, double window,
+                                 double *res, slew_detail *detail)
+{
+    const double t_end = T + (sh ? slew_shaper_duration_(sh) : 0);
+    const slew_model_kind kind = SLEW_MODEL_SERVO;
+    slew_time_spec spec = {.kinds = &kind, .nkinds = 1,
+                           .modes = SLEW_SLEW_TIMES_MODES,
+                           .profile = {SLEW_PROFILE_CYCLOIDAL, 1.0, T},
+                           .tend = t_end + window, .dt = NAN,
+                           .shaper = sh};
+    slew_time_response *r = NULL;
+    slew_status st = slew_analysis_time(sys, &spec, NULL, &r, detail);
+    slew_time_extent e;
+    if (st == SLEW_OK)
+        st = slew_time_after(r, 0, SLEW_OUT_TIP_DEFLECTION, t_end, &e);
+    slew_time_response_free(&r);
+    if (st == SLEW_OK)
+        *res = e.max_abs;
+    return st;
+}
+
+slew_status slew_analysis_slew_times(const slew_system *sys,
+                                     const size_t *modes, size_t nmodes,
+                                     double t_from, double t_to, size_t n,
+                                     slew_slew_times **out,
+                                     slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (!out)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    *out = NULL;
+    if (!(t_from > 0) || !(t_to >= t_from) || !isfinite(t_to) || n == 0 ||
+        n > SLEW_SLEW_TIMES_MAX || (n == 1 && t_to != t_from))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "slew times: give 0 < "
+                                "FROM <= TO and 1..%d durations (1 only "
+                                "when FROM = TO)", SLEW_SLEW_TIMES_MAX);
+    slew_slew_times *r = calloc(1, sizeof *r);
+    if (!r)
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
+    const size_t cols = 1 + SLEW_SHAPER_KIND_COUNT;
+    r->n = n;
+    r->duration = malloc(n * sizeof *r->duration);
+    r->residual = malloc(n * cols * sizeof *r->residual);
+    slew_status st = r->duration && r->residual
+                         ? SLEW_OK
+                         : slew_detail_set_(detail, SLEW_ERR_NOMEM,
+                                            "out of memory");
+    double wd_min = INFINITY;
+    for (size_t k = 0; k < SLEW_SHAPER_KIND_COUNT && st == SLEW_OK; k++)
+        st = slew_analysis_shaper(sys, (slew_shaper_kind)k, modes, nmodes,
+                                  &r->shapers[k], detail);
+    for (size_t m = 0; m < nmodes && st == SLEW_OK; m++)
+        wd_min = fmin(wd_min, r->shapers[0].modes[m].im);
+    const double window = 2 * 2 * M_PI / wd_min;
+    for (size_t i = 0; i < n && st == SLEW_OK; i++) {
+        const double T = n == 1 ? t_from
+                                : t_from + (t_to - t_from) * (double)i /
+                                               (double)(n - 1);
+        r->duration[i] = T;
+        for (size_t k = 0; k < cols && st == SLEW_OK; k++)
+            st = slew_residual(sys, T, k ? &r->shapers[k - 1] : NULL, window,
+                               &r->residual[i * cols + k], detail);
+    }
+    if (st != SLEW_OK) {
+        slew_slew_times_free(&r);
+        return st;
+    }
+    *out = r;
+    return SLEW_OK;
+}
+
+void slew_slew_times_free(slew_slew_times **r)
+{
+    if (!r || !*r)
+        return;
+    free((*r)->duration);
+    free((*r)->residual);
+    free(*r);
+    *r = NULL;
+}

@@ -123,3 +123,85 @@ slew_status slew_plot_shaper(FILE *gp, const slew_shaper *sh)
     fputc('\n', gp);
     return slew_write_status_(gp);
 }
+
+/* The columns of a slew_slew_times row: unshaped, then each shaper. */
+static const char *slew_times_column(size_t k)
+{
+    return k ? slew_shaper_name((slew_shaper_kind)(k - 1)) : "unshaped";
+}
+
+slew_status slew_write_slew_times(FILE *fp, const slew_slew_times *r,
+                                  slew_format fmt)
+{
+    if (!fp || !r || r->n == 0)
+        return SLEW_ERR_ARG;
+    const size_t cols = 1 + SLEW_SHAPER_KIND_COUNT;
+    const slew_shaper *sh = &r->shapers[0];
+    if (fmt == SLEW_FORMAT_JSON) {
+        fputs("{\"modes\": [", fp);
+        for (size_t m = 0; m < sh->nmodes; m++)
+            fprintf(fp, "%s%zu", m ? ", " : "", sh->mode_index[m]);
+        fputs("],\n \"duration\": [", fp);
+        for (size_t i = 0; i < r->n; i++)
+            fprintf(fp, "%s%.17g", i ? ", " : "", r->duration[i]);
+        fputs("],\n \"residual\": {", fp);
+        for (size_t k = 0; k < cols; k++) {
+            fprintf(fp, "%s\"%s\": [", k ? ",\n  " : "", slew_times_column(k));
+            for (size_t i = 0; i < r->n; i++)
+                fprintf(fp, "%s%.17g", i ? ", " : "",
+                        r->residual[i * cols + k]);
+            fputc(']', fp);
+        }
+        fputs("}}\n", fp);
+        return slew_write_status_(fp);
+    }
+    if (fmt == SLEW_FORMAT_CSV) {
+        fputs("duration", fp);
+    } else {
+        fprintf(fp, "# slew shape: residual tip vibration [m per rad] after "
+                    "cycloidal slews, unshaped and shaped to cancel mode");
+        for (size_t m = 0; m < sh->nmodes; m++)
+            fprintf(fp, "%s %zu", m ? "," : "", sh->mode_index[m]);
+        fprintf(fp, " (servo model, %d modes)\n#   duration [s]",
+                SLEW_SLEW_TIMES_MODES);
+    }
+    for (size_t k = 0; k < cols; k++)
+        fprintf(fp, fmt == SLEW_FORMAT_CSV ? ",%s" : " %14s",
+                slew_times_column(k));
+    fputc('\n', fp);
+    for (size_t i = 0; i < r->n; i++) {
+        fprintf(fp, fmt == SLEW_FORMAT_CSV ? "%.17g" : "%16.8g",
+                r->duration[i]);
+        for (size_t k = 0; k < cols; k++)
+            fprintf(fp, fmt == SLEW_FORMAT_CSV ? ",%.17g" : " %14.6g",
+                    r->residual[i * cols + k]);
+        fputc('\n', fp);
+    }
+    return slew_write_status_(fp);
+}
+
+slew_status slew_plot_slew_times(FILE *gp, const slew_slew_times *r)
+{
+    if (!gp || !r || r->n == 0)
+        return SLEW_ERR_ARG;
+    const size_t cols = 1 + SLEW_SHAPER_KIND_COUNT;
+    fputs("set title 'Residual tip vibration after cycloidal slews, unshaped "
+          "and shaped'\nset xlabel 'slew time [s]'\nset ylabel 'residual "
+          "tip deflection [m/rad]'\nset key top right\nset grid\n"
+          "set logscale y\nset format y '%g'\n$d << EOD\n", gp);
+    for (size_t i = 0; i < r->n; i++) {
+        fprintf(gp, "%.10g", r->duration[i]);
+        /* a log axis: a zero is drawn at the floor, 1e-12 */
+        for (size_t k = 0; k < cols; k++)
+            fprintf(gp, " %.10g", fmax(r->residual[i * cols + k], 1e-12));
+        fputc('\n', gp);
+    }
+    fputs("EOD\nplot ", gp);
+    for (size_t k = 0; k < cols; k++)
+        fprintf(gp, "%s$d using 1:%zu with linespoints lw 2 pt 7 ps 0.5 "
+                    "title '%s'",
+                k ? ", " : "", k + 2, k ? slew_times_column(k)
+                                        : "cycloid unshaped");
+    fputc('\n', gp);
+    return slew_write_status_(gp);
+}

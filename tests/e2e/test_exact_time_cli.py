@@ -7,11 +7,13 @@ import csv
 import io
 import json
 import os
+import shutil
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from slewtest import bad, check, close, finish, ref, run, run_json  # noqa: E402
+from slewtest import (bad, check, close, finish, ref, run, run_json,  # noqa: E402
+                      tmpdir)
 
 REFS = ref("exact_time.json")
 L = 0.419  # the rig's beam length [m]
@@ -156,8 +158,39 @@ def shaping():
     bad(["step", "--shaper", "zv", "--profile", "free"], "free")
 
 
+def slew_times():
+    """--slew-times: the unshaped cycloid's residual vanishes (to a few %)
+    at shape's cycloid_zero_durations, the shaped ones stay small; CSV
+    columns, the plot, bad ranges."""
+    one = run_json("shape")
+    if not one:
+        return
+    z = one["cycloid_zero_durations"]
+    got = run_json("shape", "--slew-times", f"{z[0]!r}:{z[2]!r}:5")
+    if got:
+        res = got["residual"]
+        check(list(res) == ["unshaped", "zv", "zvd", "ei"], f"keys {list(res)}")
+        close(got["duration"][2], z[1], 1e-12, what="middle zero")
+        u = res["unshaped"]
+        check(all(u[i] < 0.05 * u[i + 1 if i < 4 else 3] for i in (0, 2, 4)),
+              f"cycloid zeros: {u}")
+        check(max(res["zvd"]) < 0.01 * max(u), f"zvd: {res['zvd']}")
+    rc, out, err = run("shape", "--slew-times", "0.2:2:4", "--format", "csv")
+    lines = out.splitlines()
+    check(rc == 0 and lines[0] == "duration,unshaped,zv,zvd,ei" and
+          len(lines) == 5, f"csv: {out[:120]!r}")
+    if shutil.which("gnuplot"):
+        svg = os.path.join(tmpdir(), "slew_times.svg")
+        rc, out, err = run("shape", "--slew-times", "0.2:2:4", "--plot", svg)
+        check(rc == 0 and os.path.getsize(svg) > 1000, f"plot: {rc} {err!r}")
+    bad(["shape", "--slew-times", "2:1:5"], "--slew-times")
+    bad(["shape", "--slew-times", "1:2"], "--slew-times")
+    bad(["shape", "--slew-times", "1:2:1"], "--slew-times")
+
+
 against_reference()
 shaping()
+slew_times()
 beside_servo()
 poles_option()
 no_residual()

@@ -221,6 +221,45 @@ static void test_zvd_step_residual(void **state)
                      SLEW_ERR_ARG);
 }
 
+/* Residual vibration against slew time: the unshaped cycloid leaves the
+ * first mode at rest at 2, 3 and 4 of its damped periods (slew shape's
+ * cycloid_zero_durations, evenly spaced: every other point of a 5-point
+ * grid), its residual there a few percent of the points between (the
+ * first mode's damping and the higher modes keep it off zero); the
+ * shaped slews stay below the unshaped one at a short slew time. */
+static void test_slew_times(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    size_t mode = 1;
+    slew_shaper sh;
+    assert_int_equal(slew_analysis_shaper(&sys, SLEW_SHAPER_ZV, &mode, 1, &sh,
+                                          NULL), SLEW_OK);
+    const double z0 = 2 * 2 * M_PI / sh.modes[0].im;
+    const double z2 = 4 * 2 * M_PI / sh.modes[0].im;
+    slew_slew_times *r = NULL;
+    slew_detail d;
+    assert_int_equal(slew_analysis_slew_times(&sys, &mode, 1, z0, z2, 5, &r,
+                                              &d), SLEW_OK);
+    const size_t cols = 1 + SLEW_SHAPER_KIND_COUNT;
+    assert_close(r->duration[2], 3 * 2 * M_PI / sh.modes[0].im, 1e-12, 0);
+    for (size_t i = 0; i < 5; i += 2) {
+        double zero = r->residual[i * cols];
+        double side = r->residual[(i ? i - 1 : 1) * cols];
+        assert_true(zero < 0.05 * side);
+    }
+    slew_slew_times_free(&r);
+    assert_int_equal(slew_analysis_slew_times(&sys, &mode, 1, z0 / 8, z0 / 8,
+                                              1, &r, &d), SLEW_OK);
+    for (size_t k = 1; k < cols; k++)
+        assert_true(r->residual[k] < 0.1 * r->residual[0]);
+    slew_slew_times_free(&r);
+    assert_int_equal(slew_analysis_slew_times(&sys, &mode, 1, 2, 1, 5, &r,
+                                              &d), SLEW_ERR_ARG);
+    assert_null(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +267,7 @@ int main(void)
         cmocka_unit_test(test_damped_and_convolved),
         cmocka_unit_test(test_sim_steps_shaped_exactly),
         cmocka_unit_test(test_zvd_step_residual),
+        cmocka_unit_test(test_slew_times),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
