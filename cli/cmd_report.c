@@ -315,6 +315,25 @@ static void gather_locus(report *r)
         slew_locus_free(&r->m.locus);
 }
 
+static slew_status w_friction(FILE *fp, const void *a)
+{
+    return slew_write_friction_map(fp, a, SLEW_FORMAT_JSON);
+}
+
+/* A system with hub friction: the friction map over the library's torque
+ * range, at 7 torques (each an open-loop simulation, ~0.6 s). */
+static void gather_friction(report *r)
+{
+    if (!(r->m.sys.friction_static > 0))
+        return;
+    slew_detail d;
+    slew_status st = slew_analysis_friction_map(&r->m.sys, NAN, NAN, 7, 6, NAN,
+                                                &r->m.friction, &d);
+    if (!part_kept(r, &r->m.friction_part, "friction-map.json", st, &d,
+                   "friction-map.json", w_friction, r->m.friction))
+        slew_friction_map_free(&r->m.friction);
+}
+
 /* The model the comparison rates closest to the exact solution (among
  * those whose static gains are right, when there is one), or -1. */
 static void best_model(report *r)
@@ -447,6 +466,7 @@ static void report_free(report *r)
     slew_map_free(&r->m.map);
     slew_time_response_free(&r->m.step);
     slew_locus_free(&r->m.locus);
+    slew_friction_map_free(&r->m.friction);
     slew_fit_file_free(&r->measured);
     slew_fit_free(&r->fit);
     free(r->measured_H);
@@ -618,10 +638,13 @@ int cmd_report(int argc, char **argv)
     cli_progress("report", 0.6);
     gather_step(r);
     gather_locus(r);
+    gather_friction(r);
     cli_progress("report", 0.7);
     report_figures(r);
     for (int k = 0; k < SLEW_REPORT_NFIG; k++)
-        if (!r->m.fig[k].ok && r->m.nwarn++ == 0)
+        if (!r->m.fig[k].ok && (k != SLEW_REPORT_FIG_FRICTION ||
+                                r->m.sys.friction_static > 0) &&
+            r->m.nwarn++ == 0)
             snprintf(r->m.first_warn, sizeof r->m.first_warn, "%s figure: %s",
                      report_fig_name[k], r->m.fig[k].why);
     if (write_markdown(r) != 0) {

@@ -18,7 +18,8 @@ void report_figures(report *r)
                       r->m.step != NULL,
                       r->m.compare != NULL,
                       r->m.map != NULL,
-                      r->m.locus != NULL};
+                      r->m.locus != NULL,
+                      r->m.friction != NULL};
     cli_plot p;
     int open = 0, order[SLEW_REPORT_NFIG];
     size_t n = 0;

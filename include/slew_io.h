@@ -18,6 +18,7 @@
 #include "slew.h"
 #include "slew_analysis.h"
 #include "slew_fit.h"
+#include "slew_nlsim.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -206,11 +207,12 @@ enum {
     SLEW_REPORT_FIG_COMPARE,
     SLEW_REPORT_FIG_MAP,
     SLEW_REPORT_FIG_LOCUS,
+    SLEW_REPORT_FIG_FRICTION, /**< only for a system with friction */
     SLEW_REPORT_NFIG
 };
 #define SLEW_REPORT_FIGURE_NAMES                                               \
     {"modes", "poles", "bode-hub", "bode-tip", "maneuver", "compare",          \
-     "compare-map", "locus"}
+     "compare-map", "locus", "friction-map"}
 
 /** One part of a report: whether it is there, and why not. */
 typedef struct {
@@ -254,6 +256,10 @@ typedef struct {
     slew_report_part step_part;
     slew_locus *locus;      /**< the exact loop's root locus in Kp */
     slew_report_part locus_part;
+    slew_friction_map *friction; /**< the hub-friction map (NULL without
+                                      [friction] static > 0, or failed:
+                                      friction_part) */
+    slew_report_part friction_part;
     /** A measured frequency response (NULL: none), drawn on the Bode
      *  figure of its output measured_out (hub or tip angle) beside the
      *  exact response on its grid (measured_exact); with a fit of the

@@ -759,6 +759,7 @@ slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure)
     case SLEW_REPORT_FIG_COMPARE: draw_compare(r, gp); break;
     case SLEW_REPORT_FIG_MAP: draw_map(r, gp); break;
     case SLEW_REPORT_FIG_LOCUS: return slew_plot_locus(gp, r->locus);
+    case SLEW_REPORT_FIG_FRICTION: return slew_plot_friction_map(gp, r->friction);
     }
     return slew_write_status_(gp);
 }

@@ -771,6 +771,63 @@ static void write_design(FILE *fp, const slew_report *r)
        "K_p varies. Data: [locus.json](locus.json).*\n\n");
 }
 
+/* Only for a system with hub friction: does the hub stick (the rig
+ * clamped-free) or slip (free hub) when the beam rings? */
+static void write_friction(FILE *fp, const slew_report *r)
+{
+    const double ts = r->sys.friction_static;
+    if (!(ts > 0))
+        return;
+    md(fp, "## 9. Hub friction\n\n");
+    const slew_friction_map *m = r->friction;
+    if (!m) {
+        unavailable(fp, "Friction map", &r->friction_part);
+        return;
+    }
+    md(fp, "This hub has static friction T_s = %s N m. Released from a tip "
+       "deflection of %s m with the servo off (K_p = K_v = 0, `slew "
+       "friction-map`, %zu modes), the beam rings at the clamped-free "
+       "frequency, %s Hz, while the hub sticks, and at the free-hub one, "
+       "%s Hz, while it slips. The root moment at release is %s N m: a "
+       "static friction above it holds the hub for good.",
+       N4(ts), N4(m->tip_deflection), m->modes, N4(m->f_clamped),
+       N4(m->f_pinned), N4(m->root_moment));
+    if (m->transition > 0)
+        md(fp, " Over T_s from %s to %s N m (%zu torques) the hub never "
+           "slipped from **%s N m** on.", N4(m->torque[0]),
+           N4(m->torque[m->n - 1]), m->n, N4(m->transition));
+    /* the verdict: the map's torque nearest T_s (log scale), its ringing
+     * nearer the clamped-free or the free-hub frequency */
+    size_t near = 0;
+    for (size_t i = 1; i < m->n; i++)
+        if (fabs(log(m->torque[i] / ts)) < fabs(log(m->torque[near] / ts)))
+            near = i;
+    const double f = m->freq_hz[near];
+    if (fabs(f - m->f_clamped) <= fabs(f - m->f_pinned))
+        md(fp, " At this system's T_s (the map's nearest torque, %s N m: "
+           "stuck %s %% of the time, ringing at %s Hz) **the hub sticks**: "
+           "with the servo not holding it the rig is a clamped-free beam "
+           "(%s Hz).\n\n", N4(m->torque[near]), N4(100 * m->stuck[near]),
+           N4(f), N4(m->f_clamped));
+    else
+        md(fp, " At this system's T_s (the map's nearest torque, %s N m: "
+           "stuck %s %% of the time, ringing at %s Hz) **the hub slips**: "
+           "the rig is a beam on a free hub (%s Hz), friction damping it "
+           "while the hub slides.\n\n", N4(m->torque[near]),
+           N4(100 * m->stuck[near]), N4(f), N4(m->f_pinned));
+    md(fp, "| T_s [N m] | tip frequency [Hz] | hub stuck |\n|---:|---:|---:|\n");
+    for (size_t i = 0; i < m->n; i++)
+        md(fp, "| %s | %s | %s %% |\n", N4(m->torque[i]), N4(m->freq_hz[i]),
+           N4(100 * m->stuck[i]));
+    md(fp, "\n");
+    figure(fp, r, SLEW_REPORT_FIG_FRICTION, "Tip vibration against hub "
+           "friction");
+    md(fp, "*The tip vibration's frequency against the static friction, the "
+       "clamped-free and free-hub frequencies as lines and the root moment "
+       "at release as a mark. Data: [friction-map.json](friction-map.json)."
+       "*\n\n");
+}
+
 static void write_summary(FILE *fp, const slew_report *r)
 {
     static const char *const case_words[] = {
@@ -1012,6 +1069,7 @@ slew_status slew_write_report(FILE *fp, const slew_report *r)
     write_step(fp, r);
     write_compare(fp, r);
     write_design(fp, r);
+    write_friction(fp, r);
     write_files(fp, r);
     return slew_write_status_(fp);
 }

@@ -17,9 +17,10 @@ import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 
-from slewtest import SLEW, bad, check, finish, run, tmpdir
+from slewtest import SLEW, bad, check, finish, run, run_json, tmpdir
 
 EXAMPLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "hub-inertia.ini")
+DEFAULT_INI = os.path.join(os.path.dirname(EXAMPLE), "default.ini")
 MODES = 4  # the report's default
 
 
@@ -92,7 +93,7 @@ def numbers_are_the_subcommands(d):
     check(f"{f1:.4g} Hz" in md, f"report.md lacks the first exact pole {f1:.4g} Hz")
 
 
-def well_formed(d, md, ext):
+def well_formed(d, md, ext, nfig=8):
     """The manifest lists every file with its size; figures parse; links
     resolve."""
     listed = {}
@@ -104,7 +105,7 @@ def well_formed(d, md, ext):
     present = {f: os.path.getsize(os.path.join(d, f)) for f in os.listdir(d) if f != ".slew-report"}
     check(listed == present, f"manifest {sorted(listed)} vs directory {sorted(present)}")
     figs = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    check(len(figs) == 8, f"{d}: {len(figs)} figures referenced, expected 8")
+    check(len(figs) == nfig, f"{d}: {len(figs)} figures referenced, expected {nfig}")
     for f in figs:
         p = os.path.join(d, f)
         check(f.endswith(ext) and os.path.isfile(p), f"{d}: figure {f} missing or not {ext}")
@@ -163,6 +164,29 @@ def main():
         numbers_are_the_subcommands(d)
         well_formed(d, md, ".svg")
         locus_matches(d, None)
+        check("Hub friction" not in md and
+              not os.path.exists(os.path.join(d, "friction-map.json")),
+              "the default system (no friction) has a friction section")
+    # Hub friction: its section, the map's numbers and its figure.
+    fr = os.path.join(base, "friction.ini")
+    with open(fr, "w") as fp:
+        fp.write(open(DEFAULT_INI).read() +
+                 "\n[friction]\nstatic = 0.05\ncoulomb = 0.04\n")
+    p = os.path.join(base, "friction")
+    md = report(p, fr, "--modes", "2")
+    if md:
+        well_formed(p, md, ".svg", nfig=9)
+        check("## 9. Hub friction" in md and "friction-map.svg" in md,
+              "friction: no Hub friction section or figure")
+        fm = load(os.path.join(p, "friction-map.json"))
+        check(len(fm["torque"]) == 7, f"friction map points {len(fm['torque'])}")
+        cmd = run_json("friction-map", fr, "--points", "7")
+        if cmd:
+            same(fm, cmd, "friction-map.json vs slew friction-map")
+        # T_s = 0.05 N m: the map's nearest torque (0.0236 N m) rings at the
+        # clamped-free frequency, the hub stuck almost all the time
+        check("the hub sticks" in md and "the hub slips" not in md,
+              "friction: the verdict is not 'the hub sticks'")
     # An example with PNG figures; a trailing slash names the directory.
     p = os.path.join(base, "png")
     md = report(p + "/", EXAMPLE, "--modes", "2", "--figures", "png")
