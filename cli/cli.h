@@ -4,6 +4,7 @@
 #ifndef SLEW_CLI_H
 #define SLEW_CLI_H
 
+#include <float.h>
 #include <getopt.h>
 #include <jansson.h>
 #include <stdio.h>
@@ -53,14 +54,83 @@ void cli_errors_keep(char *buf, size_t len);
 int cli_fail(slew_status st, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
-/* getopt_long for a subcommand: resets getopt, returns the option as
- * getopt_long does, and turns unknown options or missing arguments into
- * one error line and the return value -2. Use "+:" style is applied here:
- * pass shortopts without the leading ':'. */
-int cli_getopt(int argc, char **argv, const char *shortopts,
-               const struct option *longopts);
-/* Call once before the first cli_getopt of a subcommand. */
-void cli_getopt_reset(void);
+/* Declarative options: a subcommand lists its options in a table, one
+ * cli_opt row each (the last row {0}), and cli_parse parses argv against
+ * it (getopt_long's tables are built from it; SYSTEM operands may come
+ * anywhere and stay in argv[optind..]). -h/--help is implicit: it prints
+ * help. Each row names the long option (NULL: short only), its short
+ * letter (0: long only) and what its value becomes in *target:
+ *   CLI_OPT_FLAG     no value; int 1
+ *   CLI_OPT_SIZE     size_t in [lo, hi] (cli_size)
+ *   CLI_OPT_DOUBLE   double in [lo, hi] with flags (cli_double)
+ *   CLI_OPT_STRING   const char *, the text itself
+ *   CLI_OPT_DOUBLES  double *, malloc'ed (cli_double_list; the count in
+ *                    *count, at most max items); a repeat replaces it
+ *   CLI_OPT_MODELS   slew_model_kind[max] (cli_model_list), count *count
+ *   CLI_OPT_CHOICES  slew_model_choice[max] (cli_model_choices)
+ *   CLI_OPT_PROFILE  slew_profile_kind; "free" only with CLI_PROFILE_FREE
+ *   CLI_OPT_FORMAT   cli_format of --format, one of flags' formats
+ *   CLI_OPT_OUTPUT   const char *, claimed as "-o" (cli_claim)
+ *   CLI_OPT_PLOT     const char *, claimed as "--plot"
+ *   CLI_OPT_CUSTOM   parse(row, cmd, text): 0, or -1 after one line
+ * Every row counts in `seen` how often it was given (cli_seen), for the
+ * checks of combinations after parsing. CLI_OPT_TAKEN: parsing done;
+ * CLI_OPT_HELP: help printed (exit 0); CLI_OPT_BAD: one line printed
+ * (exit 2), and every CLI_OPT_DOUBLES list freed and set to NULL.
+ * A successful parse leaves the lists to the caller to free. Starts the
+ * command's output claims afresh (cli_claims_reset). */
+typedef enum {
+    CLI_OPT_FLAG = 1,
+    CLI_OPT_SIZE,
+    CLI_OPT_DOUBLE,
+    CLI_OPT_STRING,
+    CLI_OPT_DOUBLES,
+    CLI_OPT_MODELS,
+    CLI_OPT_CHOICES,
+    CLI_OPT_PROFILE,
+    CLI_OPT_FORMAT,
+    CLI_OPT_OUTPUT,
+    CLI_OPT_PLOT,
+    CLI_OPT_CUSTOM
+} cli_opt_kind;
+enum { CLI_PROFILE_FREE = 4 }; /* beside CLI_ALLOW_INF, CLI_LO_OPEN */
+typedef struct cli_opt {
+    const char *name;
+    int letter;
+    cli_opt_kind kind;
+    void *target;
+    double lo, hi;  /* SIZE, DOUBLE, DOUBLES: the range */
+    unsigned flags; /* DOUBLE(S): CLI_ALLOW_INF, CLI_LO_OPEN; FORMAT: the
+                       formats; PROFILE: CLI_PROFILE_FREE */
+    size_t max;     /* DOUBLES, MODELS, CHOICES: at most max items ... */
+    size_t *count;  /* ... their number */
+    int (*parse)(const struct cli_opt *o, const char *cmd, const char *text);
+    int seen;
+} cli_opt;
+enum { CLI_OPT_TAKEN = 0, CLI_OPT_HELP = 1, CLI_OPT_BAD = 2 };
+/* Exit code for a cli_parse result other than CLI_OPT_TAKEN. */
+#define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
+int cli_parse(int argc, char **argv, cli_opt *opts, const char *help);
+/* How often the option `name` (its long name) was given. */
+int cli_seen(const cli_opt *opts, const char *name);
+/* Rows for the common options: --format F, -o/--output FILE, --plot FILE. */
+/* Rows of the common kinds (letter: the short option, 0 for none). */
+#define CLI_FLAG(name, letter, target) \
+    {(name), (letter), CLI_OPT_FLAG, (target), .lo = 0}
+#define CLI_SIZE(name, letter, target, lo_, hi_) \
+    {(name), (letter), CLI_OPT_SIZE, (target), .lo = (lo_), .hi = (hi_)}
+#define CLI_DOUBLE(name, letter, target, lo_, hi_, flags_)               \
+    {(name), (letter), CLI_OPT_DOUBLE, (target), .lo = (lo_), .hi = (hi_), \
+     .flags = (flags_)}
+#define CLI_STRING(name, letter, target) \
+    {(name), (letter), CLI_OPT_STRING, (target), .lo = 0}
+#define CLI_CUSTOM(name, letter, target, fn) \
+    {(name), (letter), CLI_OPT_CUSTOM, (target), .parse = (fn)}
+#define CLI_OPT_FMT(fmt, formats, letter) \
+    {"format", (letter), CLI_OPT_FORMAT, (fmt), .flags = (formats)}
+#define CLI_OPT_OUT(out) {"output", 'o', CLI_OPT_OUTPUT, (out), .lo = 0}
+#define CLI_OPT_PLOTFILE(plot, letter) \
+    {"plot", (letter), CLI_OPT_PLOT, (plot), .lo = 0}
 
 /* Strict numbers: the whole text must be a number of slew_number_parse's
  * grammar (the system file's), or the word inf where CLI_ALLOW_INF allows
@@ -90,10 +160,6 @@ const char *cli_extension(const char *path);
 int cli_model_list(const char *text, size_t max, slew_model_kind *k,
                    size_t *n);
 /* The same for choices that may name the exact solution ("exact"). */
-/* --shaper NAME and --modes-to-cancel LIST (cli/cmd_shape.c, shared with
- * slew step): 0, or -1 after one stderr line. */
-int cli_shaper_option(const char *text, slew_shaper_kind *kind);
-int cli_modes_option(const char *text, size_t *modes, size_t *n);
 int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
                       size_t *n);
 
@@ -118,44 +184,34 @@ int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
 int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
                        unsigned allowed, int has_plot);
 
-/* The options every subcommand shares, for the default branch of its
- * option switch: --format F ('f', one of `formats`), -o/--output FILE
- * ('o'), -h/--help ('h'). Returns CLI_OPT_TAKEN (parsing goes on),
- * CLI_OPT_HELP (help printed: exit 0) or CLI_OPT_BAD (an unknown option,
- * already reported, or a bad format: exit 2). */
-enum { CLI_OPT_TAKEN = 0, CLI_OPT_HELP = 1, CLI_OPT_BAD = 2 };
-int cli_shared_option(int c, const char *help, unsigned formats,
-                      cli_format *fmt, const char **out);
-/* Exit code for a cli_shared_option result other than CLI_OPT_TAKEN. */
-#define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
-
 /* The hub-condition and tip-payload options of the beam subcommands:
- * --bc ('b', clamped|pinned|spring), --ratio ('k', kL/EI, 0..inf: only the
- * word inf means a clamp), --hub-inertia ('j'), and the nondimensional
- * payload --tip-mass ('m', MU), --tip-inertia ('i', IOTA), --tip-offset
- * ('c', C), for every hub kind (CLI_BC_LONGOPTS lists them for getopt).
- * Returns CLI_OPT_TAKEN after one of them, setting have[0] (--bc), have[1]
- * (--ratio), have[2] (--hub-inertia) or have[3] (a payload option);
- * CLI_OPT_BAD on a bad value (message printed); -1 when c is none of them. */
-enum { CLI_BC_HAVE = 4 };
-#define CLI_BC_LONGOPTS                                          \
-    {"bc", required_argument, NULL, 'b'},                        \
-        {"ratio", required_argument, NULL, 'k'},                 \
-        {"hub-inertia", required_argument, NULL, 'j'},           \
-        {"tip-mass", required_argument, NULL, 'm'},              \
-        {"tip-inertia", required_argument, NULL, 'i'},           \
-        {"tip-offset", required_argument, NULL, 'c'}
+ * --bc (clamped|pinned|spring), --ratio (kL/EI, 0..inf: only the word inf
+ * means a clamp), --hub-inertia (j), and the nondimensional payload
+ * --tip-mass (MU), --tip-inertia (IOTA), --tip-offset (C), for every hub
+ * kind: CLI_BC_OPTS(&bc) are their rows (long names only). */
+int cli_bc_kind_option(const cli_opt *o, const char *cmd, const char *text);
+#define CLI_BC_OPTS(bc)                                                     \
+    CLI_CUSTOM("bc", 0, &(bc)->kind, cli_bc_kind_option),                   \
+        CLI_DOUBLE("ratio", 0, &(bc)->ratio, 0.0, DBL_MAX, CLI_ALLOW_INF),  \
+        CLI_DOUBLE("hub-inertia", 0, &(bc)->hub_inertia, 0.0,               \
+                   SLEW_HUB_INERTIA_MAX, 0),                                \
+        CLI_DOUBLE("tip-mass", 0, &(bc)->tip_mass, 0.0,                     \
+                   SLEW_HUB_INERTIA_MAX, 0),                                \
+        CLI_DOUBLE("tip-inertia", 0, &(bc)->tip_inertia, 0.0,               \
+                   SLEW_HUB_INERTIA_MAX, 0),                                \
+        CLI_DOUBLE("tip-offset", 0, &(bc)->tip_offset, -1.0,                \
+                   SLEW_TIP_OFFSET_MAX, CLI_LO_OPEN)
 #define CLI_BC_HELP                                                          \
     "  --tip-mass MU         tip payload mass m / (rho L), 0..1e12 (default 0)\n" \
     "  --tip-inertia IOTA    payload's rotary inertia about its centre,\n"      \
     "                        J_p / (rho L^3), 0..1e12 (default 0)\n"            \
     "  --tip-offset C        payload centre beyond the tip, c / L, -1 < C <= 10\n" \
     "                        (default 0)\n"
-int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[CLI_BC_HAVE]);
+/* Whether any of them was given. */
+int cli_bc_seen(const cli_opt *opts);
 /* After parsing: refuses --ratio or --hub-inertia without --bc spring, and
  * a condition slew_bc_check refuses. 0, or the exit code after one line. */
-int cli_bc_finish(const char *cmd, const slew_bc *bc,
-                  const int have[CLI_BC_HAVE]);
+int cli_bc_finish(const char *cmd, const slew_bc *bc, const cli_opt *opts);
 
 /* The optional SYSTEM operand left after option parsing into *path (NULL
  * when there is none). More than one: one error line and -1. */
@@ -206,13 +262,13 @@ int cli_analysis_fail(const char *cmd, slew_status st,
                       const slew_detail *detail);
 
 /* Two outputs of one command naming the same file, or an output naming
- * the input, are refused before anything is written. cli_getopt claims
- * the value of every --output/-o and --plot option, cli_load_system the
- * SYSTEM file; a claim naming the same file as an earlier one of another
- * role prints one line and returns -1 (same device and inode for existing
- * files, same canonical name otherwise; character devices are never in
- * conflict). cmd names the command in the message (NULL: the one of the
- * previous claim). cli_getopt_reset starts a new command's claims. */
+ * the input, are refused before anything is written. cli_parse claims the
+ * value of every CLI_OPT_OUTPUT and CLI_OPT_PLOT option, cli_load_system
+ * the SYSTEM file; a claim naming the same file as an earlier one of
+ * another role prints one line and returns -1 (same device and inode for
+ * existing files, same canonical name otherwise; character devices are
+ * never in conflict). cmd names the command in the message (NULL: the one
+ * of the previous claim). cli_parse starts a new command's claims. */
 int cli_claim(const char *cmd, const char *role, const char *path);
 void cli_claims_reset(void);
 
@@ -276,5 +332,15 @@ void cli_progress_attach(slew_analysis_settings *set, const char *what);
 #define CLI_FORMAT_HELP                                                        \
     "  --format table|csv|json   output format (default: from -o FILE's\n"      \
     "                            .txt, .csv or .json, else table)\n"
+
+/* --shaper NAME and --modes-to-cancel LIST (cli/cmd_shape.c, shared with
+ * slew step and slew sim): rows with targets slew_shaper_kind and
+ * size_t[SLEW_SHAPER_MAX_MODES] (count: size_t). */
+int cli_shaper_option(const cli_opt *o, const char *cmd, const char *text);
+int cli_modes_option(const cli_opt *o, const char *cmd, const char *text);
+#define CLI_SHAPER_OPTS(kind, modes, nmodes, letter_s, letter_c)             \
+    CLI_CUSTOM("shaper", (letter_s), (kind), cli_shaper_option),             \
+        {"modes-to-cancel", (letter_c), CLI_OPT_CUSTOM, (modes),            \
+         .count = (nmodes), .parse = cli_modes_option}
 
 #endif

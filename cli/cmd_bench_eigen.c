@@ -27,36 +27,16 @@ static const char *help =
 
 int cmd_bench_eigen(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"ratios", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     size_t M = 1000, N = 1000;
     const char *out = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (cli_size("--ratios", optarg, 1, BENCH_MAX_RATIOS, &M) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, BENCH_MAX_MODES, &N) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {CLI_SIZE("ratios", 0, &M, 1, BENCH_MAX_RATIOS),
+                      CLI_SIZE("modes", 0, &N, 1, BENCH_MAX_MODES),
+                      CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out),
+                      {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_format_resolve("bench eigen", &fmt, out, CLI_FMTS_TEXT, 0) != 0)
         return CLI_EXIT_USAGE;
     if (optind < argc)

@@ -40,48 +40,19 @@ static int locus_once(const slew_system *sys, double from, double to,
 
 int cmd_bench_locus(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"points", required_argument, NULL, 'p'},
-        {"modes", required_argument, NULL, 'm'},
-        {"from", required_argument, NULL, 'a'},
-        {"to", required_argument, NULL, 'b'},
-        {"output", required_argument, NULL, 'o'},
-        {"format", required_argument, NULL, 'f'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     size_t points = 200, modes = 6;
     double from = 0.5, to = 5.0;
     const char *out = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
-        switch (c) {
-        case 'p':
-            if (cli_size("--points", optarg, 1, 2000, &points) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'm':
-            if (cli_size("--modes", optarg, 1, 100, &modes) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'a':
-            if (cli_double("--from", optarg, 0.0, 1e6, 0, &from) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'b':
-            if (cli_double("--to", optarg, 0.0, 1e6, CLI_LO_OPEN, &to) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMT_TABLE,
-                                      &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {CLI_SIZE("points", 0, &points, 1, 2000),
+                      CLI_SIZE("modes", 0, &modes, 1, 100),
+                      CLI_DOUBLE("from", 0, &from, 0.0, 1e6, 0),
+                      CLI_DOUBLE("to", 0, &to, 0.0, 1e6, CLI_LO_OPEN),
+                      CLI_OPT_OUT(&out), CLI_OPT_FMT(&fmt, CLI_FMT_TABLE, 0),
+                      {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_format_resolve("bench locus", &fmt, out,
                            CLI_FMT_TABLE, 0) != 0)
         return CLI_EXIT_USAGE;

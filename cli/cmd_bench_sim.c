@@ -30,38 +30,16 @@ static double now(void)
 
 int cmd_bench_sim(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"modes", required_argument, NULL, 'm'},
-        {"rtol", required_argument, NULL, 'r'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     slew_nlsim_spec spec;
     slew_nlsim_spec_default(&spec);
     spec.modes = 10;
     const char *out = NULL;
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "m:r:o:h", opts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (cli_size("--modes", optarg, 1, 100, &spec.modes) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'r':
-            if (cli_double("--rtol", optarg, 1e-13, 1e-3, 0, &spec.rtol))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
-        }
-    }
+    cli_opt opts[] = {CLI_SIZE("modes", 'm', &spec.modes, 1, 100),
+                      CLI_DOUBLE("rtol", 'r', &spec.rtol, 1e-13, 1e-3, 0),
+                      CLI_OPT_OUT(&out), {0}};
+    int parsed = cli_parse(argc, argv, opts, help);
+    if (parsed != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(parsed);
     if (optind < argc)
         return cli_error("bench sim: unexpected argument '%s'", argv[optind]);
     slew_system sys;

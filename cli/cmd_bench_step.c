@@ -20,58 +20,35 @@ static const char help[] =
     "  --form F    stepping form (default auto: modal when well conditioned)\n"
     "  -o FILE     write the line to FILE\n";
 
+static int form_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    static const char *names[] = {"auto", "dense", "modal"};
+    static const slew_sim_form forms[] = {SLEW_SIM_AUTO, SLEW_SIM_DENSE,
+                                          SLEW_SIM_MODAL};
+    (void)cmd;
+    for (size_t i = 0; i < 3; i++)
+        if (strcmp(text, names[i]) == 0) {
+            *(slew_sim_form *)o->target = forms[i];
+            return 0;
+        }
+    return cli_error("--form: unknown form '%s' (expected auto|dense|modal)",
+                     text);
+}
+
 int cmd_bench_step(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"modes", required_argument, NULL, 'm'},
-        {"steps", required_argument, NULL, 's'},
-        {"form", required_argument, NULL, 'F'},
-        {"output", required_argument, NULL, 'o'},
-        {"format", required_argument, NULL, 'f'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     size_t modes = 10, steps = 2000000;
     slew_sim_form form = SLEW_SIM_AUTO;
     const char *out = NULL;
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "m:s:o:h", opts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (cli_size("--modes", optarg, 1, BENCH_STEP_MAX_MODES, &modes) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 's':
-            if (cli_size("--steps", optarg, 1, BENCH_STEP_MAX_STEPS, &steps) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'F':
-            if (strcmp(optarg, "auto") == 0)
-                form = SLEW_SIM_AUTO;
-            else if (strcmp(optarg, "dense") == 0)
-                form = SLEW_SIM_DENSE;
-            else if (strcmp(optarg, "modal") == 0)
-                form = SLEW_SIM_MODAL;
-            else
-                return cli_error("--form: unknown form '%s' (expected "
-                                 "auto|dense|modal)",
-                                 optarg);
-            break;
-        case 'f':
-            if (strcmp(optarg, "table") != 0)
-                return cli_error("--format: bench step prints one line "
-                                 "(only 'table')");
-            break;
-        case 'o':
-            out = optarg;
-            break;
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
-        }
-    }
+    cli_format fmt = CLI_FMT_DEFAULT; /* one line: only table */
+    cli_opt opts[] = {
+        CLI_SIZE("modes", 'm', &modes, 1, BENCH_STEP_MAX_MODES),
+        CLI_SIZE("steps", 's', &steps, 1, BENCH_STEP_MAX_STEPS),
+        CLI_CUSTOM("form", 0, &form, form_option),
+        CLI_OPT_OUT(&out), CLI_OPT_FMT(&fmt, CLI_FMT_TABLE, 0), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (optind < argc)
         return cli_error("bench step: unexpected argument '%s'", argv[optind]);
     const double work = (double)steps * (double)(2 * modes + 2);

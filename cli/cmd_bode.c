@@ -53,6 +53,31 @@ static slew_output find_signal(const char *s)
     return SLEW_OUT_COUNT;
 }
 
+/* --output SIG (or FILE, the common meaning) and --signal SIG. */
+typedef struct {
+    slew_output out;
+    const char **file;
+} bode_signal;
+
+static int signal_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    bode_signal *s = o->target;
+    int output = strcmp(o->name, "output") == 0;
+    if (find_signal(text) != SLEW_OUT_COUNT) {
+        s->out = find_signal(text);
+        return 0;
+    }
+    if (output && (strchr(text, '.') || strchr(text, '/') ||
+                   strcmp(text, "-") == 0)) {
+        *s->file = text;
+        return cli_claim(cmd, "-o", text);
+    }
+    return cli_error("--%s: unknown signal '%s' (expected hub, tip, tipdef, "
+                     "voltage, current, torque, root, moment, strain, tipacc "
+                     "or payload)",
+                     o->name, text);
+}
+
 /* A response and its frequency unit, for cli_write. */
 typedef struct {
     const slew_freqresp *r;
@@ -99,96 +124,35 @@ static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
 
 int cmd_bode(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"output", required_argument, NULL, 'O'},
-        {"signal", required_argument, NULL, 'S'},
-        {"from", required_argument, NULL, 'F'},
-        {"to", required_argument, NULL, 'T'},
-        {"points", required_argument, NULL, 'P'},
-        {"at", required_argument, NULL, 'A'},
-        {"hz", no_argument, NULL, 'z'},
-        {"format", required_argument, NULL, 'f'},
-        {"plot", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_choice models[BODE_MAX_MODELS] = {{1, SLEW_MODEL_AUTO}};
     size_t nm = 1, modes = 4;
-    slew_output sig = SLEW_OUT_HUB_ANGLE;
+    bode_signal sig = {SLEW_OUT_HUB_ANGLE, &out};
     slew_freq_spec where = {NULL, 0, NAN, NAN, 0};
     double *at = NULL;
-    int hz = 0, have_modes = 0;
-    int c, rc = CLI_EXIT_USAGE;
-    while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (cli_model_choices(optarg, BODE_MAX_MODELS, models, &nm))
-                goto done;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
-                goto done;
-            have_modes = 1;
-            break;
-        case 'O':
-        case 'S':
-            if (find_signal(optarg) != SLEW_OUT_COUNT)
-                sig = find_signal(optarg);
-            else if (c == 'O' && (strchr(optarg, '.') || strchr(optarg, '/') ||
-                                  strcmp(optarg, "-") == 0)) {
-                out = optarg; /* the common meaning: a file */
-                if (cli_claim(argv[0], "-o", optarg) != 0)
-                    goto done;
-            } else {
-                cli_error("--%s: unknown signal '%s' (expected hub, tip, "
-                          "tipdef, voltage, current, torque, root, moment, "
-                          "strain, tipacc or payload)",
-                          c == 'O' ? "output" : "signal", optarg);
-                goto done;
-            }
-            break;
-        case 'F':
-            if (cli_double("--from", optarg, 0, 1e15, CLI_LO_OPEN, &where.from))
-                goto done;
-            break;
-        case 'T':
-            if (cli_double("--to", optarg, 0, 1e15, CLI_LO_OPEN, &where.to))
-                goto done;
-            break;
-        case 'P':
-            if (cli_size("--points", optarg, 2, BODE_MAX_POINTS, &where.points))
-                goto done;
-            break;
-        case 'A':
-            free(at);
-            at = NULL;
-            if (cli_double_list("--at", optarg, 0, 1e15, 0, &at, &where.nat))
-                goto done;
-            if (where.nat > BODE_MAX_POINTS) {
-                cli_error("--at: at most %zu frequencies", BODE_MAX_POINTS);
-                goto done;
-            }
-            break;
-        case 'z':
-            hz = 1;
-            break;
-        case 'p':
-            plotfile = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN) {
-                rc = CLI_OPT_EXIT(r);
-                goto done;
-            }
-            break;
-        }
-        }
-    }
+    int hz = 0;
+    cli_opt opts[] = {
+        {"model", 'm', CLI_OPT_CHOICES, models, .max = BODE_MAX_MODELS,
+         .count = &nm},
+        CLI_SIZE("modes", 'n', &modes, 1, SLEW_MODEL_MAX_MODES),
+        CLI_CUSTOM("output", 0, &sig, signal_option),
+        CLI_CUSTOM("signal", 0, &sig, signal_option),
+        CLI_DOUBLE("from", 0, &where.from, 0, 1e15, CLI_LO_OPEN),
+        CLI_DOUBLE("to", 0, &where.to, 0, 1e15, CLI_LO_OPEN),
+        CLI_SIZE("points", 0, &where.points, 2, BODE_MAX_POINTS),
+        {"at", 0, CLI_OPT_DOUBLES, &at, .lo = 0, .hi = 1e15,
+         .max = BODE_MAX_POINTS, .count = &where.nat},
+        CLI_FLAG("hz", 0, &hz),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'),
+        /* -o FILE; --output is signal_option's */
+        {NULL, 'o', CLI_OPT_OUTPUT, &out, .lo = 0},
+        CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int rc = cli_parse(argc, argv, opts, help);
+    if (rc != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(rc);
+    rc = CLI_EXIT_USAGE;
+    int have_modes = cli_seen(opts, "modes");
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         goto done;
     if (at && (!isnan(where.from) || !isnan(where.to) || where.points)) {
@@ -226,15 +190,16 @@ int cmd_bode(int argc, char **argv)
     slew_detail detail;
     slew_freqresp_cost cost;
     slew_freqresp *res = NULL;
-    slew_status st = slew_analysis_freqresp_cost(&sys, models, nm, modes, sig,
-                                                 &where, &set, &cost, &detail);
+    slew_status st =
+        slew_analysis_freqresp_cost(&sys, models, nm, modes, sig.out, &where,
+                                    &set, &cost, &detail);
     if (st != SLEW_OK) {
         rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     if (refuse(argv[0], &cost, nm, plotfile) != 0)
         goto done;
-    st = slew_analysis_freqresp(&sys, models, nm, modes, sig, &where, &set,
+    st = slew_analysis_freqresp(&sys, models, nm, modes, sig.out, &where, &set,
                                 &res, &detail);
     if (st != SLEW_OK) {
         rc = cli_analysis_fail(argv[0], st, &detail);

@@ -41,8 +41,11 @@ static const char *help =
     "                 or with --map first-two-pole error against kL/EI\n"
     "  -h, --help     this text\n";
 
-static int parse_modes(const char *text, size_t *lo, size_t *hi)
+/* --modes N or A..B into the target's size_t[2] (lo, hi). */
+static int parse_modes(const cli_opt *o, const char *cmd, const char *text)
 {
+    size_t *lo = o->target, *hi = lo + 1;
+    (void)cmd;
     const char *dots = strstr(text, "..");
     if (!dots) {
         if (cli_size("--modes", text, 1, SLEW_MODEL_MAX_MODES, lo))
@@ -110,74 +113,37 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
 
 int cmd_compare(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"map", no_argument, NULL, 'M'},
-        {"from", required_argument, NULL, 'F'},
-        {"to", required_argument, NULL, 'T'},
-        {"points", required_argument, NULL, 'P'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"plot", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kinds[COMPARE_MAX_MODELS] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
                                    SLEW_MODEL_CASE3, SLEW_MODEL_SERVO,
                                    SLEW_MODEL_OPEN_CLAMPED,
                                    SLEW_MODEL_OPEN_PINNED};
-    size_t nk = 6, lo = 0, hi = 0;
-    int map = 0, have_range = 0, have_points = 0, have_models = 0, have_to = 0;
+    size_t nk = 6, range[2] = {0, 0};
+    int map = 0;
     slew_analysis_settings set; /* the map's range and points */
     slew_analysis_defaults(&set);
     cli_progress_attach(&set, "compare");
-    int c;
-    while ((c = cli_getopt(argc, argv, "m:n:f:o:p:h", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (cli_model_list(optarg, COMPARE_MAX_MODELS, kinds, &nk))
-                return CLI_EXIT_USAGE;
-            have_models = 1;
-            break;
-        case 'n':
-            if (parse_modes(optarg, &lo, &hi))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'M':
-            map = 1;
-            break;
-        case 'F':
-            if (cli_double("--from", optarg, 0, 1e12, CLI_LO_OPEN, &set.map_from))
-                return CLI_EXIT_USAGE;
-            have_range = 1;
-            break;
-        case 'T':
-            if (cli_double("--to", optarg, 0, 1e12, CLI_LO_OPEN, &set.map_to))
-                return CLI_EXIT_USAGE;
-            have_range = have_to = 1;
-            break;
-        case 'P':
-            if (cli_size("--points", optarg, 1, COMPARE_MAX_POINTS, &set.map_points))
-                return CLI_EXIT_USAGE;
-            have_points = 1;
-            break;
-        case 'p':
-            plotfile = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        {"model", 'm', CLI_OPT_MODELS, kinds, .max = COMPARE_MAX_MODELS,
+         .count = &nk},
+        CLI_CUSTOM("modes", 'n', range, parse_modes),
+        CLI_FLAG("map", 0, &map),
+        CLI_DOUBLE("from", 0, &set.map_from, 0, 1e12, CLI_LO_OPEN),
+        CLI_DOUBLE("to", 0, &set.map_to, 0, 1e12, CLI_LO_OPEN),
+        CLI_SIZE("points", 0, &set.map_points, 1, COMPARE_MAX_POINTS),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+        CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    size_t lo = range[0], hi = range[1];
+    int have_to = cli_seen(opts, "to");
+    int map_only =
+        cli_seen(opts, "from") || have_to || cli_seen(opts, "points");
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
-    if (!map && (have_range || have_points))
+    if (!map && map_only)
         return cli_error("%s: --from, --to and --points belong to --map",
                          argv[0]);
     if (map && set.map_points == 1 && have_to)
@@ -193,7 +159,7 @@ int cmd_compare(int argc, char **argv)
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
     if (map) {
-        if (!have_models)
+        if (!cli_seen(opts, "model"))
             nk = 4; /* the closed-loop models: case1, case2, case3, servo */
         if (lo != hi)
             return cli_error("%s: --map takes one mode count (--modes N)",

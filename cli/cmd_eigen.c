@@ -48,9 +48,9 @@ static slew_status write_eigen(FILE *fp, const void *r, slew_format fmt)
 
 /* A SYSTEM file sets the hub, the payload and the beam: no option may set
  * them too. */
-static int system_conflict(const int have[CLI_BC_HAVE], int nphys)
+static int system_conflict(const cli_opt *opts, int nphys)
 {
-    if (!have[0] && !have[1] && !have[2] && !have[3] && nphys == 0)
+    if (!cli_bc_seen(opts) && nphys == 0)
         return 0;
     return cli_error("eigen: a SYSTEM file sets kL/EI, j, the payload and the "
                      "beam: drop --bc, --ratio, --hub-inertia, --tip-*, "
@@ -59,61 +59,30 @@ static int system_conflict(const int have[CLI_BC_HAVE], int nphys)
 
 int cmd_eigen(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        CLI_BC_LONGOPTS,
-        {"modes", required_argument, NULL, 'n'},
-        {"length", required_argument, NULL, 'L'},
-        {"EI", required_argument, NULL, 'E'},
-        {"rho", required_argument, NULL, 'r'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
-    int have[CLI_BC_HAVE] = {0}; /* --bc, --ratio, --hub-inertia, --tip-* */
-    int nphys = 0;
     double phys[3] = {0, 0, 0};
-    int have_phys[3] = {0, 0, 0};
     size_t n = 4;
     const char *out = NULL, *path = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        switch (c) {
-        case 'n':
-            if (cli_size("--modes", optarg, 1, EIGEN_MAX_MODES, &n) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'L':
-        case 'E':
-        case 'r': {
-            int q = c == 'L' ? 0 : c == 'E' ? 1 : 2;
-            const char *name[] = {"--length", "--EI", "--rho"};
-            if (cli_double(name[q], optarg, 0.0, 1e15, CLI_LO_OPEN,
-                           &phys[q]) != 0)
-                return CLI_EXIT_USAGE;
-            nphys += !have_phys[q];
-            have_phys[q] = 1;
-            break;
-        }
-        default: {
-            int r = cli_bc_option(c, argv[0], &bc, have);
-            if (r < 0)
-                r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_BC_OPTS(&bc),
+        CLI_SIZE("modes", 0, &n, 1, EIGEN_MAX_MODES),
+        CLI_DOUBLE("length", 0, &phys[0], 0.0, 1e15, CLI_LO_OPEN),
+        CLI_DOUBLE("EI", 0, &phys[1], 0.0, 1e15, CLI_LO_OPEN),
+        CLI_DOUBLE("rho", 0, &phys[2], 0.0, 1e15, CLI_LO_OPEN),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    int nphys = !!cli_seen(opts, "length") + !!cli_seen(opts, "EI") +
+                !!cli_seen(opts, "rho");
     if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
         return CLI_EXIT_USAGE;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
-    if (path && system_conflict(have, nphys))
+    if (path && system_conflict(opts, nphys))
         return CLI_EXIT_USAGE;
-    int bad = cli_bc_finish(argv[0], &bc, have);
+    int bad = cli_bc_finish(argv[0], &bc, opts);
     if (bad)
         return bad;
     if (nphys != 0 && nphys != 3)

@@ -185,110 +185,88 @@ static int plot_fit(const char *path, const slew_fit *f,
     return rc;
 }
 
+/* The option callbacks of cmd_fit. */
+static int measured_option(const cli_opt *o, const char *cmd,
+                           const char *text)
+{
+    const char **measured = o->target;
+    if (measured[0] || measured[1])
+        return cli_error("fit: give one of --frf and --response, once");
+    measured[strcmp(o->name, "frf") == 0 ? 0 : 1] = text;
+    return cli_claim(cmd, strcmp(o->name, "frf") == 0 ? "--frf" : "--response",
+                     text);
+}
+
+static int signal_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    (void)cmd;
+    if ((*(slew_output *)o->target = find_signal(text)) != SLEW_OUT_COUNT)
+        return 0;
+    return cli_error("fit: --signal: unknown signal '%s' (expected hub, tip, "
+                     "tipdef, voltage, current, torque, root, moment, strain, "
+                     "tipacc or payload)",
+                     text);
+}
+
+typedef struct {
+    size_t *keys, *n;
+    char (*names)[40];
+} fit_free;
+
+static int free_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    const fit_free *f = o->target;
+    (void)cmd;
+    return parse_free(text, f->keys, f->n, f->names);
+}
+
+static int weights_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    slew_fit_weighting *w = o->target;
+    (void)cmd;
+    if (strcmp(text, "relative") == 0)
+        *w = SLEW_FIT_RELATIVE;
+    else if (strcmp(text, "absolute") == 0)
+        *w = SLEW_FIT_ABSOLUTE;
+    else
+        return cli_error("fit: --weights: unknown weighting '%s' (expected "
+                         "relative or absolute)",
+                         text);
+    return 0;
+}
+
 int cmd_fit(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"frf", required_argument, NULL, 'F'},
-        {"response", required_argument, NULL, 'R'},
-        {"signal", required_argument, NULL, 'S'},
-        {"free", required_argument, NULL, 'x'},
-        {"weights", required_argument, NULL, 'w'},
-        {"profile", required_argument, NULL, 'p'},
-        {"angle", required_argument, NULL, 'a'},
-        {"duration", required_argument, NULL, 'd'},
-        {"modes", required_argument, NULL, 'n'},
-        {"plot", required_argument, NULL, 'P'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
-    const char *out = NULL, *path = NULL, *plot = NULL, *frf = NULL,
-               *resp = NULL;
+    const char *out = NULL, *path = NULL, *plot = NULL;
+    const char *measured[2] = {NULL, NULL}; /* --frf, --response */
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_fit_settings set;
     slew_fit_defaults(&set);
     slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
-    int have_duration = 0;
     size_t keys[SLEW_FIT_MAX_FREE], nkeys = 0;
     char names[SLEW_FIT_MAX_FREE][40];
-    int c, rc = CLI_EXIT_USAGE;
+    fit_free free_keys = {keys, &nkeys, names};
+    int rc = CLI_EXIT_USAGE;
     slew_fit_file *data = NULL;
     slew_fit *fit = NULL;
-    while ((c = cli_getopt(argc, argv, "F:R:S:x:w:p:a:d:n:P:f:o:h",
-                           longopts)) != -1) {
-        switch (c) {
-        case 'F':
-        case 'R':
-            if (frf || resp) {
-                cli_error("fit: give one of --frf and --response, once");
-                goto done;
-            }
-            *(c == 'F' ? &frf : &resp) = optarg;
-            if (cli_claim(argv[0], c == 'F' ? "--frf" : "--response",
-                          optarg) != 0)
-                goto done;
-            break;
-        case 'S':
-            if ((set.output = find_signal(optarg)) == SLEW_OUT_COUNT) {
-                cli_error("fit: --signal: unknown signal '%s' (expected hub, "
-                          "tip, tipdef, voltage, current, torque, root, "
-                          "moment, strain, tipacc or payload)", optarg);
-                goto done;
-            }
-            break;
-        case 'x':
-            if (parse_free(optarg, keys, &nkeys, names) != 0)
-                goto done;
-            break;
-        case 'w':
-            if (strcmp(optarg, "relative") == 0)
-                set.weighting = SLEW_FIT_RELATIVE;
-            else if (strcmp(optarg, "absolute") == 0)
-                set.weighting = SLEW_FIT_ABSOLUTE;
-            else {
-                cli_error("fit: --weights: unknown weighting '%s' (expected "
-                          "relative or absolute)", optarg);
-                goto done;
-            }
-            break;
-        case 'p':
-            if (slew_profile_parse(optarg, &prof.kind) != SLEW_OK ||
-                prof.kind == SLEW_PROFILE_FREE) {
-                cli_error("fit: --profile: unknown profile '%s' (expected "
-                          "step, ramp, cycloidal, quintic or sine)", optarg);
-                goto done;
-            }
-            break;
-        case 'a':
-            if (cli_double("--angle", optarg, -1e6, 1e6, 0, &prof.angle))
-                goto done;
-            break;
-        case 'd':
-            if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
-                           &prof.duration))
-                goto done;
-            have_duration = 1;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES,
-                         &set.modes))
-                goto done;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMT_TABLE | CLI_FMT_JSON,
-                                      &fmt, &out);
-            if (r != CLI_OPT_TAKEN) {
-                rc = CLI_OPT_EXIT(r);
-                goto done;
-            }
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_CUSTOM("frf", 'F', measured, measured_option),
+        CLI_CUSTOM("response", 'R', measured, measured_option),
+        CLI_CUSTOM("signal", 'S', &set.output, signal_option),
+        CLI_CUSTOM("free", 'x', &free_keys, free_option),
+        CLI_CUSTOM("weights", 'w', &set.weighting, weights_option),
+        {"profile", 'p', CLI_OPT_PROFILE, &prof.kind, .lo = 0},
+        CLI_DOUBLE("angle", 'a', &prof.angle, -1e6, 1e6, 0),
+        CLI_DOUBLE("duration", 'd', &prof.duration, 0, 1e7, CLI_LO_OPEN),
+        CLI_SIZE("modes", 'n', &set.modes, 1, SLEW_MODEL_MAX_MODES),
+        CLI_OPT_PLOTFILE(&plot, 'P'),
+        CLI_OPT_FMT(&fmt, CLI_FMT_TABLE | CLI_FMT_JSON, 'f'),
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    const char *frf = measured[0], *resp = measured[1];
+    int have_duration = cli_seen(opts, "duration");
     if (cli_system_operand(argc, argv, &path) != 0)
         goto done;
     if (!path) {

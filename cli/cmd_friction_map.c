@@ -43,57 +43,21 @@ static slew_status draw_map(FILE *gp, const void *m)
 
 int cmd_friction_map(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"from", required_argument, NULL, 'F'},
-        {"to", required_argument, NULL, 'T'},
-        {"points", required_argument, NULL, 'p'},
-        {"modes", required_argument, NULL, 'n'},
-        {"tip-deflection", required_argument, NULL, 'd'},
-        {"format", required_argument, NULL, 'f'},
-        {"plot", required_argument, NULL, 'P'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     double from = NAN, to = NAN, defl = NAN;
     size_t points = 25, modes = 6;
-    int c;
-    while ((c = cli_getopt(argc, argv, "F:T:p:n:d:P:f:o:h", longopts)) != -1) {
-        switch (c) {
-        case 'F':
-            if (cli_double("--from", optarg, 0, 1e12, CLI_LO_OPEN, &from))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'T':
-            if (cli_double("--to", optarg, 0, 1e12, CLI_LO_OPEN, &to))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            if (cli_size("--points", optarg, 2, 1000, &points))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, 100, &modes))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'd':
-            if (cli_double("--tip-deflection", optarg, 0, 1e6, CLI_LO_OPEN,
-                           &defl))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_DOUBLE("from", 'F', &from, 0, 1e12, CLI_LO_OPEN),
+        CLI_DOUBLE("to", 'T', &to, 0, 1e12, CLI_LO_OPEN),
+        CLI_SIZE("points", 'p', &points, 2, 1000),
+        CLI_SIZE("modes", 'n', &modes, 1, 100),
+        CLI_DOUBLE("tip-deflection", 'd', &defl, 0, 1e6, CLI_LO_OPEN),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     if (isfinite(from) && isfinite(to) && !(to > from))

@@ -81,25 +81,13 @@ static void warn_implausible(const slew_system *sys,
 
 int cmd_info(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    int c;
-    while ((c = cli_getopt(argc, argv, "f:o:h", longopts)) != -1) {
-        switch (c) {
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+                      {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 0, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_system sys;

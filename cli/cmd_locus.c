@@ -35,55 +35,23 @@ static slew_status draw_locus(FILE *gp, const void *l)
 
 int cmd_locus(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"param", required_argument, NULL, 'P'},
-        {"from", required_argument, NULL, 'a'},
-        {"to", required_argument, NULL, 'b'},
-        {"points", required_argument, NULL, 'N'},
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"plot", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     const char *param = NULL, *models = "exact";
     cli_format fmt = CLI_FMT_DEFAULT;
     size_t modes = 6, points = 100;
     double from = NAN, to = NAN;
-    int c;
-    while ((c = cli_getopt(argc, argv, "n:f:o:p:h", longopts)) != -1) {
-        switch (c) {
-        case 'P': param = optarg; break;
-        case 'm': models = optarg; break;
-        case 'p': plotfile = optarg; break;
-        case 'a':
-            if (cli_double("--from", optarg, -1e300, 1e300, 0, &from))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'b':
-            if (cli_double("--to", optarg, -1e300, 1e300, 0, &to))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'N':
-            if (cli_size("--points", optarg, 2, SLEW_LOCUS_MAX_VALUES / 2,
-                         &points))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, 100, &modes))
-                return CLI_EXIT_USAGE;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_STRING("param", 0, &param),
+        CLI_DOUBLE("from", 0, &from, -1e300, 1e300, 0),
+        CLI_DOUBLE("to", 0, &to, -1e300, 1e300, 0),
+        CLI_SIZE("points", 0, &points, 2, SLEW_LOCUS_MAX_VALUES / 2),
+        CLI_STRING("model", 0, &models), /* parsed after the options */
+        CLI_SIZE("modes", 'n', &modes, 1, 100),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+        CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_locus_param prm;

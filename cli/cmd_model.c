@@ -33,41 +33,18 @@ static const char *help =
 
 int cmd_model(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_kind kind = SLEW_MODEL_AUTO;
-    size_t modes = 5;
-    int c;
-    while ((c = cli_getopt(argc, argv, "m:n:f:o:h", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (slew_model_parse(optarg, &kind) != SLEW_OK)
-                return cli_error("--model: unknown model '%s' (expected "
-                                 "open-clamped, open-pinned, case1, case2, "
-                                 "case3, servo, open-voltage or auto)",
-                                 optarg);
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
-                return CLI_EXIT_USAGE;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT | CLI_FMT_MAT,
-                                      &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    size_t modes = 5, nkinds = 1;
+    cli_opt opts[] = {
+        {"model", 'm', CLI_OPT_MODELS, &kind, .max = 1, .count = &nkinds},
+        CLI_SIZE("modes", 'n', &modes, 1, SLEW_MODEL_MAX_MODES),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT | CLI_FMT_MAT, 'f'),
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT | CLI_FMT_MAT, 0,
                         &path) != 0)
         return CLI_EXIT_USAGE;

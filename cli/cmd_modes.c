@@ -70,60 +70,31 @@ static slew_status write_modes(FILE *fp, const void *r, slew_format fmt)
 
 int cmd_modes(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        CLI_BC_LONGOPTS,
-        {"modes", required_argument, NULL, 'n'},
-        {"points", required_argument, NULL, 'p'},
-        {"si", no_argument, NULL, 'S'},
-        {"plot", required_argument, NULL, 'P'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     slew_bc bc = {.kind = SLEW_BC_SPRING, .ratio = 1.0, .hub_inertia = 0.0};
-    int have[CLI_BC_HAVE] = {0}; /* --bc, --ratio, --hub-inertia, --tip-* */
     size_t n = 3, np = 101;
     int si = 0;
     const char *out = NULL, *plot = NULL, *path = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        switch (c) {
-        case 'n':
-            if (cli_size("--modes", optarg, 1, MODES_MAX_MODES, &n) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            if (cli_size("--points", optarg, 2, MODES_MAX_POINTS, &np) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'S':
-            si = 1;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_bc_option(c, argv[0], &bc, have);
-            if (r < 0)
-                r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_BC_OPTS(&bc),
+        CLI_SIZE("modes", 0, &n, 1, MODES_MAX_MODES),
+        CLI_SIZE("points", 0, &np, 2, MODES_MAX_POINTS),
+        CLI_FLAG("si", 0, &si),
+        CLI_OPT_PLOTFILE(&plot, 0),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
-    const int hub_given = have[0] || have[1] || have[2] || have[3];
+    const int hub_given = cli_bc_seen(opts);
     if (path && hub_given)
         return cli_error("modes: a SYSTEM file sets kL/EI, j and the payload: "
                          "drop --bc, --ratio, --hub-inertia and --tip-*");
     if (si && !path)
         return cli_error("modes: --si needs a SYSTEM file (the beam's length, "
                          "EI and rho)");
-    int bad = cli_bc_finish(argv[0], &bc, have);
+    int bad = cli_bc_finish(argv[0], &bc, opts);
     if (bad)
         return bad;
     if (n * np > MODES_MAX_VALUES)

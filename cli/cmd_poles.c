@@ -34,52 +34,34 @@ static slew_status draw_poles(FILE *gp, const void *p)
     return slew_plot_poles(gp, p);
 }
 
+/* One --model, "exact" allowed. */
+static int model_choice(const cli_opt *o, const char *cmd, const char *text)
+{
+    (void)cmd;
+    if (slew_model_choice_parse(text, o->target) == SLEW_OK)
+        return 0;
+    return cli_error("--model: unknown model '%s' (expected open-clamped, "
+                     "open-pinned, case1, case2, case3, servo, open-voltage, "
+                     "auto or exact)",
+                     text);
+}
+
 int cmd_poles(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"spin", required_argument, NULL, 's'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"plot", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_choice choice = {0, SLEW_MODEL_AUTO};
     size_t modes = 5;
     double spin = 0.0;
-    int c;
-    while ((c = cli_getopt(argc, argv, "m:n:s:f:o:p:h", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (slew_model_choice_parse(optarg, &choice) != SLEW_OK)
-                return cli_error("--model: unknown model '%s' (expected "
-                                 "open-clamped, open-pinned, case1, case2, "
-                                 "case3, servo, open-voltage, auto or exact)",
-                                 optarg);
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, SLEW_MODEL_MAX_MODES, &modes))
-                return CLI_EXIT_USAGE;
-            break;
-        case 's':
-            if (cli_double("--spin", optarg, -1e150, 1e150, 0, &spin))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            plotfile = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_CUSTOM("model", 'm', &choice, model_choice),
+        CLI_SIZE("modes", 'n', &modes, 1, SLEW_MODEL_MAX_MODES),
+        CLI_DOUBLE("spin", 's', &spin, -1e150, 1e150, 0),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+        CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     if (choice.exact && spin != 0)

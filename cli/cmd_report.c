@@ -402,9 +402,8 @@ static int write_markdown(report *r)
 /* The command                                                          */
 /* ------------------------------------------------------------------ */
 
-static void usage(void)
-{
-    fputs("usage: slew report [SYSTEM] [-o DIR] [--modes N] [--angle RAD]\n"
+static const char help[] =
+          "usage: slew report [SYSTEM] [-o DIR] [--modes N] [--angle RAD]\n"
           "                   [--duration T] [--figures svg|png]\n\n"
           "Writes one readable report for a system (the built-in default "
           "when no\nSYSTEM file is given): DIR/report.md with its figures "
@@ -429,9 +428,7 @@ static void usage(void)
           "                      hub)\n"
           "  --fit NAME[,NAME..] keys fitted to it (as slew fit --free), the\n"
           "                      fitted values beside the nominal ones\n"
-          "  -h, --help          this text\n",
-          stdout);
-}
+          "  -h, --help          this text\n";
 
 static void report_free(report *r)
 {
@@ -455,90 +452,81 @@ static void report_free(report *r)
     free(r);
 }
 
+/* The option callbacks of parse_args. */
+static int figures_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    report *r = o->target;
+    (void)cmd;
+    if (strcmp(text, "svg") == 0)
+        r->m.fig_ext = ".svg";
+    else if (strcmp(text, "png") == 0)
+        r->m.fig_ext = ".png";
+    else
+        return cli_error("report: --figures: unknown format '%s' "
+                         "(expected svg|png)",
+                         text);
+    return 0;
+}
+
+static int measured_option(const cli_opt *o, const char *cmd,
+                           const char *text)
+{
+    report *r = o->target;
+    (void)cmd;
+    r->m.measured_path = text;
+    return cli_claim("report", "--measured", text);
+}
+
+static int signal_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    report *r = o->target;
+    (void)cmd;
+    if (strcmp(text, "hub") && strcmp(text, "tip"))
+        return cli_error("report: --measured-signal: '%s' is not hub "
+                         "or tip (the report's Bode figures)", text);
+    r->m.measured_out = *text == 'h' ? SLEW_OUT_HUB_ANGLE
+                                     : SLEW_OUT_TIP_ANGLE;
+    return 0;
+}
+
+static int fit_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    report *r = o->target;
+    (void)cmd;
+    char **items = NULL;
+    if (cli_list_split("--fit", text, &items, &r->nfit) != 0)
+        return -1;
+    int bad = r->nfit > SLEW_FIT_MAX_FREE;
+    if (bad)
+        cli_error("report: --fit: %zu keys, at most %d", r->nfit,
+                  SLEW_FIT_MAX_FREE);
+    for (size_t i = 0; i < r->nfit && !bad; i++) {
+        char msg[256];
+        bad = slew_system_key_lookup(items[i], &r->fit_keys[i], msg,
+                                     sizeof msg) != SLEW_OK;
+        if (bad)
+            cli_error("report: --fit: %s", msg);
+        snprintf(r->fit_names[i], 40, "%.39s", items[i]);
+    }
+    free(items);
+    return bad ? -1 : 0;
+}
+
 static int parse_args(report *r, int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"modes", required_argument, NULL, 'm'},
-        {"angle", required_argument, NULL, 'a'},
-        {"duration", required_argument, NULL, 'd'},
-        {"figures", required_argument, NULL, 'f'},
-        {"measured", required_argument, NULL, 'M'},
-        {"measured-signal", required_argument, NULL, 'S'},
-        {"fit", required_argument, NULL, 'F'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     const char *dir = REPORT_DEFAULT_DIR;
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
-        switch (c) {
-        case 'o':
-            dir = optarg;
-            break;
-        case 'm':
-            if (cli_size("--modes", optarg, 1, SLEW_REPORT_MAX_MODES, &r->m.modes))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'a':
-            if (cli_double("--angle", optarg, 0, 100, CLI_LO_OPEN, &r->angle))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'd':
-            if (cli_double("--duration", optarg, 0, 1e6, CLI_LO_OPEN,
-                           &r->duration))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'f':
-            if (strcmp(optarg, "svg") == 0)
-                r->m.fig_ext = ".svg";
-            else if (strcmp(optarg, "png") == 0)
-                r->m.fig_ext = ".png";
-            else
-                return cli_error("report: --figures: unknown format '%s' "
-                                 "(expected svg|png)",
-                                 optarg);
-            break;
-        case 'M':
-            r->m.measured_path = optarg;
-            if (cli_claim("report", "--measured", optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'S':
-            if (strcmp(optarg, "hub") && strcmp(optarg, "tip"))
-                return cli_error("report: --measured-signal: '%s' is not hub "
-                                 "or tip (the report's Bode figures)", optarg);
-            r->m.measured_out = *optarg == 'h' ? SLEW_OUT_HUB_ANGLE
-                                               : SLEW_OUT_TIP_ANGLE;
-            break;
-        case 'F': {
-            char **items = NULL;
-            if (cli_list_split("--fit", optarg, &items, &r->nfit) != 0)
-                return CLI_EXIT_USAGE;
-            int bad = r->nfit > SLEW_FIT_MAX_FREE;
-            if (bad)
-                cli_error("report: --fit: %zu keys, at most %d", r->nfit,
-                          SLEW_FIT_MAX_FREE);
-            for (size_t i = 0; i < r->nfit && !bad; i++) {
-                char msg[256];
-                bad = slew_system_key_lookup(items[i], &r->fit_keys[i], msg,
-                                             sizeof msg) != SLEW_OK;
-                if (bad)
-                    cli_error("report: --fit: %s", msg);
-                snprintf(r->fit_names[i], 40, "%.39s", items[i]);
-            }
-            free(items);
-            if (bad)
-                return CLI_EXIT_USAGE;
-            break;
-        }
-        case 'h':
-            usage();
-            return -1;
-        default:
-            return CLI_EXIT_USAGE;
-        }
-    }
+    cli_opt opts[] = {
+        CLI_OPT_OUT(&dir),
+        CLI_SIZE("modes", 0, &r->m.modes, 1, SLEW_REPORT_MAX_MODES),
+        CLI_DOUBLE("angle", 0, &r->angle, 0, 100, CLI_LO_OPEN),
+        CLI_DOUBLE("duration", 0, &r->duration, 0, 1e6, CLI_LO_OPEN),
+        CLI_CUSTOM("figures", 0, r, figures_option),
+        CLI_CUSTOM("measured", 0, r, measured_option),
+        CLI_CUSTOM("measured-signal", 0, r, signal_option),
+        CLI_CUSTOM("fit", 0, r, fit_option), {0}};
+    int parsed = cli_parse(argc, argv, opts, help);
+    if (parsed != CLI_OPT_TAKEN)
+        return parsed == CLI_OPT_HELP ? -1 : CLI_EXIT_USAGE;
     if (optind < argc)
         r->m.system_path = argv[optind++];
     if (optind < argc)

@@ -34,16 +34,19 @@ static slew_status draw_shaper(FILE *gp, const void *sh)
     return slew_plot_shaper(gp, sh);
 }
 
-int cli_shaper_option(const char *text, slew_shaper_kind *kind)
+int cli_shaper_option(const cli_opt *o, const char *cmd, const char *text)
 {
-    if (slew_shaper_parse(text, kind) == SLEW_OK)
+    (void)cmd;
+    if (slew_shaper_parse(text, o->target) == SLEW_OK)
         return 0;
     return cli_error("--shaper: unknown shaper '%s' (expected zv, zvd or ei)",
                      text);
 }
 
-int cli_modes_option(const char *text, size_t *modes, size_t *n)
+int cli_modes_option(const cli_opt *o, const char *cmd, const char *text)
 {
+    (void)cmd;
+    size_t *modes = o->target;
     double *v = NULL;
     size_t nv = 0;
     if (cli_double_list("--modes-to-cancel", text, 1, 1000, 0, &v, &nv) != 0)
@@ -58,48 +61,23 @@ int cli_modes_option(const char *text, size_t *modes, size_t *n)
                            v[i]);
         modes[i] = (size_t)v[i];
     }
-    *n = nv;
+    *o->count = nv;
     free(v);
     return rc;
 }
 
 int cmd_shape(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"shaper", required_argument, NULL, 's'},
-        {"modes-to-cancel", required_argument, NULL, 'm'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"plot", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_shaper_kind kind = SLEW_SHAPER_ZVD;
     size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1;
-    int c;
-    while ((c = cli_getopt(argc, argv, "s:m:p:f:o:h", longopts)) != -1) {
-        switch (c) {
-        case 's':
-            if (cli_shaper_option(optarg, &kind) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'm':
-            if (cli_modes_option(optarg, modes, &nmodes) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            plotfile = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {CLI_SHAPER_OPTS(&kind, modes, &nmodes, 's', 'm'),
+                      CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+                      CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     if (plotfile && cli_plot_check(plotfile) != 0)

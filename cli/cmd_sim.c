@@ -62,112 +62,51 @@ static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
     return slew_write_time(fp, (const slew_time_response *)r, fmt);
 }
 
+/* --profile: a reference profile, or the release from a static shape. */
+static int profile_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    slew_nlsim_spec *spec = o->target;
+    (void)cmd;
+    spec->release = strcmp(text, "release") == 0;
+    if (spec->release)
+        return 0;
+    if (strcmp(text, "free") == 0 ||
+        slew_profile_parse(text, &spec->profile.kind) != SLEW_OK)
+        return cli_error("--profile: unknown profile '%s' (expected step, "
+                         "ramp, cycloidal, quintic, sine or release)",
+                         text);
+    return 0;
+}
+
 int cmd_sim(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"profile", required_argument, NULL, 'p'},
-        {"angle", required_argument, NULL, 'a'},
-        {"duration", required_argument, NULL, 'd'},
-        {"time", required_argument, NULL, 't'},
-        {"dt", required_argument, NULL, 's'},
-        {"tip-deflection", required_argument, NULL, 'T'},
-        {"stiffening", no_argument, NULL, 'S'},
-        {"rtol", required_argument, NULL, 'r'},
-        {"shaper", required_argument, NULL, 'Z'},
-        {"modes-to-cancel", required_argument, NULL, 'C'},
-        {"format", required_argument, NULL, 'f'},
-        {"plot", required_argument, NULL, 'P'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_nlsim_spec spec;
     slew_nlsim_spec_default(&spec);
-    int c, have_angle = 0, shaped = 0, have_cancel = 0;
     slew_shaper_kind shaper_kind = SLEW_SHAPER_ZVD;
-    size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1;
+    size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1, nkinds = 1;
     slew_shaper shaper;
-    while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:T:Sr:P:f:o:h",
-                           longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (slew_model_parse(optarg, &spec.kind) != SLEW_OK)
-                return cli_error("--model: unknown model '%s' (expected "
-                                 "servo, case1, case2, case3, auto or "
-                                 "open-voltage)", optarg);
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, SIM_MAX_MODES, &spec.modes))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            if (strcmp(optarg, "release") == 0) {
-                spec.release = 1;
-            } else if (strcmp(optarg, "free") == 0 ||
-                       slew_profile_parse(optarg, &spec.profile.kind) !=
-                           SLEW_OK) {
-                return cli_error("--profile: unknown profile '%s' (expected "
-                                 "step, ramp, cycloidal, quintic, sine or "
-                                 "release)", optarg);
-            } else {
-                spec.release = 0;
-            }
-            break;
-        case 'a':
-            if (cli_double("--angle", optarg, -1e6, 1e6, 0, &spec.profile.angle))
-                return CLI_EXIT_USAGE;
-            have_angle = 1;
-            break;
-        case 'd':
-            if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
-                           &spec.profile.duration))
-                return CLI_EXIT_USAGE;
-            break;
-        case 't':
-            if (cli_double("--time", optarg, 0, 1e9, 0, &spec.tend))
-                return CLI_EXIT_USAGE;
-            break;
-        case 's':
-            if (cli_double("--dt", optarg, 0, 1e6, CLI_LO_OPEN, &spec.dt))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'T':
-            if (cli_double("--tip-deflection", optarg, -1e6, 1e6, 0,
-                           &spec.tip_deflection))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'Z':
-            if (cli_shaper_option(optarg, &shaper_kind) != 0)
-                return CLI_EXIT_USAGE;
-            shaped = 1;
-            break;
-        case 'C':
-            if (cli_modes_option(optarg, cancel, &ncancel) != 0)
-                return CLI_EXIT_USAGE;
-            have_cancel = 1;
-            break;
-        case 'S':
-            spec.stiffening = 1;
-            break;
-        case 'r':
-            if (cli_double("--rtol", optarg, 1e-13, 1e-3, 0, &spec.rtol))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        {"model", 'm', CLI_OPT_MODELS, &spec.kind, .max = 1, .count = &nkinds},
+        CLI_SIZE("modes", 'n', &spec.modes, 1, SIM_MAX_MODES),
+        CLI_CUSTOM("profile", 'p', &spec, profile_option),
+        CLI_DOUBLE("angle", 'a', &spec.profile.angle, -1e6, 1e6, 0),
+        CLI_DOUBLE("duration", 'd', &spec.profile.duration, 0, 1e7,
+                   CLI_LO_OPEN),
+        CLI_DOUBLE("time", 't', &spec.tend, 0, 1e9, 0),
+        CLI_DOUBLE("dt", 's', &spec.dt, 0, 1e6, CLI_LO_OPEN),
+        CLI_DOUBLE("tip-deflection", 'T', &spec.tip_deflection, -1e6, 1e6, 0),
+        CLI_FLAG("stiffening", 'S', &spec.stiffening),
+        CLI_DOUBLE("rtol", 'r', &spec.rtol, 1e-13, 1e-3, 0),
+        CLI_SHAPER_OPTS(&shaper_kind, cancel, &ncancel, 0, 0),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    int have_angle = cli_seen(opts, "angle"), shaped = cli_seen(opts, "shaper");
+    int have_cancel = cli_seen(opts, "modes-to-cancel");
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     const slew_profile_kind pk = spec.profile.kind;

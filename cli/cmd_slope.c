@@ -35,46 +35,19 @@ static slew_status draw_slope(FILE *gp, const void *s)
 
 int cmd_slope(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"from", required_argument, NULL, 'a'},
-        {"to", required_argument, NULL, 'b'},
-        {"points", required_argument, NULL, 'p'},
-        {"plot", required_argument, NULL, 'P'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     double from = 1e-3, to = 1e3;
     size_t np = 61;
     const char *out = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        switch (c) {
-        case 'a':
-            if (cli_double("--from", optarg, 1e-300, 1e300, 0, &from) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'b':
-            if (cli_double("--to", optarg, 1e-300, 1e300, 0, &to) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            if (cli_size("--points", optarg, 2, SLOPE_MAX_POINTS, &np) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        CLI_DOUBLE("from", 0, &from, 1e-300, 1e300, 0),
+        CLI_DOUBLE("to", 0, &to, 1e-300, 1e300, 0),
+        CLI_SIZE("points", 0, &np, 2, SLOPE_MAX_POINTS),
+        CLI_OPT_PLOTFILE(&plot, 0),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
         return CLI_EXIT_USAGE;
     if (optind < argc)

@@ -103,25 +103,6 @@ static void warn_aliasing(const slew_time_response *r,
 
 int cmd_step(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"model", required_argument, NULL, 'm'},
-        {"modes", required_argument, NULL, 'n'},
-        {"profile", required_argument, NULL, 'p'},
-        {"angle", required_argument, NULL, 'a'},
-        {"duration", required_argument, NULL, 'd'},
-        {"time", required_argument, NULL, 't'},
-        {"dt", required_argument, NULL, 's'},
-        {"x0", required_argument, NULL, 'x'},
-        {"poles", required_argument, NULL, 'N'},
-        {"no-residual", no_argument, NULL, 'R'},
-        {"shaper", required_argument, NULL, 'S'},
-        {"modes-to-cancel", required_argument, NULL, 'C'},
-        {"format", required_argument, NULL, 'f'},
-        {"plot", required_argument, NULL, 'P'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plot = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_model_choice choices[STEP_MAX_MODELS];
@@ -129,87 +110,36 @@ int cmd_step(int argc, char **argv)
                            .profile = {SLEW_PROFILE_STEP, 1.0, NAN},
                            .tend = NAN, .dt = NAN};
     double *x0 = NULL;
-    int c, rc = CLI_EXIT_USAGE, have_angle = 0, shaped = 0, have_cancel = 0;
+    int rc = CLI_EXIT_USAGE;
     slew_shaper_kind shaper_kind = SLEW_SHAPER_ZVD;
     size_t cancel[SLEW_SHAPER_MAX_MODES] = {1}, ncancel = 1;
     slew_shaper shaper;
-    while ((c = cli_getopt(argc, argv, "m:n:p:a:d:t:s:x:N:RS:C:P:f:o:h",
-                           longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            spec.nchoices = 0;
-            if (cli_model_choices(optarg, STEP_MAX_MODELS, choices,
-                                  &spec.nchoices) != 0)
-                goto done;
-            spec.choices = choices;
-            break;
-        case 'N':
-            if (cli_size("--poles", optarg, 1, SLEW_EXACT_TIME_MAX_POLES,
-                         &spec.exact_poles))
-                goto done;
-            break;
-        case 'R':
-            spec.no_residual = 1;
-            break;
-        case 'S':
-            if (cli_shaper_option(optarg, &shaper_kind) != 0)
-                goto done;
-            shaped = 1;
-            break;
-        case 'C':
-            if (cli_modes_option(optarg, cancel, &ncancel) != 0)
-                goto done;
-            have_cancel = 1;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, STEP_MAX_MODES, &spec.modes))
-                goto done;
-            break;
-        case 'p':
-            if (slew_profile_parse(optarg, &spec.profile.kind) != SLEW_OK) {
-                cli_error("--profile: unknown profile '%s' (expected step, "
-                          "ramp, cycloidal, quintic, sine or free)",
-                          optarg);
-                goto done;
-            }
-            break;
-        case 'a':
-            if (cli_double("--angle", optarg, -1e6, 1e6, 0, &spec.profile.angle))
-                goto done;
-            have_angle = 1;
-            break;
-        case 'd':
-            if (cli_double("--duration", optarg, 0, 1e7, CLI_LO_OPEN,
-                           &spec.profile.duration))
-                goto done;
-            break;
-        case 't':
-            if (cli_double("--time", optarg, 0, 1e9, 0, &spec.tend))
-                goto done;
-            break;
-        case 's':
-            if (cli_double("--dt", optarg, 0, 1e6, CLI_LO_OPEN, &spec.dt))
-                goto done;
-            break;
-        case 'x':
-            free(x0);
-            x0 = NULL;
-            if (cli_double_list("--x0", optarg, -1e12, 1e12, 0, &x0, &spec.nx0))
-                goto done;
-            break;
-        case 'P':
-            plot = optarg;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN) {
-                rc = CLI_OPT_EXIT(r);
-                goto done;
-            }
-            break;
-        }
-        }
-    }
+    cli_opt opts[] = {
+        {"model", 'm', CLI_OPT_CHOICES, choices, .max = STEP_MAX_MODELS,
+         .count = &spec.nchoices},
+        CLI_SIZE("modes", 'n', &spec.modes, 1, STEP_MAX_MODES),
+        {"profile", 'p', CLI_OPT_PROFILE, &spec.profile.kind,
+         .flags = CLI_PROFILE_FREE},
+        CLI_DOUBLE("angle", 'a', &spec.profile.angle, -1e6, 1e6, 0),
+        CLI_DOUBLE("duration", 'd', &spec.profile.duration, 0, 1e7,
+                   CLI_LO_OPEN),
+        CLI_DOUBLE("time", 't', &spec.tend, 0, 1e9, 0),
+        CLI_DOUBLE("dt", 's', &spec.dt, 0, 1e6, CLI_LO_OPEN),
+        {"x0", 'x', CLI_OPT_DOUBLES, &x0, .lo = -1e12, .hi = 1e12,
+         .count = &spec.nx0},
+        CLI_SIZE("poles", 'N', &spec.exact_poles, 1,
+                 SLEW_EXACT_TIME_MAX_POLES),
+        CLI_FLAG("no-residual", 'R', &spec.no_residual),
+        CLI_SHAPER_OPTS(&shaper_kind, cancel, &ncancel, 'S', 'C'),
+        CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    if (cli_seen(opts, "model"))
+        spec.choices = choices;
+    int have_angle = cli_seen(opts, "angle"), shaped = cli_seen(opts, "shaper");
+    int have_cancel = cli_seen(opts, "modes-to-cancel");
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
     const size_t nm = spec.choices ? spec.nchoices : 1;

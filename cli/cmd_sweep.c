@@ -183,100 +183,65 @@ static slew_status write_rows(void *ctx, const slew_sweep_row *rows,
     return st;
 }
 
+/* --vary and --dist, repeated: the texts, parsed once the sweep exists. */
+typedef struct {
+    const char *text[SLEW_SWEEP_MAX_KEYS + 1];
+    int n;
+} key_list;
+
+static int key_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    key_list *k = o->target;
+    (void)cmd;
+    if (k->n > SLEW_SWEEP_MAX_KEYS)
+        return cli_error("sweep: more than %d keys %s", SLEW_SWEEP_MAX_KEYS,
+                         strcmp(o->name, "vary") == 0 ? "varied" : "drawn");
+    k->text[k->n++] = text;
+    return 0;
+}
+
+/* --shard I/N into the target's size_t[2]. */
+static int shard_option(const cli_opt *o, const char *cmd, const char *text)
+{
+    size_t *shard = o->target;
+    int used = 0;
+    (void)cmd;
+    if (sscanf(text, "%zu/%zu%n", &shard[0], &shard[1], &used) != 2 ||
+        text[used] != '\0' || shard[1] < 1 || shard[0] < 1 ||
+        shard[0] > shard[1] || shard[1] > 1000000)
+        return cli_error("sweep: --shard %s: expected I/N with 1 <= I <= N",
+                         text);
+    return 0;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"vary", required_argument, NULL, 'v'},
-        {"samples", required_argument, NULL, 'S'},
-        {"monte-carlo", required_argument, NULL, 'M'},
-        {"dist", required_argument, NULL, 'D'},
-        {"seed", required_argument, NULL, 'e'},
-        {"compute", required_argument, NULL, 'c'},
-        {"modes", required_argument, NULL, 'n'},
-        {"threads", required_argument, NULL, 't'},
-        {"shard", required_argument, NULL, 'x'},
-        {"profile", required_argument, NULL, 'P'},
-        {"angle", required_argument, NULL, 'a'},
-        {"duration", required_argument, NULL, 'd'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    /* a first pass for the SYSTEM operand: the sweep is built on it */
     const char *path = NULL, *out = NULL, *samples = NULL, *compute = NULL;
     const char *fmt_text = "csv";
-    size_t modes = 5, mc = 0, shard_i = 1, shard_n = 1, threads = 0;
+    size_t modes = 5, mc = 0, shard[2] = {1, 1}, threads = 0;
     double seed = 1;
     slew_profile prof = {SLEW_PROFILE_STEP, 1.0, NAN};
-    int nvary = 0, ndist = 0;
-    const char *vary[SLEW_SWEEP_MAX_KEYS + 1], *dists[SLEW_SWEEP_MAX_KEYS + 1];
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        switch (c) {
-        case 'v':
-            if (nvary > SLEW_SWEEP_MAX_KEYS)
-                return cli_error("sweep: more than %d keys varied",
-                                 SLEW_SWEEP_MAX_KEYS), CLI_EXIT_USAGE;
-            vary[nvary++] = optarg;
-            break;
-        case 'D':
-            if (ndist > SLEW_SWEEP_MAX_KEYS)
-                return cli_error("sweep: more than %d keys drawn",
-                                 SLEW_SWEEP_MAX_KEYS), CLI_EXIT_USAGE;
-            dists[ndist++] = optarg;
-            break;
-        case 'S': samples = optarg; break;
-        case 'P':
-            if (slew_profile_parse(optarg, &prof.kind) != SLEW_OK)
-                return cli_error("sweep: --profile %s: unknown (step, ramp, "
-                                 "cycloidal, quintic, sine)", optarg),
-                       CLI_EXIT_USAGE;
-            break;
-        case 'a':
-            if (cli_double("--angle", optarg, -1e300, 1e300, 0, &prof.angle))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'd':
-            if (cli_double("--duration", optarg, 0, 1e300, CLI_LO_OPEN,
-                           &prof.duration))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'c': compute = optarg; break;
-        case 'f': fmt_text = optarg; break;
-        case 'o': out = optarg; break;
-        case 'M':
-            if (cli_size("--monte-carlo", optarg, 1, SLEW_SWEEP_MAX_POINTS, &mc))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'e':
-            if (cli_double("--seed", optarg, 0, 4294967295.0, 0, &seed))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'n':
-            if (cli_size("--modes", optarg, 1, 1000, &modes))
-                return CLI_EXIT_USAGE;
-            break;
-        case 't':
-            if (cli_size("--threads", optarg, 1, 1024, &threads))
-                return CLI_EXIT_USAGE;
-            break;
-        case 'x': {
-            int used = 0;
-            if (sscanf(optarg, "%zu/%zu%n", &shard_i, &shard_n, &used) != 2 ||
-                optarg[used] != '\0' || shard_n < 1 || shard_i < 1 ||
-                shard_i > shard_n || shard_n > 1000000)
-                return cli_error("sweep: --shard %s: expected I/N with "
-                                 "1 <= I <= N", optarg), CLI_EXIT_USAGE;
-            break;
-        }
-        case 'h':
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        default:
-            return CLI_EXIT_USAGE;
-        }
-    }
+    key_list vary = {.n = 0}, dists = {.n = 0};
+    cli_opt opts[] = {
+        CLI_CUSTOM("vary", 0, &vary, key_option),
+        CLI_STRING("samples", 0, &samples),
+        CLI_SIZE("monte-carlo", 0, &mc, 1, SLEW_SWEEP_MAX_POINTS),
+        CLI_CUSTOM("dist", 0, &dists, key_option),
+        CLI_DOUBLE("seed", 0, &seed, 0, 4294967295.0, 0),
+        CLI_STRING("compute", 0, &compute),
+        CLI_SIZE("modes", 0, &modes, 1, 1000),
+        CLI_SIZE("threads", 0, &threads, 1, 1024),
+        CLI_CUSTOM("shard", 0, shard, shard_option),
+        {"profile", 0, CLI_OPT_PROFILE, &prof.kind, .flags = CLI_PROFILE_FREE},
+        CLI_DOUBLE("angle", 0, &prof.angle, -1e300, 1e300, 0),
+        CLI_DOUBLE("duration", 0, &prof.duration, 0, 1e300, CLI_LO_OPEN),
+        CLI_STRING("format", 0, &fmt_text), /* csv or jsonl, below */
+        CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
+    size_t shard_i = shard[0], shard_n = shard[1];
+    int nvary = vary.n, ndist = dists.n;
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_sweep_format fmt;
@@ -311,7 +276,7 @@ int cmd_sweep(int argc, char **argv)
         return cli_error("sweep: cannot use the system"), CLI_EXIT_USAGE;
     int rc = 0;
     for (int i = 0; i < nvary && rc == 0; i++)
-        rc = parse_vary(sw, vary[i]);
+        rc = parse_vary(sw, vary.text[i]);
     char msg[512];
     if (rc == 0 && samples &&
         slew_sweep_samples_read(sw, samples, msg, sizeof msg) != SLEW_OK)
@@ -321,7 +286,7 @@ int cmd_sweep(int argc, char **argv)
                  ? 0
                  : cli_error("sweep: --monte-carlo: bad count");
         for (int i = 0; i < ndist && rc == 0; i++)
-            rc = parse_dist(sw, dists[i]);
+            rc = parse_dist(sw, dists.text[i]);
     }
     if (rc == 0 && slew_sweep_profile(sw, &prof) != SLEW_OK)
         rc = cli_error("sweep: the profile's duration is too short for its "
@@ -366,22 +331,11 @@ int cmd_sweep(int argc, char **argv)
 /* slew sweep-merge FILE... [-o FILE] */
 int cmd_sweep_merge(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     const char *out = NULL;
-    cli_getopt_reset();
-    int c;
-    while ((c = cli_getopt(argc, argv, "o:h", longopts)) != -1) {
-        if (c == 'o')
-            out = optarg;
-        else if (c == 'h') {
-            fputs(merge_help, stdout);
-            return CLI_EXIT_OK;
-        } else
-            return CLI_EXIT_USAGE;
-    }
+    cli_opt opts[] = {CLI_OPT_OUT(&out), {0}};
+    int r = cli_parse(argc, argv, opts, merge_help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     int n = argc - optind;
     if (n < 1)
         return cli_error("sweep-merge: no files given"), CLI_EXIT_USAGE;

@@ -74,60 +74,148 @@ int cli_fail(slew_status st, const char *fmt, ...)
     return CLI_EXIT_FAIL;
 }
 
-void cli_getopt_reset(void)
+/* The option name for messages: "--name", or "-c" for a short-only row. */
+static void opt_label(const cli_opt *o, char *buf, size_t len)
 {
+    if (o->name)
+        snprintf(buf, len, "--%s", o->name);
+    else
+        snprintf(buf, len, "-%c", o->letter);
+}
+
+static int profile_option(const cli_opt *o, const char *opt, const char *text)
+{
+    int free_ok = (o->flags & CLI_PROFILE_FREE) != 0;
+    slew_profile_kind k;
+    if (slew_profile_parse(text, &k) != SLEW_OK ||
+        (k == SLEW_PROFILE_FREE && !free_ok))
+        return cli_error("%s: unknown profile '%s' (expected step, ramp, "
+                         "cycloidal, quintic%s)",
+                         opt, text, free_ok ? ", sine or free" : " or sine");
+    *(slew_profile_kind *)o->target = k;
+    return 0;
+}
+
+/* One option's value into its target: 0, or -1 after one line. */
+static int take(const cli_opt *o, const char *cmd, const char *text)
+{
+    char opt[64];
+    opt_label(o, opt, sizeof opt);
+    switch (o->kind) {
+    case CLI_OPT_FLAG:
+        *(int *)o->target = 1;
+        return 0;
+    case CLI_OPT_SIZE:
+        return cli_size(opt, text, (size_t)o->lo, (size_t)o->hi, o->target);
+    case CLI_OPT_DOUBLE:
+        return cli_double(opt, text, o->lo, o->hi, o->flags, o->target);
+    case CLI_OPT_STRING:
+        *(const char **)o->target = text;
+        return 0;
+    case CLI_OPT_DOUBLES: {
+        double **v = o->target;
+        free(*v); /* a repeat replaces the list */
+        *v = NULL;
+        if (cli_double_list(opt, text, o->lo, o->hi, o->flags, v, o->count))
+            return -1;
+        if (o->max && *o->count > o->max)
+            return cli_error("%s: at most %zu values", opt, o->max);
+        return 0;
+    }
+    case CLI_OPT_MODELS:
+        return cli_model_list(text, o->max, o->target, o->count);
+    case CLI_OPT_CHOICES:
+        return cli_model_choices(text, o->max, o->target, o->count);
+    case CLI_OPT_PROFILE:
+        return profile_option(o, opt, text) == 0 ? 0 : -1;
+    case CLI_OPT_FORMAT:
+        return cli_format_parse(text, o->flags, o->target);
+    case CLI_OPT_OUTPUT:
+    case CLI_OPT_PLOT:
+        /* Claimed as parsed: two outputs naming one file are refused
+         * before either is written. */
+        if (cli_claim(cmd, o->kind == CLI_OPT_PLOT ? "--plot" : "-o", text))
+            return -1;
+        *(const char **)o->target = text;
+        return 0;
+    case CLI_OPT_CUSTOM:
+        return o->parse(o, cmd, text) == 0 ? 0 : -1;
+    }
+    return -1;
+}
+
+enum { MAX_OPTS = 40, LONG_BASE = 256 }; /* getopt_long's val: row + base */
+
+int cli_parse(int argc, char **argv, cli_opt *opts, const char *help)
+{
+    struct option longopts[MAX_OPTS + 2];
+    /* ':' reports a missing argument as ':'; no '+': SYSTEM may come
+     * anywhere. */
+    char shortopts[2 * MAX_OPTS + 4] = ":h";
+    size_t n = 0, nl = 0, ns = 2;
+    for (cli_opt *o = opts; (o->name || o->letter) && n < MAX_OPTS; o++, n++) {
+        int arg = o->kind == CLI_OPT_FLAG ? no_argument : required_argument;
+        o->seen = 0;
+        if (o->name)
+            longopts[nl++] = (struct option){o->name, arg, NULL,
+                                             LONG_BASE + (int)n};
+        if (o->letter) {
+            shortopts[ns++] = (char)o->letter;
+            if (arg == required_argument)
+                shortopts[ns++] = ':';
+        }
+    }
+    shortopts[ns] = '\0';
+    longopts[nl++] = (struct option){"help", no_argument, NULL, 'h'};
+    longopts[nl] = (struct option){NULL, 0, NULL, 0};
+
     optind = 0; /* 0 makes glibc re-initialise its state */
     opterr = 0;
     cli_claims_reset();
-}
-
-/* The long name of option c as returned by getopt_long (index: the long
- * option used, or -1 for a short one). */
-static const char *option_name(const struct option *longopts, int index,
-                               int c)
-{
-    if (index >= 0)
-        return longopts[index].name;
-    for (const struct option *o = longopts; o && o->name; o++)
-        if (!o->flag && o->val == c && o->has_arg != no_argument)
-            return o->name;
-    return NULL;
-}
-
-int cli_getopt(int argc, char **argv, const char *shortopts,
-               const struct option *longopts)
-{
-    char spec[64];
-    /* '+': stop at the first non-option is not wanted (SYSTEM may come
-     * anywhere), ':' reports a missing argument as ':'. */
-    snprintf(spec, sizeof spec, ":%s", shortopts);
-    int index = -1;
-    int c = getopt_long(argc, argv, spec, longopts, &index);
-    const char *name = c >= 0 && c != '?' && c != ':'
-                           ? option_name(longopts, index, c)
-                           : NULL;
-    /* Every output file (-o, whose long form is --output everywhere but
-     * in bode, and --plot) is claimed as it is parsed, so that two outputs
-     * naming one file are refused before either is written. */
-    int plot = name && strcmp(name, "plot") == 0;
-    if ((c == 'o' || plot) &&
-        cli_claim(argv[0], plot ? "--plot" : "-o", optarg) != 0)
-        return -2;
-    if (c == '?') {
+    int c, rc = CLI_OPT_TAKEN;
+    while (rc == CLI_OPT_TAKEN &&
+           (c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
         const char *arg = argv[optind - 1];
-        if (optopt && !(arg[0] == '-' && arg[1] == '-'))
-            cli_error("%s: unknown option '-%c' (see 'slew %s --help')",
-                      argv[0], optopt, argv[0]);
-        else
-            cli_error("%s: unknown option '%s' (see 'slew %s --help')",
-                      argv[0], arg, argv[0]);
-        return -2;
+        cli_opt *o = c >= LONG_BASE ? &opts[c - LONG_BASE] : NULL;
+        for (cli_opt *r = opts; !o && (r->name || r->letter); r++)
+            if (r->letter == c)
+                o = r;
+        if (c == 'h') {
+            fputs(help, stdout);
+            rc = CLI_OPT_HELP;
+        } else if (c == ':') {
+            rc = (cli_error("%s: option '%s' needs a value", argv[0], arg),
+                  CLI_OPT_BAD);
+        } else if (!o) { /* '?' */
+            if (optopt && optopt < LONG_BASE &&
+                !(arg[0] == '-' && arg[1] == '-'))
+                cli_error("%s: unknown option '-%c' (see 'slew %s --help')",
+                          argv[0], optopt, argv[0]);
+            else
+                cli_error("%s: unknown option '%s' (see 'slew %s --help')",
+                          argv[0], arg, argv[0]);
+            rc = CLI_OPT_BAD;
+        } else {
+            o->seen++;
+            if (take(o, argv[0], optarg) != 0)
+                rc = CLI_OPT_BAD;
+        }
     }
-    if (c == ':') {
-        cli_error("%s: option '%s' needs a value", argv[0], argv[optind - 1]);
-        return -2;
-    }
-    return c;
+    if (rc == CLI_OPT_BAD) /* the caller returns at once: free the lists */
+        for (cli_opt *o = opts; o->name || o->letter; o++)
+            if (o->kind == CLI_OPT_DOUBLES) {
+                free(*(double **)o->target);
+                *(double **)o->target = NULL;
+            }
+    return rc;
+}
+
+int cli_seen(const cli_opt *opts, const char *name)
+{
+    for (const cli_opt *o = opts; o->name || o->letter; o++)
+        if (o->name && strcmp(o->name, name) == 0)
+            return o->seen;
+    return 0;
 }
 
 int cli_double(const char *opt, const char *text, double lo, double hi,
@@ -385,25 +473,7 @@ int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
     return 0;
 }
 
-int cli_shared_option(int c, const char *help, unsigned formats,
-                      cli_format *fmt, const char **out)
-{
-    switch (c) {
-    case 'f':
-        return cli_format_parse(optarg, formats, fmt) == 0 ? CLI_OPT_TAKEN
-                                                           : CLI_OPT_BAD;
-    case 'o':
-        *out = optarg;
-        return CLI_OPT_TAKEN;
-    case 'h':
-        fputs(help, stdout);
-        return CLI_OPT_HELP;
-    default: /* cli_getopt has reported it */
-        return CLI_OPT_BAD;
-    }
-}
-
-int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[CLI_BC_HAVE])
+int cli_bc_kind_option(const cli_opt *o, const char *cmd, const char *text)
 {
     static const struct {
         const char *name;
@@ -411,56 +481,30 @@ int cli_bc_option(int c, const char *cmd, slew_bc *bc, int have[CLI_BC_HAVE])
     } names[] = {{"clamped", SLEW_BC_CLAMPED},
                  {"pinned", SLEW_BC_PINNED},
                  {"spring", SLEW_BC_SPRING}};
-    switch (c) {
-    case 'b':
-        for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-            if (strcmp(optarg, names[i].name) == 0) {
-                bc->kind = names[i].kind;
-                have[0] = 1;
-                return CLI_OPT_TAKEN;
-            }
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (strcmp(text, names[i].name) == 0) {
+            *(slew_bc_kind *)o->target = names[i].kind;
+            return 0;
         }
-        cli_error("%s: --bc: unknown condition '%s' (expected "
-                  "clamped|pinned|spring)",
-                  cmd, optarg);
-        return CLI_OPT_BAD;
-    case 'k': /* 1e999 is refused by cli_double: only the word inf */
-        if (cli_double("--ratio", optarg, 0.0, DBL_MAX, CLI_ALLOW_INF,
-                       &bc->ratio) != 0)
-            return CLI_OPT_BAD;
-        have[1] = 1;
-        return CLI_OPT_TAKEN;
-    case 'j':
-        if (cli_double("--hub-inertia", optarg, 0.0, SLEW_HUB_INERTIA_MAX, 0,
-                       &bc->hub_inertia) != 0)
-            return CLI_OPT_BAD;
-        have[2] = 1;
-        return CLI_OPT_TAKEN;
-    case 'm':
-    case 'i':
-        if (cli_double(c == 'm' ? "--tip-mass" : "--tip-inertia", optarg, 0.0,
-                       SLEW_HUB_INERTIA_MAX, 0,
-                       c == 'm' ? &bc->tip_mass : &bc->tip_inertia) != 0)
-            return CLI_OPT_BAD;
-        have[3] = 1;
-        return CLI_OPT_TAKEN;
-    case 'c':
-        if (cli_double("--tip-offset", optarg, -1.0, SLEW_TIP_OFFSET_MAX,
-                       CLI_LO_OPEN, &bc->tip_offset) != 0)
-            return CLI_OPT_BAD;
-        have[3] = 1;
-        return CLI_OPT_TAKEN;
-    default:
-        return -1;
     }
+    return cli_error("%s: --bc: unknown condition '%s' (expected "
+                     "clamped|pinned|spring)",
+                     cmd, text);
 }
 
-int cli_bc_finish(const char *cmd, const slew_bc *bc,
-                  const int have[CLI_BC_HAVE])
+int cli_bc_seen(const cli_opt *opts)
 {
-    if (bc->kind != SLEW_BC_SPRING && (have[1] || have[2]))
+    return cli_seen(opts, "bc") || cli_seen(opts, "ratio") ||
+           cli_seen(opts, "hub-inertia") || cli_seen(opts, "tip-mass") ||
+           cli_seen(opts, "tip-inertia") || cli_seen(opts, "tip-offset");
+}
+
+int cli_bc_finish(const char *cmd, const slew_bc *bc, const cli_opt *opts)
+{
+    int ratio = cli_seen(opts, "ratio");
+    if (bc->kind != SLEW_BC_SPRING && (ratio || cli_seen(opts, "hub-inertia")))
         return cli_error("%s: --%s applies to --bc spring only", cmd,
-                         have[1] ? "ratio" : "hub-inertia");
+                         ratio ? "ratio" : "hub-inertia");
     slew_status st = slew_bc_check(bc);
     if (st == SLEW_ERR_RANGE) {
         /* The options' own ranges hold: only the ratio's bound is left. */
