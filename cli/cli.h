@@ -78,7 +78,7 @@ int cli_fail(slew_status st, const char *fmt, ...)
  * CLI_OPT_HELP: help printed (exit 0); CLI_OPT_BAD: one line printed
  * (exit 2), and every CLI_OPT_DOUBLES list freed and set to NULL.
  * A successful parse leaves the lists to the caller to free. Starts the
- * command's output claims afresh (cli_claims_reset). */
+ * command's output claims afresh (cli_claims_reset). At most 40 rows. */
 typedef enum {
     CLI_OPT_FLAG = 1,
     CLI_OPT_SIZE,
@@ -113,8 +113,15 @@ enum { CLI_OPT_TAKEN = 0, CLI_OPT_HELP = 1, CLI_OPT_BAD = 2 };
 int cli_parse(int argc, char **argv, cli_opt *opts, const char *help);
 /* How often the option `name` (its long name) was given. */
 int cli_seen(const cli_opt *opts, const char *name);
-/* Rows for the common options: --format F, -o/--output FILE, --plot FILE. */
-/* Rows of the common kinds (letter: the short option, 0 for none). */
+/* Rows of the common kinds (letter: the short option, 0 for none; the
+ * designated tail keeps -Wmissing-field-initializers quiet), and of the
+ * common options --format F, -o/--output FILE and --plot FILE. E.g.
+ *   cli_opt opts[] = {CLI_SIZE("modes", 'n', &modes, 1, 100),
+ *                     CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0),
+ *                     CLI_OPT_OUT(&out), {0}};
+ *   int r = cli_parse(argc, argv, opts, help);
+ *   if (r != CLI_OPT_TAKEN)
+ *       return CLI_OPT_EXIT(r); */
 #define CLI_FLAG(name, letter, target) \
     {(name), (letter), CLI_OPT_FLAG, (target), .lo = 0}
 #define CLI_SIZE(name, letter, target, lo_, hi_) \
