@@ -51,29 +51,39 @@ static slew_status draw_slew_times(FILE *gp, const void *r)
     return slew_plot_slew_times(gp, r);
 }
 
-/* --slew-times FROM:TO:N */
-static int slew_times_option(const char *text, double *from, double *to,
-                             size_t *n)
+/* --slew-times FROM:TO:N into a slew_times_range */
+typedef struct {
+    double from, to;
+    size_t n;
+} slew_times_range;
+
+static int slew_times_option(const cli_opt *o, const char *cmd,
+                             const char *text)
 {
+    (void)cmd;
+    slew_times_range *r = o->target;
     char a[64], b[64], c[64];
     if (sscanf(text, "%63[^:]:%63[^:]:%63s", a, b, c) != 3)
         return cli_error("--slew-times: expected FROM:TO:N, got '%s'", text);
-    return cli_double("--slew-times FROM", a, 1e-9, 1e9, 0, from) ||
-           cli_double("--slew-times TO", b, *from, 1e9, 0, to) ||
-           cli_size("--slew-times N", c, *to > *from ? 2 : 1,
-                    SLEW_SLEW_TIMES_MAX, n) ? -1 : 0;
+    return cli_double("--slew-times FROM", a, 1e-9, 1e9, 0, &r->from) ||
+           cli_double("--slew-times TO", b, r->from, 1e9, 0, &r->to) ||
+           cli_size("--slew-times N", c, r->to > r->from ? 2 : 1,
+                    SLEW_SLEW_TIMES_MAX, &r->n) ? -1 : 0;
 }
 
-int cli_shaper_option(const char *text, slew_shaper_kind *kind)
+int cli_shaper_option(const cli_opt *o, const char *cmd, const char *text)
 {
-    if (slew_shaper_parse(text, kind) == SLEW_OK)
+    (void)cmd;
+    if (slew_shaper_parse(text, o->target) == SLEW_OK)
         return 0;
     return cli_error("--shaper: unknown shaper '%s' (expected zv, zvd or ei)",
                      text);
 }
 
-int cli_modes_option(const char *text, size_t *modes, size_t *n)
+int cli_modes_option(const cli_opt *o, const char *cmd, const char *text)
 {
+    (void)cmd;
+    size_t *modes = o->target;
     double *v = NULL;
     size_t nv = 0;
     if (cli_double_list("--modes-to-cancel", text, 1, 1000, 0, &v, &nv) != 0)
@@ -88,54 +98,25 @@ int cli_modes_option(const char *text, size_t *modes, size_t *n)
                            v[i]);
         modes[i] = (size_t)v[i];
     }
-    *n = nv;
+    *o->count = nv;
     free(v);
     return rc;
 }
 
 int cmd_shape(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"shaper", required_argument, NULL, 's'},
-        {"modes-to-cancel", required_argument, NULL, 'm'},
-        {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
-        {"plot", required_argument, NULL, 'p'},
-        {"slew-times", required_argument, NULL, 'T'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    cli_getopt_reset();
     const char *out = NULL, *path = NULL, *plotfile = NULL;
     cli_format fmt = CLI_FMT_DEFAULT;
     slew_shaper_kind kind = SLEW_SHAPER_ZVD;
-    size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1, nslews = 0;
-    double slew_from = 0, slew_to = 0;
-    int c;
-    while ((c = cli_getopt(argc, argv, "s:m:p:f:o:h", longopts)) != -1) {
-        switch (c) {
-        case 's':
-            if (cli_shaper_option(optarg, &kind) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'm':
-            if (cli_modes_option(optarg, modes, &nmodes) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'p':
-            plotfile = optarg;
-            break;
-        case 'T':
-            if (slew_times_option(optarg, &slew_from, &slew_to, &nslews))
-                return CLI_EXIT_USAGE;
-            break;
-        default: {
-            int r = cli_shared_option(c, help, CLI_FMTS_TEXT, &fmt, &out);
-            if (r != CLI_OPT_TAKEN)
-                return CLI_OPT_EXIT(r);
-            break;
-        }
-        }
-    }
+    size_t modes[SLEW_SHAPER_MAX_MODES] = {1}, nmodes = 1;
+    slew_times_range slews = {0, 0, 0};
+    cli_opt opts[] = {CLI_SHAPER_OPTS(&kind, modes, &nmodes, 's', 'm'),
+                      CLI_CUSTOM("slew-times", 0, &slews, slew_times_option),
+                      CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
+                      CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
+    int r = cli_parse(argc, argv, opts, help);
+    if (r != CLI_OPT_TAKEN)
+        return CLI_OPT_EXIT(r);
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     if (plotfile && cli_plot_check(plotfile) != 0)
@@ -144,18 +125,18 @@ int cmd_shape(int argc, char **argv)
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
     slew_detail d;
-    if (nslews) {
-        slew_slew_times *r = NULL;
+    if (slews.n) {
+        slew_slew_times *times = NULL;
         slew_status st = slew_analysis_slew_times(&sys, modes, nmodes,
-                                                  slew_from, slew_to, nslews,
-                                                  &r, &d);
+                                                  slews.from, slews.to, slews.n,
+                                                  &times, &d);
         if (st != SLEW_OK)
             return cli_analysis_fail(argv[0], st, &d);
-        int rc = cli_write(out, write_slew_times, r, fmt, "shape");
-        if (rc == CLI_EXIT_OK && plotfile)
-            rc = cli_plot_with(plotfile, draw_slew_times, r) == 0
-                     ? CLI_EXIT_OK : CLI_EXIT_FAIL;
-        slew_slew_times_free(&r);
+        /* the plot first: a failure there must not leave data written */
+        int rc = plotfile && cli_plot_with(plotfile, draw_slew_times, times)
+                     ? CLI_EXIT_FAIL
+                     : cli_write(out, write_slew_times, times, fmt, "shape");
+        slew_slew_times_free(&times);
         return rc;
     }
     slew_shaper sh;
