@@ -9,16 +9,22 @@
 #include "slew_nlsim.h"
 
 static const char help[] =
-    "usage: slew bench sim [--modes N] [--rtol TOL] [-o FILE]\n"
+    "usage: slew bench sim [--modes N] [--rtol TOL] [--integrator auto|cvode]\n"
+    "                      [-o FILE]\n"
     "\n"
     "Simulates the default system with hub friction (T_s = 0.05 N m,\n"
     "T_c = 0.03 N m) and a 20 V amplifier, servo model with N modes, a\n"
     "1 rad cycloidal slew in 1 s sampled every 10 ms to t = 10 s (the\n"
     "hub sticks and slips as it comes to rest), and prints one line:\n"
-    "seconds=T steps=S steps_per_s=R events=E events_per_s=Q.\n"
+    "path=P seconds=T steps=S steps_per_s=R events=E events_per_s=Q\n"
+    "rhs=F exact_steps=X handoffs=H maps=M (P: exact, the segments between\n"
+    "switches stepped exactly and the sub-steps that hold a switch by CVODE,\n"
+    "or cvode; S counts CVODE's steps).\n"
     "\n"
     "  --modes N   basis modes 1..100 (default 10)\n"
     "  --rtol TOL  CVODE's relative tolerance (default that of slew sim)\n"
+    "  --integrator auto|cvode  exact segments where possible (default),\n"
+    "              or CVODE throughout\n"
     "  -o FILE     write the line to FILE\n";
 
 static double now(void)
@@ -33,6 +39,7 @@ int cmd_bench_sim(int argc, char **argv)
     static const struct option opts[] = {
         {"modes", required_argument, NULL, 'm'},
         {"rtol", required_argument, NULL, 'r'},
+        {"integrator", required_argument, NULL, 'i'},
         {"output", required_argument, NULL, 'o'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -42,7 +49,7 @@ int cmd_bench_sim(int argc, char **argv)
     const char *out = NULL;
     cli_getopt_reset();
     int c;
-    while ((c = cli_getopt(argc, argv, "m:r:o:h", opts)) != -1) {
+    while ((c = cli_getopt(argc, argv, "m:r:i:o:h", opts)) != -1) {
         switch (c) {
         case 'm':
             if (cli_size("--modes", optarg, 1, 100, &spec.modes) != 0)
@@ -51,6 +58,15 @@ int cmd_bench_sim(int argc, char **argv)
         case 'r':
             if (cli_double("--rtol", optarg, 1e-13, 1e-3, 0, &spec.rtol))
                 return CLI_EXIT_USAGE;
+            break;
+        case 'i':
+            if (strcmp(optarg, "auto") == 0)
+                spec.integrator = SLEW_NLSIM_AUTO;
+            else if (strcmp(optarg, "cvode") == 0)
+                spec.integrator = SLEW_NLSIM_CVODE;
+            else
+                return cli_error("bench sim: --integrator '%s' is not auto "
+                                 "or cvode", optarg);
             break;
         case 'o':
             out = optarg;
@@ -85,9 +101,11 @@ int cmd_bench_sim(int argc, char **argv)
     if (cli_file_open(&f, out) != 0)
         return CLI_EXIT_FAIL;
     fprintf(f.fp,
-            "seconds=%.6f steps=%zu steps_per_s=%.0f events=%zu "
-            "events_per_s=%.0f rhs=%zu\n",
-            sec, st.steps, sec > 0 ? (double)st.steps / sec : 0.0, st.events,
-            sec > 0 ? (double)st.events / sec : 0.0, st.rhs_evals);
+            "path=%s seconds=%.6f steps=%zu steps_per_s=%.0f events=%zu "
+            "events_per_s=%.0f rhs=%zu exact_steps=%zu handoffs=%zu "
+            "maps=%zu\n",
+            st.exact ? "exact" : "cvode", sec, st.steps, sec > 0 ? (double)st.steps / sec : 0.0, st.events,
+            sec > 0 ? (double)st.events / sec : 0.0, st.rhs_evals,
+            st.exact_steps, st.handoffs, st.maps);
     return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }

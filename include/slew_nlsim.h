@@ -49,6 +49,15 @@ extern "C" {
  *  chattering switch). */
 #define SLEW_NLSIM_MAX_EVENTS ((size_t)10000000)
 
+/** How the segments between switches are stepped. */
+typedef enum {
+    SLEW_NLSIM_AUTO = 0, /**< exactly (the matrix exponential of the
+                              segment's linear system) where the plant
+                              allows it, CVODE for the steps that hold a
+                              switch and for the rest */
+    SLEW_NLSIM_CVODE     /**< CVODE throughout */
+} slew_nlsim_integrator;
+
 /** What to simulate. */
 typedef struct {
     slew_model_kind kind; /**< the model whose coordinates and basis are
@@ -74,6 +83,8 @@ typedef struct {
                                by it (the sum of the copies a_i p(t - t_i),
                                as slew step --shaper; every copy's start
                                and end is a stop time); not with release */
+    slew_nlsim_integrator integrator; /**< SLEW_NLSIM_AUTO (default) or
+                               SLEW_NLSIM_CVODE */
 } slew_nlsim_spec;
 
 /** Defaults: servo, 5 modes, a 1 rad step, default window. */
@@ -82,6 +93,13 @@ void slew_nlsim_spec_default(slew_nlsim_spec *spec);
 /** What the integration did. */
 typedef struct {
     double rtol;         /**< relative tolerance used */
+    int exact;           /**< 1: the segments between switches were
+                              stepped exactly (SLEW_NLSIM_AUTO on a plant
+                              that allows it), 0: CVODE throughout */
+    size_t exact_steps;  /**< exact sub-steps taken */
+    size_t handoffs;     /**< sub-steps handed to CVODE (a switching
+                              function changes sign or may do so) */
+    size_t maps;         /**< exact step maps computed (cache misses) */
     size_t steps;        /**< CVODE's internal steps */
     size_t rhs_evals;    /**< right-hand side evaluations */
     size_t events;       /**< switches located (stick, slip, limits,

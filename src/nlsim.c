@@ -18,6 +18,7 @@
 #include "analysis/analysis_internal.h"
 #include "nlsim_internal.h"
 #include "numcheck.h"
+#include "sim_internal.h"
 
 /* Root functions, fixed in number (an inactive one is a constant 1). */
 enum {
@@ -52,6 +53,14 @@ typedef struct {
     int current_limit;   /* La > 0: 0 free, +-1 held at +-imax */
     double e_hold;       /* the sampled controller's held voltage */
     double q_prev;       /* previous quantized encoder angle */
+    /* Freezing the amplifier's voltage limit and the input, to read a
+     * segment's linear system off the right-hand side (exact_system). */
+    int amp_frozen;      /* 1: the voltage is clipped to vclip vmax, or
+                            free (vclip 0), whatever the command */
+    int vclip;
+    int input_fixed;     /* 1: theta_ref is input_value */
+    double input_value;
+    struct exact_cache *exact; /* NULL: CVODE throughout */
 } run_ctx;
 
 static double dot(const double *a, const double *b, size_t n)
@@ -67,19 +76,33 @@ static double clamp(double x, double lim)
     return lim > 0 ? fmax(-lim, fmin(lim, x)) : x;
 }
 
-static double ref_at(const run_ctx *r, double t)
+/* theta_ref and its rate at t (one-sided as slew_profile_eval). */
+static void ref_eval(const run_ctx *r, double t, int side, double *value,
+                     double *rate)
 {
     double d[4];
+    if (r->input_fixed) {
+        *value = r->input_value, *rate = 0.0;
+        return;
+    }
     if (!r->shaper) {
-        slew_profile_eval(r->prof, t, 1, d);
-        return d[0];
+        slew_profile_eval(r->prof, t, side, d);
+        *value = d[0], *rate = d[1];
+        return;
     }
-    double sum = 0.0;
+    *value = *rate = 0.0;
     for (size_t c = 0; c < r->shaper->n; c++) {
-        slew_profile_eval(r->prof, t - r->shaper->t[c], 1, d);
-        sum += r->shaper->a[c] * d[0];
+        slew_profile_eval(r->prof, t - r->shaper->t[c], side, d);
+        *value += r->shaper->a[c] * d[0];
+        *rate += r->shaper->a[c] * d[1];
     }
-    return sum;
+}
+
+static double ref_at(const run_ctx *r, double t)
+{
+    double value, rate;
+    ref_eval(r, t, 1, &value, &rate);
+    return value;
 }
 
 /* The controller's command before the amplifier: the continuous law, or
@@ -107,7 +130,9 @@ static int amplifier(const run_ctx *r, double t, const double *y, double *e,
 {
     const slew_system *s = &r->p->sys;
     double bemf = back_emf(r, y), cmd = command(r, t, y);
-    *e = clamp(cmd, s->vmax);
+    *e = !r->amp_frozen ? clamp(cmd, s->vmax)
+         : r->vclip     ? r->vclip * s->vmax
+                        : cmd;
     int limited = *e != cmd;
     if (r->elec) {
         *i = y[2 * r->n];
@@ -177,11 +202,9 @@ static void accel(run_ctx *r, double t, const double *y, int as_stuck,
         *i_out = i;
 }
 
-static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void *user)
+/* y' of the current mode into yd. */
+static void deriv(run_ctx *r, double t, const double *y, double *yd)
 {
-    run_ctx *r = user;
-    const double *y = N_VGetArrayPointer(yv);
-    double *yd = N_VGetArrayPointer(ydv);
     const size_t n = r->n;
     double e, i;
     accel(r, t, y, 0, NULL, &e, &i);
@@ -193,18 +216,24 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void *user)
                         ? 0.0
                         : (e - s->Ra * i - back_emf(r, y)) / s->La;
     }
+}
+
+static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void *user)
+{
+    run_ctx *r = user;
+    double *yd = N_VGetArrayPointer(ydv);
+    deriv(r, t, N_VGetArrayPointer(yv), yd);
     for (size_t k = 0; k < r->ns; k++)
         if (!isfinite(yd[k]))
             return 1; /* recoverable: CVODE cuts the step */
     return 0;
 }
 
-static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+/* The switching functions of the current mode at (t, y) into g. */
+static void switching(run_ctx *r, double t, const double *y, double *g)
 {
-    run_ctx *r = user;
     const slew_nl_plant_ *p = r->p;
     const slew_system *s = &p->sys;
-    const double *y = N_VGetArrayPointer(yv);
     const size_t n = r->n;
     for (int k = 0; k < NROOTS; k++)
         g[k] = 1.0;
@@ -239,6 +268,11 @@ static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
         g[ROOT_BACKLASH_HI] = z - s->backlash;
         g[ROOT_BACKLASH_LO] = z + s->backlash;
     }
+}
+
+static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+{
+    switching(user, t, N_VGetArrayPointer(yv), g);
     return 0;
 }
 
@@ -441,6 +475,285 @@ static double next_stop(const run_ctx *r, size_t jctl, double t, double far)
     return ts;
 }
 
+/* ---------------------------------------------------------------------- */
+/* Exact segments (docs/physics.md §18.x)                                  */
+/* ---------------------------------------------------------------------- */
+
+/* Between switches the plant is linear: with the friction's state, the
+ * voltage limit and (with La) the current limit frozen, y' = A y + b u(t)
+ * + c, u theta_ref (continuous controller) or the held voltage (sampled).
+ * A sub-step of length h is the map of slew_discretize_hermite_ (u as the
+ * cubic Hermite of its ends: exact for the held voltage and for constant
+ * or ramp references, within h^4 max|u''''| / 384 otherwise), cached per
+ * mode and length. */
+enum { MODE_KEYS = 4 * 3 * 3, EXACT_CACHE = 48 };
+
+typedef struct {
+    int key;    /* -1: empty */
+    double h;
+    double *Phi, *Eu, *Ec; /* ns x ns; 4 ns (Hermite vectors of b); ns */
+} exact_map;
+
+typedef struct exact_cache {
+    exact_map map[EXACT_CACHE];
+    size_t next;              /* round-robin replacement */
+    double hmax[MODE_KEYS];   /* longest sub-step of each mode (0: not yet) */
+    double *A, *b, *c, *E4, *Phi2, *f0, *f1, *ys, *yn, *g0, *g1, *gp;
+} exact_cache;
+
+/* The mode of y at t as a key in [0, MODE_KEYS), or -1 when the engine
+ * has no exact form for it (a slip of unknown direction). */
+static int mode_key(const run_ctx *r, double t, const double *y)
+{
+    const slew_system *s = &r->p->sys;
+    int fr = r->friction == FRICTION_NONE    ? 0
+             : r->friction == FRICTION_STUCK ? 3
+             : r->slip_dir > 0               ? 1
+             : r->slip_dir < 0               ? 2
+                                             : -1;
+    if (fr < 0)
+        return -1;
+    int vclip = 0;
+    if (s->vmax > 0 && !(r->elec && r->current_limit)) {
+        double cmd = command(r, t, y);
+        vclip = cmd > s->vmax ? 1 : cmd < -s->vmax ? -1 : 0;
+    }
+    return (fr * 3 + vclip + 1) * 3 + r->current_limit + 1;
+}
+
+/* A, b and c of the mode `key` (the current friction and current-limit
+ * state, the voltage clip of the key) read off the right-hand side, which
+ * is affine in (y, u) once they are frozen: columns by central differences
+ * (exact up to rounding for an affine map). */
+static void exact_system(run_ctx *r, int key, exact_cache *x)
+{
+    const size_t ns = r->ns;
+    const double sc = 1024.0;
+    double *yp = x->ys, *fp = x->f0, *fm = x->f1;
+    const double e_save = r->e_hold;
+    r->amp_frozen = 1;
+    r->vclip = (key / 3) % 3 - 1;
+    r->input_fixed = !r->sampled;
+    /* u = 0 */
+    r->input_value = 0.0;
+    r->e_hold = 0.0;
+    memset(yp, 0, ns * sizeof *yp);
+    deriv(r, 0.0, yp, x->c);
+    for (size_t j = 0; j < ns; j++) {
+        yp[j] = sc;
+        deriv(r, 0.0, yp, fp);
+        yp[j] = -sc;
+        deriv(r, 0.0, yp, fm);
+        yp[j] = 0.0;
+        for (size_t i = 0; i < ns; i++)
+            x->A[i + j * ns] = (fp[i] - fm[i]) / (2 * sc);
+    }
+    r->input_value = r->e_hold = sc;
+    deriv(r, 0.0, yp, fp);
+    r->input_value = r->e_hold = -sc;
+    deriv(r, 0.0, yp, fm);
+    for (size_t i = 0; i < ns; i++)
+        x->b[i] = (fp[i] - fm[i]) / (2 * sc);
+    r->amp_frozen = r->input_fixed = 0;
+    r->e_hold = e_save;
+}
+
+/* The longest sub-step of a mode: an eighth of the period of A's fastest
+ * oscillation (no oscillation: unbounded). */
+static slew_status exact_hmax(run_ctx *r, int key, exact_cache *x)
+{
+    if (x->hmax[key] > 0)
+        return SLEW_OK;
+    exact_system(r, key, x);
+    const size_t ns = r->ns;
+    const lapack_int ln = (lapack_int)ns;
+    memcpy(x->Phi2, x->A, ns * ns * sizeof *x->A);
+    double *wr = x->f0, *wi = x->f1;
+    if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', ln, x->Phi2, ln, wr, wi,
+                      NULL, 1, NULL, 1) != 0)
+        return SLEW_ERR_LAPACK;
+    double wmax = 0;
+    for (size_t i = 0; i < ns; i++)
+        wmax = fmax(wmax, fabs(wi[i]));
+    x->hmax[key] = wmax > 0 ? M_PI / (4 * wmax) : INFINITY;
+    return SLEW_OK;
+}
+
+/* The cached map of mode key for length h (within 1e-9 h), computed on a
+ * miss. */
+static slew_status exact_map_get(run_ctx *r, int key, double h,
+                                 exact_cache *x, slew_nlsim_stats *st,
+                                 const exact_map **out)
+{
+    for (size_t k = 0; k < EXACT_CACHE; k++) {
+        const exact_map *m = &x->map[k];
+        if (m->key == key && fabs(m->h - h) <= 1e-9 * h) {
+            *out = m;
+            return SLEW_OK;
+        }
+    }
+    const size_t ns = r->ns;
+    exact_map *m = &x->map[x->next];
+    x->next = (x->next + 1) % EXACT_CACHE;
+    m->key = -1;
+    exact_system(r, key, x);
+    slew_status s =
+        slew_discretize_hermite_(ns, x->A, x->b, h, m->Phi, m->Eu, NULL);
+    if (s == SLEW_OK)
+        s = slew_discretize_hermite_(ns, x->A, x->c, h, x->Phi2, x->E4, NULL);
+    if (s != SLEW_OK)
+        return s;
+    for (size_t i = 0; i < ns; i++)
+        m->Ec[i] = x->E4[i] + x->E4[2 * ns + i];
+    m->key = key;
+    m->h = h;
+    st->maps++;
+    *out = m;
+    return SLEW_OK;
+}
+
+/* g(y + dir h y') - g(y): h times the switching functions' slope at y. */
+static void switching_slope(run_ctx *r, double t, const double *y,
+                            const double *g, double h, double *f, double *ys,
+                            double *out)
+{
+    deriv(r, t, y, f);
+    for (size_t i = 0; i < r->ns; i++)
+        ys[i] = y[i] + h * f[i];
+    switching(r, t, ys, out);
+    for (int k = 0; k < NROOTS; k++)
+        out[k] -= g[k];
+}
+
+enum { EXACT_REACHED, EXACT_HANDOFF, EXACT_NONE };
+
+/* Steps y exactly from *t to target. EXACT_REACHED: there; EXACT_HANDOFF:
+ * the sub-step from *t to *t_cvode may hold a switch (CVODE locates it);
+ * EXACT_NONE: the mode has no exact form (CVODE to target). A sub-step is
+ * handed off when a switching function's values at its ends differ in
+ * sign (or one is zero), or when its slopes there do and a value is
+ * within the slope times the sub-step of zero (a turning point that may
+ * touch zero: a double crossing inside). */
+static int exact_advance(run_ctx *r, double *t, double target, double *y,
+                         double *t_cvode, slew_nlsim_stats *st,
+                         slew_status *status)
+{
+    exact_cache *x = r->exact;
+    const size_t ns = r->ns;
+    while (target - *t > 64 * 2.2e-16 * fmax(1.0, target)) {
+        int key = mode_key(r, *t, y);
+        if (key < 0)
+            return EXACT_NONE;
+        *status = exact_hmax(r, key, x);
+        if (*status != SLEW_OK)
+            return EXACT_NONE;
+        const double L = target - *t;
+        const double m = ceil(L / x->hmax[key] * (1 - 1e-12));
+        const double h = L / fmax(m, 1.0), t1 = m > 1 ? *t + h : target;
+        const exact_map *map;
+        *status = exact_map_get(r, key, h, x, st, &map);
+        if (*status != SLEW_OK)
+            return EXACT_NONE;
+        double u0, m0, u1, m1;
+        if (r->sampled) {
+            u0 = u1 = r->e_hold;
+            m0 = m1 = 0.0;
+        } else {
+            ref_eval(r, *t, 1, &u0, &m0);
+            ref_eval(r, t1, -1, &u1, &m1);
+            m0 *= h, m1 *= h;
+        }
+        for (size_t i = 0; i < ns; i++) {
+            double v = map->Ec[i] + map->Eu[i] * u0 + map->Eu[ns + i] * m0 +
+                       map->Eu[2 * ns + i] * u1 + map->Eu[3 * ns + i] * m1;
+            for (size_t j = 0; j < ns; j++)
+                v += map->Phi[i + j * ns] * y[j];
+            x->yn[i] = v;
+        }
+        switching(r, *t, y, x->g0);
+        switching(r, t1, x->yn, x->g1);
+        int handoff = 0;
+        for (int k = 0; k < NROOTS && !handoff; k++)
+            handoff = x->g0[k] * x->g1[k] <= 0;
+        if (!handoff) {
+            double *p0 = x->gp, *p1 = x->gp + NROOTS;
+            switching_slope(r, *t, y, x->g0, h, x->f0, x->ys, p0);
+            switching_slope(r, t1, x->yn, x->g1, -h, x->f0, x->ys, p1);
+            for (int k = 0; k < NROOTS && !handoff; k++)
+                handoff = p0[k] * p1[k] > 0 && /* -p1: slope forwards */
+                          fmin(fabs(x->g0[k]), fabs(x->g1[k])) <=
+                              fmax(fabs(p0[k]), fabs(p1[k]));
+        }
+        if (handoff) {
+            *t_cvode = t1;
+            st->handoffs++;
+            return EXACT_HANDOFF;
+        }
+        memcpy(y, x->yn, ns * sizeof *y);
+        *t = t1;
+        st->exact_steps++;
+    }
+    *t = target;
+    return EXACT_REACHED;
+}
+
+static void exact_free(exact_cache *x)
+{
+    if (!x)
+        return;
+    for (size_t k = 0; k < EXACT_CACHE; k++)
+        free(x->map[k].Phi);
+    free(x->A);
+    free(x);
+}
+
+/* The cache, or NULL (with *status SLEW_OK) when the plant has no exact
+ * segments: backlash's dead zone and stiffening are not linear between
+ * switches, and without La the current limit's clip on the voltage is not
+ * frozen by one mode flag. */
+static exact_cache *exact_create(const run_ctx *r, slew_status *status)
+{
+    const slew_nl_plant_ *p = r->p;
+    *status = SLEW_OK;
+    if (p->cvode_only || p->G || (p->twist && p->sys.backlash > 0) ||
+        (!r->elec && p->sys.imax > 0))
+        return NULL;
+    const size_t ns = r->ns;
+    exact_cache *x = calloc(1, sizeof *x);
+    double *blk = x ? calloc(2 * ns * ns + 10 * ns + 4 * NROOTS, sizeof *blk)
+                    : NULL;
+    if (!blk) {
+        free(x);
+        *status = SLEW_ERR_NOMEM;
+        return NULL;
+    }
+    x->A = blk;
+    x->Phi2 = x->A + ns * ns;
+    x->E4 = x->Phi2 + ns * ns;
+    x->b = x->E4 + 4 * ns;
+    x->c = x->b + ns;
+    x->f0 = x->c + ns;
+    x->f1 = x->f0 + ns;
+    x->ys = x->f1 + ns;
+    x->yn = x->ys + ns;
+    x->g0 = x->yn + ns;
+    x->g1 = x->g0 + NROOTS;
+    x->gp = x->g1 + NROOTS;
+    for (size_t k = 0; k < EXACT_CACHE; k++) {
+        exact_map *m = &x->map[k];
+        m->key = -1;
+        m->Phi = malloc((ns * ns + 5 * ns) * sizeof *m->Phi);
+        if (!m->Phi) {
+            exact_free(x);
+            *status = SLEW_ERR_NOMEM;
+            return NULL;
+        }
+        m->Eu = m->Phi + ns * ns;
+        m->Ec = m->Eu + 4 * ns;
+    }
+    return x;
+}
+
 slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
                          const slew_shaper *shaper, const double *x0, double dt, size_t samples,
                          double rtol, double *t, double *u, double *y,
@@ -543,6 +856,12 @@ slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
     CVodeSetErrHandlerFn(mem, silent, NULL);
     CVodeSetNoInactiveRootWarn(mem);
     CVodeSetMaxNumSteps(mem, 1000000);
+    r.exact = exact_create(&r, &status);
+    if (status != SLEW_OK) {
+        slew_detail_set_(detail, status, "out of memory");
+        goto done;
+    }
+    st0.exact = r.exact != NULL;
     /* The start: the controller's first sample, the friction's state. */
     if (r.sampled)
         controller_sample(&r, 0.0, yy, 1);
@@ -579,11 +898,35 @@ slew_status slew_nl_run_(const slew_nl_plant_ *p, const slew_profile *prof,
             tstop = tout;
         double target = fmin(tout, tstop);
         double tret = tcur;
-        int ret = target - tcur <= tiny
-                      ? CV_TSTOP_RETURN
-                      : CVode(mem, target, yv, &tret, CV_NORMAL);
-        if (target - tcur <= tiny)
+        int ret = CV_TSTOP_RETURN;
+        if (target - tcur <= tiny) {
             tret = target;
+        } else if (!r.exact) {
+            ret = CVode(mem, target, yv, &tret, CV_NORMAL);
+        } else {
+            /* exactly up to target, or to a sub-step for CVODE (restarted
+             * where the exact steps left the state) */
+            double t_cvode = target;
+            int e = exact_advance(&r, &tcur, target, yy, &t_cvode, &st0,
+                                  &status);
+            if (status != SLEW_OK) {
+                slew_detail_set_(detail, status, "cannot discretize a "
+                                 "segment at t = %.6g s", tcur);
+                goto done;
+            }
+            tret = tcur;
+            if (e != EXACT_REACHED) {
+                count_work(mem, &st0);
+                if (CVodeReInit(mem, tcur, yv) != CV_SUCCESS ||
+                    CVodeSetStopTime(mem, t_cvode) != CV_SUCCESS) {
+                    status = slew_detail_set_(detail, SLEW_ERR_NOCONV,
+                                              "cannot restart CVODE at t = "
+                                              "%.6g s", tcur);
+                    goto done;
+                }
+                ret = CVode(mem, t_cvode, yv, &tret, CV_NORMAL);
+            }
+        }
         if (ret < 0) {
             status = slew_detail_set_(detail, SLEW_ERR_NOCONV, "the "
                                       "integration failed at t = %.6g s "
@@ -689,6 +1032,7 @@ done:
     N_VDestroy(yv);
     N_VDestroy(atol);
     SUNContext_Free(&ctx);
+    exact_free(r.exact);
     free(blk);
     return status;
 }

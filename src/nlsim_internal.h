@@ -33,6 +33,7 @@ typedef struct {
     const double *pos_du;
     const double *acc_tip, *acc_moment;
     slew_system sys; /* gains, motor, amplifier, friction, controller */
+    int cvode_only;  /* 1: no exact segments (SLEW_NLSIM_CVODE) */
 } slew_nl_plant_;
 
 /* Simulates p from x0 (2n values, 2n + 1 with La > 0) for profile prof

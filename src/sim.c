@@ -35,6 +35,7 @@
 #include <lapacke.h>
 
 #include "numcheck.h"
+#include "sim_internal.h"
 #include "slew.h"
 
 /* SLICOT MB05OD (Fortran): exp(A delta) by diagonal Pade with scaling and
@@ -129,12 +130,13 @@ static void matmul(const char *ta, int m, int n, int k, const double *a,
     dgemm_(ta, "N", &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &m, 1, 1);
 }
 
-/* Fills map (already allocated) for step length h: the augmented
- * exponential above, then the Hermite combinations. */
-static slew_status discretize(const slew_model *m, double h, step_map *map,
-                              int *digits)
+/* The augmented exponential above for x' = A x + Bu u, then the Hermite
+ * combinations (sim_internal.h). */
+slew_status slew_discretize_hermite_(size_t n, const double *A,
+                                     const double *Bu, double h, double *Phi,
+                                     double *E, int *digits)
 {
-    const size_t n = m->nstates, N = n + 4;
+    const size_t N = n + 4;
     double *Z = calloc(N * N, sizeof *Z);
     int ndiag = 9, ni = (int)N, ldwork = ni * (2 * ni + ndiag + 1) + ndiag;
     double *work = malloc((size_t)ldwork * sizeof *work);
@@ -147,9 +149,9 @@ static slew_status discretize(const slew_model *m, double h, step_map *map,
     }
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++)
-            Z[i + j * N] = m->A[i + j * n] * h;
+            Z[i + j * N] = A[i + j * n] * h;
     for (size_t i = 0; i < n; i++)
-        Z[i + n * N] = m->Bu[i] * h;
+        Z[i + n * N] = Bu[i] * h;
     for (size_t j = 1; j < 4; j++)
         Z[(n + j - 1) + (n + j) * N] = 1.0;
     /* Balancing (diagonal scaling) matters: in x = [q; q'] the block
@@ -167,27 +169,35 @@ static slew_status discretize(const slew_model *m, double h, step_map *map,
         return (info == 1 || info == 3) ? SLEW_ERR_RANGE : SLEW_ERR_NOCONV;
     }
     for (size_t j = 0; j < n; j++)
-        memcpy(map->Phi + j * n, Z + j * N, n * sizeof(double));
+        memcpy(Phi + j * n, Z + j * N, n * sizeof(double));
     const double *E0 = Z + n * N, *E1 = Z + (n + 1) * N,
                  *E2 = Z + (n + 2) * N, *E3 = Z + (n + 3) * N;
     /* p(s) = u0 + m0 s + c2 s^2 + c3 s^3 with c2 = 3(u1-u0) - 2 m0 - m1,
      * c3 = 2(u0-u1) + m0 + m1; p''(0) = 2 c2, p'''(0) = 6 c3. */
     for (size_t i = 0; i < n; i++) {
-        map->E[i] = E0[i] - 6.0 * E2[i] + 12.0 * E3[i];
-        map->E[n + i] = E1[i] - 4.0 * E2[i] + 6.0 * E3[i];
-        map->E[2 * n + i] = 6.0 * E2[i] - 12.0 * E3[i];
-        map->E[3 * n + i] = -2.0 * E2[i] + 6.0 * E3[i];
+        E[i] = E0[i] - 6.0 * E2[i] + 12.0 * E3[i];
+        E[n + i] = E1[i] - 4.0 * E2[i] + 6.0 * E3[i];
+        E[2 * n + i] = 6.0 * E2[i] - 12.0 * E3[i];
+        E[3 * n + i] = -2.0 * E2[i] + 6.0 * E3[i];
     }
-    map->h = h;
     if (digits)
         *digits = mdig;
     int finite = 1;
     for (size_t i = 0; i < n * n && finite; i++)
-        finite = isfinite(map->Phi[i]);
+        finite = isfinite(Phi[i]);
     for (size_t i = 0; i < 4 * n && finite; i++)
-        finite = isfinite(map->E[i]);
+        finite = isfinite(E[i]);
     free(Z);
     return finite ? SLEW_OK : SLEW_ERR_RANGE;
+}
+
+/* Fills map (already allocated) for step length h. */
+static slew_status discretize(const slew_model *m, double h, step_map *map,
+                              int *digits)
+{
+    map->h = h;
+    return slew_discretize_hermite_(m->nstates, m->A, m->Bu, h, map->Phi,
+                                    map->E, digits);
 }
 
 static slew_status map_alloc(step_map *map, size_t n)

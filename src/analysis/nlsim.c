@@ -26,7 +26,8 @@ void slew_nlsim_spec_default(slew_nlsim_spec *spec)
                               .dt = NAN,
                               .stiffening = 0,
                               .rtol = 0,
-                              .shaper = NULL};
+                              .shaper = NULL,
+                              .integrator = SLEW_NLSIM_AUTO};
 }
 
 /* A plant and the arrays it points to (one block). */
@@ -218,6 +219,10 @@ static slew_status check_spec(const slew_system *sys,
                                 "motor through its amplifier (use servo, "
                                 "case1..3, auto or open-voltage)",
                                 slew_model_name(spec->kind));
+    if (spec->integrator != SLEW_NLSIM_AUTO &&
+        spec->integrator != SLEW_NLSIM_CVODE)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "unknown integrator "
+                                "%d", (int)spec->integrator);
     if (spec->rtol != 0 && !(spec->rtol >= 1e-13 && spec->rtol <= 1e-3))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "rtol %g is outside "
                                 "[1e-13, 1e-3]", spec->rtol);
@@ -315,6 +320,7 @@ slew_status slew_analysis_nlsim(const slew_system *sys,
         goto done;
     }
     double rtol = spec->rtol > 0 ? spec->rtol : SLEW_NLSIM_RTOL;
+    po.p.cvode_only = spec->integrator == SLEW_NLSIM_CVODE;
     st = slew_nl_run_(&po.p, &r->profile, spec->shaper, x0, win.dt,
                       r->samples, rtol, r->t, sr->u, sr->y, NULL, stats,
                       detail);

@@ -438,6 +438,70 @@ static void test_system_nonlinear_fields(void **state)
     assert_string_equal(slew_nonlinear_name(0), "");
 }
 
+/* The exact segments (SLEW_NLSIM_AUTO) against CVODE throughout on runs
+ * with stick-slip and saturation: a continuous controller with a voltage
+ * limit through a cycloidal slew (the bench's case, shortened), and a
+ * sampled one with inductance and a current limit through a step. Their
+ * difference is CVODE's error (it falls with rtol: 1e-8 of the peak at
+ * 1e-11, 2e-10 at 1e-13), so CVODE runs at its tightest tolerance here:
+ * the outputs agree to 1e-8 of their peak, the accelerations (CVODE's
+ * least accurate, from its derivative; 2e-7 in the sampled case) to
+ * 1e-6. */
+static void compare_paths(const slew_system *sys, slew_nlsim_spec spec)
+{
+    slew_nlsim_stats se, sc;
+    spec.integrator = SLEW_NLSIM_AUTO;
+    slew_time_response *a = nonlinear(sys, &spec, &se);
+    spec.integrator = SLEW_NLSIM_CVODE;
+    slew_time_response *b = nonlinear(sys, &spec, &sc);
+    assert_int_equal(se.exact, 1);
+    assert_int_equal(sc.exact, 0);
+    assert_true(se.exact_steps > 0);
+    assert_true(se.stick_events > 0 && se.slip_events > 0);
+    assert_int_equal(se.stick_events, sc.stick_events);
+    double e = 0;
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        const int acc = o == SLEW_OUT_TIP_ACCELERATION ||
+                        o == SLEW_OUT_ROOT_MOMENT;
+        double eo = rel_error(b, a, (slew_output)o);
+        if (getenv("NLSIM_DEBUG"))
+            fprintf(stderr, "  %s %.3e\n", slew_output_name((slew_output)o),
+                    eo);
+        assert_true(eo < (acc ? 1e-6 : 1e-8));
+        e = fmax(e, eo);
+    }
+    if (getenv("NLSIM_DEBUG"))
+        fprintf(stderr, "exact vs cvode: %.3e (exact steps %zu, handoffs "
+                "%zu, maps %zu; events %zu / %zu)\n", e, se.exact_steps,
+                se.handoffs, se.maps, se.events, sc.events);
+    slew_time_response_free(&a);
+    slew_time_response_free(&b);
+}
+
+static void test_exact_segments_match_cvode(void **state)
+{
+    (void)state;
+    slew_system sys;
+    slew_system_default(&sys);
+    sys.friction_static = 0.05;
+    sys.friction_coulomb = 0.03;
+    sys.vmax = 20;
+    slew_nlsim_spec spec;
+    slew_nlsim_spec_default(&spec);
+    spec.modes = 6;
+    spec.rtol = 1e-13;
+    spec.profile = (slew_profile){SLEW_PROFILE_CYCLOIDAL, 1.0, 1.0};
+    spec.tend = 3;
+    spec.dt = 0.01;
+    compare_paths(&sys, spec);
+    sys.La = 1e-3;
+    sys.imax = 1.0;
+    sys.sample_rate = 200;
+    sys.encoder_counts = 4096;
+    spec.profile = (slew_profile){SLEW_PROFILE_STEP, 1.0, NAN};
+    compare_paths(&sys, spec);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -448,6 +512,7 @@ int main(void)
         cmocka_unit_test(test_energy_never_added),
         cmocka_unit_test(test_saturated_step_settles),
         cmocka_unit_test(test_breakaway_at_a_sample),
+        cmocka_unit_test(test_exact_segments_match_cvode),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_system_nonlinear_fields),
     };
