@@ -16,10 +16,10 @@ static const char help[] =
     "T_c = 0.03 N m) and a 20 V amplifier, servo model with N modes, a\n"
     "1 rad cycloidal slew in 1 s sampled every 10 ms to t = 10 s (the\n"
     "hub sticks and slips as it comes to rest), and prints one line:\n"
-    "path=P seconds=T steps=S steps_per_s=R events=E events_per_s=Q\n"
+    "path=P seconds=T cpu_seconds=C steps=S steps_per_s=R events=E events_per_s=Q\n"
     "rhs=F exact_steps=X handoffs=H maps=M (P: exact, the segments between\n"
     "switches stepped exactly and the sub-steps that hold a switch by CVODE,\n"
-    "or cvode; S counts CVODE's steps).\n"
+    "or cvode; T wall-clock, C the process's CPU time, S CVODE's steps).\n"
     "\n"
     "  --modes N   basis modes 1..100 (default 10)\n"
     "  --rtol TOL  CVODE's relative tolerance (default that of slew sim)\n"
@@ -27,10 +27,10 @@ static const char help[] =
     "              or CVODE throughout\n"
     "  -o FILE     write the line to FILE\n";
 
-static double now(void)
+static double now(clockid_t clock)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(clock, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -91,9 +91,11 @@ int cmd_bench_sim(int argc, char **argv)
     slew_time_response *r = NULL;
     slew_nlsim_stats st;
     slew_detail detail;
-    const double t0 = now();
+    const double t0 = now(CLOCK_MONOTONIC),
+                 c0 = now(CLOCK_PROCESS_CPUTIME_ID);
     slew_status s = slew_analysis_nlsim(&sys, &spec, NULL, &r, &st, &detail);
-    const double sec = now() - t0;
+    const double sec = now(CLOCK_MONOTONIC) - t0,
+                 cpu = now(CLOCK_PROCESS_CPUTIME_ID) - c0;
     slew_time_response_free(&r);
     if (s != SLEW_OK)
         return cli_analysis_fail("bench sim", s, &detail);
@@ -101,10 +103,10 @@ int cmd_bench_sim(int argc, char **argv)
     if (cli_file_open(&f, out) != 0)
         return CLI_EXIT_FAIL;
     fprintf(f.fp,
-            "path=%s seconds=%.6f steps=%zu steps_per_s=%.0f events=%zu "
+            "path=%s seconds=%.6f cpu_seconds=%.6f steps=%zu steps_per_s=%.0f events=%zu "
             "events_per_s=%.0f rhs=%zu exact_steps=%zu handoffs=%zu "
             "maps=%zu\n",
-            st.exact ? "exact" : "cvode", sec, st.steps, sec > 0 ? (double)st.steps / sec : 0.0, st.events,
+            st.exact ? "exact" : "cvode", sec, cpu, st.steps, sec > 0 ? (double)st.steps / sec : 0.0, st.events,
             sec > 0 ? (double)st.events / sec : 0.0, st.rhs_evals,
             st.exact_steps, st.handoffs, st.maps);
     return cli_file_close(&f) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;

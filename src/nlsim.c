@@ -640,6 +640,9 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
 {
     exact_cache *x = r->exact;
     const size_t ns = r->ns;
+    double *p0 = x->gp, *p1 = x->gp + NROOTS;
+    int carried = -1; /* the mode whose g0, p0 the last step left */
+    double h_carried = 0;
     while (target - *t > 64 * 2.2e-16 * fmax(1.0, target)) {
         int key = mode_key(r, *t, y);
         if (key < 0)
@@ -670,14 +673,18 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
                 v += map->Phi[i + j * ns] * y[j];
             x->yn[i] = v;
         }
-        switching(r, *t, y, x->g0);
+        if (carried != key)
+            switching(r, *t, y, x->g0);
         switching(r, t1, x->yn, x->g1);
         int handoff = 0;
         for (int k = 0; k < NROOTS && !handoff; k++)
             handoff = x->g0[k] * x->g1[k] <= 0;
         if (!handoff) {
-            double *p0 = x->gp, *p1 = x->gp + NROOTS;
-            switching_slope(r, *t, y, x->g0, h, x->f0, x->ys, p0);
+            if (carried != key)
+                switching_slope(r, *t, y, x->g0, h, x->f0, x->ys, p0);
+            else
+                for (int k = 0; k < NROOTS; k++)
+                    p0[k] *= h / h_carried;
             switching_slope(r, t1, x->yn, x->g1, -h, x->f0, x->ys, p1);
             for (int k = 0; k < NROOTS && !handoff; k++)
                 handoff = p0[k] * p1[k] > 0 && /* -p1: slope forwards */
@@ -692,6 +699,12 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
         memcpy(y, x->yn, ns * sizeof *y);
         *t = t1;
         st->exact_steps++;
+        for (int k = 0; k < NROOTS; k++) {
+            x->g0[k] = x->g1[k];
+            p0[k] = -p1[k];
+        }
+        carried = key;
+        h_carried = h;
     }
     *t = target;
     return EXACT_REACHED;
