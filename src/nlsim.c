@@ -497,6 +497,7 @@ typedef struct {
 typedef struct exact_cache {
     exact_map map[EXACT_CACHE];
     size_t next;              /* round-robin replacement */
+    double t_refined;         /* end of the sub-step being re-stepped */
     double hmax[MODE_KEYS];   /* longest sub-step of each mode (0: not yet) */
     double *A, *b, *c, *E4, *Phi2, *f0, *f1, *ys, *yn, *g0, *g1, *gp;
 } exact_cache;
@@ -643,6 +644,9 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
     double *p0 = x->gp, *p1 = x->gp + NROOTS;
     int carried = -1; /* the mode whose g0, p0 the last step left */
     double h_carried = 0;
+    /* A flagged sub-step is first re-stepped in REFINE pieces, so that
+     * CVODE gets only the piece that holds the switch. */
+    enum { REFINE = 8 };
     while (target - *t > 64 * 2.2e-16 * fmax(1.0, target)) {
         int key = mode_key(r, *t, y);
         if (key < 0)
@@ -650,9 +654,12 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
         *status = exact_hmax(r, key, x);
         if (*status != SLEW_OK)
             return EXACT_NONE;
-        const double L = target - *t;
-        const double m = ceil(L / x->hmax[key] * (1 - 1e-12));
-        const double h = L / fmax(m, 1.0), t1 = m > 1 ? *t + h : target;
+        const int refining = *t < x->t_refined && x->t_refined <= target;
+        const double t_end = refining ? x->t_refined : target;
+        const double L = t_end - *t,
+                     hmax = x->hmax[key] / (refining ? REFINE : 1);
+        const double m = ceil(L / hmax * (1 - 1e-12));
+        const double h = L / fmax(m, 1.0), t1 = m > 1 ? *t + h : t_end;
         const exact_map *map;
         *status = exact_map_get(r, key, h, x, st, &map);
         if (*status != SLEW_OK)
@@ -690,6 +697,12 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
                 handoff = p0[k] * p1[k] > 0 && /* -p1: slope forwards */
                           fmin(fabs(x->g0[k]), fabs(x->g1[k])) <=
                               fmax(fabs(p0[k]), fabs(p1[k]));
+        }
+        if (handoff && !refining && t1 - *t > x->hmax[key] / REFINE) {
+            x->t_refined = t1;
+            carried = key;
+            h_carried = h;
+            continue;
         }
         if (handoff) {
             *t_cvode = t1;
@@ -752,6 +765,7 @@ static exact_cache *exact_create(const run_ctx *r, slew_status *status)
     x->g0 = x->yn + ns;
     x->g1 = x->g0 + NROOTS;
     x->gp = x->g1 + NROOTS;
+    x->t_refined = -INFINITY;
     for (size_t k = 0; k < EXACT_CACHE; k++) {
         exact_map *m = &x->map[k];
         m->key = -1;
