@@ -499,7 +499,7 @@ typedef struct exact_cache {
     size_t next;              /* round-robin replacement */
     double t_refined;         /* end of the sub-step being re-stepped */
     double hmax[MODE_KEYS];   /* longest sub-step of each mode (0: not yet) */
-    double *A, *b, *c, *E4, *Phi2, *f0, *f1, *ys, *yn, *g0, *g1, *gp;
+    double *A, *b, *c, *Phi2, *f0, *f1, *ys, *yn, *g0, *g1, *gp;
 } exact_cache;
 
 /* The mode of y at t as a key in [0, MODE_KEYS), or -1 when the engine
@@ -598,14 +598,10 @@ static slew_status exact_map_get(run_ctx *r, int key, double h,
     x->next = (x->next + 1) % EXACT_CACHE;
     m->key = -1;
     exact_system(r, key, x);
-    slew_status s =
-        slew_discretize_hermite_(ns, x->A, x->b, h, m->Phi, m->Eu, NULL);
-    if (s == SLEW_OK)
-        s = slew_discretize_hermite_(ns, x->A, x->c, h, x->Phi2, x->E4, NULL);
+    slew_status s = slew_discretize_hermite_(ns, x->A, x->b, x->c, h, m->Phi,
+                                             m->Eu, m->Ec, NULL);
     if (s != SLEW_OK)
         return s;
-    for (size_t i = 0; i < ns; i++)
-        m->Ec[i] = x->E4[i] + x->E4[2 * ns + i];
     m->key = key;
     m->h = h;
     st->maps++;
@@ -673,12 +669,14 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
             ref_eval(r, t1, -1, &u1, &m1);
             m0 *= h, m1 *= h;
         }
-        for (size_t i = 0; i < ns; i++) {
-            double v = map->Ec[i] + map->Eu[i] * u0 + map->Eu[ns + i] * m0 +
-                       map->Eu[2 * ns + i] * u1 + map->Eu[3 * ns + i] * m1;
-            for (size_t j = 0; j < ns; j++)
-                v += map->Phi[i + j * ns] * y[j];
-            x->yn[i] = v;
+        double *yn = x->yn; /* by columns: contiguous, vectorized */
+        for (size_t i = 0; i < ns; i++)
+            yn[i] = map->Ec[i] + map->Eu[i] * u0 + map->Eu[ns + i] * m0 +
+                    map->Eu[2 * ns + i] * u1 + map->Eu[3 * ns + i] * m1;
+        for (size_t j = 0; j < ns; j++) {
+            const double *col = map->Phi + j * ns, yj = y[j];
+            for (size_t i = 0; i < ns; i++)
+                yn[i] += col[i] * yj;
         }
         if (carried != key)
             switching(r, *t, y, x->g0);
@@ -746,7 +744,7 @@ static exact_cache *exact_create(const run_ctx *r, slew_status *status)
         return NULL;
     const size_t ns = r->ns;
     exact_cache *x = calloc(1, sizeof *x);
-    double *blk = x ? calloc(2 * ns * ns + 10 * ns + 4 * NROOTS, sizeof *blk)
+    double *blk = x ? calloc(2 * ns * ns + 6 * ns + 4 * NROOTS, sizeof *blk)
                     : NULL;
     if (!blk) {
         free(x);
@@ -755,8 +753,7 @@ static exact_cache *exact_create(const run_ctx *r, slew_status *status)
     }
     x->A = blk;
     x->Phi2 = x->A + ns * ns;
-    x->E4 = x->Phi2 + ns * ns;
-    x->b = x->E4 + 4 * ns;
+    x->b = x->Phi2 + ns * ns;
     x->c = x->b + ns;
     x->f0 = x->c + ns;
     x->f1 = x->f0 + ns;

@@ -133,10 +133,11 @@ static void matmul(const char *ta, int m, int n, int k, const double *a,
 /* The augmented exponential above for x' = A x + Bu u, then the Hermite
  * combinations (sim_internal.h). */
 slew_status slew_discretize_hermite_(size_t n, const double *A,
-                                     const double *Bu, double h, double *Phi,
-                                     double *E, int *digits)
+                                     const double *Bu, const double *Bc,
+                                     double h, double *Phi, double *E,
+                                     double *Ec, int *digits)
 {
-    const size_t N = n + 4;
+    const size_t N = n + 4 + (Bc ? 1 : 0);
     double *Z = calloc(N * N, sizeof *Z);
     int ndiag = 9, ni = (int)N, ldwork = ni * (2 * ni + ndiag + 1) + ndiag;
     double *work = malloc((size_t)ldwork * sizeof *work);
@@ -150,8 +151,11 @@ slew_status slew_discretize_hermite_(size_t n, const double *A,
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++)
             Z[i + j * N] = A[i + j * n] * h;
-    for (size_t i = 0; i < n; i++)
+    for (size_t i = 0; i < n; i++) {
         Z[i + n * N] = Bu[i] * h;
+        if (Bc) /* a constant input, the last column: its integral */
+            Z[i + (N - 1) * N] = Bc[i] * h;
+    }
     for (size_t j = 1; j < 4; j++)
         Z[(n + j - 1) + (n + j) * N] = 1.0;
     /* Balancing (diagonal scaling) matters: in x = [q; q'] the block
@@ -179,6 +183,8 @@ slew_status slew_discretize_hermite_(size_t n, const double *A,
         E[n + i] = E1[i] - 4.0 * E2[i] + 6.0 * E3[i];
         E[2 * n + i] = 6.0 * E2[i] - 12.0 * E3[i];
         E[3 * n + i] = -2.0 * E2[i] + 6.0 * E3[i];
+        if (Bc)
+            Ec[i] = Z[i + (N - 1) * N];
     }
     if (digits)
         *digits = mdig;
@@ -196,8 +202,8 @@ static slew_status discretize(const slew_model *m, double h, step_map *map,
                               int *digits)
 {
     map->h = h;
-    return slew_discretize_hermite_(m->nstates, m->A, m->Bu, h, map->Phi,
-                                    map->E, digits);
+    return slew_discretize_hermite_(m->nstates, m->A, m->Bu, NULL, h,
+                                    map->Phi, map->E, NULL, digits);
 }
 
 static slew_status map_alloc(step_map *map, size_t n)
