@@ -28,6 +28,18 @@
  * profile's end are stop times. Output samples t_k = k dt come from
  * CVODE's interpolant.
  *
+ * Exact segments (SLEW_NLSIM_AUTO, the default): between switches the
+ * plant is linear, and it is stepped with the matrix exponential of each
+ * mode's system (the discretization of slew_sim_create, cached per mode)
+ * in sub-steps of at most 1/8 of the mode's fastest period; a sub-step
+ * whose switching functions (the root functions above) change sign, or
+ * turn near zero, is re-stepped in eighths and the piece that holds the
+ * switch goes to CVODE, which locates it as above (docs/physics.md §18).
+ * The same results as CVODE throughout (SLEW_NLSIM_CVODE) to CVODE's
+ * tolerance, some 30 times faster on `slew bench sim`. Backlash,
+ * stiffening and a current limit without La keep CVODE throughout
+ * (slew_nlsim_stats.exact says which ran).
+ *
  * In libslew (links SUNDIALS' sundials_cvode and sundials_nvecserial).
  */
 #ifndef SLEW_NLSIM_H
