@@ -655,6 +655,10 @@ static int exact_advance(run_ctx *r, double *t, double target, double *y,
         const double L = t_end - *t,
                      hmax = x->hmax[key] / (refining ? REFINE : 1);
         const double m = ceil(L / hmax * (1 - 1e-12));
+        if (m > 1e6)
+            return EXACT_NONE; /* over 1e6 sub-steps in one segment: a
+                                  mode too fast to follow, CVODE's stiff
+                                  steps instead */
         const double h = L / fmax(m, 1.0), t1 = m > 1 ? *t + h : t_end;
         const exact_map *map;
         *status = exact_map_get(r, key, h, x, st, &map);
