@@ -130,8 +130,8 @@ static void matmul(const char *ta, int m, int n, int k, const double *a,
     dgemm_(ta, "N", &m, &n, &k, &one, a, &lda, b, &ldb, &zero, c, &m, 1, 1);
 }
 
-/* The augmented exponential above for x' = A x + Bu u, then the Hermite
- * combinations (sim_internal.h). */
+/* The augmented exponential above for x' = A x + Bu u (+ Bc, one more
+ * column), then the Hermite combinations (sim_internal.h). */
 slew_status slew_discretize_hermite_(size_t n, const double *A,
                                      const double *Bu, const double *Bc,
                                      double h, double *Phi, double *E,
@@ -193,6 +193,8 @@ slew_status slew_discretize_hermite_(size_t n, const double *A,
         finite = isfinite(Phi[i]);
     for (size_t i = 0; i < 4 * n && finite; i++)
         finite = isfinite(E[i]);
+    for (size_t i = 0; Bc && i < n && finite; i++)
+        finite = isfinite(Ec[i]);
     free(Z);
     return finite ? SLEW_OK : SLEW_ERR_RANGE;
 }
