@@ -28,6 +28,18 @@
  * profile's end are stop times. Output samples t_k = k dt come from
  * CVODE's interpolant.
  *
+ * Exact segments (SLEW_NLSIM_AUTO, the default): between switches the
+ * plant is linear, and it is stepped with the matrix exponential of each
+ * mode's system (the discretization of slew_sim_create, cached per mode)
+ * in sub-steps of at most 1/8 of the mode's fastest period; a sub-step
+ * whose switching functions (the root functions above) change sign, or
+ * turn near zero, is re-stepped in eighths and the piece that holds the
+ * switch goes to CVODE, which locates it as above (docs/physics.md §18).
+ * The same results as CVODE throughout (SLEW_NLSIM_CVODE) to CVODE's
+ * tolerance, some 30 times faster on `slew bench sim`. Backlash,
+ * stiffening and a current limit without La keep CVODE throughout
+ * (slew_nlsim_stats.exact says which ran).
+ *
  * In libslew (links SUNDIALS' sundials_cvode and sundials_nvecserial).
  */
 #ifndef SLEW_NLSIM_H
@@ -48,6 +60,15 @@ extern "C" {
 /** Most switching events one run accepts (SLEW_ERR_NOCONV above: a
  *  chattering switch). */
 #define SLEW_NLSIM_MAX_EVENTS ((size_t)10000000)
+
+/** How the segments between switches are stepped. */
+typedef enum {
+    SLEW_NLSIM_AUTO = 0, /**< exactly (the matrix exponential of the
+                              segment's linear system) where the plant
+                              allows it, CVODE for the steps that hold a
+                              switch and for the rest */
+    SLEW_NLSIM_CVODE     /**< CVODE throughout */
+} slew_nlsim_integrator;
 
 /** What to simulate. */
 typedef struct {
@@ -74,6 +95,8 @@ typedef struct {
                                by it (the sum of the copies a_i p(t - t_i),
                                as slew step --shaper; every copy's start
                                and end is a stop time); not with release */
+    slew_nlsim_integrator integrator; /**< SLEW_NLSIM_AUTO (default) or
+                               SLEW_NLSIM_CVODE */
 } slew_nlsim_spec;
 
 /** Defaults: servo, 5 modes, a 1 rad step, default window. */
@@ -82,6 +105,13 @@ void slew_nlsim_spec_default(slew_nlsim_spec *spec);
 /** What the integration did. */
 typedef struct {
     double rtol;         /**< relative tolerance used */
+    int exact;           /**< 1: the segments between switches were
+                              stepped exactly (SLEW_NLSIM_AUTO on a plant
+                              that allows it), 0: CVODE throughout */
+    size_t exact_steps;  /**< exact sub-steps taken */
+    size_t handoffs;     /**< sub-steps handed to CVODE (a switching
+                              function changes sign or may do so) */
+    size_t maps;         /**< exact step maps computed (cache misses) */
     size_t steps;        /**< CVODE's internal steps */
     size_t rhs_evals;    /**< right-hand side evaluations */
     size_t events;       /**< switches located (stick, slip, limits,
