@@ -201,7 +201,8 @@ int cli_parse(int argc, char **argv, cli_opt *opts, const char *help)
                 rc = CLI_OPT_BAD;
         }
     }
-    if (rc == CLI_OPT_BAD) /* the caller returns at once: free the lists */
+    /* on an error or --help the caller returns at once: free the lists */
+    if (rc != CLI_OPT_TAKEN)
         for (cli_opt *o = opts; o->name || o->letter; o++)
             if (o->kind == CLI_OPT_DOUBLES) {
                 free(*(double **)o->target);
