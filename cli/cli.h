@@ -345,6 +345,14 @@ void cli_progress_attach(slew_analysis_settings *set, const char *what);
  * size_t[SLEW_SHAPER_MAX_MODES] (count: size_t). */
 int cli_shaper_option(const cli_opt *o, const char *cmd, const char *text);
 int cli_modes_option(const cli_opt *o, const char *cmd, const char *text);
+/* After cli_parse of CLI_SHAPER_OPTS rows, with sys loaded: *out = NULL
+ * without --shaper, else sh designed on sys's exact poles and *out = sh.
+ * 0, or an exit code after one line (--modes-to-cancel without --shaper,
+ * a design that fails). */
+int cli_shaper_design(const cli_opt *opts, const char *cmd,
+                      const slew_system *sys, slew_shaper_kind kind,
+                      const size_t *cancel, size_t ncancel, slew_shaper *sh,
+                      const slew_shaper **out);
 #define CLI_SHAPER_OPTS(kind, modes, nmodes, letter_s, letter_c)             \
     CLI_CUSTOM("shaper", (letter_s), (kind), cli_shaper_option),             \
         {"modes-to-cancel", (letter_c), CLI_OPT_CUSTOM, (modes),            \

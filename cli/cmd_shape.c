@@ -103,6 +103,26 @@ int cli_modes_option(const cli_opt *o, const char *cmd, const char *text)
     return rc;
 }
 
+int cli_shaper_design(const cli_opt *opts, const char *cmd,
+                      const slew_system *sys, slew_shaper_kind kind,
+                      const size_t *cancel, size_t ncancel, slew_shaper *sh,
+                      const slew_shaper **out)
+{
+    *out = NULL;
+    if (!cli_seen(opts, "shaper")) {
+        if (cli_seen(opts, "modes-to-cancel"))
+            return cli_error("--modes-to-cancel: give the --shaper too");
+        return 0;
+    }
+    slew_detail detail;
+    slew_status st = slew_analysis_shaper(sys, kind, cancel, ncancel, sh,
+                                          &detail);
+    if (st != SLEW_OK)
+        return cli_analysis_fail(cmd, st, &detail);
+    *out = sh;
+    return 0;
+}
+
 int cmd_shape(int argc, char **argv)
 {
     const char *out = NULL, *path = NULL, *plotfile = NULL;

@@ -106,7 +106,6 @@ int cmd_sim(int argc, char **argv)
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
     int have_angle = cli_seen(opts, "angle"), shaped = cli_seen(opts, "shaper");
-    int have_cancel = cli_seen(opts, "modes-to-cancel");
     if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
         return CLI_EXIT_USAGE;
     const slew_profile_kind pk = spec.profile.kind;
@@ -122,21 +121,16 @@ int cmd_sim(int argc, char **argv)
         return cli_error("--duration: the %s profile has no maneuver time "
                          "(use --time for the end of the run)",
                          spec.release ? "release" : slew_profile_name(pk));
-    if (have_cancel && !shaped)
-        return cli_error("--modes-to-cancel: give the --shaper too");
     if (shaped && spec.release)
         return cli_error("--shaper: the release has no input to shape");
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
+    int sr = cli_shaper_design(opts, argv[0], &sys, shaper_kind, cancel,
+                               ncancel, &shaper, &spec.shaper);
+    if (sr != 0)
+        return sr;
     slew_detail detail;
-    if (shaped) {
-        slew_status sst = slew_analysis_shaper(&sys, shaper_kind, cancel,
-                                               ncancel, &shaper, &detail);
-        if (sst != SLEW_OK)
-            return cli_analysis_fail(argv[0], sst, &detail);
-        spec.shaper = &shaper;
-    }
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
     set.max_samples = (size_t)STEP_MAX_SAMPLES;

@@ -139,7 +139,6 @@ int cmd_step(int argc, char **argv)
     if (cli_seen(opts, "model"))
         spec.choices = choices;
     int have_angle = cli_seen(opts, "angle"), shaped = cli_seen(opts, "shaper");
-    int have_cancel = cli_seen(opts, "modes-to-cancel");
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
     const size_t nm = spec.choices ? spec.nchoices : 1;
@@ -165,10 +164,6 @@ int cmd_step(int argc, char **argv)
                   "models)");
         goto done;
     }
-    if (have_cancel && !shaped) {
-        cli_error("--modes-to-cancel: give the --shaper too");
-        goto done;
-    }
     if (shaped && pk == SLEW_PROFILE_FREE) {
         cli_error("--shaper: the free profile has no input to shape");
         goto done;
@@ -176,16 +171,13 @@ int cmd_step(int argc, char **argv)
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         goto done;
-    slew_detail detail;
-    if (shaped) {
-        slew_status sst = slew_analysis_shaper(&sys, shaper_kind, cancel,
-                                               ncancel, &shaper, &detail);
-        if (sst != SLEW_OK) {
-            rc = cli_analysis_fail(argv[0], sst, &detail);
-            goto done;
-        }
-        spec.shaper = &shaper;
+    int sr = cli_shaper_design(opts, argv[0], &sys, shaper_kind, cancel,
+                               ncancel, &shaper, &spec.shaper);
+    if (sr != 0) {
+        rc = sr;
+        goto done;
     }
+    slew_detail detail;
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
     cli_progress_attach(&set, "step");
