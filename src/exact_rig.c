@@ -520,8 +520,15 @@ static void search(const rig *r, rootset *rs, double smax, int thorough)
         for (int f = 1; f <= 4; f++) {
             double b = (m + 0.25 * f) * M_PI;
             double w = b * b;
-            if (r->T > 0)
+            if (r->T > 0) {
+                /* the family's Kelvin-Voigt root, of s^2 + T w^2 s + w^2
+                 * (heavily damped near the count's limit, where a start
+                 * near the imaginary axis misses it), while underdamped */
+                double h = 0.5 * r->T * w;
+                if (h < 1)
+                    try_start(r, rs, w * (-h + I * sqrt(1 - h * h)));
                 w = fmin(w, 0.45 / r->T);
+            }
             try_start(r, rs, -1e-3 * w + I * w);
         }
     real_scan(r, rs, smax * 1.05 + 10);
