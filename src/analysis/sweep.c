@@ -547,10 +547,30 @@ typedef struct {
     slew_pole *poles;
 } point_scratch;
 
+/* A taus2 generator, or NULL when out of memory. gsl_rng_alloc would
+ * call GSL's error handler, whose default aborts the process, and
+ * switching the handler off is process-wide (not for a thread of a
+ * team); gsl_rng is a public struct of two pointers, freed by
+ * gsl_rng_free with free(). */
+static gsl_rng *rng_new(void)
+{
+    gsl_rng *r = malloc(sizeof *r);
+    void *state = malloc(gsl_rng_taus2->size);
+    if (!r || !state) {
+        free(r);
+        free(state);
+        return NULL;
+    }
+    r->type = gsl_rng_taus2;
+    r->state = state;
+    gsl_rng_set(r, gsl_rng_default_seed);
+    return r;
+}
+
 /* Called by every thread of a team; sets *nomem if this one failed. */
 static void scratch_alloc(const slew_sweep *sw, point_scratch *ps, int *nomem)
 {
-    ps->rng = gsl_rng_alloc(gsl_rng_taus2);
+    ps->rng = rng_new();
     ps->poles = malloc((sw->modes ? sw->modes : 1) * sizeof *ps->poles);
     if (!ps->rng || !ps->poles) {
 #pragma omp atomic write
