@@ -474,12 +474,74 @@ void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol)
     *n = k;
 }
 
+slew_status slew_roots_check_(const double complex *r, size_t nr, size_t n,
+                              double bound, double rlim,
+                              long (*mult)(void *ctx, double complex s),
+                              long (*count)(void *ctx, double R), void *ctx,
+                              slew_root_check_ *chk)
+{
+    *chk = (slew_root_check_){0, 0.0, -1};
+    double R, a = 0, c = 0;
+    size_t take = 0;
+    if (n > 0) {
+        if (nr < n || cabs(r[n - 1]) >= rlim)
+            return SLEW_ERR_ROOT_COUNT;
+        take = n;
+        while (take < nr && cabs(r[take]) < rlim &&
+               !(cabs(r[take]) > cabs(r[take - 1]) * (1 + 1e-6)))
+            take++;
+        if (take == nr && rlim == INFINITY)
+            return SLEW_ERR_ROOT_COUNT; /* no entry beyond: no gap seen */
+        a = cabs(r[take - 1]);
+        c = take < nr ? fmin(cabs(r[take]), rlim) : rlim;
+        if (!(c > a * (1 + 1e-9)))
+            return SLEW_ERR_ROOT_COUNT;
+        R = 0.5 * (a + c);
+    } else {
+        R = bound;
+        while (take < nr && cabs(r[take]) < R)
+            take++;
+    }
+    long expect = 0;
+    for (size_t i = 0; i < take; i++)
+        expect += mult(ctx, r[i]);
+    long z = count(ctx, R);
+    if (z < 0 && n > 0) {
+        /* the contour passes too close to a root: move it */
+        R = a + 0.37 * (c - a);
+        z = count(ctx, R);
+    }
+    *chk = (slew_root_check_){take, R, z};
+    if (z < 0)
+        return SLEW_ERR_ILLCOND;
+    return z == expect ? SLEW_OK : SLEW_ERR_ROOT_COUNT;
+}
+
 /* Multiplicity a root entry stands for in the count. */
 static long mult(const nd *p, double complex s)
 {
     if (s == 0)
         return p->b == 0 ? 2 : 1;
     return is_real(s) ? 1 : 2;
+}
+
+/* slew_roots_check_'s view of the beam: the count on |s| = R, with the
+ * samples it took (the last count's), and an entry's multiplicity. */
+typedef struct {
+    const nd *p;
+    const series_tab *ct;
+    size_t samples;
+} count_ctx;
+
+static long count_circle(void *ctx, double R)
+{
+    count_ctx *c = ctx;
+    return count_zeros(c->p, c->ct, R, &c->samples);
+}
+
+static long count_mult(void *ctx, double complex s)
+{
+    return mult(((count_ctx *)ctx)->p, s);
 }
 
 /* Finds candidate roots up to |s| ~ smax into rs. */
@@ -606,50 +668,22 @@ static slew_status exact_roots(const slew_exact_nd *par, size_t n,
         if (rs.overflow)
             continue;
         slew_roots_dedupe_(rs.r, &rs.n, 1e-9);
-        double R;
-        size_t take;
-        if (n > 0) {
-            /* the circle goes through the first clear gap from the n-th
-             * root on: two roots of (nearly) one modulus are counted
-             * together, and the list keeps the first n */
-            take = n;
-            while (take < rs.n &&
-                   !(cabs(rs.r[take]) > cabs(rs.r[take - 1]) * (1 + 1e-6)))
-                take++;
-            if (take >= rs.n)
-                continue;
-            R = 0.5 * (cabs(rs.r[take - 1]) + cabs(rs.r[take]));
-        } else {
-            R = bound;
-            take = 0;
-            while (take < rs.n && cabs(rs.r[take]) < R)
-                take++;
-        }
-        long expect = 0;
-        for (size_t i = 0; i < take; i++)
-            expect += mult(&p, rs.r[i]);
-        size_t ns = 0;
-        long z = count_zeros(&p, &ct, R, &ns);
-        if (count) {
-            count->radius = R;
-            count->zeros = z < 0 ? 0 : (size_t)z;
-            count->entries = take;
-            count->samples = ns;
-        }
-        if (z < 0 && n > 0) {
-            /* contour too close to a root: move it */
-            R = cabs(rs.r[take - 1]) +
-                0.37 * (cabs(rs.r[take]) - cabs(rs.r[take - 1]));
-            z = count_zeros(&p, &ct, R, &ns);
-        }
-        if (z < 0) {
-            st = SLEW_ERR_ILLCOND;
+        count_ctx cc = {&p, &ct, 0};
+        slew_root_check_ chk;
+        slew_status cs = slew_roots_check_(rs.r, rs.n, n, bound, INFINITY,
+                                           count_mult, count_circle, &cc,
+                                           &chk);
+        if (chk.radius == 0)
+            continue; /* too few roots to place the circle */
+        if (count)
+            *count = (slew_exact_count){chk.radius,
+                                        chk.zeros < 0 ? 0 : (size_t)chk.zeros,
+                                        chk.take, cc.samples};
+        if (cs != SLEW_OK) {
+            st = cs;
             continue;
         }
-        if (z != expect) {
-            st = SLEW_ERR_ROOT_COUNT;
-            continue;
-        }
+        size_t take = chk.take;
         if (n == 0 && take > cap) {
             st = SLEW_ERR_RANGE;
             break;

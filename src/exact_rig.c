@@ -551,6 +551,10 @@ static long mult(const rig *r, double complex s)
     return cimag(s) == 0 ? 1 : 2;
 }
 
+/* slew_roots_check_'s view of the rig. */
+static long count_circle(void *ctx, double R) { return count_zeros(ctx, R); }
+static long count_mult(void *ctx, double complex s) { return mult(ctx, s); }
+
 slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
                             double complex *out, size_t cap, size_t *found,
                             size_t *counted)
@@ -589,55 +593,24 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
         if (rs.overflow)
             continue;
         slew_roots_dedupe_(rs.r, &rs.n, 1e-8);
-        double R;
-        size_t take;
-        if (n > 0) {
-            /* a circle between the n-th root and the next, inside the
-             * Kelvin-Voigt limit */
-            if (rs.n < n || cabs(rs.r[n - 1]) >= rlim) {
-                if (rlim < INFINITY && thorough) {
-                    st = SLEW_ERR_RANGE;
-                    break;
-                }
-                continue;
-            }
-            /* through the first clear gap from the n-th root on (two
-             * roots of nearly one modulus are counted together) */
-            take = n;
-            while (take < rs.n && cabs(rs.r[take]) < rlim &&
-                   !(cabs(rs.r[take]) > cabs(rs.r[take - 1]) * (1 + 1e-6)))
-                take++;
-            double a = cabs(rs.r[take - 1]);
-            double c = rs.n > take ? fmin(cabs(rs.r[take]), rlim) : rlim;
-            if (rs.n == take && rlim == INFINITY)
-                continue;
-            if (!(c > a * (1 + 1e-9)))
-                continue;
-            R = 0.5 * (a + c);
-        } else {
-            R = bound;
-            take = 0;
-            while (take < rs.n && cabs(rs.r[take]) < R)
-                take++;
+        /* the n-th root beyond the Kelvin-Voigt limit even after the
+         * thorough search: the count cannot reach it */
+        if (n > 0 && rlim < INFINITY && thorough &&
+            (rs.n < n || cabs(rs.r[n - 1]) >= rlim)) {
+            st = SLEW_ERR_RANGE;
+            break;
         }
-        long expect = 0;
-        for (size_t i = 0; i < take; i++)
-            expect += mult(&r, rs.r[i]);
-        long z = count_zeros(&r, R);
-        if (z < 0 && n > 0) {
-            double a = cabs(rs.r[take - 1]);
-            double c = rs.n > take ? fmin(cabs(rs.r[take]), rlim) : rlim;
-            R = a + 0.37 * (c - a);
-            z = count_zeros(&r, R);
-        }
-        if (z < 0) {
-            st = SLEW_ERR_ILLCOND;
+        slew_root_check_ chk;
+        slew_status cs = slew_roots_check_(rs.r, rs.n, n, bound, rlim,
+                                           count_mult, count_circle, &r,
+                                           &chk);
+        if (chk.radius == 0)
+            continue;
+        if (cs != SLEW_OK) {
+            st = cs;
             continue;
         }
-        if (z != expect) {
-            st = SLEW_ERR_ROOT_COUNT;
-            continue;
-        }
+        size_t take = chk.take;
         if (n == 0 && take > cap) {
             st = SLEW_ERR_RANGE;
             break;

@@ -37,4 +37,28 @@ slew_status slew_rig_response_at_(const slew_system *sys, double complex s,
  * compared); in src/exact.c, shared by both root searches. */
 void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol);
 
+/* The argument principle's check of a deduplicated root list r[0..nr)
+ * (sorted by modulus, one entry per conjugate pair), shared by both root
+ * searches. For the first n roots (n > 0): the circle through the first
+ * clear gap from the n-th entry on (entries of nearly one modulus are
+ * counted together), inside rlim (INFINITY: no limit), moved once when
+ * the contour passes too close to a root; for n == 0 the circle |s| =
+ * bound. count(ctx, R) is the number of zeros in |s| < R, or -1 when it
+ * cannot be decided; mult(ctx, s) the multiplicity an entry stands for.
+ * take: the entries inside the circle, radius: the circle counted (0
+ * when the list is too short to place it: search again), zeros: its
+ * count (-1 undecided). SLEW_OK when the count equals the entries'
+ * multiplicities; SLEW_ERR_ROOT_COUNT when it does not or the circle
+ * could not be placed; SLEW_ERR_ILLCOND when the count is undecided. */
+typedef struct {
+    size_t take;
+    double radius;
+    long zeros;
+} slew_root_check_;
+slew_status slew_roots_check_(const double complex *r, size_t nr, size_t n,
+                              double bound, double rlim,
+                              long (*mult)(void *ctx, double complex s),
+                              long (*count)(void *ctx, double R), void *ctx,
+                              slew_root_check_ *chk);
+
 #endif
