@@ -36,5 +36,13 @@ double slew_shaper_duration_(const slew_shaper *sh);
 /* The settings to use: s, or the defaults into *tmp. */
 const slew_analysis_settings *slew_settings_or_default_(
     const slew_analysis_settings *s, slew_analysis_settings *tmp);
+/* The same for a compute that checks them first: *s the settings to use,
+ * the status and detail of slew_analysis_check; with d, the system's
+ * derived quantities too ("bad system" when they fail). */
+slew_status slew_settings_checked_(const slew_analysis_settings *in,
+                                   slew_analysis_settings *tmp,
+                                   const slew_analysis_settings **s,
+                                   const slew_system *sys, slew_derived *d,
+                                   slew_detail *detail);
 
 #endif

@@ -25,14 +25,11 @@ slew_status slew_analysis_map(const slew_system *sys,
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     *out = NULL;
     slew_analysis_settings tmp;
-    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
-    slew_status st = slew_analysis_check(s, detail);
+    const slew_analysis_settings *s;
+    slew_derived d;
+    slew_status st = slew_settings_checked_(s_in, &tmp, &s, sys, &d, detail);
     if (st != SLEW_OK)
         return st;
-    slew_derived d;
-    st = slew_system_derive(sys, &d);
-    if (st != SLEW_OK)
-        return slew_detail_set_(detail, st, "bad system");
     if (!(sys->Kt > 0))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "the map needs Kt > 0 "
                                 "(kL/EI is swept through Kp)");

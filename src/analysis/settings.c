@@ -59,6 +59,19 @@ const slew_analysis_settings *slew_settings_or_default_(
     return tmp;
 }
 
+slew_status slew_settings_checked_(const slew_analysis_settings *in,
+                                   slew_analysis_settings *tmp,
+                                   const slew_analysis_settings **s,
+                                   const slew_system *sys, slew_derived *d,
+                                   slew_detail *detail)
+{
+    *s = slew_settings_or_default_(in, tmp);
+    slew_status st = slew_analysis_check(*s, detail);
+    if (st == SLEW_OK && d && (st = slew_system_derive(sys, d)) != SLEW_OK)
+        return slew_detail_set_(detail, st, "bad system");
+    return st;
+}
+
 static int fraction(double x) { return x > 0 && x < 1; }
 static int positive(double x) { return x > 0 && isfinite(x); }
 

@@ -32,8 +32,9 @@ slew_status slew_analysis_time_window(const slew_pole *p, size_t n,
     if (!win || (n && !p))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     slew_analysis_settings tmp;
-    const slew_analysis_settings *s = slew_settings_or_default_(s_in, &tmp);
-    slew_status st = slew_analysis_check(s, detail);
+    const slew_analysis_settings *s;
+    slew_status st = slew_settings_checked_(s_in, &tmp, &s, NULL, NULL,
+                                            detail);
     if (st != SLEW_OK)
         return st;
     double wosc = INFINITY, wmin = INFINITY, wmax = 0;
