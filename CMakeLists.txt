@@ -55,6 +55,7 @@ set(SLEW_PUBLIC_HEADERS
   include/slew_sweep.h
   include/slew_fit.h
   include/slew_nlsim.h
+  include/slew_bench.h
 )
 
 # libslew: the numerics (slew.h); links LAPACKE, OpenBLAS, SLICOT and libm only.
@@ -77,6 +78,7 @@ set(SLEW_CORE_SOURCES
   src/spin.c
   src/status.c
   src/system.c
+  src/analysis/bench.c
   src/analysis/cost.c
   src/analysis/fit.c
   src/analysis/exact_time.c
@@ -100,6 +102,7 @@ set(SLEW_CORE_SOURCES
 # libslew_io: the file formats (slew_io.h); links libslew, inih, matio.
 set(SLEW_IO_SOURCES
   src/io/fit_files.c
+  src/io/write_bench.c
   src/io/ini.c
   src/io/mat.c
   src/io/number.c
@@ -188,10 +191,7 @@ endif()
 
 if(SLEW_BUILD_CLI)
   set(SLEW_CLI_SOURCES
-    cli/cmd_bench_eigen.c
-    cli/cmd_bench_step.c
-    cli/cmd_bench_locus.c
-    cli/cmd_bench_sim.c
+    cli/cmd_bench.c
     cli/cmd_bode.c
     cli/cmd_compare.c
     cli/cmd_eigen.c
@@ -222,9 +222,9 @@ if(SLEW_BUILD_CLI)
   install(TARGETS slew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Benchmarks (run by `make bench`, never by the tests). The root and
-# simulation benchmarks are `slew bench eigen|step` (one implementation,
-# checked end to end); bench/ holds those without a subcommand.
+# Benchmarks (run by `make bench`, never by the tests). The workloads of
+# `slew bench eigen|step|locus|sim` are in the library (slew_bench.h, one
+# implementation, unit-tested); bench/ holds those without a subcommand.
 if(SLEW_BUILD_BENCH)
   set(SLEW_BENCH_SOURCES
     bench/bench_roots.c
@@ -310,6 +310,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c
+    tests/unit/test_bench.c
     tests/unit/test_locus.c
     tests/unit/test_metrics.c
     tests/unit/test_models.c

@@ -24,10 +24,8 @@ int cmd_eigen(int argc, char **argv);
 int cmd_table2(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_slope(int argc, char **argv);
-int cmd_bench_eigen(int argc, char **argv);
-int cmd_bench_step(int argc, char **argv);
-int cmd_bench_locus(int argc, char **argv);
-int cmd_bench_sim(int argc, char **argv);
+/* bench eigen|step|locus|sim: argv[1] names the workload. */
+int cmd_bench(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_model(int argc, char **argv);
 int cmd_poles(int argc, char **argv);
@@ -324,9 +322,6 @@ int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 int cli_plot_compare(const char *path, const slew_compare *c);
 int cli_plot_map(const char *path, const slew_map *m);
 int cli_plot_time(const char *path, const slew_time_response *r);
-
-/* A monotonic clock in seconds, for the benchmarks. */
-double cli_seconds(void);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */

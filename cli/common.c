@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -624,13 +623,6 @@ int cli_analysis_fail(const char *cmd, slew_status st,
     cli_error("%s: %s", cmd,
               detail && detail->text[0] ? detail->text : slew_status_str(st));
     return st == SLEW_ERR_ARG ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
-}
-
-double cli_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void cli_progress(const char *what, double frac)

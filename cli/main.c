@@ -31,7 +31,7 @@ static const command commands[] = {
     {"shape", cmd_shape, "input shapers from the exact poles"},
     {"sweep", cmd_sweep, "parameter studies on threads and shards"},
     {"sweep-merge", cmd_sweep_merge, "joins the shards of a sweep"},
-    {"bench", NULL, "benchmarks: 'bench eigen', 'bench step', 'bench locus', 'bench sim'"},
+    {"bench", cmd_bench, "benchmarks: 'bench eigen', 'bench step', 'bench locus', 'bench sim'"},
 };
 
 static void usage(FILE *fp)
@@ -43,26 +43,6 @@ static void usage(FILE *fp)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-9s %s\n", commands[i].name, commands[i].summary);
     fputs("\n  --version  print the version\n  --help     this text\n", fp);
-}
-
-static int bench(int argc, char **argv)
-{
-    if (argc < 2)
-        return cli_error("bench: which benchmark? 'eigen', 'step', 'locus' or 'sim'");
-    if (strcmp(argv[1], "eigen") == 0)
-        return cmd_bench_eigen(argc - 1, argv + 1);
-    if (strcmp(argv[1], "step") == 0)
-        return cmd_bench_step(argc - 1, argv + 1);
-    if (strcmp(argv[1], "locus") == 0)
-        return cmd_bench_locus(argc - 1, argv + 1);
-    if (strcmp(argv[1], "sim") == 0)
-        return cmd_bench_sim(argc - 1, argv + 1);
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-        puts("usage: slew bench eigen|step|locus|sim [OPTIONS]  (see --help of each)");
-        return CLI_EXIT_OK;
-    }
-    return cli_error("bench: unknown benchmark '%s' (expected eigen|step|locus|sim)",
-                     argv[1]);
 }
 
 int slew_main(int argc, char **argv)
@@ -80,10 +60,8 @@ int slew_main(int argc, char **argv)
         usage(stdout);
         return CLI_EXIT_OK;
     }
-    if (strcmp(name, "bench") == 0)
-        return bench(argc - 1, argv + 1);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (commands[i].run && strcmp(name, commands[i].name) == 0)
+        if (strcmp(name, commands[i].name) == 0)
             return commands[i].run(argc - 1, argv + 1);
     return cli_error("unknown command '%s' (see 'slew --help')", name);
 }
