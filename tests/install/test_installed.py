@@ -155,7 +155,7 @@ def main():
     if not ok:
         finish()
     for f in ["include/slew.h", "include/slew_io.h", "include/slew_analysis.h", "include/slew_sweep.h",
-              "include/slew_fit.h", "include/slew_nlsim.h",
+              "include/slew_fit.h", "include/slew_nlsim.h", "include/slew_bench.h",
               f"{a.libdir}/libslew.a", f"{a.libdir}/libslew_io.a",
               f"{a.libdir}/pkgconfig/slew.pc", f"{a.libdir}/pkgconfig/slew_io.pc",
               f"{a.libdir}/cmake/slew/slewConfig.cmake",
@@ -168,7 +168,8 @@ def main():
 
     # --- exported symbols, dependencies of the core ---------------------------
     declared = set()
-    for h in ("slew.h", "slew_io.h", "slew_analysis.h", "slew_sweep.h", "slew_fit.h", "slew_nlsim.h"):
+    for h in ("slew.h", "slew_io.h", "slew_analysis.h", "slew_sweep.h", "slew_fit.h", "slew_nlsim.h",
+              "slew_bench.h"):
         with open(os.path.join(stage, "include", h)) as f:
             declared |= set(re.findall(r"\b(slew_\w+)\(", f.read()))
     exported = set()
