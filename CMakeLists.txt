@@ -99,6 +99,7 @@ set(SLEW_CORE_SOURCES
 
 # libslew_io: the file formats (slew_io.h); links libslew, inih, matio.
 set(SLEW_IO_SOURCES
+  src/io/figure.c
   src/io/fit_files.c
   src/io/ini.c
   src/io/mat.c
@@ -307,6 +308,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact_rig.c
     tests/unit/test_fit.c
     tests/unit/test_exact_time.c
+    tests/unit/test_figure.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
     tests/unit/test_bad_numbers.c

@@ -289,15 +289,14 @@ int cli_json_write(json_t *root, const char *path);
  * naming cmd, printed). */
 int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 
-/* Plot through gnuplot into FILE (.svg or .png by extension), written as
- * cli_file_open writes files. Write gnuplot commands (and $data << EOD
- * blocks) to p->gp after cli_plot_open; cli_plot_close finishes and puts
- * the figure in place. gnuplot's stderr is captured: when it fails, its
- * reason becomes the one error line; its warnings on a figure it did draw
- * are not shown. */
+/* Plots through gnuplot into FILE (.svg or .png): the figures of
+ * libslew_io (slew_figures_*, whose rules slew_io.h gives), each message
+ * printed as one line. Write gnuplot commands (and $data << EOD blocks) to
+ * p->gp after cli_plot_open; cli_plot_close finishes and puts the figure in
+ * place. */
 typedef struct {
     FILE *gp;
-    struct cli_plot_run *run; /* private to cli/output.c */
+    slew_figures *figs;
     size_t drawn; /* after cli_plot_close: figures put in place */
 } cli_plot;
 int cli_plot_open(cli_plot *p, const char *path);
@@ -319,7 +318,7 @@ int cli_plot_close(cli_plot *p);
  * on success, -1 after one message. */
 int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
 /* Any library plot: draw(gp, result) (a slew_plot_* wrapper) into path. */
-typedef slew_status (*cli_plot_draw)(FILE *gp, const void *result);
+typedef slew_figure_draw cli_plot_draw;
 int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 int cli_plot_compare(const char *path, const slew_compare *c);
 int cli_plot_map(const char *path, const slew_map *m);

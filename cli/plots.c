@@ -1,15 +1,6 @@
 /* The plots of the dynamics commands (bode, compare, step): the gnuplot
- * scripts of libslew_io (slew_plot_*) run through cli_plot_*. */
+ * scripts of libslew_io (slew_plot_*) drawn through cli_plot_with. */
 #include "cli.h"
-
-int cli_plot_with(const char *path, cli_plot_draw draw, const void *result)
-{
-    cli_plot pl;
-    if (cli_plot_open(&pl, path) != 0)
-        return -1;
-    (void)draw(pl.gp, result); /* a failed write is gnuplot's failure */
-    return cli_plot_close(&pl);
-}
 
 typedef struct {
     const slew_freqresp *r;

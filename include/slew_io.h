@@ -3,7 +3,8 @@
  * @brief libslew_io: the files of slew (system INI files read with
  *        libinih, MATLAB v5 files written with libmatio, the writers of
  *        slew_analysis.h, output files and directories that never lose a
- *        user's file, the report's Markdown, gnuplot scripts).
+ *        user's file, the report's Markdown, gnuplot scripts and the
+ *        figures gnuplot draws from them).
  *
  * A separate library (pkg-config `slew_io`, CMake `slew::slew_io`) so that
  * a program that only needs the numerics of slew.h links neither inih nor
@@ -342,6 +343,91 @@ double slew_report_pole_floor(const slew_report *r);
 
 /** s as a gnuplot string ("...", with " and \ escaped). */
 void slew_gnuplot_string(FILE *gp, const char *s);
+
+/* ------------------------------------------------------------------------ */
+/** @name Figures (gnuplot run into output files)                            */
+/* ------------------------------------------------------------------------ */
+
+/**
+ * Figures drawn by gnuplot into files, one gnuplot process for one or
+ * several figures: slew_figures_open starts gnuplot (`gnuplot` found on
+ * PATH, run directly, not through a shell) on the first figure; write
+ * gnuplot commands (a slew_plot_* script, data inline) to
+ * slew_figures_gnuplot; slew_figures_next ends a figure and starts the
+ * next one (settings start afresh: `reset`); slew_figures_close ends the
+ * last one and puts the figures in place. The rules:
+ *  - a figure's file ends in .svg (gnuplot's svg terminal, 900x600) or
+ *    .png (pngcairo, 1200x800), nothing else (slew_figure_check);
+ *  - each figure is an output file of slew_outfile_open_named: written to
+ *    a temporary beside it (removed on SIGINT, SIGTERM and SIGHUP as the
+ *    output files' are) and put in place on close only when gnuplot
+ *    finished it; a user's file is never half-written. A device or FIFO
+ *    (/dev/stdout: standard output is flushed before gnuplot starts) is
+ *    written by gnuplot itself;
+ *  - gnuplot reads its script as a file (/dev/stdin, about 30 times
+ *    faster than interactive input) and stops at the first error. Its
+ *    stderr is captured, never shown: when it fails, the figures it
+ *    finished before are kept (the first *drawn, in order), the others
+ *    discarded, and msg gets one line naming the first figure lost with
+ *    gnuplot's reason ("gnuplot could not draw 'x.svg': undefined
+ *    variable: foo", without gnuplot's "line N:"); its warnings on a
+ *    figure it drew (an empty range it widened) are dropped;
+ *  - while any figures are open SIGPIPE is ignored (gnuplot dying early
+ *    costs the figure, not the process) and restored by the last close or
+ *    abort; use a set of figures from one thread.
+ * Messages are one line in msg (when msglen > 0), without a program's
+ * prefix, as the output files' are.
+ */
+typedef struct slew_figures slew_figures;
+
+/** SLEW_OK when path names a figure (ends in .svg or .png), else
+ *  SLEW_ERR_ARG and "'PATH' must end in .svg or .png": for a program that
+ *  must refuse a bad figure name before writing any other output. */
+slew_status slew_figure_check(const char *path, char *msg, size_t msglen);
+
+/** Checks path, opens its output file and starts gnuplot on it; *out to
+ *  draw into. SLEW_OK; SLEW_ERR_ARG for a bad name, SLEW_ERR_IO when the
+ *  file cannot be written or gnuplot not run ("cannot draw 'x.svg':
+ *  gnuplot is not installed (or not on PATH)"), SLEW_ERR_NOMEM; on
+ *  failure *out is NULL and nothing is left behind. */
+slew_status slew_figures_open(const char *path, slew_figures **out, char *msg,
+                              size_t msglen);
+
+/** The stream of gnuplot's script: the current figure's commands go
+ *  there, with its terminal and output set (NULL for NULL). */
+FILE *slew_figures_gnuplot(const slew_figures *f);
+
+/** Ends the current figure and starts the next one, into path. SLEW_OK, or
+ *  a failure as for slew_figures_open (the figures so far stay open:
+ *  close them). */
+slew_status slew_figures_next(slew_figures *f, const char *path, char *msg,
+                              size_t msglen);
+
+/** Ends the script, waits for gnuplot and puts the figures it finished in
+ *  place; releases f. SLEW_OK when every figure was drawn and put in
+ *  place; else SLEW_ERR_IO (SLEW_ERR_ARG for NULL) with the line for the
+ *  first one lost. *drawn (may be NULL): the figures put in place, the
+ *  first ones in order. */
+slew_status slew_figures_close(slew_figures *f, size_t *drawn, char *msg,
+                               size_t msglen);
+
+/** Stops gnuplot and discards every figure of f; releases f (NULL is
+ *  fine). */
+void slew_figures_abort(slew_figures *f);
+
+/** Draws into gp (a slew_plot_* call on arg): SLEW_OK, or SLEW_ERR_IO on
+ *  a write error (gnuplot's failure then says why), or another failure. */
+typedef slew_status (*slew_figure_draw)(FILE *gp, const void *arg);
+
+/** One figure in one call: draw(gp, arg) into path. The status of
+ *  slew_figures_open / _close; or draw's own failure other than
+ *  SLEW_ERR_IO (a NULL result...), with "cannot draw 'PATH': why" and no
+ *  figure written. E.g. a Bode plot:
+ *      static slew_status bode(FILE *gp, const void *r)
+ *      { return slew_plot_freqresp(gp, r, 1); }
+ *      ... slew_figure_write("bode.svg", bode, res, msg, sizeof msg) */
+slew_status slew_figure_write(const char *path, slew_figure_draw draw,
+                              const void *arg, char *msg, size_t msglen);
 
 #ifdef __cplusplus
 }
