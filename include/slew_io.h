@@ -304,7 +304,8 @@ slew_status slew_write_report(FILE *fp, const slew_report *r);
 /**
  * The gnuplot commands that draw a result, with the data inline (data
  * blocks), into gnuplot's current terminal and output: the caller runs
- * gnuplot, sets both and ends the figure. SLEW_OK, SLEW_ERR_IO on a write
+ * gnuplot, sets both and ends the figure (slew_figures_* and
+ * slew_figure_write below do all three). SLEW_OK, SLEW_ERR_IO on a write
  * error, SLEW_ERR_ARG for NULL (or a time response without samples).
  *  - slew_plot_freqresp: magnitude and phase (hz: frequencies in Hz);
  *  - slew_plot_compare: the worst pole error against the mode count;
