@@ -360,11 +360,12 @@ void slew_gnuplot_string(FILE *gp, const char *s);
  *  - a figure's file ends in .svg (gnuplot's svg terminal, 900x600) or
  *    .png (pngcairo, 1200x800), nothing else (slew_figure_check);
  *  - each figure is an output file of slew_outfile_open_named: written to
- *    a temporary beside it (removed on SIGINT, SIGTERM and SIGHUP as the
- *    output files' are) and put in place on close only when gnuplot
- *    finished it; a user's file is never half-written. A device or FIFO
- *    (/dev/stdout: standard output is flushed before gnuplot starts) is
- *    written by gnuplot itself;
+ *    a temporary beside it (removed on SIGINT, SIGTERM and SIGHUP and by
+ *    exit() as the output files' are, after killing a gnuplot still
+ *    running, which would create it again) and put in place on close
+ *    only when gnuplot finished it; a user's file is never half-written.
+ *    A device or FIFO (/dev/stdout: standard output is flushed before
+ *    gnuplot starts) is written by gnuplot itself;
  *  - gnuplot reads its script as a file (/dev/stdin, about 30 times
  *    faster than interactive input) and stops at the first error. Its
  *    stderr is captured, never shown: when it fails, the figures it
@@ -375,7 +376,9 @@ void slew_gnuplot_string(FILE *gp, const char *s);
  *    figure it drew (an empty range it widened) are dropped;
  *  - while any figures are open SIGPIPE is ignored (gnuplot dying early
  *    costs the figure, not the process) and restored by the last close or
- *    abort; use a set of figures from one thread.
+ *    abort; gnuplot starts with the signal mask and SIGPIPE as they were.
+ *    At most 16 sets of figures are open at once; use each from one
+ *    thread.
  * Messages are one line in msg (when msglen > 0), without a program's
  * prefix, as the output files' are.
  */

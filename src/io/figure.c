@@ -126,8 +126,10 @@ static void figure_begin(FILE *gp, const figure *f)
 /* Starts gnuplot reading its script from a pipe, its stderr into s->err.
  * The pipe is named as a script file (/dev/stdin): gnuplot then reads it
  * as a file, in blocks, about 30 times faster than interactive input, and
- * stops at the first error. Returns the pipe's write end or -1 with
- * errno. */
+ * stops at the first error. gnuplot is recorded from its start as a child
+ * that writes temporaries (a signal stops it before removing them), and
+ * starts with the signal mask and SIGPIPE as they were before. Returns
+ * the pipe's write end or -1 with errno. */
 static int spawn_gnuplot(struct slew_figures *s)
 {
     int pfd[2];
@@ -140,9 +142,26 @@ static int spawn_gnuplot(struct slew_figures *s)
     posix_spawn_file_actions_adddup2(&fa, pfd[0], STDIN_FILENO);
     posix_spawn_file_actions_adddup2(&fa, fileno(s->err), STDERR_FILENO);
     posix_spawn_file_actions_addclose(&fa, pfd[0]);
+    posix_spawnattr_t at;
+    posix_spawnattr_init(&at);
+    sigset_t held, pipe_set;
+    slew_signals_hold_(&held);
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    posix_spawnattr_setsigmask(&at, &held);
+    posix_spawnattr_setsigdefault(&at, &pipe_set);
+    posix_spawnattr_setflags(&at,
+                             POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     char *argv[] = {"gnuplot", "/dev/stdin", NULL};
     fflush(stdout); /* a plot to /dev/stdout comes after what was printed */
-    int e = posix_spawnp(&s->pid, "gnuplot", &fa, NULL, argv, environ);
+    int e = posix_spawnp(&s->pid, "gnuplot", &fa, &at, argv, environ);
+    if (e == 0 && slew_child_add_(s->pid) != 0) {
+        kill(s->pid, SIGKILL);
+        waitpid(s->pid, NULL, 0);
+        e = EAGAIN; /* too many figures open at once */
+    }
+    slew_signals_release_(&held);
+    posix_spawnattr_destroy(&at);
     posix_spawn_file_actions_destroy(&fa);
     close(pfd[0]);
     if (e != 0) {
@@ -152,6 +171,24 @@ static int spawn_gnuplot(struct slew_figures *s)
         return -1;
     }
     return pfd[1];
+}
+
+/* Waits for gnuplot to end, then forgets and reaps it (see
+ * slew_child_forget_); its status. */
+static int gnuplot_reap(pid_t pid)
+{
+    siginfo_t info;
+    while (waitid(P_PID, (id_t)pid, &info, WEXITED | WNOWAIT) != 0 &&
+           errno == EINTR)
+        ;
+    sigset_t held;
+    slew_signals_hold_(&held);
+    slew_child_forget_(pid);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+    slew_signals_release_(&held);
+    return status;
 }
 
 /* Discards every figure of s and releases it (gnuplot has ended). */
@@ -199,7 +236,7 @@ slew_status slew_figures_open(const char *path, slew_figures **out, char *msg,
         if (w >= 0)
             close(w);
         if (s->pid > 0)
-            waitpid(s->pid, NULL, 0);
+            gnuplot_reap(s->pid);
         figures_free(s);
         return SLEW_ERR_IO;
     }
@@ -285,8 +322,9 @@ static void lost_message(const struct slew_figures *s, const figure *f,
         slew_msg_(msg, msglen, "gnuplot could not draw '%s': %s", f->shown,
                   why);
     else if (WIFSIGNALED(status))
-        slew_msg_(msg, msglen, "gnuplot could not draw '%s': killed by signal %d",
-                  f->shown, WTERMSIG(status));
+        slew_msg_(msg, msglen,
+                  "gnuplot could not draw '%s': killed by signal %d", f->shown,
+                  WTERMSIG(status));
     else
         slew_msg_(msg, msglen,
                   "gnuplot could not draw '%s' (exit status %d, no figure "
@@ -299,9 +337,7 @@ static int gnuplot_wait(struct slew_figures *s)
 {
     fclose(s->gp); /* EPIPE when gnuplot died: its status says why */
     s->gp = NULL;
-    int status = 0;
-    while (waitpid(s->pid, &status, 0) < 0 && errno == EINTR)
-        ;
+    int status = gnuplot_reap(s->pid);
     pipe_restore();
     return status;
 }

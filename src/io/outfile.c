@@ -1,7 +1,8 @@
 /* Output files written so that a user's file is never lost (slew_io.h,
  * "Output files"): what happens to each kind of target, whether two names
  * are one file, and the removal of temporaries on SIGINT, SIGTERM and
- * SIGHUP. The rules for users are in README.md ("Output files"). */
+ * SIGHUP (after stopping the children that write them). The rules for
+ * users are in README.md ("Output files"). */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -13,6 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "outfile_internal.h"
@@ -96,8 +98,19 @@ static void empty_dir(const char *path)
     close(fd);
 }
 
+/* The children that write temporaries (slew_child_add_); changed with
+ * the signals held, as the list of temporaries. */
+enum { MAX_CHILDREN = 16 };
+static pid_t children[MAX_CHILDREN];
+static size_t nchildren;
+
 static void remove_temps(void)
 {
+    for (size_t i = 0; i < nchildren; i++) {
+        kill(children[i], SIGKILL);
+        waitpid(children[i], NULL, 0);
+    }
+    nchildren = 0;
     for (size_t i = ntemps; i-- > 0;)
         if (!temps[i].dir)
             unlink(temps[i].path);
@@ -194,6 +207,29 @@ void slew_signals_release_(const sigset_t *old)
         }
     }
     sigprocmask(SIG_SETMASK, old, NULL);
+}
+
+int slew_child_add_(pid_t pid)
+{
+    sigset_t old;
+    slew_signals_hold_(&old);
+    int rc = nchildren < MAX_CHILDREN ? 0 : -1;
+    if (rc == 0)
+        children[nchildren++] = pid;
+    slew_signals_release_(&old);
+    return rc;
+}
+
+void slew_child_forget_(pid_t pid)
+{
+    sigset_t old;
+    slew_signals_hold_(&old);
+    size_t k = 0;
+    for (size_t i = 0; i < nchildren; i++)
+        if (children[i] != pid)
+            children[k++] = children[i];
+    nchildren = k;
+    slew_signals_release_(&old);
 }
 
 /* Records path (copied); 0, or -1 when out of memory. */

@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <sys/types.h>
 
 /* "..." into msg[0..msglen-1] (NULL or 0: nothing); returns -1. */
 int slew_msg_(char *msg, size_t msglen, const char *fmt, ...)
@@ -26,6 +27,16 @@ void slew_signals_release_(const sigset_t *old);
  * 0, or -1 (message in msg). */
 int slew_temp_dir_add_(const char *dir, char *msg, size_t msglen);
 void slew_temp_dir_forget_(const char *dir);
+
+/* A child process that writes temporaries by name (gnuplot), recorded
+ * while it runs: the cleanup (a signal, exit()) kills and reaps it before
+ * it removes the temporaries, so that it cannot create one again after
+ * them. Add it with the signals held, from its start; forget it once it
+ * has ended but before it is reaped (waitid WNOWAIT), with the signals
+ * held, so that its pid is never someone else's. 0, or -1 when MAX_CHILDREN
+ * are recorded already. */
+int slew_child_add_(pid_t pid);
+void slew_child_forget_(pid_t pid);
 
 /* path with its symbolic links followed (the last target need not exist)
  * and its directory made canonical: the file an output really writes.

@@ -155,7 +155,8 @@ static void abort_leaves_nothing(void **state)
 {
     (void)state;
     skip_without_gnuplot();
-    slew_figures *f = figures((const char *[]){in_dir("a.svg"), in_dir("b.svg")},
+    const char *a = in_dir("a.svg"), *b = in_dir("b.svg");
+    slew_figures *f = figures((const char *[]){a, b},
                               (const char *[]){"plot x\n", "plot x\n"}, 2);
     slew_figures_abort(f);
     assert_int_equal(entries(dir), 0);
@@ -242,6 +243,56 @@ static void signal_removes_the_temporary(void **state)
     assert_int_equal(entries(dir), 0);
 }
 
+/* A gnuplot still running when a signal ends the process must not create
+ * its output again after the temporaries were removed (gnuplot opens the
+ * file at `set output`, and reads on through the script that is left in
+ * its pipe). The stand-in gnuplot reads up to its output's name, has the
+ * signal sent, then waits for the end of its script (the process's end)
+ * and creates the file, as a late gnuplot would; the cleanup must have
+ * stopped it first. done's write end, inherited by the stand-in, tells the
+ * test when both are gone (no timing). */
+static void signal_stops_a_late_gnuplot(void **state)
+{
+    (void)state;
+    assert_int_equal(mkdir(in_dir("bin"), 0700), 0);
+    put(in_dir("bin/gnuplot"),
+        "#!/bin/sh\n"
+        "while read -r line; do\n"
+        "  case $line in 'set output '*) out=${line#set output }; break;; "
+        "esac\n"
+        "done\n"
+        "kill -TERM $PPID\n"
+        "cat >/dev/null\n"
+        "eval touch \"$out\"\n");
+    assert_int_equal(chmod(in_dir("bin/gnuplot"), 0700), 0);
+    int done[2];
+    assert_int_equal(pipe(done), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        close(done[0]);
+        char path[160];
+        snprintf(path, sizeof path, "%s:/usr/bin:/bin", in_dir("bin"));
+        setenv("PATH", path, 1);
+        slew_figures *f;
+        char msg[256];
+        if (slew_figures_open(in_dir("s.svg"), &f, msg, sizeof msg) != SLEW_OK)
+            _exit(3);
+        fflush(slew_figures_gnuplot(f));
+        for (;;)
+            pause();
+    }
+    close(done[1]);
+    char c;
+    assert_int_equal(read(done[0], &c, 1), 0); /* both have ended */
+    close(done[0]);
+    int status;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + SIGTERM);
+    assert_int_equal(entries(dir), 1); /* bin/ only */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +308,8 @@ int main(void)
                                         make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(signal_removes_the_temporary,
                                         make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(signal_stops_a_late_gnuplot, make_dir,
+                                        remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
