@@ -109,6 +109,7 @@ set(SLEW_IO_SOURCES
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_friction_map.c
+  src/io/write_info.c
   src/io/write_json.c
   src/io/write_locus.c
   src/io/write_model.c
@@ -309,6 +310,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact_time.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
+    tests/unit/test_info.c
     tests/unit/test_bad_numbers.c
     tests/unit/test_locus.c
     tests/unit/test_metrics.c

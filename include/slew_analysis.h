@@ -236,6 +236,36 @@ typedef struct {
 slew_status slew_system_plausibility(const slew_system *sys,
                                      slew_plausibility *out);
 
+/**
+ * What `slew info` prints (libslew_io), from sys, its slew_system_derive
+ * d and its slew_system_plausibility pl: the inputs (length, EI, rho, Kt,
+ * Kb, Ra, Im, cv, gear_ratio, hub_inertia, Kp, Kv, then the rig's
+ * payload_mass ... encoder_counts), the derived quantities (k, b_v, J,
+ * I_b, ratio, hub_inertia_nd, damping_nd, tau0, beam_mass,
+ * rotating_inertia, f1_clamped, then I_payload) and the paper's case.
+ *  - table: "System: NAME" (name NULL: "(embedded default)"), a parameter
+ *    table and a derived table (key, meaning, value %.6g, unit), the
+ *    rig's rows only where not 0, a note when the system is nonlinear,
+ *    the case with its kL/EI region;
+ *  - CSV: quantity,value,unit rows (%.17g; the rig's where not 0), the
+ *    last "case,N,-";
+ *  - JSON: {the derived quantities, "case", "warnings": the fields at
+ *    fault ("rho", "EI", "length"), "I_payload", "system": {every input}}.
+ * SLEW_ERR_RANGE for a non-finite number in JSON, SLEW_ERR_IO on a write
+ * error.
+ */
+slew_status slew_write_info(FILE *fp, const char *name,
+                            const slew_system *sys, const slew_derived *d,
+                            const slew_plausibility *pl, slew_format fmt);
+
+/** One line per unit slip pl flags, each starting with prefix (a
+ *  program's "slew: warning: "; NULL for none): the value, what it
+ *  implies ("makes the 0.42 m beam weigh 3297 kg") and the likely slip
+ *  ("a density in kg/m^3?"). Nothing when pl->flags is 0. */
+slew_status slew_write_info_warnings(FILE *fp, const char *prefix,
+                                     const slew_system *sys,
+                                     const slew_plausibility *pl);
+
 /* ------------------------------------------------------------------------ */
 /** @name Models                                                             */
 /* ------------------------------------------------------------------------ */
