@@ -106,6 +106,7 @@ set(SLEW_IO_SOURCES
   src/io/outdir.c
   src/io/outfile.c
   src/io/sweep_files.c
+  src/io/sweep_spec.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_friction_map.c
@@ -328,6 +329,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_spin.c
     tests/unit/test_status.c
     tests/unit/test_sweep.c
+    tests/unit/test_sweep_spec.c
     tests/unit/test_system.c
     tests/unit/test_voltage_plant.c
   )

@@ -2,13 +2,10 @@
  * threads and shards; slew sweep-merge: shards joined in order. The
  * numerics are slew_sweep.h's; here are the options, the sample table's
  * CSV and the streaming of blocks of rows. */
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli.h"
 #include "work_limits.h"
@@ -62,107 +59,6 @@ static const char *merge_help =
 /* Points computed and written per block: bounds the memory (rows are
  * small) and lets progress show. */
 #define BLOCK 2048
-
-static int find_key(const char *name, size_t *k)
-{
-    char msg[256];
-    if (slew_system_key_lookup(name, k, msg, sizeof msg) != SLEW_OK)
-        return cli_error("sweep: %s", msg);
-    return 0;
-}
-
-/* KEY=FROM:TO:N[:log] */
-static int parse_vary(slew_sweep *sw, const char *arg)
-{
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", arg);
-    char *eq = strchr(buf, '=');
-    if (!eq)
-        return cli_error("sweep: --vary %s: expected KEY=FROM:TO:N[:log]", arg);
-    *eq = '\0';
-    size_t k;
-    if (find_key(buf, &k) != 0)
-        return -1;
-    char *f[5] = {0};
-    int nf = 0;
-    for (char *p = eq + 1, *save = NULL; nf < 5 && (f[nf] = strtok_r(p, ":", &save));
-         p = NULL)
-        nf++;
-    double from, to;
-    size_t n;
-    int lg = nf == 4 && strcmp(f[3], "log") == 0;
-    if ((nf != 3 && !lg) || cli_double("--vary FROM", f[0], -1e308, 1e308, 0, &from) ||
-        cli_double("--vary TO", f[1], -1e308, 1e308, 0, &to) ||
-        cli_size("--vary N", f[2], 1, SLEW_SWEEP_MAX_POINTS, &n))
-        return cli_error("sweep: --vary %s: expected KEY=FROM:TO:N[:log]", arg);
-    slew_status st = slew_sweep_grid(sw, k, from, to, n, lg);
-    if (st == SLEW_ERR_RANGE)
-        return cli_error("sweep: --vary: more than %zu points in all",
-                         (size_t)SLEW_SWEEP_MAX_POINTS);
-    if (st != SLEW_OK)
-        return cli_error("sweep: --vary %s: %s", arg,
-                         lg && !(from > 0 && to > 0)
-                             ? "a log axis needs FROM, TO > 0"
-                             : "key given twice, or mixed with --samples or "
-                               "--monte-carlo");
-    return 0;
-}
-
-/* KEY=normal(MU,SD) | uniform(A,B) | lognormal(MU,SD) */
-static int parse_dist(slew_sweep *sw, const char *arg)
-{
-    char key[64], name[16];
-    double a, b;
-    int used = 0;
-    if (sscanf(arg, "%63[^=]=%15[a-z](%lf,%lf)%n", key, name, &a, &b, &used) != 4 ||
-        arg[used] != '\0')
-        return cli_error("sweep: --dist %s: expected KEY=normal(MU,SD), "
-                         "uniform(A,B) or lognormal(MU,SD)", arg);
-    size_t k;
-    if (find_key(key, &k) != 0)
-        return -1;
-    slew_dist_kind kind;
-    if (strcmp(name, "normal") == 0)
-        kind = SLEW_DIST_NORMAL;
-    else if (strcmp(name, "uniform") == 0)
-        kind = SLEW_DIST_UNIFORM;
-    else if (strcmp(name, "lognormal") == 0)
-        kind = SLEW_DIST_LOGNORMAL;
-    else
-        return cli_error("sweep: --dist %s: unknown distribution '%s' "
-                         "(normal, uniform, lognormal)", arg, name);
-    if (slew_sweep_dist(sw, k, kind, a, b) != SLEW_OK)
-        return cli_error("sweep: --dist %s: %s", arg,
-                         kind == SLEW_DIST_UNIFORM ? "needs A < B, finite"
-                                                   : "needs SD > 0, finite, "
-                                                     "and a key given once");
-    return 0;
-}
-
-static int parse_compute(const char *text, unsigned *what)
-{
-    char **items = NULL;
-    size_t n = 0;
-    if (cli_list_split("--compute", text, &items, &n) != 0)
-        return -1;
-    int rc = 0;
-    *what = 0;
-    for (size_t i = 0; i < n && rc == 0; i++) {
-        if (strcmp(items[i], "derived") == 0)
-            *what |= SLEW_SWEEP_DERIVED;
-        else if (strcmp(items[i], "poles") == 0)
-            *what |= SLEW_SWEEP_POLES;
-        else if (strcmp(items[i], "compare") == 0)
-            *what |= SLEW_SWEEP_COMPARE;
-        else if (strcmp(items[i], "metrics") == 0)
-            *what |= SLEW_SWEEP_METRICS;
-        else
-            rc = cli_error("sweep: --compute: unknown item '%s' (derived, "
-                           "poles, compare, metrics)", items[i]);
-    }
-    free(items);
-    return rc;
-}
 
 /* Writes each block of rows as it is computed, with the progress. */
 typedef struct {
@@ -245,11 +141,7 @@ int cmd_sweep(int argc, char **argv)
     if (cli_system_operand(argc, argv, &path) != 0)
         return CLI_EXIT_USAGE;
     slew_sweep_format fmt;
-    if (strcmp(fmt_text, "csv") == 0)
-        fmt = SLEW_SWEEP_CSV;
-    else if (strcmp(fmt_text, "jsonl") == 0)
-        fmt = SLEW_SWEEP_JSONL;
-    else
+    if (slew_sweep_format_parse(fmt_text, &fmt) != SLEW_OK)
         return cli_error("sweep: --format %s: expected csv or jsonl",
                          fmt_text), CLI_EXIT_USAGE;
     int modes_of_points = (nvary > 0) + (samples != NULL) + (mc > 0);
@@ -263,8 +155,9 @@ int cmd_sweep(int argc, char **argv)
         return cli_error("sweep: --compute is required (derived, poles, "
                          "compare)"), CLI_EXIT_USAGE;
     unsigned what;
-    if (parse_compute(compute, &what) != 0)
-        return CLI_EXIT_USAGE;
+    char msg[512];
+    if (slew_sweep_what_parse(compute, &what, msg, sizeof msg) != SLEW_OK)
+        return cli_error("sweep: %s", msg), CLI_EXIT_USAGE;
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
@@ -274,20 +167,18 @@ int cmd_sweep(int argc, char **argv)
     slew_sweep *sw = NULL;
     if (slew_sweep_create(&sys, &sw) != SLEW_OK)
         return cli_error("sweep: cannot use the system"), CLI_EXIT_USAGE;
-    int rc = 0;
-    for (int i = 0; i < nvary && rc == 0; i++)
-        rc = parse_vary(sw, vary.text[i]);
-    char msg[512];
-    if (rc == 0 && samples &&
-        slew_sweep_samples_read(sw, samples, msg, sizeof msg) != SLEW_OK)
-        rc = cli_error("sweep: %s", msg);
-    if (rc == 0 && mc) {
-        rc = slew_sweep_monte_carlo(sw, mc, (unsigned long)seed) == SLEW_OK
-                 ? 0
-                 : cli_error("sweep: --monte-carlo: bad count");
-        for (int i = 0; i < ndist && rc == 0; i++)
-            rc = parse_dist(sw, dists.text[i]);
-    }
+    slew_status st = SLEW_OK;
+    for (int i = 0; i < nvary && st == SLEW_OK; i++)
+        st = slew_sweep_grid_parse(sw, vary.text[i], msg, sizeof msg);
+    if (st == SLEW_OK && samples)
+        st = slew_sweep_samples_read(sw, samples, msg, sizeof msg);
+    if (st == SLEW_OK && mc &&
+        slew_sweep_monte_carlo(sw, mc, (unsigned long)seed) != SLEW_OK)
+        st = (snprintf(msg, sizeof msg, "--monte-carlo: bad count"),
+              SLEW_ERR_ARG);
+    for (int i = 0; i < ndist && st == SLEW_OK; i++)
+        st = slew_sweep_dist_parse(sw, dists.text[i], msg, sizeof msg);
+    int rc = st == SLEW_OK ? 0 : cli_error("sweep: %s", msg);
     if (rc == 0 && slew_sweep_profile(sw, &prof) != SLEW_OK)
         rc = cli_error("sweep: the profile's duration is too short for its "
                        "rates");
@@ -313,7 +204,7 @@ int cmd_sweep(int argc, char **argv)
         slew_sweep_free(&sw);
         return CLI_EXIT_FAIL;
     }
-    slew_status st = slew_write_sweep_head(f.fp, sw, fmt, first, count,
+    st = slew_write_sweep_head(f.fp, sw, fmt, first, count,
                                            shard_i, shard_n);
     row_sink sink = {f.fp, sw, fmt, 0, count};
     if (st == SLEW_OK)

@@ -223,6 +223,31 @@ slew_status slew_system_key_lookup(const char *name, size_t *key, char *msg,
 slew_status slew_sweep_samples_read(slew_sweep *sw, const char *path,
                                     char *msg, size_t len);
 
+/* The text grammar of `slew sweep`'s options. Numbers are of
+ * slew_number_parse's grammar within +-1e308; a failure is SLEW_ERR_ARG
+ * with one line in msg naming the option ("--vary Kp=1:2: expected
+ * KEY=FROM:TO:N[:log]"), the sweep unchanged. */
+
+/** --vary "KEY=FROM:TO:N[:log]" (KEY as slew_system_key_lookup, N
+ *  decimal digits in [1, SLEW_SWEEP_MAX_POINTS]): adds that axis with
+ *  slew_sweep_grid. */
+slew_status slew_sweep_grid_parse(slew_sweep *sw, const char *spec, char *msg,
+                                  size_t len);
+
+/** --dist "KEY=normal(MU,SD)", "KEY=uniform(A,B)" or
+ *  "KEY=lognormal(MU,SD)" (no spaces): slew_sweep_dist of a Monte Carlo
+ *  sweep. */
+slew_status slew_sweep_dist_parse(slew_sweep *sw, const char *spec, char *msg,
+                                  size_t len);
+
+/** --compute: a comma-separated list of derived, poles, compare, metrics
+ *  into slew_sweep_what bits (*what untouched on failure). */
+slew_status slew_sweep_what_parse(const char *list, unsigned *what, char *msg,
+                                  size_t len);
+
+/** "csv" or "jsonl"; SLEW_ERR_ARG (no message) for anything else. */
+slew_status slew_sweep_format_parse(const char *name, slew_sweep_format *fmt);
+
 /** Joins the CSV outputs of the shards of one sweep (paths in any order)
  *  into out in point order, after checking that every file is one (the
  *  "# slew sweep:" head, one header row for all), that they belong to one
