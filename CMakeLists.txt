@@ -308,6 +308,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
     tests/unit/test_fit.c
+    tests/unit/test_fit_curves.c
     tests/unit/test_exact_time.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c

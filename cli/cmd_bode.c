@@ -44,15 +44,6 @@ static const char *help =
     "  --plot FILE    Bode plot (.svg or .png)\n"
     "  -h, --help     this text\n";
 
-/* The output named s (its short name), or SLEW_OUT_COUNT. */
-static slew_output find_signal(const char *s)
-{
-    for (int o = 0; o < SLEW_OUT_COUNT; o++)
-        if (strcmp(s, slew_output_short_name((slew_output)o)) == 0)
-            return (slew_output)o;
-    return SLEW_OUT_COUNT;
-}
-
 /* --output SIG (or FILE, the common meaning) and --signal SIG. */
 typedef struct {
     slew_output out;
@@ -63,10 +54,8 @@ static int signal_option(const cli_opt *o, const char *cmd, const char *text)
 {
     bode_signal *s = o->target;
     int output = strcmp(o->name, "output") == 0;
-    if (find_signal(text) != SLEW_OUT_COUNT) {
-        s->out = find_signal(text);
+    if (slew_output_parse(text, &s->out) == SLEW_OK)
         return 0;
-    }
     if (output && (strchr(text, '.') || strchr(text, '/') ||
                    strcmp(text, "-") == 0)) {
         *s->file = text;

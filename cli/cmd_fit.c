@@ -2,8 +2,6 @@
  * (the exact model) or time record (slew_fit.h). Parse -> fit -> write:
  * the result to standard output, the fitted system file to -o, the plot
  * to --plot. */
-#include <complex.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -46,40 +44,6 @@ static const char *help =
     CLI_FORMAT_HELP
     "  -h, --help           this text\n";
 
-static slew_output find_signal(const char *s)
-{
-    for (int o = 0; o < SLEW_OUT_COUNT; o++)
-        if (strcmp(s, slew_output_short_name((slew_output)o)) == 0 ||
-            strcmp(s, slew_output_name((slew_output)o)) == 0)
-            return (slew_output)o;
-    return SLEW_OUT_COUNT;
-}
-
-/* The keys of --free and their spelling (for the output's names). */
-static int parse_free(const char *text, size_t *keys, size_t *n,
-                      char names[][40])
-{
-    char **items = NULL;
-    size_t ni = 0;
-    if (cli_list_split("--free", text, &items, &ni) != 0)
-        return -1;
-    int rc = 0;
-    if (ni > SLEW_FIT_MAX_FREE)
-        rc = cli_error("fit: --free: %zu keys, at most %d", ni,
-                       SLEW_FIT_MAX_FREE);
-    for (size_t i = 0; i < ni && rc == 0; i++) {
-        char msg[256];
-        if (slew_system_key_lookup(items[i], &keys[i], msg, sizeof msg) !=
-            SLEW_OK)
-            rc = cli_error("fit: --free: %s", msg);
-        else
-            snprintf(names[i], 40, "%.39s", items[i]);
-    }
-    *n = ni;
-    free(items);
-    return rc;
-}
-
 static slew_status write_fit(FILE *fp, const void *f, slew_format fmt)
 {
     return slew_write_fit(fp, f, fmt);
@@ -108,81 +72,35 @@ static int write_fitted(const char *out, const char *start,
     return cli_file_close(&cf);
 }
 
+/* The measurement, the fit's curves on its grid, and their plot. */
 typedef struct {
     const slew_fit *f;
     const slew_fit_file *m;
-    const double complex *start, *fitted;
+    const slew_fit_curves *c;
 } fit_plot;
 
 static slew_status draw_fit(FILE *gp, const void *p)
 {
     const fit_plot *d = p;
-    return slew_plot_fit(gp, d->f, d->m->x, d->m->n, d->m->H, d->start,
-                         d->fitted);
-}
-
-typedef struct {
-    const slew_fit *f;
-    const slew_fit_file *m;
-    const double *start, *fitted;
-} fit_time_plot;
-
-static slew_status draw_fit_time(FILE *gp, const void *p)
-{
-    const fit_time_plot *d = p;
-    return slew_plot_fit_time(gp, d->f, d->m->x, d->m->n, d->m->y, d->start,
-                              d->fitted);
-}
-
-/* A time fit's plot: the model at the start and fitted values on the
- * record's times. */
-static int plot_fit_time(const char *path, const slew_fit *f,
-                         const slew_fit_file *m, const slew_profile *prof,
-                         const slew_fit_settings *set)
-{
-    double *y = malloc(2 * m->n * sizeof *y);
-    if (!y) {
-        cli_fail(SLEW_ERR_NOMEM, "fit: --plot");
-        return -1;
-    }
-    slew_fit_time_data d = {m->n, m->x, m->y, *prof};
-    slew_detail detail;
-    slew_status st = slew_fit_model_time(&f->start, f->output, &d, set, y,
-                                         &detail);
-    if (st == SLEW_OK)
-        st = slew_fit_model_time(&f->fitted, f->output, &d, set, y + m->n,
-                                 &detail);
-    int rc = -1;
-    if (st != SLEW_OK)
-        cli_analysis_fail("fit: --plot", st, &detail);
-    else
-        rc = cli_plot_with(path, draw_fit_time,
-                           &(fit_time_plot){f, m, y, y + m->n});
-    free(y);
-    return rc;
+    const slew_fit_file *m = d->m;
+    return d->f->time_domain
+               ? slew_plot_fit_time(gp, d->f, m->x, m->n, m->y, d->c->y_start,
+                                    d->c->y_fitted)
+               : slew_plot_fit(gp, d->f, m->x, m->n, m->H, d->c->H_start,
+                               d->c->H_fitted);
 }
 
 static int plot_fit(const char *path, const slew_fit *f,
-                    const slew_fit_file *m)
+                    const slew_fit_file *m, const slew_fit_frf_data *frf,
+                    const slew_fit_time_data *rec, const slew_fit_settings *set)
 {
-    double complex *H = malloc(2 * m->n * sizeof *H);
-    if (!H) {
-        cli_fail(SLEW_ERR_NOMEM, "fit: --plot");
-        return -1;
-    }
+    slew_fit_curves *c = NULL;
     slew_detail detail;
-    slew_status st = slew_fit_model_frf(&f->start, f->output, m->x, m->n, H,
-                                        &detail);
-    if (st == SLEW_OK)
-        st = slew_fit_model_frf(&f->fitted, f->output, m->x, m->n, H + m->n,
-                                &detail);
-    int rc = -1;
-    if (st != SLEW_OK)
-        cli_analysis_fail("fit: --plot", st, &detail);
-    else
-        rc = cli_plot_with(path, draw_fit,
-                           &(fit_plot){f, m, H, H + m->n});
-    free(H);
+    slew_status st = slew_fit_curves_compute(f, frf, rec, set, &c, &detail);
+    int rc = st != SLEW_OK
+                 ? (cli_analysis_fail("fit: --plot", st, &detail), -1)
+                 : cli_plot_with(path, draw_fit, &(fit_plot){f, m, c});
+    slew_fit_curves_free(&c);
     return rc;
 }
 
@@ -201,7 +119,7 @@ static int measured_option(const cli_opt *o, const char *cmd,
 static int signal_option(const cli_opt *o, const char *cmd, const char *text)
 {
     (void)cmd;
-    if ((*(slew_output *)o->target = find_signal(text)) != SLEW_OUT_COUNT)
+    if (slew_output_parse(text, o->target) == SLEW_OK)
         return 0;
     return cli_error("fit: --signal: unknown signal '%s' (expected hub, tip, "
                      "tipdef, voltage, current, torque, root, moment, strain, "
@@ -211,14 +129,18 @@ static int signal_option(const cli_opt *o, const char *cmd, const char *text)
 
 typedef struct {
     size_t *keys, *n;
-    char (*names)[40];
+    char (*names)[SLEW_SYSTEM_KEY_SPELLING];
 } fit_free;
 
 static int free_option(const cli_opt *o, const char *cmd, const char *text)
 {
     const fit_free *f = o->target;
     (void)cmd;
-    return parse_free(text, f->keys, f->n, f->names);
+    char msg[256];
+    if (slew_system_keys_parse(text, SLEW_FIT_MAX_FREE, f->keys, f->n,
+                               f->names, msg, sizeof msg) != SLEW_OK)
+        return cli_error("fit: --free: %s", msg);
+    return 0;
 }
 
 static int weights_option(const cli_opt *o, const char *cmd, const char *text)
@@ -245,7 +167,7 @@ int cmd_fit(int argc, char **argv)
     slew_fit_defaults(&set);
     slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
     size_t keys[SLEW_FIT_MAX_FREE], nkeys = 0;
-    char names[SLEW_FIT_MAX_FREE][40];
+    char names[SLEW_FIT_MAX_FREE][SLEW_SYSTEM_KEY_SPELLING];
     fit_free free_keys = {keys, &nkeys, names};
     int rc = CLI_EXIT_USAGE;
     slew_fit_file *data = NULL;
@@ -301,24 +223,19 @@ int cmd_fit(int argc, char **argv)
         goto done;
     }
     slew_detail detail;
-    if (frf) {
-        slew_fit_frf_data d = {data->n, data->x, data->H};
-        st = slew_fit_frf(&start, keys, nkeys, &d, &set, &fit, &detail);
-    } else {
-        slew_fit_time_data d = {data->n, data->x, data->y, prof};
-        st = slew_fit_time(&start, keys, nkeys, &d, &set, &fit, &detail);
-    }
+    const slew_fit_frf_data fd = {data->n, data->x, data->H};
+    const slew_fit_time_data td = {data->n, data->x, data->y, prof};
+    st = frf ? slew_fit_frf(&start, keys, nkeys, &fd, &set, &fit, &detail)
+             : slew_fit_time(&start, keys, nkeys, &td, &set, &fit, &detail);
     if (st != SLEW_OK) {
         rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
     for (size_t j = 0; j < nkeys; j++)
-        snprintf(fit->params[j].name, sizeof fit->params[j].name, "%.39s",
-                 names[j]);
+        memcpy(fit->params[j].name, names[j], sizeof names[j]);
     /* the files first: a failure there must not leave a result printed */
     rc = CLI_EXIT_FAIL;
-    if (plot && (frf ? plot_fit(plot, fit, data)
-                     : plot_fit_time(plot, fit, data, &prof, &set)) != 0)
+    if (plot && plot_fit(plot, fit, data, &fd, &td, &set) != 0)
         goto done;
     if (out && write_fitted(out, path, fit) != 0)
         goto done;

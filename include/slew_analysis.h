@@ -554,6 +554,10 @@ const char *slew_output_unit(slew_output out);
  *  "strain", "tipacc", "payload". */
 const char *slew_output_short_name(slew_output out);
 
+/** The output named name: its short name ("tipdef") or slew_output_name
+ *  ("tip_deflection"). SLEW_ERR_ARG (*out untouched) for any other text. */
+slew_status slew_output_parse(const char *name, slew_output *out);
+
 /** Table, CSV (w_rad_s, <label>_mag_db, <label>_phase_deg ...) or JSON
  *  {output, unit, w_unit, phase_unwrapped, w, series: [{model, mag_db,
  *  phase_deg}]}; hz != 0 prints frequencies in Hz. */

@@ -235,6 +235,27 @@ slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
                                 const slew_fit_settings *s, double *y,
                                 slew_detail *detail);
 
+/** What a plot of a fit draws beside its measurement: the model's
+ *  response at the start and at the fitted values on the measurement's
+ *  grid (owned; slew_fit_curves_free). */
+typedef struct {
+    size_t n;
+    double complex *H_start, *H_fitted; /**< a frequency fit's (else NULL) */
+    double *y_start, *y_fitted;         /**< a time fit's (else NULL) */
+} slew_fit_curves;
+
+/** The curves of fit f (output f->output of f->start and f->fitted): for
+ *  a frequency fit on frf's frequencies (slew_fit_model_frf; rec unused),
+ *  for a time fit at rec's times (slew_fit_model_time with s; frf unused):
+ *  the data the fit was made from. A response that cannot be computed
+ *  fails with its detail, *out NULL. */
+slew_status slew_fit_curves_compute(const slew_fit *f,
+                                    const slew_fit_frf_data *frf,
+                                    const slew_fit_time_data *rec,
+                                    const slew_fit_settings *s,
+                                    slew_fit_curves **out, slew_detail *detail);
+void slew_fit_curves_free(slew_fit_curves **c);
+
 /* ------------------------------------------------------------------------ */
 /** @name Files (libslew_io)                                                 */
 /* ------------------------------------------------------------------------ */

@@ -216,6 +216,21 @@ slew_status slew_write_sweep_rows(FILE *fp, const slew_sweep *sw,
 slew_status slew_system_key_lookup(const char *name, size_t *key, char *msg,
                                    size_t len);
 
+/** Longest spelling of a key slew_system_keys_parse keeps (with the NUL;
+ *  the size of slew_fit_param.name). */
+#define SLEW_SYSTEM_KEY_SPELLING 40
+
+/** A comma-separated list of keys (each as slew_system_key_lookup; a fit's
+ *  --free) into keys[0..*n-1], at most max of them; names (NULL: not
+ *  wanted) receives each as the list spells it (cut at
+ *  SLEW_SYSTEM_KEY_SPELLING - 1 characters). SLEW_ERR_ARG with one line
+ *  in msg: "empty list", "empty item K in 'LIST'", "N keys, at most MAX",
+ *  or the message of slew_system_key_lookup; *n is then 0. */
+slew_status slew_system_keys_parse(const char *list, size_t max, size_t *keys,
+                                   size_t *n,
+                                   char (*names)[SLEW_SYSTEM_KEY_SPELLING],
+                                   char *msg, size_t len);
+
 /** Points from a CSV table: a header row naming keys (as
  *  slew_system_key_lookup), then one row of numbers per point ('#' lines
  *  and blank lines skipped), through slew_sweep_samples. SLEW_ERR_IO,

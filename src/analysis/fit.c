@@ -862,3 +862,60 @@ slew_status slew_fit_model_time(const slew_system *sys, slew_output out,
                                             slew_status_str(st))
                          : SLEW_OK;
 }
+
+slew_status slew_fit_curves_compute(const slew_fit *f,
+                                    const slew_fit_frf_data *frf,
+                                    const slew_fit_time_data *rec,
+                                    const slew_fit_settings *s,
+                                    slew_fit_curves **out, slew_detail *detail)
+{
+    if (detail)
+        detail->text[0] = '\0';
+    if (out)
+        *out = NULL;
+    if (!f || !out || (f->time_domain ? !rec : !frf))
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    size_t n = f->time_domain ? rec->n : frf->n;
+    if (n < 1 || n > SLEW_FIT_MAX_POINTS)
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
+    slew_fit_curves *c = calloc(1, sizeof *c);
+    if (!c)
+        return SLEW_ERR_NOMEM;
+    c->n = n;
+    slew_status st = SLEW_ERR_NOMEM;
+    if (f->time_domain) {
+        c->y_start = malloc(n * sizeof *c->y_start);
+        c->y_fitted = malloc(n * sizeof *c->y_fitted);
+        if (c->y_start && c->y_fitted)
+            st = slew_fit_model_time(&f->start, f->output, rec, s,
+                                     c->y_start, detail);
+        if (st == SLEW_OK)
+            st = slew_fit_model_time(&f->fitted, f->output, rec, s,
+                                     c->y_fitted, detail);
+    } else {
+        c->H_start = malloc(n * sizeof *c->H_start);
+        c->H_fitted = malloc(n * sizeof *c->H_fitted);
+        if (c->H_start && c->H_fitted)
+            st = slew_fit_model_frf(&f->start, f->output, frf->w, n,
+                                    c->H_start, detail);
+        if (st == SLEW_OK)
+            st = slew_fit_model_frf(&f->fitted, f->output, frf->w, n,
+                                    c->H_fitted, detail);
+    }
+    if (st != SLEW_OK)
+        slew_fit_curves_free(&c);
+    *out = c;
+    return st;
+}
+
+void slew_fit_curves_free(slew_fit_curves **c)
+{
+    if (!c || !*c)
+        return;
+    free((*c)->H_start);
+    free((*c)->H_fitted);
+    free((*c)->y_start);
+    free((*c)->y_fitted);
+    free(*c);
+    *c = NULL;
+}

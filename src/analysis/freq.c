@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "analysis_internal.h"
 
@@ -148,6 +149,19 @@ const char *slew_output_short_name(slew_output out)
         [SLEW_OUT_STRAIN] = "strain",         [SLEW_OUT_TIP_ACCELERATION] = "tipacc",
         [SLEW_OUT_PAYLOAD_POSITION] = "payload"};
     return (unsigned)out < SLEW_OUT_COUNT ? names[out] : "?";
+}
+
+slew_status slew_output_parse(const char *name, slew_output *out)
+{
+    if (!name || !out)
+        return SLEW_ERR_ARG;
+    for (int o = 0; o < SLEW_OUT_COUNT; o++)
+        if (strcmp(name, slew_output_short_name((slew_output)o)) == 0 ||
+            strcmp(name, slew_output_name((slew_output)o)) == 0) {
+            *out = (slew_output)o;
+            return SLEW_OK;
+        }
+    return SLEW_ERR_ARG;
 }
 
 void slew_freqresp_free(slew_freqresp **r)

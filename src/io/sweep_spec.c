@@ -191,3 +191,47 @@ slew_status slew_sweep_format_parse(const char *name, slew_sweep_format *fmt)
         return SLEW_ERR_ARG;
     return SLEW_OK;
 }
+
+slew_status slew_system_keys_parse(const char *list, size_t max, size_t *keys,
+                                   size_t *n,
+                                   char (*names)[SLEW_SYSTEM_KEY_SPELLING],
+                                   char *msg, size_t len)
+{
+    if (!list || !keys || !n)
+        return say(msg, len, "no list");
+    *n = 0;
+    if (!*list)
+        return say(msg, len, "empty list");
+    /* the items' emptiness first, then their count, then each key */
+    size_t items = 0;
+    for (const char *p = list;; p += strcspn(p, ",") + 1) {
+        items++;
+        if (strcspn(p, ",") == 0)
+            return say(msg, len, "empty item %zu in '%s'", items, list);
+        if (!p[strcspn(p, ",")])
+            break;
+    }
+    if (items > max)
+        return say(msg, len, "%zu keys, at most %zu", items, max);
+    const char *p = list;
+    for (size_t k = 0; k < items; k++) {
+        size_t w = strcspn(p, ",");
+        char *name = strndup(p, w);
+        if (!name)
+            return say(msg, len, "out of memory");
+        slew_status st = slew_system_key_lookup(name, &keys[k], msg, len);
+        if (st == SLEW_OK && names)
+            snprintf(names[k], SLEW_SYSTEM_KEY_SPELLING, "%.*s",
+                     SLEW_SYSTEM_KEY_SPELLING - 1, name);
+        free(name);
+        if (st != SLEW_OK)
+            return st;
+        p += w + 1;
+    }
+    *n = items;
+    return SLEW_OK;
+}
+
+/* A fit prints the spellings slew_system_keys_parse keeps. */
+_Static_assert(sizeof((slew_fit_param *)0)->name == SLEW_SYSTEM_KEY_SPELLING,
+               "slew_fit_param.name holds a key's spelling");

@@ -17,11 +17,10 @@
 
 static slew_output signal_of(const char *s)
 {
-    for (int o = 0; o < SLEW_OUT_COUNT; o++)
-        if (strcmp(s, slew_output_short_name((slew_output)o)) == 0)
-            return (slew_output)o;
-    fail_msg("unknown signal %s", s);
-    return SLEW_OUT_COUNT;
+    slew_output o;
+    if (slew_output_parse(s, &o) != SLEW_OK)
+        fail_msg("unknown signal %s", s);
+    return o;
 }
 
 /* Runs the fit of case `name` of ref/fit.json (its start file, data and

@@ -1,10 +1,13 @@
-/* The text grammar of a sweep's specification (slew_sweep_grid_parse,
- * slew_sweep_dist_parse, slew_sweep_what_parse, slew_sweep_format_parse):
- * what each accepts, and the one line each refusal leaves in msg. */
+/* The text grammar of the options' values: a sweep's specification
+ * (slew_sweep_grid_parse, slew_sweep_dist_parse, slew_sweep_what_parse,
+ * slew_sweep_format_parse), a list of system keys (slew_system_keys_parse)
+ * and an output's name (slew_output_parse): what each accepts, and the one
+ * line each refusal leaves in msg. */
 #include <stdlib.h>
 
 #include "test_util.h"
 
+#include "slew_analysis.h"
 #include "slew_sweep.h"
 
 static slew_sweep *sweep_of_default(void)
@@ -214,6 +217,72 @@ static void test_format(void **state)
     assert_int_equal(slew_sweep_format_parse(NULL, &f), SLEW_ERR_ARG);
 }
 
+static void test_keys(void **state)
+{
+    (void)state;
+    size_t keys[8], n = 99;
+    char names[8][SLEW_SYSTEM_KEY_SPELLING], msg[256];
+    assert_int_equal(slew_system_keys_parse("EI,hub.inertia,Kp", 8, keys, &n,
+                                            names, msg, sizeof msg),
+                     SLEW_OK);
+    assert_int_equal(n, 3);
+    assert_int_equal(keys[0], key("beam.EI"));
+    assert_int_equal(keys[1], key("hub.inertia"));
+    assert_int_equal(keys[2], key("servo.Kp"));
+    assert_string_equal(names[0], "EI"); /* as the list spells them */
+    assert_string_equal(names[1], "hub.inertia");
+    assert_int_equal(slew_system_keys_parse("kp", 1, keys, &n, NULL, msg,
+                                            sizeof msg),
+                     SLEW_OK);
+    assert_int_equal(keys[0], key("servo.Kp"));
+    const struct {
+        const char *list, *want;
+    } bad[] = {
+        {"", "empty list"},
+        {"EI,", "empty item 2 in 'EI,'"},
+        {",EI", "empty item 1 in ',EI'"},
+        {"a,b,c,d,e,f,g,h,", "empty item 9 in 'a,b,c,d,e,f,g,h,'"},
+        {"EI,Kp,Kv", "3 keys, at most 2"},
+        {"EI,nonsense", "'nonsense' is not a system key (beam.length, "
+                        "beam.EI, servo.Kp, payload.mass, ...)"},
+        {"inertia", "'inertia' names more than one key; give section.key "
+                    "(e.g. hub.inertia or payload.inertia)"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        n = 99;
+        assert_int_equal(slew_system_keys_parse(bad[i].list, 2, keys, &n,
+                                                names, msg, sizeof msg),
+                         SLEW_ERR_ARG);
+        assert_string_equal(msg, bad[i].want);
+        assert_int_equal(n, 0);
+    }
+}
+
+static void test_output_names(void **state)
+{
+    (void)state;
+    for (int o = 0; o < SLEW_OUT_COUNT; o++) {
+        slew_output got = SLEW_OUT_COUNT;
+        assert_int_equal(slew_output_parse(slew_output_short_name(o), &got),
+                         SLEW_OK);
+        assert_int_equal(got, o);
+        got = SLEW_OUT_COUNT;
+        assert_int_equal(slew_output_parse(slew_output_name(o), &got),
+                         SLEW_OK);
+        assert_int_equal(got, o);
+    }
+    slew_output got = SLEW_OUT_STRAIN;
+    assert_int_equal(slew_output_parse("tipdef", &got), SLEW_OK);
+    assert_int_equal(got, SLEW_OUT_TIP_DEFLECTION);
+    const char *bad[] = {"", "Hub", "hub ", "unknown", "?", "tip_"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        got = SLEW_OUT_STRAIN;
+        assert_int_equal(slew_output_parse(bad[i], &got), SLEW_ERR_ARG);
+        assert_int_equal(got, SLEW_OUT_STRAIN);
+    }
+    assert_int_equal(slew_output_parse(NULL, &got), SLEW_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -223,6 +292,8 @@ int main(void)
         cmocka_unit_test(test_dist),
         cmocka_unit_test(test_what),
         cmocka_unit_test(test_format),
+        cmocka_unit_test(test_keys),
+        cmocka_unit_test(test_output_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
