@@ -332,6 +332,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_sweep.c
     tests/unit/test_sweep_spec.c
     tests/unit/test_system.c
+    tests/unit/test_time_warnings.c
     tests/unit/test_voltage_plant.c
   )
   foreach(src ${SLEW_UNIT_TESTS})

@@ -78,29 +78,6 @@ static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
     return slew_write_time(fp, (const slew_time_response *)r, fmt);
 }
 
-/* One line per model whose fastest mode the samples alias. */
-static void warn_aliasing(const slew_time_response *r,
-                          const slew_analysis_settings *set)
-{
-    const double dt = r->window.dt;
-    for (size_t i = 0; i < r->nseries; i++) {
-        const slew_sim_info *info = &r->series[i].info;
-        if (!(info->nyquist_ratio > 1))
-            continue;
-        const double w = info->nyquist_ratio * M_PI / dt;
-        char why[64] = "";
-        if (r->dt_default)
-            snprintf(why, sizeof why, " (for at most %zu samples)",
-                     set->default_samples);
-        fprintf(stderr,
-                "slew: warning: %s %g s%s is above pi/w = %.3g s for the "
-                "fastest mode of %s (w = %.4g rad/s): the samples are "
-                "exact but alias it\n",
-                r->dt_default ? "the default step" : "--dt", dt, why,
-                M_PI / w, r->series[i].name, w);
-    }
-}
-
 int cmd_step(int argc, char **argv)
 {
     const char *out = NULL, *path = NULL, *plot = NULL;
@@ -202,7 +179,7 @@ int cmd_step(int argc, char **argv)
         rc = cli_analysis_fail(argv[0], st, &detail);
         goto done;
     }
-    warn_aliasing(res, &set);
+    slew_write_time_warnings(stderr, "slew: warning: ", res, &set);
     /* The plot first: it is a file of its own, and a failure there must
      * not leave data already written to standard output. */
     rc = plot && cli_plot_time(plot, res) != 0

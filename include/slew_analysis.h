@@ -976,6 +976,15 @@ void slew_time_response_free(slew_time_response **r);
 slew_status slew_write_time(FILE *fp, const slew_time_response *r,
                             slew_format fmt);
 
+/** One line per series whose fastest mode the samples alias
+ *  (nyquist_ratio > 1), each starting with prefix (NULL for none): the
+ *  step ("the default step" with s's default_samples, s NULL: the
+ *  defaults; else "--dt", the option that set it), pi/w and that mode's
+ *  w. Nothing when no series aliases. */
+slew_status slew_write_time_warnings(FILE *fp, const char *prefix,
+                                     const slew_time_response *r,
+                                     const slew_analysis_settings *s);
+
 /* ------------------------------------------------------------------------ */
 /** @name Work estimates                                                     */
 /* ------------------------------------------------------------------------ */

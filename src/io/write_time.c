@@ -234,3 +234,33 @@ slew_status slew_write_time(FILE *fp, const slew_time_response *r,
     }
     return slew_write_status_(fp);
 }
+
+slew_status slew_write_time_warnings(FILE *fp, const char *prefix,
+                                     const slew_time_response *r,
+                                     const slew_analysis_settings *s)
+{
+    if (!fp || !r)
+        return SLEW_ERR_ARG;
+    slew_analysis_settings def;
+    if (!s) {
+        slew_analysis_defaults(&def);
+        s = &def;
+    }
+    const double dt = r->window.dt;
+    for (size_t i = 0; i < r->nseries; i++) {
+        const slew_sim_info *info = &r->series[i].info;
+        if (!(info->nyquist_ratio > 1))
+            continue;
+        const double w = info->nyquist_ratio * M_PI / dt;
+        char why[64] = "";
+        if (r->dt_default)
+            snprintf(why, sizeof why, " (for at most %zu samples)",
+                     s->default_samples);
+        fprintf(fp,
+                "%s%s %g s%s is above pi/w = %.3g s for the fastest mode of "
+                "%s (w = %.4g rad/s): the samples are exact but alias it\n",
+                prefix ? prefix : "", r->dt_default ? "the default step" : "--dt",
+                dt, why, M_PI / w, r->series[i].name, w);
+    }
+    return slew_write_status_(fp);
+}
