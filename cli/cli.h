@@ -262,6 +262,21 @@ typedef slew_status (*cli_writer)(FILE *fp, const void *result,
  * non-finite number). CLI_EXIT_OK or CLI_EXIT_FAIL. */
 int cli_write(const char *out, cli_writer write, const void *result,
               cli_format fmt, const char *cmd);
+/* Defines name, the cli_writer of the library writer `writer` of results
+ * of type T (slew_status writer(FILE *, const T *, slew_format)):
+ *   CLI_WRITER(write_poles, slew_write_poles, slew_poles)
+ * at file scope, without a semicolon. CLI_DRAW likewise defines the
+ * cli_plot_draw of a slew_plot_* function. */
+#define CLI_WRITER(name, writer, T)                                   \
+    static slew_status name(FILE *fp, const void *r, slew_format fmt) \
+    {                                                                 \
+        return writer(fp, (const T *)r, fmt);                         \
+    }
+#define CLI_DRAW(name, plot, T)                        \
+    static slew_status name(FILE *gp, const void *r)   \
+    {                                                  \
+        return plot(gp, (const T *)r);                 \
+    }
 /* One line "slew: <cmd>: <detail>" (or the status text) for a failed
  * compute; returns CLI_EXIT_USAGE for SLEW_ERR_ARG (the input was wrong),
  * CLI_EXIT_FAIL otherwise. */

@@ -78,10 +78,7 @@ static slew_status write_compare(FILE *fp, const void *c, slew_format fmt)
     return slew_write_compare(fp, (const slew_compare *)c, NULL, fmt);
 }
 
-static slew_status write_map(FILE *fp, const void *m, slew_format fmt)
-{
-    return slew_write_map(fp, (const slew_map *)m, fmt);
-}
+CLI_WRITER(write_map, slew_write_map, slew_map)
 
 /* One line when the work is above CLI_MAX_WORK; 0 otherwise. */
 static int refuse_work(double work, const char *cmd, int map)

@@ -41,10 +41,7 @@ static const char *help =
     "  -o, --output FILE     write to FILE instead of standard output\n"
     "  -h, --help            this text\n";
 
-static slew_status write_eigen(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_eigen(fp, (const slew_eigen_table *)r, fmt);
-}
+CLI_WRITER(write_eigen, slew_write_eigen, slew_eigen_table)
 
 /* A SYSTEM file sets the hub, the payload and the beam: no option may set
  * them too. */

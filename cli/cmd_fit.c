@@ -44,10 +44,7 @@ static const char *help =
     CLI_FORMAT_HELP
     "  -h, --help           this text\n";
 
-static slew_status write_fit(FILE *fp, const void *f, slew_format fmt)
-{
-    return slew_write_fit(fp, f, fmt);
-}
+CLI_WRITER(write_fit, slew_write_fit, slew_fit)
 
 /* The fitted system file: refused when a combination is unidentifiable
  * (its values along it are arbitrary). */

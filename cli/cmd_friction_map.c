@@ -31,15 +31,8 @@ static const char *help =
     "  -o, --output FILE   write to FILE instead of standard output\n"
     "  -h, --help      this text\n";
 
-static slew_status write_map(FILE *fp, const void *m, slew_format fmt)
-{
-    return slew_write_friction_map(fp, m, fmt);
-}
-
-static slew_status draw_map(FILE *gp, const void *m)
-{
-    return slew_plot_friction_map(gp, m);
-}
+CLI_WRITER(write_map, slew_write_friction_map, slew_friction_map)
+CLI_DRAW(draw_map, slew_plot_friction_map, slew_friction_map)
 
 int cmd_friction_map(int argc, char **argv)
 {

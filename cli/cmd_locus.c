@@ -23,15 +23,8 @@ static const char *help =
     "  --plot FILE    the s-plane (.svg or .png)\n"
     "  -h, --help     this text\n";
 
-static slew_status write_locus(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_locus(fp, (const slew_locus *)r, fmt);
-}
-
-static slew_status draw_locus(FILE *gp, const void *l)
-{
-    return slew_plot_locus(gp, (const slew_locus *)l);
-}
+CLI_WRITER(write_locus, slew_write_locus, slew_locus)
+CLI_DRAW(draw_locus, slew_plot_locus, slew_locus)
 
 int cmd_locus(int argc, char **argv)
 {

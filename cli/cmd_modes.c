@@ -39,10 +39,7 @@ static const char *help =
     "\"beta\", \"phi\": [...]}, ...]}; with --si also \"si\": {\"length\", \"EI\",\n"
     "\"rho\"}, \"x\" and per mode \"freq_hz\" and \"phi_si\".\n";
 
-static slew_status draw_modes(FILE *gp, const void *g)
-{
-    return slew_plot_modes(gp, g);
-}
+CLI_DRAW(draw_modes, slew_plot_modes, slew_mode_grid)
 static slew_status draw_fig4(FILE *gp, const void *g)
 {
     return slew_plot_fig4(gp, (slew_mode_grid *const *)g);
@@ -63,10 +60,7 @@ static int plot_fig4(const char *path, size_t np)
     return rc;
 }
 
-static slew_status write_modes(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_modes(fp, (const slew_mode_grid *)r, fmt);
-}
+CLI_WRITER(write_modes, slew_write_modes, slew_mode_grid)
 
 int cmd_modes(int argc, char **argv)
 {

@@ -24,15 +24,8 @@ static const char *help =
     "  --plot FILE    pole map (.svg or .png)\n"
     "  -h, --help     this text\n";
 
-static slew_status write_poles(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_poles(fp, (const slew_poles *)r, fmt);
-}
-
-static slew_status draw_poles(FILE *gp, const void *p)
-{
-    return slew_plot_poles(gp, p);
-}
+CLI_WRITER(write_poles, slew_write_poles, slew_poles)
+CLI_DRAW(draw_poles, slew_plot_poles, slew_poles)
 
 /* One --model, "exact" allowed. */
 static int model_choice(const cli_opt *o, const char *cmd, const char *text)

@@ -31,25 +31,10 @@ static const char *help =
     "                      residuals against slew time\n"
     "  -h, --help          this text\n";
 
-static slew_status write_shaper(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_shaper(fp, (const slew_shaper *)r, fmt);
-}
-
-static slew_status draw_shaper(FILE *gp, const void *sh)
-{
-    return slew_plot_shaper(gp, sh);
-}
-
-static slew_status write_slew_times(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_slew_times(fp, r, fmt);
-}
-
-static slew_status draw_slew_times(FILE *gp, const void *r)
-{
-    return slew_plot_slew_times(gp, r);
-}
+CLI_WRITER(write_shaper, slew_write_shaper, slew_shaper)
+CLI_DRAW(draw_shaper, slew_plot_shaper, slew_shaper)
+CLI_WRITER(write_slew_times, slew_write_slew_times, slew_slew_times)
+CLI_DRAW(draw_slew_times, slew_plot_slew_times, slew_slew_times)
 
 /* --slew-times FROM:TO:N into a slew_times_range */
 typedef struct {

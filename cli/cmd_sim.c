@@ -57,10 +57,7 @@ static const char *help =
 
 #define SIM_MAX_MODES ((size_t)100)
 
-static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_time(fp, (const slew_time_response *)r, fmt);
-}
+CLI_WRITER(write_time, slew_write_time, slew_time_response)
 
 /* --profile: a reference profile, or the release from a static shape. */
 static int profile_option(const cli_opt *o, const char *cmd, const char *text)

@@ -23,15 +23,8 @@ static const char *help =
     "JSON: {\"ratio\": [...], \"slope0\": [...], \"tip\": [...],\n"
     "\"slope0_unit_tip\": [...]}.\n";
 
-static slew_status write_slope(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_slope(fp, (const slew_slope *)r, fmt);
-}
-
-static slew_status draw_slope(FILE *gp, const void *s)
-{
-    return slew_plot_slope(gp, s);
-}
+CLI_WRITER(write_slope, slew_write_slope, slew_slope)
+CLI_DRAW(draw_slope, slew_plot_slope, slew_slope)
 
 int cmd_slope(int argc, char **argv)
 {

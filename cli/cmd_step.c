@@ -73,10 +73,7 @@ static const char *help =
     "\n"
     "At most 10000000 samples in all (models x samples).\n";
 
-static slew_status write_time(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_time(fp, (const slew_time_response *)r, fmt);
-}
+CLI_WRITER(write_time, slew_write_time, slew_time_response)
 
 int cmd_step(int argc, char **argv)
 {

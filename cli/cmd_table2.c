@@ -17,10 +17,7 @@ static const char *help =
     "  -o, --output FILE         write to FILE instead of standard output\n"
     "  -h, --help                this text\n";
 
-static slew_status write_table2(FILE *fp, const void *r, slew_format fmt)
-{
-    return slew_write_table2(fp, (const slew_table2 *)r, fmt);
-}
+CLI_WRITER(write_table2, slew_write_table2, slew_table2)
 
 int cmd_table2(int argc, char **argv)
 {
