@@ -106,7 +106,6 @@ set(SLEW_IO_SOURCES
   src/io/outdir.c
   src/io/outfile.c
   src/io/sweep_files.c
-  src/io/sweep_spec.c
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_friction_map.c
