@@ -36,6 +36,18 @@ static void refused(spec_parse parse, slew_sweep *sw, const char *spec,
     assert_string_equal(msg, want);
 }
 
+/* Each of specs[0..n-1] refused with "OPTION SPEC: expected". */
+static void refused_syntax(spec_parse parse, slew_sweep *sw,
+                           const char *option, const char *const *specs,
+                           size_t n, const char *expected)
+{
+    for (size_t i = 0; i < n; i++) {
+        char want[256];
+        snprintf(want, sizeof want, "%s %s: %s", option, specs[i], expected);
+        refused(parse, sw, specs[i], want);
+    }
+}
+
 static void test_grid_accepted(void **state)
 {
     (void)state;
@@ -92,12 +104,9 @@ static void test_grid_refused(void **state)
                             "Kp=x:2:3", "Kp=1:2:0", "Kp=1:2:-3", "Kp=1:2:3.0",
                             "Kp=1::2:3", "Kp=1:inf:3", "Kp=1:2:", "Kp= 1:2:3",
                             "Kp=1e309:2:3"};
-    for (size_t i = 0; i < sizeof syntax / sizeof syntax[0]; i++) {
-        char want[128];
-        snprintf(want, sizeof want, "--vary %s: expected KEY=FROM:TO:N[:log]",
-                 syntax[i]);
-        refused(slew_sweep_grid_parse, sw, syntax[i], want);
-    }
+    refused_syntax(slew_sweep_grid_parse, sw, "--vary", syntax,
+                   sizeof syntax / sizeof syntax[0],
+                   "expected KEY=FROM:TO:N[:log]");
     refused(slew_sweep_grid_parse, sw, "nonsense=1:2:3",
             "'nonsense' is not a system key (beam.length, beam.EI, servo.Kp, "
             "payload.mass, ...)");
@@ -141,14 +150,10 @@ static void test_dist(void **state)
                             "EI=normal(1,2)x", "EI=normal(1,2,3)",
                             "EI=Normal(1,2)", "EI=normal( 1,2)",
                             "EI=normal(nan,1)", "EI=(1,2)", "EI=normal(1,)"};
-    for (size_t i = 0; i < sizeof syntax / sizeof syntax[0]; i++) {
-        char want[160];
-        snprintf(want, sizeof want,
-                 "--dist %s: expected KEY=normal(MU,SD), uniform(A,B) or "
-                 "lognormal(MU,SD)",
-                 syntax[i]);
-        refused(slew_sweep_dist_parse, sw, syntax[i], want);
-    }
+    refused_syntax(slew_sweep_dist_parse, sw, "--dist", syntax,
+                   sizeof syntax / sizeof syntax[0],
+                   "expected KEY=normal(MU,SD), uniform(A,B) or "
+                   "lognormal(MU,SD)");
     refused(slew_sweep_dist_parse, sw, "Kb=gamma(1,2)",
             "--dist Kb=gamma(1,2): unknown distribution 'gamma' (normal, "
             "uniform, lognormal)");
