@@ -113,6 +113,7 @@ set(SLEW_IO_SOURCES
   src/io/write_compare.c
   src/io/write_freqresp.c
   src/io/write_friction_map.c
+  src/io/write_info.c
   src/io/write_json.c
   src/io/write_locus.c
   src/io/write_model.c
@@ -307,10 +308,12 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_exact.c
     tests/unit/test_exact_rig.c
     tests/unit/test_fit.c
+    tests/unit/test_fit_curves.c
     tests/unit/test_exact_time.c
     tests/unit/test_figure.c
     tests/unit/test_ini.c
     tests/unit/test_ini_parse.c
+    tests/unit/test_info.c
     tests/unit/test_bad_numbers.c
     tests/unit/test_bench.c
     tests/unit/test_locus.c
@@ -329,7 +332,9 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_spin.c
     tests/unit/test_status.c
     tests/unit/test_sweep.c
+    tests/unit/test_sweep_spec.c
     tests/unit/test_system.c
+    tests/unit/test_time_warnings.c
     tests/unit/test_voltage_plant.c
   )
   foreach(src ${SLEW_UNIT_TESTS})

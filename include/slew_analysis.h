@@ -236,6 +236,36 @@ typedef struct {
 slew_status slew_system_plausibility(const slew_system *sys,
                                      slew_plausibility *out);
 
+/**
+ * What `slew info` prints (libslew_io), from sys, its slew_system_derive
+ * d and its slew_system_plausibility pl: the inputs (length, EI, rho, Kt,
+ * Kb, Ra, Im, cv, gear_ratio, hub_inertia, Kp, Kv, then the rig's
+ * payload_mass ... encoder_counts), the derived quantities (k, b_v, J,
+ * I_b, ratio, hub_inertia_nd, damping_nd, tau0, beam_mass,
+ * rotating_inertia, f1_clamped, then I_payload) and the paper's case.
+ *  - table: "System: NAME" (name NULL: "(embedded default)"), a parameter
+ *    table and a derived table (key, meaning, value %.6g, unit), the
+ *    rig's rows only where not 0, a note when the system is nonlinear,
+ *    the case with its kL/EI region;
+ *  - CSV: quantity,value,unit rows (%.17g; the rig's where not 0), the
+ *    last "case,N,-";
+ *  - JSON: {the derived quantities, "case", "warnings": the fields at
+ *    fault ("rho", "EI", "length"), "I_payload", "system": {every input}}.
+ * SLEW_ERR_RANGE for a non-finite number in JSON, SLEW_ERR_IO on a write
+ * error.
+ */
+slew_status slew_write_info(FILE *fp, const char *name,
+                            const slew_system *sys, const slew_derived *d,
+                            const slew_plausibility *pl, slew_format fmt);
+
+/** One line per unit slip pl flags, each starting with prefix (a
+ *  program's "slew: warning: "; NULL for none): the value, what it
+ *  implies ("makes the 0.42 m beam weigh 3297 kg") and the likely slip
+ *  ("a density in kg/m^3?"). Nothing when pl->flags is 0. */
+slew_status slew_write_info_warnings(FILE *fp, const char *prefix,
+                                     const slew_system *sys,
+                                     const slew_plausibility *pl);
+
 /* ------------------------------------------------------------------------ */
 /** @name Models                                                             */
 /* ------------------------------------------------------------------------ */
@@ -523,6 +553,10 @@ const char *slew_output_unit(slew_output out);
  *  "tip", "tipdef", "voltage", "current", "torque", "root", "moment",
  *  "strain", "tipacc", "payload". */
 const char *slew_output_short_name(slew_output out);
+
+/** The output named name: its short name ("tipdef") or slew_output_name
+ *  ("tip_deflection"). SLEW_ERR_ARG (*out untouched) for any other text. */
+slew_status slew_output_parse(const char *name, slew_output *out);
 
 /** Table, CSV (w_rad_s, <label>_mag_db, <label>_phase_deg ...) or JSON
  *  {output, unit, w_unit, phase_unwrapped, w, series: [{model, mag_db,
@@ -941,6 +975,15 @@ void slew_time_response_free(slew_time_response **r);
  *  [duration,] dt, samples, modal, hold_error, t, series). */
 slew_status slew_write_time(FILE *fp, const slew_time_response *r,
                             slew_format fmt);
+
+/** One line per series whose fastest mode the samples alias
+ *  (nyquist_ratio > 1), each starting with prefix (NULL for none): the
+ *  step ("the default step" with s's default_samples, s NULL: the
+ *  defaults; else "--dt", the option that set it), pi/w and that mode's
+ *  w. Nothing when no series aliases. */
+slew_status slew_write_time_warnings(FILE *fp, const char *prefix,
+                                     const slew_time_response *r,
+                                     const slew_analysis_settings *s);
 
 /* ------------------------------------------------------------------------ */
 /** @name Work estimates                                                     */
