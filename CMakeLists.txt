@@ -90,6 +90,7 @@ set(SLEW_CORE_SOURCES
   src/analysis/paper.c
   src/analysis/poles.c
   src/analysis/report.c
+  src/analysis/report_compute.c
   src/analysis/settings.c
   src/analysis/shape.c
   src/analysis/sweep.c
@@ -117,6 +118,7 @@ set(SLEW_IO_SOURCES
   src/io/write_plot.c
   src/io/write_poles.c
   src/io/write_report.c
+  src/io/write_report_data.c
   src/io/write_shape.c
   src/io/write_sweep.c
   src/io/write_time.c
@@ -321,6 +323,7 @@ if(SLEW_BUILD_TESTS)
     tests/unit/test_outfile.c
     tests/unit/test_poles.c
     tests/unit/test_profile.c
+    tests/unit/test_report_compute.c
     tests/unit/test_shape.c
     tests/unit/test_sim.c
     tests/unit/test_spin.c

@@ -1,10 +1,9 @@
-/* slew report, private to cli/cmd_report.c (results and Markdown),
- * and cli/report_figures.c (the figures, one gnuplot); the directory is
- * a slew_outdir (replaced only when safe). */
+/* slew report, private to cli/cmd_report.c (options, data files and
+ * Markdown) and cli/report_figures.c (the figures, one gnuplot); the
+ * directory is a slew_outdir (replaced only when safe). */
 #ifndef SLEW_CLI_REPORT_H
 #define SLEW_CLI_REPORT_H
 
-#include <complex.h>
 #include <stdio.h>
 
 #include "cli.h"
@@ -14,24 +13,19 @@
 struct report;
 /* name inside the report's temporary directory (malloc'ed). */
 char *report_path(const struct report *r, const char *name);
-/* A message naming the temporary directory names DIR instead (the reader
- * never sees the temporary). */
-void report_untmp(const struct report *r, char *buf, size_t len);
 
-/* The report being made: what its Markdown shows (slew_write_report),
- * and where and how the CLI makes it. */
+/* The report being made: what its Markdown shows (slew_write_report, its
+ * results slew_analysis_report's), and where and how the CLI makes it. */
 typedef struct report {
     slew_report m;
-    double angle;    /* maneuver angle [rad] */
-    double duration; /* maneuver duration [s], NAN: the policy's */
+    slew_report_options opt;
     slew_outdir *outdir;
-    /* --measured, --measured-signal, --fit: the measured response and
-     * what is fitted to it (owned here; the slew_report points at them) */
+    /* --measured, --fit: the measured response (opt points into it) and
+     * the keys fitted to it, by the names the user gave */
     slew_fit_file *measured;
-    slew_fit *fit;
-    double complex *measured_H; /* exact, then fitted, on its grid */
     size_t fit_keys[SLEW_FIT_MAX_FREE], nfit;
     char fit_names[SLEW_FIT_MAX_FREE][40];
+    const char *fit_name[SLEW_FIT_MAX_FREE];
 } report;
 
 /* "modes", "poles", ...: SLEW_REPORT_FIGURE_NAMES. */

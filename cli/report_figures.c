@@ -10,16 +10,17 @@ const char *const report_fig_name[SLEW_REPORT_NFIG] = SLEW_REPORT_FIGURE_NAMES;
 
 void report_figures(report *r)
 {
-    int have[SLEW_REPORT_NFIG] = {r->m.shapes != NULL,
-                      r->m.exact != NULL || r->m.poles[0] || r->m.poles[1] ||
-                          r->m.poles[2] || r->m.poles[3],
-                      r->m.bode[0] != NULL,
-                      r->m.bode[1] != NULL,
-                      r->m.step != NULL,
-                      r->m.compare != NULL,
-                      r->m.map != NULL,
-                      r->m.locus != NULL,
-                      r->m.friction != NULL};
+    const slew_report_results *x = r->m.res;
+    int have[SLEW_REPORT_NFIG] = {x->shapes != NULL,
+                      x->exact != NULL || x->poles[0] || x->poles[1] ||
+                          x->poles[2] || x->poles[3],
+                      x->bode[0] != NULL,
+                      x->bode[1] != NULL,
+                      x->step != NULL,
+                      x->compare != NULL,
+                      x->map != NULL,
+                      x->locus != NULL,
+                      x->friction != NULL};
     cli_plot p;
     int open = 0, order[SLEW_REPORT_NFIG];
     size_t n = 0;
@@ -53,7 +54,7 @@ void report_figures(report *r)
         drawn = p.drawn;
     }
     cli_errors_keep(NULL, 0);
-    report_untmp(r, why, sizeof why);
+    slew_outdir_untmp(r->outdir, why, sizeof why);
     for (size_t i = 0; i < n; i++)
         r->m.fig[order[i]].ok = i < drawn;
     /* One cause for all: it names the figure gnuplot stopped at. */

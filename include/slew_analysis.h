@@ -1116,6 +1116,167 @@ void slew_locus_free(slew_locus **l);
  *  "zeta", "branch"}, "unstable": null or {"from", "to"}}). */
 slew_status slew_write_locus(FILE *fp, const slew_locus *l, slew_format fmt);
 
+/* ------------------------------------------------------------------------ */
+/** @name The report's computes                                              */
+/* ------------------------------------------------------------------------ */
+
+/** The closed-loop models whose poles and responses a report shows (the
+ *  open-loop ones take a torque input and appear only in the comparison,
+ *  which covers SLEW_REPORT_COMPARE_KINDS), as array initializers. */
+#define SLEW_REPORT_MODEL_KINDS                                                \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2, SLEW_MODEL_CASE3, SLEW_MODEL_SERVO}
+#define SLEW_REPORT_COMPARE_KINDS                                              \
+    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,        SLEW_MODEL_CASE3,              \
+     SLEW_MODEL_SERVO, SLEW_MODEL_OPEN_CLAMPED, SLEW_MODEL_OPEN_PINNED}
+enum { SLEW_REPORT_MODELS = 4 };
+/** Modes per truncated model a report takes at most, and the rows of its
+ *  eigenvalue table (more when it takes more modes). */
+#define SLEW_REPORT_MAX_MODES 40
+#define SLEW_REPORT_EIGEN_ROWS 5
+/** Samples per model of the maneuver at its default time step (the
+ *  settings' default_samples for the report's step): a figure's worth,
+ *  and a data file of a few MB. */
+#define SLEW_REPORT_STEP_SAMPLES ((size_t)20000)
+
+/** Beam eigenvalue sets side by side: the two textbook assumptions and the
+ *  servo-held beam between them (with the hub inertia j when j > 0). */
+enum {
+    SLEW_REPORT_EIG_PINNED,
+    SLEW_REPORT_EIG_SPRING,
+    SLEW_REPORT_EIG_SPRING_J,
+    SLEW_REPORT_EIG_CLAMPED,
+    SLEW_REPORT_NEIG
+};
+
+/** One part of a report: ok, its result is there; otherwise why (one
+ *  line, without a program's prefix) it failed, or why empty when the
+ *  part does not apply to the system (the hub-inertia eigenvalues without
+ *  a hub inertia, the friction map without friction, no measurement). */
+typedef struct {
+    int ok;
+    char why[300];
+} slew_report_part;
+
+/** Why a model is shown in the report's maneuver (the words are
+ *  slew_write_report's). */
+typedef enum {
+    SLEW_REPORT_SHOWN_BEST,     /**< the one the comparison rates closest to
+                                     the exact solution (best_static_ok:
+                                     among those whose static gains are
+                                     right) */
+    SLEW_REPORT_SHOWN_TEXTBOOK, /**< case1, the clamped-free textbook model:
+                                     what that assumption costs */
+    SLEW_REPORT_SHOWN_PAPER     /**< the paper's model for this kL/EI */
+} slew_report_shown;
+
+/** What a report computes beside the system (slew_report_defaults, then
+ *  change what you need). */
+typedef struct {
+    size_t modes;    /**< 4: modes per truncated model, 1..SLEW_REPORT_MAX_MODES */
+    double angle;    /**< 0.5: the maneuver's slew angle [rad], > 0 */
+    double duration; /**< NAN: the maneuver's duration [s] (> 0), NAN: the
+                          time window's (slew_analysis_time_window) */
+    /** A measured frequency response (measured_n 0: none) of the output
+     *  measured_out (SLEW_OUT_HUB_ANGLE or SLEW_OUT_TIP_ANGLE), as
+     *  slew_fit_frf_data: the arrays are the caller's and must outlive the
+     *  result. */
+    size_t measured_n;
+    const double *measured_w;
+    const double complex *measured_H;
+    slew_output measured_out;
+    /** Keys (slew_system_key_name indices) fitted to it (nfit 0: none,
+     *  at most SLEW_FIT_MAX_FREE) and the names the fit shows them by
+     *  (fit_names NULL, or an entry NULL: the fit's own). */
+    const size_t *fit_keys;
+    size_t nfit;
+    const char *const *fit_names;
+} slew_report_options;
+
+/** The defaults above into *o. */
+void slew_report_defaults(slew_report_options *o);
+
+struct slew_fit;          /* slew_fit.h */
+struct slew_friction_map; /* slew_nlsim.h */
+
+/**
+ * What one report shows: the results of the analysis computes for one
+ * system, by SLEW_REPORT_EIG_* and SLEW_REPORT_MODEL_KINDS order. A result
+ * is NULL where its part is not ok (the part says why).
+ */
+typedef struct {
+    /* Inputs. */
+    slew_system sys;
+    slew_derived der;
+    slew_analysis_settings set; /**< the settings used (progress NULL) */
+    size_t modes;               /**< modes per truncated model */
+    /* Results. */
+    slew_eigen_table *eig[SLEW_REPORT_NEIG];
+    slew_report_part eig_part[SLEW_REPORT_NEIG];
+    slew_mode_grid *shapes; /**< the first mode shapes of EIG_SPRING_J */
+    slew_report_part shapes_part;
+    slew_poles *poles[SLEW_REPORT_MODELS];
+    slew_poles *exact; /**< two poles more than the models have */
+    slew_report_part poles_part[SLEW_REPORT_MODELS], exact_part;
+    slew_freqresp *bode[2]; /**< hub angle, tip angle: exact and models */
+    slew_report_part bode_part[2];
+    slew_compare *compare; /**< SLEW_REPORT_COMPARE_KINDS, 1..modes */
+    slew_report_part compare_part;
+    slew_map *map;
+    slew_report_part map_part;
+    /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
+     *  closest to the exact solution, -1 for none; best_static_ok: among
+     *  those whose static gains are right. */
+    int best, best_static_ok;
+    slew_time_response *step; /**< a cycloidal maneuver */
+    slew_report_shown step_shown[SLEW_TIME_MAX_MODELS]; /**< by series */
+    slew_report_part step_part;
+    slew_locus *locus; /**< the exact loop and servo in Kp */
+    slew_report_part locus_part;
+    struct slew_friction_map *friction; /**< with [friction] static > 0 */
+    slew_report_part friction_part;
+    /** The measured response of the options (measured_n 0: none, or the
+     *  exact response on its grid, measured_exact, failed: fit_part), and
+     *  with fit_asked the fit and the exact response at the fitted values
+     *  (measured_fitted; both NULL when the fit failed: fit_part). */
+    size_t measured_n;
+    const double *measured_w;
+    const double complex *measured_H;
+    slew_output measured_out;
+    double complex *measured_exact, *measured_fitted;
+    struct slew_fit *fit;
+    int fit_asked;
+    slew_report_part fit_part;
+} slew_report_results;
+
+/**
+ * Computes every part of a report of sys, in this order (the order of the
+ * progress, and of a report's "first failure"): the poles of the
+ * SLEW_REPORT_MODEL_KINDS models and the exact loop; the eigenvalue sets
+ * (their payload included) and the first 4 mode shapes of EIG_SPRING_J on
+ * 201 points; the hub and tip frequency responses of the exact loop and
+ * the models whose poles were computed; the measured response and its
+ * fit; the comparison of SLEW_REPORT_COMPARE_KINDS at 1..modes modes and
+ * the kL/EI map of the closed-loop models; the best model; the maneuver
+ * (a cycloidal profile of options' angle and duration shown for the
+ * settings' tail_periods after it, at SLEW_REPORT_STEP_SAMPLES) of the
+ * best model, case1 and the paper's model for this kL/EI, each once
+ * (step_shown says why); the root locus in Kp from a hundredth to a
+ * hundred times the system's (60 values, exact and servo at up to 6
+ * modes); with friction the friction map (7 torques, 6 modes). A part that
+ * fails says why in its slew_report_part and does not stop the others.
+ * s NULL: the defaults; its progress is called with the fraction done
+ * (after each part). SLEW_OK and *out (free it with
+ * slew_report_results_free) however many parts failed; SLEW_ERR_ARG for
+ * bad options or settings, the failure of slew_system_derive, SLEW_ERR_NOMEM,
+ * each with detail.
+ */
+slew_status slew_analysis_report(const slew_system *sys,
+                                 const slew_report_options *o,
+                                 const slew_analysis_settings *s,
+                                 slew_report_results **out,
+                                 slew_detail *detail);
+void slew_report_results_free(slew_report_results **r);
+
 #ifdef __cplusplus
 }
 #endif

@@ -162,7 +162,7 @@ typedef struct {
 } slew_fit_combination;
 
 /** What a fit found (owned; slew_fit_free). */
-typedef struct {
+typedef struct slew_fit {
     int time_domain;        /**< 0: frequency response, 1: time record */
     slew_output output;
     size_t nfree;

@@ -151,6 +151,11 @@ slew_outdir *slew_outdir_open(const char *dir, char *msg, size_t msglen);
 /** The temporary directory to write the files into (NULL for NULL). */
 const char *slew_outdir_tmp(const slew_outdir *d);
 
+/** A message in msg[0..len-1] that names the temporary directory names the
+ *  directory instead (as given, without a trailing slash): what a user
+ *  reads never points at the temporary. */
+void slew_outdir_untmp(const slew_outdir *d, char *msg, size_t len);
+
 /** Writes the manifest, publishes the files with the usual permissions
  *  (the umask's) and swaps the directory into place (atomically where the
  *  file system can exchange two names), then removes the earlier one;
@@ -168,30 +173,8 @@ void slew_outdir_abort(slew_outdir *d);
 /** @name The report                                                         */
 /* ------------------------------------------------------------------------ */
 
-/** The closed-loop models whose poles and responses a report shows (the
- *  open-loop ones take a torque input and appear only in the comparison,
- *  which covers SLEW_REPORT_COMPARE_KINDS), as array initializers. */
-#define SLEW_REPORT_MODEL_KINDS                                                \
-    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2, SLEW_MODEL_CASE3, SLEW_MODEL_SERVO}
-#define SLEW_REPORT_COMPARE_KINDS                                              \
-    {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,        SLEW_MODEL_CASE3,              \
-     SLEW_MODEL_SERVO, SLEW_MODEL_OPEN_CLAMPED, SLEW_MODEL_OPEN_PINNED}
-enum { SLEW_REPORT_MODELS = 4 };
-/** Modes per truncated model a report takes at most, and the rows of its
- *  eigenvalue table (more when it takes more modes). */
-#define SLEW_REPORT_MAX_MODES 40
-#define SLEW_REPORT_EIGEN_ROWS 5
-
-/** Beam eigenvalue sets side by side: the two textbook assumptions and the
- *  servo-held beam between them (with the hub inertia j when j > 0), and
- *  their data files (SLEW_REPORT_EIGEN_FILES, an initializer). */
-enum {
-    SLEW_REPORT_EIG_PINNED,
-    SLEW_REPORT_EIG_SPRING,
-    SLEW_REPORT_EIG_SPRING_J,
-    SLEW_REPORT_EIG_CLAMPED,
-    SLEW_REPORT_NEIG
-};
+/** The data files of the eigenvalue sets, by SLEW_REPORT_EIG_* (an
+ *  initializer). */
 #define SLEW_REPORT_EIGEN_FILES                                                \
     {"eigen-pinned.json", "eigen-spring.json", "eigen-spring-hub.json",        \
      "eigen-clamped.json"}
@@ -214,18 +197,11 @@ enum {
     {"modes", "poles", "bode-hub", "bode-tip", "maneuver", "compare",          \
      "compare-map", "locus", "friction-map"}
 
-/** One part of a report: whether it is there, and why not. */
-typedef struct {
-    int ok;
-    char why[300]; /**< when !ok: one line, without a program's prefix */
-} slew_report_part;
-
 /**
- * What one report shows: the results of the analysis computes for one
- * system (a result is NULL where its part failed; the part says why), the
- * figures drawn beside it, and how it was made. slew_write_report turns it
- * into Markdown; the data files and figures are the caller's (`slew
- * report` writes them with the slew_write_* writers and gnuplot).
+ * A report as its Markdown and figures show it: the results of
+ * slew_analysis_report, the figures drawn beside them, and how it was
+ * made. slew_write_report turns it into Markdown, slew_write_report_data
+ * writes the data file behind each part, slew_plot_report draws a figure.
  */
 typedef struct {
     /* How it was made. */
@@ -233,51 +209,9 @@ typedef struct {
     const char *dir;         /**< the directory, as named by the user */
     int argc;                /**< the command line quoted in the heading */
     char *const *argv;
-    size_t modes;        /**< modes per truncated model */
-    const char *fig_ext; /**< ".svg" or ".png" */
-    /* Inputs. */
-    slew_system sys;
-    slew_derived der;
-    slew_analysis_settings set;
-    /* Results, by SLEW_REPORT_EIG_* and SLEW_REPORT_MODEL_KINDS order. */
-    slew_eigen_table *eig[SLEW_REPORT_NEIG];
-    slew_report_part eig_part[SLEW_REPORT_NEIG];
-    slew_mode_grid *shapes; /**< the first mode shapes of EIG_SPRING_J */
-    slew_report_part shapes_part;
-    slew_poles *poles[SLEW_REPORT_MODELS], *exact;
-    slew_report_part poles_part[SLEW_REPORT_MODELS], exact_part;
-    slew_freqresp *bode[2]; /**< hub angle, tip angle */
-    slew_report_part bode_part[2];
-    slew_compare *compare;
-    slew_report_part compare_part;
-    slew_map *map;
-    slew_report_part map_part;
-    slew_time_response *step;
-    slew_report_part step_part;
-    slew_locus *locus;      /**< the exact loop's root locus in Kp */
-    slew_report_part locus_part;
-    slew_friction_map *friction; /**< the hub-friction map (NULL without
-                                      [friction] static > 0, or failed:
-                                      friction_part) */
-    slew_report_part friction_part;
-    /** A measured frequency response (NULL: none), drawn on the Bode
-     *  figure of its output measured_out (hub or tip angle) beside the
-     *  exact response on its grid (measured_exact); with a fit of the
-     *  keys the user named, the fit and the exact response at the fitted
-     *  values (measured_fitted; both NULL without one, fit_part says
-     *  why when it failed). */
-    const slew_fit_file *measured;
-    const char *measured_path;
-    slew_output measured_out;
-    const double complex *measured_exact, *measured_fitted;
-    const slew_fit *fit;
-    int fit_asked;
-    slew_report_part fit_part;
-    const char *step_why[SLEW_TIME_MAX_MODELS]; /**< why each is shown */
-    /** The model (SLEW_REPORT_MODEL_KINDS index) slew_compare_best rates
-     *  closest to the exact solution, -1 for none; best_static_ok: among
-     *  those whose static gains are right. */
-    int best, best_static_ok;
+    const char *fig_ext;       /**< ".svg" or ".png" */
+    const char *measured_path; /**< the measured response's file */
+    slew_report_results *res;  /**< what it shows (the caller's) */
     /* Figures (fig[k].ok: drawn, as SLEW_REPORT_FIGURE_NAMES[k] fig_ext). */
     slew_report_part fig[SLEW_REPORT_NFIG];
     double pole_floor; /**< zeta of the pole map's bottom line, 0: none */
@@ -285,6 +219,32 @@ typedef struct {
     size_t nwarn;
     char first_warn[400];
 } slew_report;
+
+/**
+ * Writes the data file of every part of r->res that is there into the
+ * temporary directory of d, as JSON (the slew_write_* writers, as `slew
+ * poles/bode/compare/step/... --format json` print them; each file atomic,
+ * slew_outfile): poles-MODEL.json, poles-exact.json,
+ * SLEW_REPORT_EIGEN_FILES, modes.json, bode-hub.json, bode-tip.json,
+ * compare.json, compare-map.json, step.json, locus.json and
+ * friction-map.json. A file that cannot be written fails its part (why
+ * names the file in d's directory, not the temporary one) and frees its
+ * result. Counts every failed part of r->res (computed or written) into
+ * r->nwarn, the first as "WHAT: why" in r->first_warn. SLEW_OK, or
+ * SLEW_ERR_ARG for NULL.
+ */
+slew_status slew_write_report_data(slew_report *r, slew_outdir *d);
+
+/** Counts the figures of r not drawn (fig[k].ok 0; the friction map's
+ *  only for a system with friction) into r->nwarn after its parts, as
+ *  "NAME figure: why". */
+void slew_report_count_figures(slew_report *r);
+
+/** Writes r's Markdown (slew_write_report) into d as report.md, atomic as
+ *  the data files. SLEW_OK, or SLEW_ERR_IO with one line in msg naming the
+ *  file in d's directory (SLEW_ERR_ARG for NULL). */
+slew_status slew_write_report_markdown(const slew_report *r, slew_outdir *d,
+                                       char *msg, size_t msglen);
 
 /** Writes the report r as Markdown (report.md) to fp. SLEW_OK, or
  *  SLEW_ERR_IO on a write error. */

@@ -157,7 +157,7 @@ slew_status slew_time_dominant_frequency(const slew_time_response *r,
 /** The paper's Discussion as a figure: the open loop (Kp = Kv = 0, the
  *  case-1 model: clamped-free modes and the hub's rotation) released from a tip deflection, its residual tip
  *  vibration's frequency against the hub's static friction. */
-typedef struct {
+typedef struct slew_friction_map {
     size_t n;            /**< friction torques */
     double *torque;      /**< n static friction torques T_s [N m]
                               (log-spaced; T_c = T_s, or the system's

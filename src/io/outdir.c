@@ -291,6 +291,18 @@ const char *slew_outdir_tmp(const slew_outdir *r)
     return r ? r->tmp : NULL;
 }
 
+void slew_outdir_untmp(const slew_outdir *r, char *msg, size_t len)
+{
+    char *hit = r && msg ? strstr(msg, r->tmp) : NULL;
+    if (!hit)
+        return;
+    char *rest = strdup(hit + strlen(r->tmp));
+    if (!rest)
+        return;
+    snprintf(hit, len - (size_t)(hit - msg), "%s%s", r->dir, rest);
+    free(rest);
+}
+
 /* mkdtemp and the atomic output files are private (0700, 0600) while
  * being written; the finished report gets the usual umask permissions.
  * The report directory is flat. */

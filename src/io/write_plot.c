@@ -419,12 +419,12 @@ static void block(FILE *gp, const char *name, size_t n, const double *x,
 
 static void draw_modes(const slew_report *r, FILE *gp)
 {
-    const slew_mode_grid *g = r->shapes;
+    const slew_mode_grid *g = r->res->shapes;
     fprintf(gp, "set title 'Mode shapes of the beam on the servo spring "
                 "(kL/EI = %.4g, j = %.4g)'\n"
                 "set xlabel 'ξ = x/L'\nset ylabel 'φ_i (mass-normalized)'\n"
                 "set key outside right top\n",
-            r->der.ratio, r->der.hub_inertia_nd);
+            r->res->der.ratio, r->res->der.hub_inertia_nd);
     for (size_t i = 0; i < g->n; i++) {
         char name[48];
         snprintf(name, sizeof name, "m%zu", i + 1);
@@ -445,11 +445,11 @@ static size_t pole_sets(const slew_report *r, const slew_poles **sets,
                         double *zmin, double *zmax)
 {
     size_t ns = 0;
-    if (r->exact)
-        sets[ns++] = r->exact;
+    if (r->res->exact)
+        sets[ns++] = r->res->exact;
     for (int m = 0; m < SLEW_REPORT_MODELS; m++)
-        if (r->poles[m])
-            sets[ns++] = r->poles[m];
+        if (r->res->poles[m])
+            sets[ns++] = r->res->poles[m];
     *zmin = INFINITY;
     *zmax = 0;
     for (size_t s = 0; s < ns; s++)
@@ -517,35 +517,35 @@ static void draw_poles(const slew_report *r, FILE *gp)
  * frequency. 0: none for this figure; 1: measured; 2: and fitted. */
 static int measured_block(const slew_report *r, int k, FILE *gp)
 {
-    const slew_fit_file *m = r->measured;
+    const slew_report_results *m = r->res;
     slew_output want = k == 0 ? SLEW_OUT_HUB_ANGLE : SLEW_OUT_TIP_ANGLE;
-    if (!m || !r->measured_exact || r->measured_out != want || m->n == 0)
+    size_t n = m->measured_n;
+    const double *w = m->measured_w;
+    if (!m->measured_exact || m->measured_out != want || n == 0)
         return 0;
-    int fitted = r->measured_fitted != NULL;
-    double *pol = malloc(6 * m->n * sizeof *pol);
+    int fitted = m->measured_fitted != NULL;
+    double *pol = malloc(6 * n * sizeof *pol);
     if (!pol)
         return 0;
-    const double complex *H[3] = {m->H, r->measured_exact,
-                                  fitted ? r->measured_fitted : m->H};
+    const double complex *H[3] = {m->measured_H, m->measured_exact,
+                                  fitted ? m->measured_fitted : m->measured_H};
     for (int j = 0; j < 3; j++)
-        slew_polar_unwrapped_(H[j], m->n, pol + 2 * j * m->n,
-                              pol + (2 * j + 1) * m->n);
+        slew_polar_unwrapped_(H[j], n, pol + 2 * j * n, pol + (2 * j + 1) * n);
     /* the turn: the exact curve of the figure at the nearest grid point */
-    const slew_freqresp *b = r->bode[k];
+    const slew_freqresp *b = m->bode[k];
     size_t near = 0;
     for (size_t i = 1; i < b->n; i++)
-        if (fabs(log(b->w[i] / m->x[0])) < fabs(log(b->w[near] / m->x[0])))
+        if (fabs(log(b->w[i] / w[0])) < fabs(log(b->w[near] / w[0])))
             near = i;
     double turn = 360 * nearbyint((b->series[0].phase_deg[near] -
-                                   pol[3 * m->n]) / 360);
-    size_t stride = (2 * m->n + SLEW_PLOT_MAX_POINTS / 2 - 1) /
+                                   pol[3 * n]) / 360);
+    size_t stride = (2 * n + SLEW_PLOT_MAX_POINTS / 2 - 1) /
                     (SLEW_PLOT_MAX_POINTS / 2);
     fputs("$meas << EOD\n", gp);
-    for (size_t i = 0; i < m->n; i++)
-        if (i % stride == 0 || i + 1 == m->n)
-            fprintf(gp, "%.10g %.8g %.8g %.8g %.8g\n", SLEW_HZ(m->x[i]),
-                    pol[i], pol[m->n + i] + turn, pol[4 * m->n + i],
-                    pol[5 * m->n + i] + turn);
+    for (size_t i = 0; i < n; i++)
+        if (i % stride == 0 || i + 1 == n)
+            fprintf(gp, "%.10g %.8g %.8g %.8g %.8g\n", SLEW_HZ(w[i]), pol[i],
+                    pol[n + i] + turn, pol[4 * n + i], pol[5 * n + i] + turn);
     fputs("EOD\n", gp);
     free(pol);
     return 1 + fitted;
@@ -553,7 +553,7 @@ static int measured_block(const slew_report *r, int k, FILE *gp)
 
 static void draw_bode(const slew_report *r, int k, FILE *gp)
 {
-    const slew_freqresp *b = r->bode[k];
+    const slew_freqresp *b = r->res->bode[k];
     double *hz = malloc(b->n * sizeof *hz);
     if (!hz) {
         fputs("print 'out of memory'\nexit status 1\n", gp);
@@ -566,7 +566,7 @@ static void draw_bode(const slew_report *r, int k, FILE *gp)
             "exact closed loop and %zu-mode models'\n"
             "set logscale x\nset key outside right top\nset lmargin 12\n"
             "set rmargin 22\n",
-            k == 0 ? "Hub angle" : "Tip angle", r->modes);
+            k == 0 ? "Hub angle" : "Tip angle", r->res->modes);
     for (size_t s = 0; s < b->nseries; s++) {
         char name[48];
         snprintf(name, sizeof name, "g%zu", s);
@@ -604,7 +604,7 @@ static void draw_bode(const slew_report *r, int k, FILE *gp)
 
 static void draw_maneuver(const slew_report *r, FILE *gp)
 {
-    const slew_time_response *t = r->step;
+    const slew_time_response *t = r->res->step;
     fprintf(gp,
             "set multiplot layout 3,1 title 'Cycloidal slew of %.3g rad in "
             "%.3g s'\nset lmargin 12\nset rmargin 18\n"
@@ -661,7 +661,7 @@ static double error_floor(const double *e, size_t n)
 
 static void draw_compare(const slew_report *r, FILE *gp)
 {
-    const slew_compare *c = r->compare;
+    const slew_compare *c = r->res->compare;
     /* One curve per model: worst pole error against the mode count. */
     slew_model_kind kinds[16];
     size_t nk = 0;
@@ -672,7 +672,7 @@ static void draw_compare(const slew_report *r, FILE *gp)
     }
     for (size_t i = 0; i < c->nrows; i++) {
         slew_verdict v;
-        slew_compare_verdict(&c->rows[i], &r->set, &v);
+        slew_compare_verdict(&c->rows[i], &r->res->set, &v);
         worst[i] = c->rows[i].status == SLEW_OK ? v.worst : NAN;
         size_t k = 0;
         while (k < nk && kinds[k] != c->rows[i].kind)
@@ -688,7 +688,7 @@ static void draw_compare(const slew_report *r, FILE *gp)
             "set format y '10^{%%T}'\nset xtics 1\nset key outside right "
             "top\nset arrow from graph 0, first %.9g to graph 1, first %.9g "
             "nohead dt 2 lc rgb 'gray40'\n",
-            r->set.verdict_tol, r->set.verdict_tol);
+            r->res->set.verdict_tol, r->res->set.verdict_tol);
     for (size_t k = 0; k < nk; k++) {
         fprintf(gp, "$c%zu << EOD\n", k);
         for (size_t i = 0; i < c->nrows; i++)
@@ -712,7 +712,7 @@ static void draw_compare(const slew_report *r, FILE *gp)
 
 static void draw_map(const slew_report *r, FILE *gp)
 {
-    const slew_map *m = r->map;
+    const slew_map *m = r->res->map;
     double fl = error_floor(m->err, m->nk * m->np);
     fprintf(gp,
             "set title 'First-two-pole error over kL/EI (%zu modes; j = "
@@ -725,7 +725,7 @@ static void draw_map(const slew_report *r, FILE *gp)
             "set arrow from first %.9g, graph 0 to first %.9g, graph 1 "
             "nohead dt 3 lc rgb 'black'\n",
             m->modes, m->hub_inertia_nd, m->damping_nd, m->tol, m->tol,
-            r->der.ratio, r->der.ratio);
+            r->res->der.ratio, r->res->der.ratio);
     for (size_t k = 0; k < m->nk; k++) {
         fprintf(gp, "$e%zu << EOD\n", k);
         for (size_t i = 0; i < m->np; i++) {
@@ -747,7 +747,7 @@ static void draw_map(const slew_report *r, FILE *gp)
 
 slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure)
 {
-    if (!gp || !r || figure < 0 || figure >= SLEW_REPORT_NFIG)
+    if (!gp || !r || !r->res || figure < 0 || figure >= SLEW_REPORT_NFIG)
         return SLEW_ERR_ARG;
     fputs("set encoding utf8\n", gp);
     switch (figure) {
@@ -758,8 +758,8 @@ slew_status slew_plot_report(FILE *gp, const slew_report *r, int figure)
     case SLEW_REPORT_FIG_MANEUVER: draw_maneuver(r, gp); break;
     case SLEW_REPORT_FIG_COMPARE: draw_compare(r, gp); break;
     case SLEW_REPORT_FIG_MAP: draw_map(r, gp); break;
-    case SLEW_REPORT_FIG_LOCUS: return slew_plot_locus(gp, r->locus);
-    case SLEW_REPORT_FIG_FRICTION: return slew_plot_friction_map(gp, r->friction);
+    case SLEW_REPORT_FIG_LOCUS: return slew_plot_locus(gp, r->res->locus);
+    case SLEW_REPORT_FIG_FRICTION: return slew_plot_friction_map(gp, r->res->friction);
     }
     return slew_write_status_(gp);
 }

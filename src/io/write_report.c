@@ -46,10 +46,10 @@ static const char *num(char *buf, size_t len, double x, int prec)
 static const slew_compare_row *compare_row(const slew_report *r,
                                            slew_model_kind kind)
 {
-    for (size_t i = 0; r->compare && i < r->compare->nrows; i++)
-        if (r->compare->rows[i].kind == kind &&
-            r->compare->rows[i].modes == r->modes)
-            return &r->compare->rows[i];
+    for (size_t i = 0; r->res->compare && i < r->res->compare->nrows; i++)
+        if (r->res->compare->rows[i].kind == kind &&
+            r->res->compare->rows[i].modes == r->res->modes)
+            return &r->res->compare->rows[i];
     return NULL;
 }
 
@@ -99,19 +99,19 @@ static const char *system_label(const slew_report *r)
 /* The first modes' frequencies [Hz] of eigenvalue set e, NAN if missing. */
 static double eig_hz(const slew_report *r, int e, size_t i)
 {
-    const slew_eigen_table *t = r->eig[e];
+    const slew_eigen_table *t = r->res->eig[e];
     return t && i < t->n && t->si ? t->si[i].freq : NAN;
 }
 
 static int spring_set(const slew_report *r)
 {
-    return r->eig[SLEW_REPORT_EIG_SPRING_J] ? SLEW_REPORT_EIG_SPRING_J : SLEW_REPORT_EIG_SPRING;
+    return r->res->eig[SLEW_REPORT_EIG_SPRING_J] ? SLEW_REPORT_EIG_SPRING_J : SLEW_REPORT_EIG_SPRING;
 }
 
 static void write_case_words(FILE *fp, const slew_report *r)
 {
-    double kappa = r->der.ratio;
-    int pc = r->der.paper_case;
+    double kappa = r->res->der.ratio;
+    int pc = r->res->der.paper_case;
     md(fp, "The compliance ratio of this system is **kL/EI = %s**: the servo "
        "stiffness k compared with the beam's own bending stiffness EI/L. "
        "The paper's rough guide puts it in **case %d**.\n\n",
@@ -173,7 +173,7 @@ static void write_case_words(FILE *fp, const slew_report *r)
        "motion but neglects them when it computes the mode shapes; the exact "
        "solution keeps them in the boundary condition, and the `servo` "
        "model's modes include the hub inertia.\n\n",
-       N4(r->der.hub_inertia_nd), N4(r->der.damping_nd));
+       N4(r->res->der.hub_inertia_nd), N4(r->res->der.damping_nd));
 }
 
 /* The comment block at the top of a system file says where its numbers
@@ -211,8 +211,8 @@ static void write_file_comment(FILE *fp, const slew_report *r)
 
 static void write_system(FILE *fp, const slew_report *r)
 {
-    const slew_system *s = &r->sys;
-    const slew_derived *d = &r->der;
+    const slew_system *s = &r->res->sys;
+    const slew_derived *d = &r->res->der;
     md(fp, "## 1. The system\n\n");
     write_file_comment(fp, r);
     md(fp, "| part | quantity | value | unit |\n|---|---|---:|---|\n");
@@ -297,25 +297,25 @@ static void write_eigen(FILE *fp, const slew_report *r)
        "held by this servo (pinned on a rotational spring k); each "
        "spring-free value lies between the pinned-free and clamped-free ones "
        "(the paper's Table 2). Data: eigen-*.json.\n\n");
-    if (r->der.tip_mass_nd > 0 || r->der.tip_inertia_nd > 0)
+    if (r->res->der.tip_mass_nd > 0 || r->res->der.tip_inertia_nd > 0)
         md(fp, "Every column carries this rig's tip payload (m/(ρL) = %s, "
            "J_p/(ρL³) = %s, c/L = %s): it lowers every frequency, and the "
            "modes are normalized with it (docs/physics.md §16).\n\n",
-           N4(r->der.tip_mass_nd), N4(r->der.tip_inertia_nd),
-           N4(r->der.tip_offset_nd));
-    int hub = r->eig[SLEW_REPORT_EIG_SPRING_J] != NULL || r->der.hub_inertia_nd > 0;
+           N4(r->res->der.tip_mass_nd), N4(r->res->der.tip_inertia_nd),
+           N4(r->res->der.tip_offset_nd));
+    int hub = r->res->eig[SLEW_REPORT_EIG_SPRING_J] != NULL || r->res->der.hub_inertia_nd > 0;
     int sp = spring_set(r);
     md(fp, "| mode | pinned-free β (f) | spring-free β (f) |%s clamped-free β "
        "(f) | hub slope Γ = φ'(0) | tip φ(1) |\n|---:|---:|---:|%s---:|---:|"
        "---:|\n",
        hub ? " spring + hub inertia β (f) |" : "", hub ? "---:|" : "");
-    size_t n = r->modes > SLEW_REPORT_EIGEN_ROWS ? r->modes : SLEW_REPORT_EIGEN_ROWS;
+    size_t n = r->res->modes > SLEW_REPORT_EIGEN_ROWS ? r->res->modes : SLEW_REPORT_EIGEN_ROWS;
     for (size_t i = 0; i < n; i++) {
         md(fp, "| %zu |", i + 1);
         for (int e = 0; e < SLEW_REPORT_NEIG; e++) {
             if (e == SLEW_REPORT_EIG_SPRING_J && !hub)
                 continue;
-            const slew_eigen_table *t = r->eig[e];
+            const slew_eigen_table *t = r->res->eig[e];
             if (!t || i >= t->n)
                 md(fp, " — |");
             else if (t->modes[i].beta == 0)
@@ -323,7 +323,7 @@ static void write_eigen(FILE *fp, const slew_report *r)
             else
                 md(fp, " %s (%s Hz) |", N6(t->modes[i].beta), N4(eig_hz(r, e, i)));
         }
-        const slew_eigen_table *t = r->eig[sp];
+        const slew_eigen_table *t = r->res->eig[sp];
         md(fp, " %s | %s |\n", N4(t && i < t->n ? t->modes[i].slope0 : NAN),
            N4(t && i < t->n ? t->modes[i].tip : NAN));
     }
@@ -332,11 +332,11 @@ static void write_eigen(FILE *fp, const slew_report *r)
        "root against the servo, so the servo both feels and excites it.\n\n",
        sp == SLEW_REPORT_EIG_SPRING_J ? "spring + hub inertia" : "spring-free");
     for (int e = 0; e < SLEW_REPORT_NEIG; e++)
-        if (!r->eig[e] && (e != SLEW_REPORT_EIG_SPRING_J || hub))
-            unavailable(fp, eig_file[e], &r->eig_part[e]);
+        if (!r->res->eig[e] && (e != SLEW_REPORT_EIG_SPRING_J || hub))
+            unavailable(fp, eig_file[e], &r->res->eig_part[e]);
     md(fp, "### Mode shapes\n\n");
-    if (!r->shapes) {
-        unavailable(fp, "Mode shapes", &r->shapes_part);
+    if (!r->res->shapes) {
+        unavailable(fp, "Mode shapes", &r->res->shapes_part);
         return;
     }
     figure(fp, r, SLEW_REPORT_FIG_MODES, "Mode shapes");
@@ -358,33 +358,33 @@ static void write_poles(FILE *fp, const slew_report *r)
        "constant τ. Every model uses %zu mode%s; the exact poles come from "
        "the distributed beam with the servo boundary condition, without "
        "truncation.\n\n",
-       r->modes, PL(r->modes));
-    if (!r->exact) {
-        unavailable(fp, "Exact poles", &r->exact_part);
+       r->res->modes, PL(r->res->modes));
+    if (!r->res->exact) {
+        unavailable(fp, "Exact poles", &r->res->exact_part);
         return;
     }
     md(fp, "| # | exact f_n [Hz] | exact ζ |");
     for (int m = 0; m < SLEW_REPORT_MODELS; m++)
-        if (r->poles[m])
+        if (r->res->poles[m])
             md(fp, " %s f_n [Hz] | %s ζ |", model_name(m), model_name(m));
     md(fp, "\n|---:|---:|---:|");
     for (int m = 0; m < SLEW_REPORT_MODELS; m++)
-        if (r->poles[m])
+        if (r->res->poles[m])
             md(fp, "---:|---:|");
     md(fp, "\n");
     /* Each exact pole with each model's pole nearest to it
      * (slew_pole_nearest, the pairing of the comparison); a model pole
      * already shown beside a lower exact pole is not repeated. */
     size_t nearest[SLEW_REPORT_MODELS][SLEW_REPORT_MAX_MODES + 2];
-    for (size_t i = 0; i < r->exact->n; i++) {
+    for (size_t i = 0; i < r->res->exact->n; i++) {
         md(fp, "| %zu |", i + 1);
-        pole_md(fp, &r->exact->p[i], 1);
+        pole_md(fp, &r->res->exact->p[i], 1);
         for (int m = 0; m < SLEW_REPORT_MODELS; m++) {
-            const slew_poles *p = r->poles[m];
+            const slew_poles *p = r->res->poles[m];
             if (!p)
                 continue;
-            size_t k = slew_pole_nearest(p->p, p->n, &r->exact->p[i],
-                                         r->der.tau0, NULL);
+            size_t k = slew_pole_nearest(p->p, p->n, &r->res->exact->p[i],
+                                         r->res->der.tau0, NULL);
             nearest[m][i] = k;
             int shown = 0;
             for (size_t e = 0; e < i; e++)
@@ -400,15 +400,15 @@ static void write_poles(FILE *fp, const slew_report *r)
        "complex plane (the pairing the comparison of Section 7 uses); — "
        "means that pole is already shown beside a lower exact pole (a model "
        "with %zu modes has fewer poles than the %zu exact ones listed).",
-       r->modes, r->exact->n);
+       r->res->modes, r->res->exact->n);
     for (int m = 0; m < SLEW_REPORT_MODELS; m++) {
-        const slew_poles *p = r->poles[m];
+        const slew_poles *p = r->res->poles[m];
         if (!p)
             continue;
         int extra = 0;
         for (size_t k = 0; k < p->n; k++) {
             int taken = 0;
-            for (size_t i = 0; i < r->exact->n; i++)
+            for (size_t i = 0; i < r->res->exact->n; i++)
                 taken |= nearest[m][i] == k;
             if (taken)
                 continue;
@@ -424,8 +424,8 @@ static void write_poles(FILE *fp, const slew_report *r)
     }
     md(fp, " Data: poles-*.json.\n\n");
     for (int m = 0; m < SLEW_REPORT_MODELS; m++)
-        if (!r->poles[m])
-            unavailable(fp, model_name(m), &r->poles_part[m]);
+        if (!r->res->poles[m])
+            unavailable(fp, model_name(m), &r->res->poles_part[m]);
     figure(fp, r, SLEW_REPORT_FIG_POLES, "Pole map");
     md(fp, "*Natural frequency and damping of every pole. A model is right "
        "where its marker sits on the exact circle; overdamped (real) poles "
@@ -450,9 +450,9 @@ static void write_bode(FILE *fp, const slew_report *r)
                                   "sensor sees)"
                                 : "Tip position angle per commanded angle "
                                   "(what the tip does)");
-        const slew_freqresp *b = r->bode[k];
+        const slew_freqresp *b = r->res->bode[k];
         if (!b) {
-            unavailable(fp, "Frequency response", &r->bode_part[k]);
+            unavailable(fp, "Frequency response", &r->res->bode_part[k]);
             continue;
         }
         figure(fp, r, k == 0 ? SLEW_REPORT_FIG_BODE_HUB : SLEW_REPORT_FIG_BODE_TIP, outs[k]);
@@ -470,10 +470,10 @@ static void write_bode(FILE *fp, const slew_report *r)
         }
         md(fp, "*Exact solution and every model, %zu mode%s. Data: "
            "[bode-%s.json](bode-%s.json) (frequencies in rad/s).*\n\n",
-           r->modes, PL(r->modes), outs[k], outs[k]);
+           r->res->modes, PL(r->res->modes), outs[k], outs[k]);
     }
     /* The static errors are the comparison's (at w -> 0). */
-    if (!r->compare)
+    if (!r->res->compare)
         return;
     md(fp, "Static error (ω → 0, where hub and tip follow the command), "
        "|H_model − H_exact| of the hub / tip angle:");
@@ -488,12 +488,12 @@ static void write_bode(FILE *fp, const slew_report *r)
     for (int m = 0; m < SLEW_REPORT_MODELS; m++) {
         const slew_compare_row *row = compare_row(r, report_models[m]);
         if (row && row->status == SLEW_OK &&
-            (row->hub_dc_error > r->set.verdict_tol ||
-             row->tip_dc_error > r->set.verdict_tol))
+            (row->hub_dc_error > r->res->set.verdict_tol ||
+             row->tip_dc_error > r->res->set.verdict_tol))
             md(fp, " **`%s` misses the static response by more than %s%%**: its "
                "truncated modes do not add up to the beam's steady "
                "deflection, so it settles at the wrong angle.",
-               model_name(m), N4(100 * r->set.verdict_tol));
+               model_name(m), N4(100 * r->res->set.verdict_tol));
     }
     md(fp, "\n\n");
 }
@@ -502,22 +502,22 @@ static void write_bode(FILE *fp, const slew_report *r)
  * user named (slew fit's numbers). */
 static void write_measured(FILE *fp, const slew_report *r)
 {
-    if (!r->measured)
+    if (!r->res->measured_n)
         return;
     md(fp, "### Measured response\n\n");
     md(fp, "*%s: %zu frequencies of the %s per commanded angle, drawn as "
-       "points on its figure above.*", r->measured_path, r->measured->n,
-       slew_output_name(r->measured_out));
-    if (!r->fit_asked) {
+       "points on its figure above.*", r->measured_path, r->res->measured_n,
+       slew_output_name(r->res->measured_out));
+    if (!r->res->fit_asked) {
         md(fp, "\n\n");
         return;
     }
-    if (!r->fit) {
+    if (!r->res->fit) {
         md(fp, "\n\n");
-        unavailable(fp, "The fit", &r->fit_part);
+        unavailable(fp, "The fit", &r->res->fit_part);
         return;
     }
-    const slew_fit *f = r->fit;
+    const slew_fit *f = r->res->fit;
     md(fp, " The exact model at the nominal values misses it by %s rms "
        "(complex error relative to the measured magnitude); fitting %zu "
        "key%s (`slew fit`, docs/physics.md §22) %s it to %s rms%s.\n\n",
@@ -540,12 +540,30 @@ static void write_measured(FILE *fp, const slew_report *r)
     md(fp, "\n");
 }
 
+/* Why the maneuver shows a model. */
+static const char *shown_words(slew_report_shown why, int static_ok)
+{
+    switch (why) {
+    case SLEW_REPORT_SHOWN_BEST:
+        return static_ok ? "the model the comparison in Section 7 rates "
+                           "closest to the exact solution among those whose "
+                           "static gains are right"
+                         : "the model the comparison in Section 7 rates "
+                           "closest to the exact solution";
+    case SLEW_REPORT_SHOWN_TEXTBOOK:
+        return "the clamped-free textbook model, shown for what that "
+               "assumption costs";
+    case SLEW_REPORT_SHOWN_PAPER: return "the paper's model for this kL/EI";
+    }
+    return "?";
+}
+
 static void write_step(FILE *fp, const slew_report *r)
 {
     md(fp, "## 6. A slew maneuver\n\n");
-    const slew_time_response *t = r->step;
+    const slew_time_response *t = r->res->step;
     if (!t) {
-        unavailable(fp, "Maneuver", &r->step_part);
+        unavailable(fp, "Maneuver", &r->res->step_part);
         return;
     }
     const slew_time_window *w = &t->window;
@@ -561,9 +579,9 @@ static void write_step(FILE *fp, const slew_report *r)
        "so no integration error builds up; the error of holding the profile "
        "between samples is estimated at %s rad.",
        N4(t->profile.angle), N4(t->profile.duration),
-       N4(r->set.maneuver_periods), N4(SLEW_HZ(w->w_slow)), N4(w->tend),
-       N4(r->set.tail_periods), N4(100 * r->set.settle_tol),
-       N4(r->set.settle_max_periods),
+       N4(r->res->set.maneuver_periods), N4(SLEW_HZ(w->w_slow)), N4(w->tend),
+       N4(r->res->set.tail_periods), N4(100 * r->res->set.settle_tol),
+       N4(r->res->set.settle_max_periods),
        N4(w->dt), N4(t->series[0].info.hold_error));
     for (size_t s = 0; s < t->nseries; s++)
         if (t->series[s].info.nyquist_ratio > 1)
@@ -597,8 +615,8 @@ static void write_step(FILE *fp, const slew_report *r)
        "and nothing here saturates. Compare the peak voltage with what the "
        "amplifier can deliver before trusting a faster maneuver.");
     for (size_t s = 0; s < t->nseries; s++)
-        if (r->step_why[s])
-            md(fp, " `%s` is %s.", t->series[s].name, r->step_why[s]);
+        md(fp, " `%s` is %s.", t->series[s].name,
+           shown_words(r->res->step_shown[s], r->res->best_static_ok));
     md(fp, "\n\n");
 }
 
@@ -636,7 +654,7 @@ static void write_map_ranges(FILE *fp, const slew_map *m, size_t k)
 static void write_compare(FILE *fp, const slew_report *r)
 {
     char tol[NUMBUF];
-    num(tol, sizeof tol, 100 * r->set.verdict_tol, 4);
+    num(tol, sizeof tol, 100 * r->res->set.verdict_tol, 4);
     md(fp, "## 7. Which model to trust\n\n");
     md(fp, "Each model's closed-loop poles against the exact ones (relative "
        "error |p − p_exact| / |p_exact| of the model pole nearest to each "
@@ -646,21 +664,21 @@ static void write_compare(FILE *fp, const slew_report *r)
        "ω → 0, which a peak-relative error cannot show. `open-*` are the "
        "open-loop models, compared on poles only with the exact open loop "
        "(kL/EI = 0). Data: [compare.json](compare.json).\n\n");
-    const slew_compare *c = r->compare;
+    const slew_compare *c = r->res->compare;
     if (!c) {
-        unavailable(fp, "Comparison", &r->compare_part);
+        unavailable(fp, "Comparison", &r->res->compare_part);
     } else {
         md(fp, "| model | modes | pole 1 error | pole 2 error | worst pole error "
            "| hub response error | tip response error | static hub error | "
            "verdict |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
         for (size_t i = 0; i < c->nrows; i++) {
             const slew_compare_row *row = &c->rows[i];
-            if (row->modes != r->modes)
+            if (row->modes != r->res->modes)
                 continue;
             slew_verdict v;
-            slew_compare_verdict(row, &r->set, &v);
+            slew_compare_verdict(row, &r->res->set, &v);
             char words[300];
-            slew_verdict_text(row, &r->set, words, sizeof words);
+            slew_verdict_text(row, &r->res->set, words, sizeof words);
             int ok = row->status == SLEW_OK;
             md(fp, "| %s | %zu | %s | %s | %s | %s | %s | %s | %s |\n",
                slew_model_name(row->kind), row->modes,
@@ -669,34 +687,34 @@ static void write_compare(FILE *fp, const slew_report *r)
                N4(ok ? v.worst : NAN), N4(row->hub_error), N4(row->tip_error),
                N4(row->hub_dc_error), words);
         }
-        int static_ok = r->best_static_ok, best = r->best;
+        int static_ok = r->res->best_static_ok, best = r->res->best;
         if (best >= 0)
             md(fp, "\nClosest to the exact solution with %zu mode%s (worst of its "
                "hub and tip response errors%s): **`%s`**.",
-               r->modes, PL(r->modes),
+               r->res->modes, PL(r->res->modes),
                static_ok ? ", among the models whose static errors are "
                            "within the verdict threshold"
                          : "",
                model_name(best));
         md(fp, "\n\nWorst relative error of the first two poles, by number of "
            "modes:\n\n| model |");
-        for (size_t n = 1; n <= r->modes; n++)
+        for (size_t n = 1; n <= r->res->modes; n++)
             md(fp, " N = %zu |", n);
         md(fp, "\n|---|");
-        for (size_t n = 1; n <= r->modes; n++)
+        for (size_t n = 1; n <= r->res->modes; n++)
             md(fp, "---:|");
         md(fp, "\n");
         for (size_t k = 0; k < sizeof compare_kinds / sizeof *compare_kinds;
              k++) {
             md(fp, "| %s |", slew_model_name(compare_kinds[k]));
-            for (size_t n = 1; n <= r->modes; n++) {
+            for (size_t n = 1; n <= r->res->modes; n++) {
                 double e = NAN;
                 for (size_t i = 0; i < c->nrows; i++)
                     if (c->rows[i].kind == compare_kinds[k] &&
                         c->rows[i].modes == n &&
                         c->rows[i].status == SLEW_OK) {
                         slew_verdict v;
-                        slew_compare_verdict(&c->rows[i], &r->set, &v);
+                        slew_compare_verdict(&c->rows[i], &r->res->set, &v);
                         e = v.first_two;
                     }
                 md(fp, " %s |", N4(e));
@@ -714,9 +732,9 @@ static void write_compare(FILE *fp, const slew_report *r)
            tol);
     }
     md(fp, "### Where each model holds, over kL/EI\n\n");
-    const slew_map *m = r->map;
+    const slew_map *m = r->res->map;
     if (!m) {
-        unavailable(fp, "Accuracy map", &r->map_part);
+        unavailable(fp, "Accuracy map", &r->res->map_part);
         return;
     }
     md(fp, "The same system swept over the compliance ratio (by changing the "
@@ -726,7 +744,7 @@ static void write_compare(FILE *fp, const slew_report *r)
        "version of the paper's three cases; this system sits at kL/EI = "
        "%s.\n\n",
        N4(m->hub_inertia_nd), N4(m->damping_nd), m->modes, PL(m->modes),
-       N4(100 * m->tol), N4(r->der.ratio));
+       N4(100 * m->tol), N4(r->res->der.ratio));
     md(fp, "| model | within %s%% for kL/EI |\n|---|---|\n", N4(100 * m->tol));
     for (size_t k = 0; k < m->nk; k++) {
         md(fp, "| %s | ", slew_model_name(m->kinds[k]));
@@ -745,9 +763,9 @@ static void write_compare(FILE *fp, const slew_report *r)
 static void write_design(FILE *fp, const slew_report *r)
 {
     md(fp, "## 8. Design: the position gain\n\n");
-    const slew_locus *l = r->locus;
+    const slew_locus *l = r->res->locus;
     if (!l) {
-        unavailable(fp, "Root locus", &r->locus_part);
+        unavailable(fp, "Root locus", &r->res->locus_part);
         return;
     }
     const slew_locus_series *ex = &l->series[0];
@@ -756,9 +774,9 @@ static void write_design(FILE *fp, const slew_report *r)
        "beside it; %zu values, added where a branch moves fast, each branch "
        "followed continuously (`slew locus`). The first flexible mode is "
        "damped best, ζ = %s, at **K_p = %s V/rad** (kL/EI = %s).",
-       N4(l->values[0]), N4(l->values[l->nvalues - 1]), N4(r->sys.Kp),
+       N4(l->values[0]), N4(l->values[l->nvalues - 1]), N4(r->res->sys.Kp),
        l->nvalues, N4(l->best_zeta), N4(l->best_value),
-       N4(l->best_value / r->sys.Kp * r->der.ratio));
+       N4(l->best_value / r->res->sys.Kp * r->res->der.ratio));
     if (l->unstable)
         md(fp, " The loop is **unstable** for K_p from %s to %s V/rad.",
            N4(l->unstable_from), N4(l->unstable_to));
@@ -775,13 +793,13 @@ static void write_design(FILE *fp, const slew_report *r)
  * clamped-free) or slip (free hub) when the beam rings? */
 static void write_friction(FILE *fp, const slew_report *r)
 {
-    const double ts = r->sys.friction_static;
+    const double ts = r->res->sys.friction_static;
     if (!(ts > 0))
         return;
     md(fp, "## 9. Hub friction\n\n");
-    const slew_friction_map *m = r->friction;
+    const slew_friction_map *m = r->res->friction;
     if (!m) {
-        unavailable(fp, "Friction map", &r->friction_part);
+        unavailable(fp, "Friction map", &r->res->friction_part);
         return;
     }
     md(fp, "This hub has static friction T_s = %s N m. Released from a tip "
@@ -835,56 +853,56 @@ static void write_summary(FILE *fp, const slew_report *r)
         ("moderate: the root turns with the vibration, neither clamped nor "
          "pinned"),
         "soft servo: the beam swings almost rigidly on the servo"};
-    int pc = r->der.paper_case;
+    int pc = r->res->der.paper_case;
     md(fp, "## Summary\n\n");
     md(fp, "- Compliance ratio **kL/EI = %s**: the paper's **case %d** (%s).\n",
-       N4(r->der.ratio), pc, pc >= 1 && pc <= 3 ? case_words[pc - 1] : "?");
-    if (r->exact) {
+       N4(r->res->der.ratio), pc, pc >= 1 && pc <= 3 ? case_words[pc - 1] : "?");
+    if (r->res->exact) {
         md(fp, "- Lowest exact closed-loop poles: ");
-        for (size_t i = 0; i < r->exact->n && i < 3; i++) {
+        for (size_t i = 0; i < r->res->exact->n && i < 3; i++) {
             md(fp, "%s", i ? ", " : "");
-            pole_md(fp, &r->exact->p[i], 0);
+            pole_md(fp, &r->res->exact->p[i], 0);
         }
         size_t unstable = 0;
-        for (size_t i = 0; i < r->exact->n; i++)
-            unstable += r->exact->p[i].re > 0;
+        for (size_t i = 0; i < r->res->exact->n; i++)
+            unstable += r->res->exact->p[i].re > 0;
         if (unstable)
             md(fp, ". **%zu of the %zu lowest exact poles are unstable (positive "
                "real part): this servo cannot hold the beam.**\n",
-               unstable, r->exact->n);
+               unstable, r->res->exact->n);
         else
-            md(fp, "; all %zu computed are stable.\n", r->exact->n);
+            md(fp, "; all %zu computed are stable.\n", r->res->exact->n);
     }
-    int best = r->best;
+    int best = r->res->best;
     char words[300];
     if (best >= 0) {
-        slew_verdict_text(compare_row(r, report_models[best]), &r->set, words,
+        slew_verdict_text(compare_row(r, report_models[best]), &r->res->set, words,
                           sizeof words);
         md(fp, "- Most accurate model with %zu mode%s: **`%s`** — %s\n",
-           r->modes, PL(r->modes), model_name(best), words);
+           r->res->modes, PL(r->res->modes), model_name(best), words);
         int paper = pc - 1;
         const slew_compare_row *row =
             paper > 0 && paper < 3 ? compare_row(r, report_models[paper])
                                    : NULL;
         if (row && paper != best) {
-            slew_verdict_text(row, &r->set, words, sizeof words);
+            slew_verdict_text(row, &r->res->set, words, sizeof words);
             md(fp, "- The paper's model for this kL/EI, `%s`: %s\n",
                model_name(paper), words);
         }
         row = compare_row(r, SLEW_MODEL_CASE1);
         if (row && best != 0) {
-            slew_verdict_text(row, &r->set, words, sizeof words);
+            slew_verdict_text(row, &r->res->set, words, sizeof words);
             md(fp, "- The clamped-free textbook model `case1`: %s\n", words);
         }
     }
-    if (r->step) {
+    if (r->res->step) {
         slew_time_extent tip, volt;
-        slew_time_after(r->step, 0, SLEW_OUT_TIP_DEFLECTION, -INFINITY, &tip);
-        slew_time_after(r->step, 0, SLEW_OUT_VOLTAGE, -INFINITY, &volt);
+        slew_time_after(r->res->step, 0, SLEW_OUT_TIP_DEFLECTION, -INFINITY, &tip);
+        slew_time_after(r->res->step, 0, SLEW_OUT_VOLTAGE, -INFINITY, &volt);
         md(fp, "- A cycloidal slew of %s rad in %s s (`%s`): peak tip deflection "
            "%s mm, peak armature voltage %s V.\n",
-           N4(r->step->profile.angle), N4(r->step->profile.duration),
-           r->step->series[0].name, N4(1000 * tip.max_abs),
+           N4(r->res->step->profile.angle), N4(r->res->step->profile.duration),
+           r->res->step->series[0].name, N4(1000 * tip.max_abs),
            N4(volt.max_abs));
     }
     if (r->nwarn)
@@ -996,37 +1014,37 @@ static void write_files(FILE *fp, const slew_report *r)
        "below, which print the same bytes:\n\n```sh\n");
     char args[256], list[128] = "exact";
     for (int m = 0; m < SLEW_REPORT_MODELS; m++) {
-        if (!r->poles[m])
+        if (!r->res->poles[m])
             continue;
         snprintf(args, sizeof args, "--model %s --modes %zu", model_name(m),
-                 r->modes);
+                 r->res->modes);
         snprintf(list + strlen(list), sizeof list - strlen(list), ",%s",
                  model_name(m));
         char file[64];
         snprintf(file, sizeof file, "poles-%s.json", model_name(m));
         md_command(fp, r, "poles", args, file);
     }
-    snprintf(args, sizeof args, "--model exact --modes %zu", r->modes + 2);
+    snprintf(args, sizeof args, "--model exact --modes %zu", r->res->modes + 2);
     md_command(fp, r, "poles", args, "poles-exact.json");
     snprintf(args, sizeof args, "--model %s --modes %zu --output hub", list,
-             r->modes);
+             r->res->modes);
     md_command(fp, r, "bode", args, "bode-hub.json");
     snprintf(args, sizeof args, "--model %s --modes %zu --output tip", list,
-             r->modes);
+             r->res->modes);
     md_command(fp, r, "bode", args, "bode-tip.json");
-    snprintf(args, sizeof args, "--modes 1..%zu", r->modes);
+    snprintf(args, sizeof args, "--modes 1..%zu", r->res->modes);
     md_command(fp, r, "compare", args, "compare.json");
-    snprintf(args, sizeof args, "--map --modes %zu", r->modes);
+    snprintf(args, sizeof args, "--map --modes %zu", r->res->modes);
     md_command(fp, r, "compare", args, "compare-map.json");
-    if (r->locus) {
+    if (r->res->locus) {
         snprintf(args, sizeof args, "--param Kp --from %.17g --to %.17g "
                  "--points 60 --model exact,servo --modes %zu",
-                 r->locus->values[0], r->locus->values[r->locus->nvalues - 1],
-                 r->modes < 6 ? r->modes : (size_t)6);
+                 r->res->locus->values[0], r->res->locus->values[r->res->locus->nvalues - 1],
+                 r->res->modes < 6 ? r->res->modes : (size_t)6);
         md_command(fp, r, "locus", args, "locus.json");
     }
-    if (r->step) {
-        const slew_time_response *t = r->step;
+    if (r->res->step) {
+        const slew_time_response *t = r->res->step;
         int n = snprintf(args, sizeof args, "--model ");
         for (size_t s = 0; s < t->nseries; s++)
             n += snprintf(args + n, sizeof args - (size_t)n, "%s%s",
@@ -1034,7 +1052,7 @@ static void write_files(FILE *fp, const slew_report *r)
         snprintf(args + n, sizeof args - (size_t)n,
                  " --modes %zu --profile cycloidal --angle %s --duration %s "
                  "--time %s --dt %s",
-                 r->modes, EXACT(t->profile.angle),
+                 r->res->modes, EXACT(t->profile.angle),
                  EXACT(t->profile.duration), EXACT(t->window.tend),
                  EXACT(t->window.dt));
         md_command(fp, r, "step", args, "step.json");
@@ -1043,17 +1061,17 @@ static void write_files(FILE *fp, const slew_report *r)
        "for the hub conditions of Section 3 (kL/EI = %s, j = %s), with the "
        "beam's SI values. The figures are drawn by `slew report` itself from "
        "these results.\n",
-       EXACT(r->der.ratio), EXACT(r->der.hub_inertia_nd));
+       EXACT(r->res->der.ratio), EXACT(r->res->der.hub_inertia_nd));
 }
 
 slew_status slew_write_report(FILE *fp, const slew_report *r)
 {
-    if (!fp || !r)
+    if (!fp || !r || !r->res)
         return SLEW_ERR_ARG;
     md(fp, "# Slewing flexible beam: model report\n\n");
     md(fp, "System: **%s**. %zu mode%s per truncated model. Made by slew %s "
        "with `slew",
-       system_label(r), r->modes, PL(r->modes), SLEW_VERSION);
+       system_label(r), r->res->modes, PL(r->res->modes), SLEW_VERSION);
     for (int i = 0; i < r->argc; i++) {
         md(fp, " ");
         md_word(fp, r->argv[i]);

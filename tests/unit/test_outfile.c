@@ -215,15 +215,18 @@ static void report_of_failed_parts(void **state)
 {
     (void)state;
     slew_report *r = calloc(1, sizeof *r);
+    slew_report_results *x = calloc(1, sizeof *x);
     assert_non_null(r);
-    slew_system_default(&r->sys);
-    assert_int_equal(slew_system_derive(&r->sys, &r->der), SLEW_OK);
-    slew_analysis_defaults(&r->set);
-    r->modes = 2;
+    assert_non_null(x);
+    r->res = x;
+    slew_system_default(&x->sys);
+    assert_int_equal(slew_system_derive(&x->sys, &x->der), SLEW_OK);
+    slew_analysis_defaults(&x->set);
+    x->modes = 2;
     r->fig_ext = ".svg";
     r->dir = "out";
-    r->best = -1;
-    snprintf(r->exact_part.why, sizeof r->exact_part.why, "no poles today");
+    x->best = -1;
+    snprintf(x->exact_part.why, sizeof x->exact_part.why, "no poles today");
     char *text = NULL;
     size_t len = 0;
     FILE *fp = open_memstream(&text, &len);
@@ -235,6 +238,7 @@ static void report_of_failed_parts(void **state)
         strstr(text, "> **Exact poles unavailable:** no poles today."));
     assert_non_null(strstr(text, "## 7. Which model to trust"));
     free(text);
+    free(x);
     free(r);
 }
 
