@@ -294,7 +294,7 @@ static void compute_locus(work *w)
 }
 
 /* A system with hub friction: the friction map over the library's torque
- * range (each torque an open-loop simulation, ~0.1 s). */
+ * range, at 7 torques (each an open-loop simulation, ~0.6 s). */
 static void compute_friction(work *w)
 {
     slew_report_results *r = w->r;

@@ -202,7 +202,8 @@ static void bad_options_refused(void **state)
     slew_system_default(&sys);
     slew_report_options o;
     slew_report_defaults(&o);
-    slew_report_results *r = (slew_report_results *)&o; /* nulled */
+    static slew_report_results untouched;
+    slew_report_results *r = &untouched; /* nulled on failure */
     slew_detail d;
     o.modes = 0;
     assert_int_equal(slew_analysis_report(&sys, &o, NULL, &r, &d),
