@@ -13,7 +13,6 @@
 #include <string.h>
 
 #include "report.h"
-#include "slew_sweep.h"
 
 #define REPORT_DEFAULT_DIR "out/report"
 
@@ -99,27 +98,16 @@ static int fit_option(const cli_opt *o, const char *cmd, const char *text)
 {
     report *r = o->target;
     (void)cmd;
-    char **items = NULL;
-    if (cli_list_split("--fit", text, &items, &r->nfit) != 0)
-        return -1;
-    int bad = r->nfit > SLEW_FIT_MAX_FREE;
-    if (bad)
-        cli_error("report: --fit: %zu keys, at most %d", r->nfit,
-                  SLEW_FIT_MAX_FREE);
-    for (size_t i = 0; i < r->nfit && !bad; i++) {
-        char msg[256];
-        bad = slew_system_key_lookup(items[i], &r->fit_keys[i], msg,
-                                     sizeof msg) != SLEW_OK;
-        if (bad)
-            cli_error("report: --fit: %s", msg);
-        snprintf(r->fit_names[i], 40, "%.39s", items[i]);
+    char msg[256];
+    if (slew_system_keys_parse(text, SLEW_FIT_MAX_FREE, r->fit_keys, &r->nfit,
+                               r->fit_names, msg, sizeof msg) != SLEW_OK)
+        return cli_error("report: --fit: %s", msg), -1;
+    for (size_t i = 0; i < r->nfit; i++)
         r->fit_name[i] = r->fit_names[i];
-    }
-    free(items);
     r->opt.fit_keys = r->fit_keys;
     r->opt.nfit = r->nfit;
     r->opt.fit_names = r->fit_name;
-    return bad ? -1 : 0;
+    return 0;
 }
 
 static int parse_args(report *r, int argc, char **argv)

@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "slew_analysis.h"
 #include "slew_fit.h"
+#include "slew_sweep.h"
 
 struct report;
 /* name inside the report's temporary directory (malloc'ed). */
@@ -24,7 +25,7 @@ typedef struct report {
      * the keys fitted to it, by the names the user gave */
     slew_fit_file *measured;
     size_t fit_keys[SLEW_FIT_MAX_FREE], nfit;
-    char fit_names[SLEW_FIT_MAX_FREE][40];
+    char fit_names[SLEW_FIT_MAX_FREE][SLEW_SYSTEM_KEY_SPELLING];
     const char *fit_name[SLEW_FIT_MAX_FREE];
 } report;
 
