@@ -12,18 +12,9 @@ static slew_status draw_freqresp(FILE *gp, const void *p)
     const freqresp_plot *f = p;
     return slew_plot_freqresp(gp, f->r, f->hz);
 }
-static slew_status draw_compare(FILE *gp, const void *c)
-{
-    return slew_plot_compare(gp, c);
-}
-static slew_status draw_map(FILE *gp, const void *m)
-{
-    return slew_plot_map(gp, m);
-}
-static slew_status draw_time(FILE *gp, const void *r)
-{
-    return slew_plot_time(gp, r);
-}
+CLI_DRAW(draw_compare, slew_plot_compare, slew_compare)
+CLI_DRAW(draw_map, slew_plot_map, slew_map)
+CLI_DRAW(draw_time, slew_plot_time, slew_time_response)
 
 int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz)
 {
