@@ -222,7 +222,7 @@ if(SLEW_BUILD_CLI)
   )
   add_executable(slew_cli ${SLEW_CLI_SOURCES})
   set_target_properties(slew_cli PROPERTIES OUTPUT_NAME slew)
-  target_link_libraries(slew_cli PRIVATE slew_io_static PkgConfig::JANSSON)
+  target_link_libraries(slew_cli PRIVATE slew_io_static)
   install(TARGETS slew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

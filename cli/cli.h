@@ -6,7 +6,6 @@
 
 #include <float.h>
 #include <getopt.h>
-#include <jansson.h>
 #include <stdio.h>
 
 #include "slew.h"
@@ -64,7 +63,7 @@ int cli_fail(slew_status st, const char *fmt, ...)
  *   CLI_OPT_STRING   const char *, the text itself
  *   CLI_OPT_DOUBLES  double *, malloc'ed (cli_double_list; the count in
  *                    *count, at most max items); a repeat replaces it
- *   CLI_OPT_MODELS   slew_model_kind[max] (cli_model_list), count *count
+ *   CLI_OPT_MODELS   slew_model_kind[max] (--model LIST), count *count
  *   CLI_OPT_CHOICES  slew_model_choice[max] (cli_model_choices)
  *   CLI_OPT_PROFILE  slew_profile_kind; "free" only with CLI_PROFILE_FREE
  *   CLI_OPT_FORMAT   cli_format of --format, one of flags' formats
@@ -147,24 +146,12 @@ int cli_double(const char *opt, const char *text, double lo, double hi,
                unsigned flags, double *out);
 int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
              size_t *out);
-/* A comma-separated list of every list option: splits text into *n items
- * (*items: one malloc'ed block, free(*items) releases all). An empty list
- * or an empty item ("a,", ",a", "a,,b") is an error (printed, -1). */
-int cli_list_split(const char *opt, const char *text, char ***items,
-                   size_t *n);
 /* Comma-separated list of doubles (each as cli_double); *out malloc'ed. */
 int cli_double_list(const char *opt, const char *text, double lo, double hi,
                     unsigned flags, double **out, size_t *n);
 
-/* The extension of the file name in path (".svg", with the dot), or ""
- * when its last component has none. */
-const char *cli_extension(const char *path);
-
-/* --model LIST of the truncated models (cli_list_split, slew_model_parse):
- * at most max kinds into k[0..*n-1]. 0, or -1 after one line. */
-int cli_model_list(const char *text, size_t max, slew_model_kind *k,
-                   size_t *n);
-/* The same for choices that may name the exact solution ("exact"). */
+/* --model LIST of models that may name the exact solution ("exact"): at
+ * most max into c[0..*n-1]. 0, or -1 after one line. */
 int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
                       size_t *n);
 
@@ -177,7 +164,6 @@ typedef enum {
 } cli_format;
 /* The formats of every data-printing subcommand. */
 #define CLI_FMTS_TEXT (CLI_FMT_TABLE | CLI_FMT_CSV | CLI_FMT_JSON)
-int cli_format_parse(const char *text, unsigned allowed, cli_format *out);
 
 /* After option parsing, with fmt starting as CLI_FMT_DEFAULT: settles the
  * format from --format and the extension of -o FILE (case-insensitive):
@@ -249,8 +235,6 @@ void cli_file_discard(cli_file *f);
  * cli_file_discard as above; f->fp stays NULL. */
 int cli_file_open_named(cli_file *f, const char *path, const char **tmp);
 
-/* The library's format for a CLI format (table for anything else). */
-slew_format cli_slew_format(cli_format fmt);
 /* A library writer (slew_write_*) behind a common signature. */
 typedef slew_status (*cli_writer)(FILE *fp, const void *result,
                                   slew_format fmt);
@@ -292,15 +276,6 @@ int cli_analysis_fail(const char *cmd, slew_status st,
 int cli_claim(const char *cmd, const char *role, const char *path);
 void cli_claims_reset(void);
 
-/* JSON numbers: NULL for non-finite values, so callers can refuse them. */
-json_t *cli_json_real(double x);
-/* Writes root with %.17g reals (round-trip) to path or stdout ("-"/NULL),
- * atomically. Does not take ownership. 0 or -1 (message printed). */
-int cli_json_write(json_t *root, const char *path);
-/* Writes root as cli_json_write does unless bad (set when building it
- * failed: a non-finite number), then releases root. 0 or -1 (message,
- * naming cmd, printed). */
-int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path);
 
 /* Plots through gnuplot into FILE (.svg or .png): the figures of
  * libslew_io (slew_figures_*, whose rules slew_io.h gives), each message

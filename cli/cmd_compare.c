@@ -172,16 +172,11 @@ int cmd_compare(int argc, char **argv)
                     argv[0], 0))
         return CLI_EXIT_USAGE;
     slew_compare *cmp = NULL;
-    slew_status st = slew_analysis_compare(&sys, kinds, nk, lo, hi, &set, &cmp);
-    if (st == SLEW_ERR_RANGE && sys.kelvin_voigt > 0)
-        return cli_error("%s: the comparison needs the first %zu exact poles, "
-                         "but with Kelvin-Voigt damping only those inside "
-                         "|s| < 1/(2T) = %g rad/s can be counted (real poles "
-                         "accumulate at s = -1/T): use fewer --modes",
-                         argv[0], hi + 2, 0.5 / sys.kelvin_voigt),
-               CLI_EXIT_FAIL;
+    slew_detail detail;
+    slew_status st =
+        slew_analysis_compare(&sys, kinds, nk, lo, hi, &set, &cmp, &detail);
     if (st != SLEW_OK)
-        return cli_fail(st, "%s: comparison failed", argv[0]);
+        return cli_analysis_fail(argv[0], st, &detail);
     /* plot first: if gnuplot fails, nothing has reached stdout */
     int rc = plotfile && cli_plot_compare(plotfile, cmp) != 0
                  ? CLI_EXIT_FAIL

@@ -73,6 +73,11 @@ int cli_fail(slew_status st, const char *fmt, ...)
     return CLI_EXIT_FAIL;
 }
 
+static int cli_model_list(const char *text, size_t max, slew_model_kind *k,
+                          size_t *n);
+static int cli_format_parse(const char *text, unsigned allowed,
+                            cli_format *out);
+
 /* The option name for messages: "--name", or "-c" for a short-only row. */
 static void opt_label(const cli_opt *o, char *buf, size_t len)
 {
@@ -283,7 +288,10 @@ int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
     return 0;
 }
 
-int cli_list_split(const char *opt, const char *text, char ***items,
+/* A comma-separated list of every list option: splits text into *n items
+ * (*items: one malloc'ed block, free(*items) releases all). An empty list
+ * or an empty item ("a,", ",a", "a,,b") is an error (printed, -1). */
+static int cli_list_split(const char *opt, const char *text, char ***items,
                    size_t *n)
 {
     *items = NULL;
@@ -348,7 +356,9 @@ int cli_double_list(const char *opt, const char *text, double lo, double hi,
     return 0;
 }
 
-const char *cli_extension(const char *path)
+/* The extension of the file name in path (".svg", with the dot), or ""
+ * when its last component has none. */
+static const char *cli_extension(const char *path)
 {
     const char *slash = strrchr(path, '/');
     const char *dot = strrchr(path, '.');
@@ -402,7 +412,9 @@ static int model_list(const char *text, size_t max, slew_model_kind *k,
     return rc;
 }
 
-int cli_model_list(const char *text, size_t max, slew_model_kind *k,
+/* --model LIST of the truncated models: at most max kinds into
+ * k[0..*n-1]. 0, or -1 after one line. */
+static int cli_model_list(const char *text, size_t max, slew_model_kind *k,
                    size_t *n)
 {
     return model_list(text, max, k, NULL, n);
@@ -414,7 +426,7 @@ int cli_model_choices(const char *text, size_t max, slew_model_choice *c,
     return model_list(text, max, NULL, c, n);
 }
 
-int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
+static int cli_format_parse(const char *text, unsigned allowed, cli_format *out)
 {
     for (size_t i = 0; i < NFORMATS; i++) {
         if (strcmp(text, format_names[i].name) == 0 &&
@@ -562,40 +574,8 @@ int cli_load_system(const char *path, slew_system *sys)
     return 0;
 }
 
-json_t *cli_json_real(double x)
-{
-    /* -0.0 prints as "-0.0": a zero is a zero (k Gamma_i with k = 0). */
-    return isfinite(x) ? json_real(x == 0.0 ? 0.0 : x) : NULL;
-}
-
-int cli_json_write(json_t *root, const char *path)
-{
-    cli_file f;
-    if (cli_file_open(&f, path) != 0)
-        return -1;
-    if (json_dumpf(root, f.fp, JSON_REAL_PRECISION(17) | JSON_INDENT(1)) !=
-            0 ||
-        fputc('\n', f.fp) == EOF) {
-        cli_error("cannot write JSON to '%s'",
-                  f.path ? f.path : "standard output");
-        cli_file_discard(&f);
-        return -1;
-    }
-    return cli_file_close(&f);
-}
-
-int cli_json_emit(json_t *root, int bad, const char *cmd, const char *path)
-{
-    int rc = bad ? (cli_error("%s: cannot build the JSON output (a "
-                              "non-finite number?)",
-                              cmd),
-                    -1)
-                 : cli_json_write(root, path);
-    json_decref(root);
-    return rc;
-}
-
-slew_format cli_slew_format(cli_format fmt)
+/* The library's format for a CLI format (table for anything else). */
+static slew_format cli_slew_format(cli_format fmt)
 {
     return fmt == CLI_FMT_JSON  ? SLEW_FORMAT_JSON
            : fmt == CLI_FMT_CSV ? SLEW_FORMAT_CSV

@@ -604,12 +604,14 @@ void slew_compare_verdict(const slew_compare_row *row,
                           const slew_analysis_settings *s, slew_verdict *v);
 
 /** slew_compare_create with settings (the band, grids, static probe); rows'
- *  legacy `verdict` text is filled by the writer's wording. */
+ *  legacy `verdict` text is filled by the writer's wording. A failure says
+ *  why in detail (may be NULL): e.g. the modes_hi + 2 exact poles it needs
+ *  lying beyond what a Kelvin-Voigt system's count can certify. */
 slew_status slew_analysis_compare(const slew_system *sys,
                                   const slew_model_kind *kinds, size_t nkinds,
                                   size_t modes_lo, size_t modes_hi,
                                   const slew_analysis_settings *s,
-                                  slew_compare **out);
+                                  slew_compare **out, slew_detail *detail);
 
 /** The verdict of row in words, one line, into buf (the sentence of the
  *  table's and JSON's "verdict"). */

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/analysis_internal.h"
 #include "slew_analysis.h"
 
 static double nearest_rel(const slew_pole *mp, size_t nm, const slew_pole *e,
@@ -214,46 +215,54 @@ slew_status slew_compare_create(const slew_system *sys,
                              slew_compare **out)
 {
     return slew_analysis_compare(sys, kinds, nkinds, modes_lo, modes_hi, NULL,
-                                 out);
+                                 out, NULL);
 }
 
 slew_status slew_analysis_compare(const slew_system *sys,
                                   const slew_model_kind *kinds, size_t nkinds,
                                   size_t modes_lo, size_t modes_hi,
                                   const slew_analysis_settings *set_in,
-                                  slew_compare **out)
+                                  slew_compare **out, slew_detail *detail)
 {
-    slew_analysis_settings set;
-    if (set_in)
-        set = *set_in;
-    else
-        slew_analysis_defaults(&set);
-    if (slew_analysis_check(&set, NULL) != SLEW_OK)
-        return SLEW_ERR_ARG;
+    if (detail)
+        detail->text[0] = '\0';
+    slew_analysis_settings tmp;
+    const slew_analysis_settings *s;
+    slew_status st = slew_settings_checked_(set_in, &tmp, &s, NULL, NULL,
+                                            detail);
+    if (st != SLEW_OK)
+        return st;
     if (!out || !kinds || nkinds == 0 || modes_lo < 1 || modes_hi < modes_lo ||
         modes_hi > SLEW_MODEL_MAX_MODES)
-        return SLEW_ERR_ARG;
+        return slew_detail_set_(detail, SLEW_ERR_ARG, "bad arguments");
     *out = NULL;
     slew_compare *c = calloc(1, sizeof *c);
     if (!c)
-        return SLEW_ERR_NOMEM;
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
     c->nexact = modes_hi + 2;
     c->exact = malloc(c->nexact * sizeof *c->exact);
     c->rows = calloc(nkinds * (modes_hi - modes_lo + 1), sizeof *c->rows);
     if (!c->exact || !c->rows) {
         slew_compare_free(&c);
-        return SLEW_ERR_NOMEM;
+        return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
     }
-    slew_status st = slew_exact_poles(sys, c->nexact, c->exact, &c->counted);
+    st = slew_exact_poles(sys, c->nexact, c->exact, &c->counted);
+    if (st != SLEW_OK) {
+        char what[64];
+        snprintf(what, sizeof what, "the first %zu exact poles", c->nexact);
+        slew_compare_free(&c);
+        return slew_exact_fail_(sys, st, detail, what);
+    }
     for (size_t k = 0; st == SLEW_OK && k < nkinds; k++)
         for (size_t n = modes_lo; st == SLEW_OK && n <= modes_hi; n++) {
             st = fill_row(&c->rows[c->nrows], sys, kinds[k], n, c->exact,
-                          c->nexact, &set);
+                          c->nexact, s);
             c->nrows++;
         }
     if (st != SLEW_OK) {
         slew_compare_free(&c);
-        return st;
+        return slew_detail_set_(detail, st, "cannot compare the models: %s",
+                                slew_status_str(st));
     }
     *out = c;
     return SLEW_OK;

@@ -201,13 +201,13 @@ static slew_status compute_measured(work *w, const slew_report_options *o)
 static void compute_compare(work *w)
 {
     slew_report_results *r = w->r;
+    slew_detail d = {{0}};
     slew_status st = slew_analysis_compare(
         &r->sys, compare_kinds, sizeof compare_kinds / sizeof *compare_kinds,
-        1, r->modes, &w->set, &r->compare);
-    if (!kept(&r->compare_part, st, NULL))
+        1, r->modes, &w->set, &r->compare, &d);
+    if (!kept(&r->compare_part, st, &d))
         slew_compare_free(&r->compare);
     next_share(w, 6.0 / 7);
-    slew_detail d = {{0}};
     st = slew_analysis_map(&r->sys, report_models, SLEW_REPORT_MODELS,
                            r->modes, &w->set, &r->map, &d);
     if (!kept(&r->map_part, st, &d))

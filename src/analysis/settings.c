@@ -202,6 +202,12 @@ slew_status slew_exact_fail_(const slew_system *sys, slew_status st,
         return slew_detail_set_(detail, st, "%s: the exact solution does not "
                                 "handle this rig feature yet",
                                 slew_feature_name(extra));
+    if (st == SLEW_ERR_RANGE && sys->kelvin_voigt > 0)
+        return slew_detail_set_(detail, st, "cannot compute %s: with "
+                                "Kelvin-Voigt damping only the poles inside "
+                                "|s| < 1/(2T) = %g rad/s can be counted (real "
+                                "poles accumulate at s = -1/T): ask for fewer poles",
+                                what, 0.5 / sys->kelvin_voigt);
     return slew_detail_set_(detail, st, "cannot compute %s: %s", what,
                             slew_status_str(st));
 }

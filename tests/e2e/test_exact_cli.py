@@ -214,6 +214,12 @@ bad(["bode", os.path.join(TMP, "missing.ini")], "missing.ini")
 bad(["bode", nos], "kL/EI = 0")
 bad(["bode", "--at", "1", "-o", "/nonexistent-dir/x.json"], "nonexistent")
 bad(["compare", "--modes", "5..2"], "empty range")
+# A Kelvin-Voigt beam: the count certifies only the poles inside
+# |s| < 1/(2T); the library's detail says so (and the bound), not the CLI.
+kv = os.path.join(TMP, "kelvin-voigt.ini")
+with open(kv, "w") as f:
+    f.write(open(SYS).read().replace("[beam]", "[beam]\nkelvin_voigt = 1e-3", 1))
+bad(["compare", kv, "--modes", "1..12"], "1/(2T) = 500 rad/s")
 bad(["compare", "--modes", "abc"], "--modes")
 bad(["compare", "--modes", "1..1000"], "--modes")
 bad(["compare", "--modes", "..3"], "--modes")

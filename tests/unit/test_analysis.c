@@ -192,7 +192,7 @@ static void writers_compare(void **state)
     const slew_model_kind k[3] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO,
                                   SLEW_MODEL_OPEN_PINNED};
     slew_compare *c = NULL;
-    assert_int_equal(slew_analysis_compare(&sys, k, 3, 1, 2, NULL, &c),
+    assert_int_equal(slew_analysis_compare(&sys, k, 3, 1, 2, NULL, &c, NULL),
                      SLEW_OK);
     /* static errors of both angles at the probe (servo: exact by its
      * residual correction; open loops: not compared) */

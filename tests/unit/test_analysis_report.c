@@ -54,7 +54,7 @@ static void best_on_default_system(void **state)
     const slew_model_kind k[] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
                                  SLEW_MODEL_CASE3, SLEW_MODEL_SERVO};
     slew_compare *c = NULL;
-    assert_int_equal(slew_analysis_compare(&sys, k, 4, 4, 4, NULL, &c),
+    assert_int_equal(slew_analysis_compare(&sys, k, 4, 4, 4, NULL, &c, NULL),
                      SLEW_OK);
     long b = slew_compare_best(c, 4, 1, NULL);
     assert_true(b >= 0);
