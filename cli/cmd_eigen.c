@@ -94,11 +94,6 @@ int cmd_eigen(int argc, char **argv)
     slew_status st = path ? slew_analysis_eigen_system(&sys, n, &t, &d)
                           : slew_analysis_eigen(&bc, n, nphys ? phys : NULL,
                                                 &t, &d);
-    if (st == SLEW_ERR_RANGE && nphys)
-        return cli_error("eigen: --length %g --EI %g --rho %g: the time unit "
-                         "tau0 = L^2 sqrt(rho/EI) or a mode's SI value is not "
-                         "a representable number; check the units",
-                         phys[0], phys[1], phys[2]);
     if (st != SLEW_OK)
         return cli_analysis_fail("eigen", st, &d);
     int rc = cli_write(out, write_eigen, t, fmt, "eigen");

@@ -50,6 +50,14 @@ slew_status slew_analysis_eigen(const slew_bc *bc, size_t n,
     }
     for (size_t i = 0; st == SLEW_OK && beam && i < n; i++)
         st = slew_mode_to_si(&t->modes[i], beam[0], beam[1], beam[2], &t->si[i]);
+    if (st == SLEW_ERR_RANGE && beam) {
+        slew_eigen_table_free(&t);
+        return slew_detail_set_(detail, st, "length %g, EI %g, rho %g: the "
+                                "time unit tau0 = L^2 sqrt(rho/EI) or a "
+                                "mode's SI value is not a representable "
+                                "number; check the units",
+                                beam[0], beam[1], beam[2]);
+    }
     if (st != SLEW_OK) {
         slew_eigen_table_free(&t);
         return slew_detail_set_(detail, st, "cannot compute the modes: %s",

@@ -269,6 +269,7 @@ for args, needle in [
     (["eigen", "--hub-inertia", "1e13"], "--hub-inertia"), (["eigen", "--length", "1"], "--rho"),
     (["eigen", "--length", "0", "--EI", "1", "--rho", "1"], "--length"),
     (["eigen", "--length", "1", "--EI", "inf", "--rho", "1"], "--EI"), (["eigen", "--format", "xml"], "format"),
+    (["eigen", "--length", "1e15", "--EI", "1e-300", "--rho", "1e15"], "not a representable number"),
     (["eigen", "--frobnicate"], "unknown option"), (["eigen", "extra"], "extra"), (["eigen", "--ratio"], "needs a value"),
     (["eigen", "-o", "/nonexistent/dir/x.json"], "cannot write"),
     (["eigen", "../examples/geared.ini", "--ratio", "2"], "SYSTEM"),
