@@ -475,12 +475,12 @@ void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol)
 }
 
 slew_status slew_roots_check_(const double complex *r, size_t nr, size_t n,
-                              double bound, double rlim,
+                              double bound, double rlim, size_t cap,
                               long (*mult)(void *ctx, double complex s),
                               long (*count)(void *ctx, double R), void *ctx,
                               slew_root_check_ *chk)
 {
-    *chk = (slew_root_check_){0, 0.0, -1};
+    *chk = (slew_root_check_){0, 0, 0.0, -1};
     double R, a = 0, c = 0;
     size_t take = 0;
     if (n > 0) {
@@ -511,10 +511,12 @@ slew_status slew_roots_check_(const double complex *r, size_t nr, size_t n,
         R = a + 0.37 * (c - a);
         z = count(ctx, R);
     }
-    *chk = (slew_root_check_){take, R, z};
+    *chk = (slew_root_check_){take, n > 0 ? n : take, R, z};
     if (z < 0)
         return SLEW_ERR_ILLCOND;
-    return z == expect ? SLEW_OK : SLEW_ERR_ROOT_COUNT;
+    if (z != expect)
+        return SLEW_ERR_ROOT_COUNT;
+    return n == 0 && take > cap ? SLEW_ERR_RANGE : SLEW_OK;
 }
 
 /* Multiplicity a root entry stands for in the count. */
@@ -671,7 +673,7 @@ static slew_status exact_roots(const slew_exact_nd *par, size_t n,
         count_ctx cc = {&p, &ct, 0};
         slew_root_check_ chk;
         slew_status cs = slew_roots_check_(rs.r, rs.n, n, bound, INFINITY,
-                                           count_mult, count_circle, &cc,
+                                           cap, count_mult, count_circle, &cc,
                                            &chk);
         if (chk.radius == 0)
             continue; /* too few roots to place the circle */
@@ -679,19 +681,13 @@ static slew_status exact_roots(const slew_exact_nd *par, size_t n,
             *count = (slew_exact_count){chk.radius,
                                         chk.zeros < 0 ? 0 : (size_t)chk.zeros,
                                         chk.take, cc.samples};
-        if (cs != SLEW_OK) {
-            st = cs;
+        st = cs;
+        if (st == SLEW_ERR_ROOT_COUNT || st == SLEW_ERR_ILLCOND)
             continue;
+        if (st == SLEW_OK) {
+            memcpy(out, rs.r, chk.keep * sizeof *out);
+            *found = chk.keep;
         }
-        size_t take = chk.take;
-        if (n == 0 && take > cap) {
-            st = SLEW_ERR_RANGE;
-            break;
-        }
-        size_t keep = n > 0 ? n : take;
-        memcpy(out, rs.r, keep * sizeof *out);
-        *found = keep;
-        st = SLEW_OK;
         break;
     }
     if (buf != stackbuf)

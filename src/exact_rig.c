@@ -601,31 +601,20 @@ slew_status slew_rig_poles_(const slew_system *sys, size_t n, double wmax,
             break;
         }
         slew_root_check_ chk;
-        slew_status cs = slew_roots_check_(rs.r, rs.n, n, bound, rlim,
-                                           count_mult, count_circle, &r,
-                                           &chk);
-        if (chk.radius == 0)
-            continue;
-        if (cs != SLEW_OK) {
-            st = cs;
-            continue;
-        }
-        size_t take = chk.take;
-        if (n == 0 && take > cap) {
-            st = SLEW_ERR_RANGE;
-            break;
-        }
-        size_t keep = n > 0 ? n : take;
-        for (size_t i = 0; i < keep; i++)
+        st = slew_roots_check_(rs.r, rs.n, n, bound, rlim, cap, count_mult,
+                               count_circle, &r, &chk);
+        if (chk.radius == 0 || st == SLEW_ERR_ROOT_COUNT ||
+            st == SLEW_ERR_ILLCOND)
+            continue; /* search again, more thoroughly */
+        for (size_t i = 0; st == SLEW_OK && i < chk.keep; i++)
             out[i] = rs.r[i] / d.tau0;
-        if (!slew_all_finite_complex_(out, keep)) {
+        if (st == SLEW_OK && !slew_all_finite_complex_(out, chk.keep))
             st = SLEW_ERR_RANGE;
-            break;
+        if (st == SLEW_OK) {
+            *found = chk.keep;
+            if (counted)
+                *counted = chk.take;
         }
-        *found = keep;
-        if (counted)
-            *counted = take;
-        st = SLEW_OK;
         break;
     }
     free(buf);

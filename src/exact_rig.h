@@ -45,18 +45,20 @@ void slew_roots_dedupe_(double complex *r, size_t *n, double rel_tol);
  * the contour passes too close to a root; for n == 0 the circle |s| =
  * bound. count(ctx, R) is the number of zeros in |s| < R, or -1 when it
  * cannot be decided; mult(ctx, s) the multiplicity an entry stands for.
- * take: the entries inside the circle, radius: the circle counted (0
- * when the list is too short to place it: search again), zeros: its
- * count (-1 undecided). SLEW_OK when the count equals the entries'
- * multiplicities; SLEW_ERR_ROOT_COUNT when it does not or the circle
- * could not be placed; SLEW_ERR_ILLCOND when the count is undecided. */
+ * take: the entries inside the circle, keep: those to return (n, or
+ * take for n == 0), radius: the circle counted (0 when the list is too
+ * short to place it), zeros: its count (-1 undecided). SLEW_OK when the
+ * count equals the entries' multiplicities; SLEW_ERR_ROOT_COUNT when it
+ * does not or the circle could not be placed, SLEW_ERR_ILLCOND when the
+ * count is undecided (both: search again, more thoroughly);
+ * SLEW_ERR_RANGE when more than cap entries lie below the bound. */
 typedef struct {
-    size_t take;
+    size_t take, keep;
     double radius;
     long zeros;
 } slew_root_check_;
 slew_status slew_roots_check_(const double complex *r, size_t nr, size_t n,
-                              double bound, double rlim,
+                              double bound, double rlim, size_t cap,
                               long (*mult)(void *ctx, double complex s),
                               long (*count)(void *ctx, double R), void *ctx,
                               slew_root_check_ *chk);
