@@ -244,12 +244,18 @@ static slew_status time_residuals(problem *P, const slew_system *sys,
 /* ---------------------------------------------------------------------- */
 /* GSL callbacks                                                           */
 
+/* GSL's position x (of the problem's nfree keys) into the array xv */
+static void position_from_gsl(const gsl_vector *x, size_t nfree, double *xv)
+{
+    for (size_t j = 0; j < nfree; j++)
+        xv[j] = gsl_vector_get(x, j);
+}
+
 static int gsl_f(const gsl_vector *x, void *params, gsl_vector *f)
 {
     problem *P = params;
     double xv[SLEW_FIT_MAX_FREE];
-    for (size_t j = 0; j < P->nfree; j++)
-        xv[j] = gsl_vector_get(x, j);
+    position_from_gsl(x, P->nfree, xv);
     (void)eval(P, xv, f->data); /* f is contiguous (allocated by GSL) */
     return GSL_SUCCESS;
 }
@@ -260,8 +266,7 @@ static int gsl_df(const gsl_vector *x, void *params, gsl_matrix *J)
 {
     problem *P = params;
     double xv[SLEW_FIT_MAX_FREE];
-    for (size_t j = 0; j < P->nfree; j++)
-        xv[j] = gsl_vector_get(x, j);
+    position_from_gsl(x, P->nfree, xv);
     double *rp = malloc(2 * P->m * sizeof *rp);
     if (!rp)
         return GSL_ENOMEM;
@@ -546,9 +551,7 @@ static int local_solve(problem *P, double *x, const slew_fit_settings *s,
     if (gst == GSL_SUCCESS)
         gst = gsl_multifit_nlinear_driver(s->max_iter, s->xtol, s->gtol, 0.0,
                                           NULL, NULL, &info, ws);
-    gsl_vector *xs = gsl_multifit_nlinear_position(ws);
-    for (size_t j = 0; j < P->nfree; j++)
-        x[j] = gsl_vector_get(xs, j);
+    position_from_gsl(gsl_multifit_nlinear_position(ws), P->nfree, x);
     *iterations = gsl_multifit_nlinear_niter(ws);
     gsl_multifit_nlinear_free(ws);
     /* no step reduces the cost (the driver says GSL_EMAXITER when that
@@ -688,19 +691,12 @@ done:
     return st;
 }
 
-slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
-                         size_t nkeys, const slew_fit_frf_data *data,
-                         const slew_fit_settings *s, slew_fit **out,
-                         slew_detail *detail)
+/* The measured response of a frequency fit, checked, and its residuals'
+ * weights (P->weight and P->H allocated: the caller frees them). */
+static slew_status frf_prepare(problem *P, const slew_fit_frf_data *data,
+                               const slew_fit_settings *s,
+                               slew_detail *detail)
 {
-    slew_fit_settings def;
-    problem P;
-    double x[SLEW_FIT_MAX_FREE];
-    slew_status st = setup(&P, start, keys, nkeys, 0, &s, &def,
-                           data && data->w && data->H, data ? data->n : 0,
-                           out, x, detail);
-    if (st != SLEW_OK)
-        return st;
     double hmax = 0;
     for (size_t i = 0; i < data->n; i++) {
         if (!(isfinite(data->w[i]) && data->w[i] > 0) ||
@@ -714,28 +710,22 @@ slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
     if (!(hmax > 0))
         return slew_detail_set_(detail, SLEW_ERR_ARG, "the measured response "
                                 "is zero everywhere");
-    P.residuals = frf_residuals;
-    P.w = data->w;
-    P.Hm = data->H;
-    P.n = data->n;
-    P.m = 2 * data->n;
-    P.weight = malloc(data->n * sizeof *P.weight);
-    P.H = malloc(data->n * sizeof *P.H);
-    if (!P.weight || !P.H) {
-        free(P.weight);
-        free(P.H);
+    P->residuals = frf_residuals;
+    P->w = data->w;
+    P->Hm = data->H;
+    P->n = data->n;
+    P->m = 2 * data->n;
+    P->weight = malloc(data->n * sizeof *P->weight);
+    P->H = malloc(data->n * sizeof *P->H);
+    if (!P->weight || !P->H)
         return slew_detail_set_(detail, SLEW_ERR_NOMEM, "out of memory");
-    }
     /* relative: 1 / |H_meas|, floored at 1e-9 of the largest so that a
      * measured zero does not weigh infinitely */
     for (size_t i = 0; i < data->n; i++)
-        P.weight[i] = s->weighting == SLEW_FIT_RELATIVE
-                          ? 1.0 / fmax(cabs(data->H[i]), 1e-9 * hmax)
-                          : 1.0 / hmax;
-    st = solve(&P, x, s, 0, out, detail);
-    free(P.weight);
-    free(P.H);
-    return st;
+        P->weight[i] = s->weighting == SLEW_FIT_RELATIVE
+                           ? 1.0 / fmax(cabs(data->H[i]), 1e-9 * hmax)
+                           : 1.0 / hmax;
+    return SLEW_OK;
 }
 
 /* The step dt and the samples before the first (*skip) of a record, and
@@ -772,43 +762,78 @@ static slew_status record_grid(const slew_fit_time_data *data, double *dt_out,
     return SLEW_OK;
 }
 
+/* The measured record of a time fit, checked, and the model that
+ * simulates it (P->tm allocated: the caller frees it). */
+static slew_status time_prepare(problem *P, const slew_fit_time_data *data,
+                                const slew_fit_settings *s,
+                                slew_detail *detail)
+{
+    double dt, ss;
+    size_t skip;
+    slew_status st = record_grid(data, &dt, &skip, &ss, detail);
+    if (st != SLEW_OK)
+        return st;
+    P->residuals = time_residuals;
+    P->ym = data->y;
+    P->n = data->n;
+    P->m = data->n;
+    P->yscale = sqrt(ss / (double)data->n);
+    st = time_model_init(&P->tm, &data->profile, dt, skip, data->n, s->modes);
+    if (st != SLEW_OK)
+        return slew_detail_set_(detail, st, "out of memory");
+    int md_free = 0;
+    for (size_t j = 0; j < P->nfree; j++)
+        md_free |= !strcmp(slew_system_key_name(P->key[j]),
+                           "beam.modal_damping");
+    time_model_choose(&P->tm, &P->base, md_free);
+    return SLEW_OK;
+}
+
+/* Both fits: the shared checks and start (setup), the measured data of
+ * the domain (frf, or rec when time_domain), the solution. */
+static slew_status fit(const slew_system *start, const size_t *keys,
+                       size_t nkeys, int time_domain,
+                       const slew_fit_frf_data *frf,
+                       const slew_fit_time_data *rec,
+                       const slew_fit_settings *s, slew_fit **out,
+                       slew_detail *detail)
+{
+    slew_fit_settings def;
+    problem P;
+    double x[SLEW_FIT_MAX_FREE];
+    int have_data = time_domain ? rec && rec->t && rec->y
+                                : frf && frf->w && frf->H;
+    size_t n = time_domain ? (rec ? rec->n : 0) : (frf ? frf->n : 0);
+    slew_status st = setup(&P, start, keys, nkeys, time_domain, &s, &def,
+                           have_data, n, out, x, detail);
+    if (st != SLEW_OK)
+        return st;
+    st = time_domain ? time_prepare(&P, rec, s, detail)
+                     : frf_prepare(&P, frf, s, detail);
+    if (st == SLEW_OK)
+        st = solve(&P, x, s, time_domain, out, detail);
+    if (st == SLEW_OK && time_domain)
+        (*out)->exact_poles = P.tm.poles;
+    free(P.weight);
+    free(P.H);
+    time_model_free(&P.tm);
+    return st;
+}
+
+slew_status slew_fit_frf(const slew_system *start, const size_t *keys,
+                         size_t nkeys, const slew_fit_frf_data *data,
+                         const slew_fit_settings *s, slew_fit **out,
+                         slew_detail *detail)
+{
+    return fit(start, keys, nkeys, 0, data, NULL, s, out, detail);
+}
+
 slew_status slew_fit_time(const slew_system *start, const size_t *keys,
                           size_t nkeys, const slew_fit_time_data *data,
                           const slew_fit_settings *s, slew_fit **out,
                           slew_detail *detail)
 {
-    slew_fit_settings def;
-    problem P;
-    double x[SLEW_FIT_MAX_FREE];
-    slew_status st = setup(&P, start, keys, nkeys, 1, &s, &def,
-                           data && data->t && data->y, data ? data->n : 0,
-                           out, x, detail);
-    if (st != SLEW_OK)
-        return st;
-    double dt, ss;
-    size_t skip;
-    if ((st = record_grid(data, &dt, &skip, &ss, detail)) != SLEW_OK)
-        return st;
-    P.residuals = time_residuals;
-    P.ym = data->y;
-    P.n = data->n;
-    P.m = data->n;
-    P.yscale = sqrt(ss / (double)data->n);
-    st = time_model_init(&P.tm, &data->profile, dt, skip, data->n, s->modes);
-    if (st == SLEW_OK) {
-        int md_free = 0;
-        for (size_t j = 0; j < nkeys; j++)
-            md_free |= !strcmp(slew_system_key_name(keys[j]),
-                               "beam.modal_damping");
-        time_model_choose(&P.tm, start, md_free);
-        st = solve(&P, x, s, 1, out, detail);
-        if (st == SLEW_OK)
-            (*out)->exact_poles = P.tm.poles;
-    } else {
-        st = slew_detail_set_(detail, st, "out of memory");
-    }
-    time_model_free(&P.tm);
-    return st;
+    return fit(start, keys, nkeys, 1, NULL, data, s, out, detail);
 }
 
 slew_status slew_fit_model_frf(const slew_system *sys, slew_output out,
