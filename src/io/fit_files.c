@@ -748,24 +748,14 @@ slew_status slew_plot_fit(FILE *gp, const slew_fit *f, const double *w,
     }
     fputs("EOD\n", gp);
     free(pol);
-    char title[160];
-    snprintf(title, sizeof title, "Fit of the exact response: %s [%s] per "
-             "unit theta_{ref}", slew_output_short_name(f->output),
-             slew_output_unit(f->output));
-    fputs("set multiplot layout 2,1 title ", gp);
-    slew_gnuplot_string(gp, title);
-    fputs("\nset logscale x\nset format x '10^{%L}'\nset key outside right\n"
-          "set ylabel 'magnitude [dB]'\nunset xlabel\nset lmargin 12\n"
-          "set rmargin 22\nset autoscale xfix\n",
-          gp);
+    slew_bode_begin_(gp, "Fit of the exact response", f->output);
     static const char *const style[3] = {
         "with points pt 7 ps 0.4 lc rgb '#444444' title 'measured'",
         "with lines lw 2 dt 2 lc rgb '#d95f02' title 'start'",
         "with lines lw 2 lc rgb '#1b9e77' title 'fitted'"};
     for (int panel = 0; panel < 2; panel++) {
         if (panel == 1)
-            fputs("set ylabel 'phase [deg] (unwrapped)'\n"
-                  "set xlabel 'frequency [Hz]'\n", gp);
+            slew_bode_phase_panel_(gp, "Hz");
         fputs("plot ", gp);
         for (int j = 0; j < 3; j++)
             fprintf(gp, "%s$d using 1:%d %s", j ? ", " : "", 2 + 2 * j + panel,

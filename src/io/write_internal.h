@@ -1,4 +1,4 @@
-/* Shared by the writers (src/io/write_*.c): JSON numbers and output. */
+/* Shared by the writers (src/io/write_*.c): JSON numbers, plots and output. */
 #ifndef SLEW_WRITE_INTERNAL_H
 #define SLEW_WRITE_INTERNAL_H
 
@@ -22,6 +22,12 @@ slew_status slew_json_emit_(FILE *fp, json_t *root, int bad);
  * along the n points (principal at the first) into mag_db and ph. */
 void slew_polar_unwrapped_(const double _Complex *H, size_t n, double *mag_db,
                            double *ph);
+/* A gnuplot Bode plot (write_plot.c), magnitude over phase against a log
+ * frequency: the two-panel multiplot titled "what: <out> [unit] per unit
+ * theta_ref" and the magnitude panel's settings; before the phase panel's
+ * plot command, its axis labels (the frequency in freq_unit). */
+void slew_bode_begin_(FILE *gp, const char *what, slew_output out);
+void slew_bode_phase_panel_(FILE *gp, const char *freq_unit);
 /* SLEW_ERR_IO if fp has seen an error, else SLEW_OK. */
 slew_status slew_write_status_(FILE *fp);
 

@@ -30,6 +30,25 @@ static const char *model_colour(slew_model_kind k)
     return (size_t)k < sizeof c / sizeof c[0] ? c[k] : "#666666";
 }
 
+void slew_bode_begin_(FILE *gp, const char *what, slew_output out)
+{
+    char title[160];
+    snprintf(title, sizeof title, "%s: %s [%s] per unit theta_{ref}", what,
+             slew_output_short_name(out), slew_output_unit(out));
+    fputs("set multiplot layout 2,1 title ", gp);
+    slew_gnuplot_string(gp, title);
+    fputs("\nset logscale x\nset format x '10^{%L}'\nset key outside right\n"
+          "set ylabel 'magnitude [dB]'\nunset xlabel\nset lmargin 12\n"
+          "set rmargin 22\nset autoscale xfix\n",
+          gp);
+}
+
+void slew_bode_phase_panel_(FILE *gp, const char *freq_unit)
+{
+    fprintf(gp, "set ylabel 'phase [deg] (unwrapped)'\nset xlabel "
+                "'frequency [%s]'\n", freq_unit);
+}
+
 slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz)
 {
     if (!gp || !r)
@@ -44,19 +63,10 @@ slew_status slew_plot_freqresp(FILE *gp, const slew_freqresp *r, int hz)
         fputc('\n', gp);
     }
     fputs("EOD\n", gp);
-    char title[160];
-    snprintf(title, sizeof title, "Frequency response: %s [%s] per unit "
-             "theta_{ref}", slew_output_short_name(r->out),
-             slew_output_unit(r->out));
-    fputs("set multiplot layout 2,1 title ", gp);
-    slew_gnuplot_string(gp, title);
-    fprintf(gp, "\nset logscale x\nset format x '10^{%%L}'\nset key outside "
-                "right\nset ylabel 'magnitude [dB]'\nunset xlabel\n"
-                "set lmargin 12\nset rmargin 22\nset autoscale xfix\n");
+    slew_bode_begin_(gp, "Frequency response", r->out);
     for (int panel = 0; panel < 2; panel++) {
         if (panel == 1)
-            fprintf(gp, "set ylabel 'phase [deg] (unwrapped)'\nset xlabel "
-                        "'frequency [%s]'\n", hz ? "Hz" : "rad/s");
+            slew_bode_phase_panel_(gp, hz ? "Hz" : "rad/s");
         fputs("plot ", gp);
         for (size_t j = 0; j < r->nseries; j++) {
             const slew_freqresp_series *sr = &r->series[j];
