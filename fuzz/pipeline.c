@@ -48,8 +48,33 @@ static void check_status(slew_status st)
     fuzz_check_message(slew_status_str(st));
 }
 
-/* A few frequencies [rad/s] around the beam's scale. */
+/* The frequencies a response is checked at (frequencies()). */
 enum { NW = 4 };
+
+/* A call's status st, and with SLEW_OK its results finite: n poles,
+ * n reals, or a frequency response at the NW frequencies. */
+static void check_poles(slew_status st, const slew_pole *p, size_t n)
+{
+    check_status(st);
+    if (st == SLEW_OK)
+        finite_poles(p, n);
+}
+
+static void check_reals(slew_status st, const double *x, size_t n)
+{
+    check_status(st);
+    if (st == SLEW_OK)
+        finite_all(x, n);
+}
+
+static void check_response(slew_status st, const double complex H[NW])
+{
+    check_status(st);
+    if (st == SLEW_OK)
+        finite_complex(H, NW);
+}
+
+/* A few frequencies [rad/s] around the beam's scale. */
 static void frequencies(const slew_derived *d, double w[NW])
 {
     static const double nd[NW] = {0.0, 0.7, 3.5, 22.0};
@@ -77,29 +102,19 @@ static void check_model(const slew_model *m, const double w[NW],
     REQUIRE(poles);
     size_t np = 0;
     slew_status st = slew_model_poles(m, poles, &np);
-    check_status(st);
-    if (st == SLEW_OK) {
-        REQUIRE(np >= 1 && np <= ns);
-        finite_poles(poles, np);
-    }
+    REQUIRE(st != SLEW_OK || (np >= 1 && np <= ns));
+    check_poles(st, poles, np);
     free(poles);
 
     for (int o = 0; o < SLEW_OUT_COUNT; o++) {
         double complex H[NW];
-        st = slew_model_freqresp(m, (slew_output)o, w, NW, H);
-        check_status(st);
-        if (st == SLEW_OK)
-            finite_complex(H, NW);
+        check_response(slew_model_freqresp(m, (slew_output)o, w, NW, H), H);
     }
 
     double *x = malloc(ns * sizeof *x);
     REQUIRE(x);
-    if (m->closed_loop) {
-        st = slew_model_equilibrium(m, 1.0, x);
-        check_status(st);
-        if (st == SLEW_OK)
-            finite_all(x, ns);
-    }
+    if (m->closed_loop)
+        check_reals(slew_model_equilibrium(m, 1.0, x), x, ns);
 
     /* A short maneuver: 6 samples over about one beam period. */
     enum { NS = 6 };
@@ -205,15 +220,9 @@ void fuzz_pipeline(const slew_system *sys, size_t modes, unsigned kinds,
     enum { NEXACT = 3 };
     slew_pole ex[NEXACT];
     size_t counted = 0;
-    st = slew_exact_poles(sys, NEXACT, ex, &counted);
-    check_status(st);
-    if (st == SLEW_OK)
-        finite_poles(ex, NEXACT);
+    check_poles(slew_exact_poles(sys, NEXACT, ex, &counted), ex, NEXACT);
     for (int o = 0; o < SLEW_OUT_COUNT; o++) {
         double complex H[NW];
-        st = slew_exact_freqresp(sys, (slew_output)o, w, NW, H);
-        check_status(st);
-        if (st == SLEW_OK)
-            finite_complex(H, NW);
+        check_response(slew_exact_freqresp(sys, (slew_output)o, w, NW, H), H);
     }
 }
