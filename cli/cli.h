@@ -90,7 +90,8 @@ typedef enum {
     CLI_OPT_PLOT,
     CLI_OPT_CUSTOM
 } cli_opt_kind;
-enum { CLI_PROFILE_FREE = 4 }; /* beside CLI_ALLOW_INF, CLI_LO_OPEN */
+/* beside CLI_ALLOW_INF, CLI_LO_OPEN; RELEASE: for cli_profile */
+enum { CLI_PROFILE_FREE = 4, CLI_PROFILE_RELEASE = 8 };
 typedef struct cli_opt {
     const char *name;
     int letter;
@@ -108,6 +109,9 @@ enum { CLI_OPT_TAKEN = 0, CLI_OPT_HELP = 1, CLI_OPT_BAD = 2 };
 /* Exit code for a cli_parse result other than CLI_OPT_TAKEN. */
 #define CLI_OPT_EXIT(r) ((r) == CLI_OPT_HELP ? CLI_EXIT_OK : CLI_EXIT_USAGE)
 int cli_parse(int argc, char **argv, cli_opt *opts, const char *help);
+/* The index of text in words (NULL-terminated), or -1: the word of a
+ * closed list, e.g. an enum's names in its order. */
+int cli_word(const char *text, const char *const *words);
 /* How often the option `name` (its long name) was given. */
 int cli_seen(const cli_opt *opts, const char *name);
 /* Rows of the common kinds (letter: the short option, 0 for none; the
@@ -149,6 +153,13 @@ int cli_size(const char *opt, const char *text, size_t lo, size_t hi,
 /* Comma-separated list of doubles (each as cli_double); *out malloc'ed. */
 int cli_double_list(const char *opt, const char *text, double lo, double hi,
                     unsigned flags, double **out, size_t *n);
+
+/* A --profile value (opt: its name for messages) into *kind: a name of
+ * slew_profile_parse, "free" only with CLI_PROFILE_FREE in flags; with
+ * CLI_PROFILE_RELEASE the word release too, returning 1 (*kind untouched).
+ * 0 or 1, or -1 after one line naming the words taken. */
+int cli_profile(const char *opt, const char *text, unsigned flags,
+                slew_profile_kind *kind);
 
 /* --model LIST of models that may name the exact solution ("exact"): at
  * most max into c[0..*n-1]. 0, or -1 after one line. */
@@ -207,14 +218,21 @@ int cli_bc_finish(const char *cmd, const slew_bc *bc, const cli_opt *opts);
 /* The optional SYSTEM operand left after option parsing into *path (NULL
  * when there is none). More than one: one error line and -1. */
 int cli_system_operand(int argc, char **argv, const char **path);
-/* The end of option parsing of a command with a SYSTEM operand:
- * cli_format_resolve, then cli_system_operand. 0, or -1 after one line. */
-int cli_options_end(int argc, char **argv, cli_format *fmt, const char *out,
-                    unsigned formats, int has_plot, const char **path);
+/* cli_parse of a command (rows for --format and -o required), then
+ * cli_format_resolve (has_plot: a CLI_OPT_PLOT row is there) and
+ * cli_system_operand into *path (path NULL: no operand is taken):
+ * cli_parse's result, CLI_OPT_BAD after one line (the lists freed) when
+ * one of them refuses. */
+int cli_parse_command(int argc, char **argv, cli_opt *opts, const char *help,
+                      const char **path);
 
 /* Loads SYSTEM (a path) or the embedded default when path is NULL. Prints
  * the error and returns -1 on failure. */
 int cli_load_system(const char *path, slew_system *sys);
+/* cli_load_system after refusing a bad --plot FILE (cli_plot_check; plot
+ * NULL: none), so that a command refuses it before any work or output. */
+int cli_load_system_plotted(const char *plot, const char *path,
+                            slew_system *sys);
 
 /* Output files (cli/output.c): slew_outfile_* of libslew_io (its rules
  * are in slew_io.h and README.md, "Output files"), with the message of a
@@ -308,6 +326,11 @@ int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
 /* Any library plot: draw(gp, result) (a slew_plot_* wrapper) into path. */
 typedef slew_figure_draw cli_plot_draw;
 int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
+/* cli_write of result, then (when plot is set and the data was written)
+ * cli_plot_with draw into plot. CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_write_plot(const char *out, cli_writer write, const char *plot,
+                   cli_plot_draw draw, const void *result, cli_format fmt,
+                   const char *cmd);
 int cli_plot_compare(const char *path, const slew_compare *c);
 int cli_plot_map(const char *path, const slew_map *m);
 int cli_plot_time(const char *path, const slew_time_response *r);
@@ -323,6 +346,10 @@ void cli_progress_attach(slew_analysis_settings *set, const char *what);
 #define CLI_FORMAT_HELP                                                        \
     "  --format table|csv|json   output format (default: from -o FILE's\n"      \
     "                            .txt, .csv or .json, else table)\n"
+#define CLI_OUTPUT_HELP \
+    "  -o, --output FILE   write to FILE instead of standard output\n"
+#define CLI_DATA_OUTPUT_HELP \
+    "  -o, --output FILE   write the data to FILE instead of standard output\n"
 
 /* --shaper NAME and --modes-to-cancel LIST (cli/cmd_shape.c, shared with
  * slew step and slew sim): rows with targets slew_shaper_kind and

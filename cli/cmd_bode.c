@@ -137,13 +137,11 @@ int cmd_bode(int argc, char **argv)
         /* -o FILE; --output is signal_option's */
         {NULL, 'o', CLI_OPT_OUTPUT, &out, .lo = 0},
         CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
-    int rc = cli_parse(argc, argv, opts, help);
+    int rc = cli_parse_command(argc, argv, opts, help, &path);
     if (rc != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(rc);
     rc = CLI_EXIT_USAGE;
     int have_modes = cli_seen(opts, "modes");
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        goto done;
     if (at && (!isnan(where.from) || !isnan(where.to) || where.points)) {
         cli_error("%s: --at excludes --from, --to and --points", argv[0]);
         goto done;
@@ -162,10 +160,8 @@ int cmd_bode(int argc, char **argv)
                   where.to, where.from);
         goto done;
     }
-    if (plotfile && cli_plot_check(plotfile) != 0)
-        goto done;
     slew_system sys;
-    if (cli_load_system(path, &sys) != 0)
+    if (cli_load_system_plotted(plotfile, path, &sys) != 0)
         goto done;
     const double unit = hz ? 2 * M_PI : 1.0; /* user frequency -> rad/s */
     for (size_t i = 0; i < where.nat; i++)

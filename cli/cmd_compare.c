@@ -36,7 +36,7 @@ static const char *help =
     "                 first two poles and whether it is below 1%\n"
     "  --from K1 --to K2  kL/EI range of the map (default 1e-3 .. 1e4)\n"
     "  --points P     map points (default 57)\n" CLI_FORMAT_HELP
-    "  -o, --output FILE   write the data to FILE instead of standard output\n"
+    CLI_DATA_OUTPUT_HELP
     "  --plot FILE    error plot (.svg or .png): pole error against modes,\n"
     "                 or with --map first-two-pole error against kL/EI\n"
     "  -h, --help     this text\n";
@@ -131,15 +131,13 @@ int cmd_compare(int argc, char **argv)
         CLI_SIZE("points", 0, &set.map_points, 1, COMPARE_MAX_POINTS),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
         CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
     size_t lo = range[0], hi = range[1];
     int have_to = cli_seen(opts, "to");
     int map_only =
         cli_seen(opts, "from") || have_to || cli_seen(opts, "points");
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
     if (!map && map_only)
         return cli_error("%s: --from, --to and --points belong to --map",
                          argv[0]);
@@ -150,10 +148,8 @@ int cmd_compare(int argc, char **argv)
     if (map && set.map_points > 1 && !(set.map_to > set.map_from))
         return cli_error("%s: --to (%g) must be above --from (%g)", argv[0],
                          set.map_to, set.map_from);
-    if (plotfile && cli_plot_check(plotfile) != 0)
-        return CLI_EXIT_USAGE;
     slew_system sys;
-    if (cli_load_system(path, &sys) != 0)
+    if (cli_load_system_plotted(plotfile, path, &sys) != 0)
         return CLI_EXIT_USAGE;
     if (map) {
         if (!cli_seen(opts, "model"))

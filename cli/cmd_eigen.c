@@ -68,15 +68,11 @@ int cmd_eigen(int argc, char **argv)
         CLI_DOUBLE("EI", 0, &phys[1], 0.0, 1e15, CLI_LO_OPEN),
         CLI_DOUBLE("rho", 0, &phys[2], 0.0, 1e15, CLI_LO_OPEN),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
     int nphys = !!cli_seen(opts, "length") + !!cli_seen(opts, "EI") +
                 !!cli_seen(opts, "rho");
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
-        return CLI_EXIT_USAGE;
-    if (cli_system_operand(argc, argv, &path) != 0)
-        return CLI_EXIT_USAGE;
     if (path && system_conflict(opts, nphys))
         return CLI_EXIT_USAGE;
     int bad = cli_bc_finish(argv[0], &bc, opts);

@@ -142,16 +142,14 @@ static int free_option(const cli_opt *o, const char *cmd, const char *text)
 
 static int weights_option(const cli_opt *o, const char *cmd, const char *text)
 {
-    slew_fit_weighting *w = o->target;
+    static const char *const kinds[] = {"relative", "absolute", NULL};
+    int k = cli_word(text, kinds); /* in slew_fit_weighting's order */
     (void)cmd;
-    if (strcmp(text, "relative") == 0)
-        *w = SLEW_FIT_RELATIVE;
-    else if (strcmp(text, "absolute") == 0)
-        *w = SLEW_FIT_ABSOLUTE;
-    else
+    if (k < 0)
         return cli_error("fit: --weights: unknown weighting '%s' (expected "
                          "relative or absolute)",
                          text);
+    *(slew_fit_weighting *)o->target = (slew_fit_weighting)k;
     return 0;
 }
 
@@ -206,10 +204,8 @@ int cmd_fit(int argc, char **argv)
         cli_error("fit: --duration: for --response only");
         goto done;
     }
-    if (plot && cli_plot_check(plot) != 0)
-        goto done;
     slew_system start;
-    if (cli_load_system(path, &start) != 0)
+    if (cli_load_system_plotted(plot, path, &start) != 0)
         goto done;
     char msg[512];
     slew_status st = frf ? slew_fit_read_frf(frf, &data, msg, sizeof msg)

@@ -27,8 +27,7 @@ static const char *help =
     "  --modes N       basis modes 1..100 (default 6)\n"
     "  --tip-deflection M  initial tip deflection [m] (default L/100)\n"
     "  --format F      table, csv, or json\n"
-    "  --plot FILE     the map (.svg or .png)\n"
-    "  -o, --output FILE   write to FILE instead of standard output\n"
+    "  --plot FILE     the map (.svg or .png)\n" CLI_OUTPUT_HELP
     "  -h, --help      this text\n";
 
 CLI_WRITER(write_map, slew_write_friction_map, slew_friction_map)
@@ -48,11 +47,9 @@ int cmd_friction_map(int argc, char **argv)
         CLI_DOUBLE("tip-deflection", 'd', &defl, 0, 1e6, CLI_LO_OPEN),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
         CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
     if (isfinite(from) && isfinite(to) && !(to > from))
         return cli_error("--to %g must be above --from %g", to, from);
     slew_system sys;

@@ -44,11 +44,10 @@ int cmd_info(int argc, char **argv)
     info i;
     cli_opt opts[] = {CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
                       {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &i.path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 0, &i.path) != 0 ||
-        cli_load_system(i.path, &i.sys) != 0)
+    if (cli_load_system(i.path, &i.sys) != 0)
         return CLI_EXIT_USAGE;
     slew_status st = slew_system_derive(&i.sys, &i.d);
     if (st == SLEW_OK)

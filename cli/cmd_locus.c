@@ -2,7 +2,6 @@
  * the exact closed loop and of truncated models (slew_analysis_locus,
  * slew_write_locus), and their s-plane plot. */
 #include <math.h>
-#include <string.h>
 
 #include "cli.h"
 
@@ -19,8 +18,7 @@ static const char *help =
     "  --points P     values, log-spaced when B/A > 100 (default 100)\n"
     "  --model LIST   exact and closed-loop models (default exact)\n"
     "  --modes N      poles of exact / basis modes (default 6)\n" CLI_FORMAT_HELP
-    "  -o, --output FILE   write the data to FILE instead of standard output\n"
-    "  --plot FILE    the s-plane (.svg or .png)\n"
+    CLI_DATA_OUTPUT_HELP "  --plot FILE    the s-plane (.svg or .png)\n"
     "  -h, --help     this text\n";
 
 CLI_WRITER(write_locus, slew_write_locus, slew_locus)
@@ -42,39 +40,28 @@ int cmd_locus(int argc, char **argv)
         CLI_SIZE("modes", 'n', &modes, 1, 100),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
         CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
-    slew_locus_param prm;
+    static const char *const params[] = {"Kp", "Kv", "ratio", NULL};
     if (!param)
-        return cli_error("locus: --param is required (Kp, Kv or ratio)"),
-               CLI_EXIT_USAGE;
-    if (strcmp(param, "Kp") == 0)
-        prm = SLEW_LOCUS_KP;
-    else if (strcmp(param, "Kv") == 0)
-        prm = SLEW_LOCUS_KV;
-    else if (strcmp(param, "ratio") == 0)
-        prm = SLEW_LOCUS_RATIO;
-    else
-        return cli_error("locus: --param %s: expected Kp, Kv or ratio", param),
-               CLI_EXIT_USAGE;
+        return cli_error("locus: --param is required (Kp, Kv or ratio)");
+    int k = cli_word(param, params); /* in slew_locus_param's order */
+    if (k < 0)
+        return cli_error("locus: --param %s: expected Kp, Kv or ratio", param);
+    const slew_locus_param prm = (slew_locus_param)k;
     if (isnan(from) || isnan(to))
-        return cli_error("locus: --from and --to are required"), CLI_EXIT_USAGE;
+        return cli_error("locus: --from and --to are required");
     if (!(from < to))
-        return cli_error("locus: --from must be below --to"), CLI_EXIT_USAGE;
+        return cli_error("locus: --from must be below --to");
     if (prm != SLEW_LOCUS_KV && from < 0)
-        return cli_error("locus: --from: %s must be >= 0", param),
-               CLI_EXIT_USAGE;
+        return cli_error("locus: --from: %s must be >= 0", param);
     slew_model_choice ch[SLEW_FREQRESP_MAX_SERIES];
     size_t nch = 0;
     if (cli_model_choices(models, SLEW_FREQRESP_MAX_SERIES, ch, &nch) != 0)
         return CLI_EXIT_USAGE;
-    if (plotfile && cli_plot_check(plotfile) != 0)
-        return CLI_EXIT_USAGE;
     slew_system sys;
-    if (cli_load_system(path, &sys) != 0)
+    if (cli_load_system_plotted(plotfile, path, &sys) != 0)
         return CLI_EXIT_USAGE;
     slew_analysis_settings set;
     slew_analysis_defaults(&set);
@@ -85,10 +72,8 @@ int cmd_locus(int argc, char **argv)
                                          modes, &set, &l, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);
-    int rc = cli_write(out, write_locus, l, fmt, "locus");
-    if (rc == CLI_EXIT_OK && plotfile)
-        rc = cli_plot_with(plotfile, draw_locus, l) == 0 ? CLI_EXIT_OK
-                                                          : CLI_EXIT_FAIL;
+    int rc = cli_write_plot(out, write_locus, plotfile, draw_locus, l, fmt,
+                            "locus");
     slew_locus_free(&l);
     return rc;
 }

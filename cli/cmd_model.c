@@ -27,8 +27,7 @@ static const char *help =
     "  --modes N      basis modes 1..N (default 5; case3 keeps 2..N)\n"
     "  --format F     table, csv (matrix,row,col,value), json, or mat (MATLAB\n"
     "                 v5 file, needs -o); default: from -o FILE's .txt, .csv,\n"
-    "                 .json or .mat, else table\n"
-    "  -o, --output FILE   write to FILE instead of standard output\n"
+    "                 .json or .mat, else table\n" CLI_OUTPUT_HELP
     "  -h, --help     this text\n";
 
 int cmd_model(int argc, char **argv)
@@ -42,12 +41,9 @@ int cmd_model(int argc, char **argv)
         CLI_SIZE("modes", 'n', &modes, 1, SLEW_MODEL_MAX_MODES),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT | CLI_FMT_MAT, 'f'),
         CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT | CLI_FMT_MAT, 0,
-                        &path) != 0)
-        return CLI_EXIT_USAGE;
     if (fmt == CLI_FMT_MAT && (!out || strcmp(out, "-") == 0))
         return cli_error("%s: --format mat writes a file: give -o FILE",
                          argv[0]);

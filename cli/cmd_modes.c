@@ -76,11 +76,9 @@ int cmd_modes(int argc, char **argv)
         CLI_FLAG("si", 0, &si),
         CLI_OPT_PLOTFILE(&plot, 0),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
     const int hub_given = cli_bc_seen(opts);
     if (path && hub_given)
         return cli_error("modes: a SYSTEM file sets kL/EI, j and the payload: "

@@ -20,8 +20,7 @@ static const char *help =
     "  --spin RATE    linearized about a steady slew at RATE rad/s: the\n"
     "                 stiffness K + RATE^2 G with the centripetal stiffening\n"
     "                 (docs/physics.md §19); truncated models only\n" CLI_FORMAT_HELP
-    "  -o, --output FILE   write the data to FILE instead of standard output\n"
-    "  --plot FILE    pole map (.svg or .png)\n"
+    CLI_DATA_OUTPUT_HELP "  --plot FILE    pole map (.svg or .png)\n"
     "  -h, --help     this text\n";
 
 CLI_WRITER(write_poles, slew_write_poles, slew_poles)
@@ -52,19 +51,14 @@ int cmd_poles(int argc, char **argv)
         CLI_DOUBLE("spin", 's', &spin, -1e150, 1e150, 0),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
         CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
     if (choice.exact && spin != 0)
         return cli_error("--spin: the exact solution has no centripetal "
                          "stiffening (choose a truncated --model)");
-    /* refuse before any output is written */
-    if (plotfile && cli_plot_check(plotfile) != 0)
-        return CLI_EXIT_USAGE;
     slew_system sys;
-    if (cli_load_system(path, &sys) != 0)
+    if (cli_load_system_plotted(plotfile, path, &sys) != 0)
         return CLI_EXIT_USAGE;
 
     slew_poles *p = NULL;
@@ -73,10 +67,8 @@ int cmd_poles(int argc, char **argv)
         slew_analysis_poles_spinning(&sys, choice, modes, spin, NULL, &p, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);
-    int rc = cli_write(out, write_poles, p, fmt, "poles");
-    if (rc == CLI_EXIT_OK && plotfile)
-        rc = cli_plot_with(plotfile, draw_poles, p) == 0 ? CLI_EXIT_OK
-                                                        : CLI_EXIT_FAIL;
+    int rc = cli_write_plot(out, write_poles, plotfile, draw_poles, p, fmt,
+                            "poles");
     slew_poles_free(&p);
     return rc;
 }

@@ -60,16 +60,15 @@ static void report_free(report *r)
 /* The option callbacks of parse_args. */
 static int figures_option(const cli_opt *o, const char *cmd, const char *text)
 {
-    report *r = o->target;
+    static const char *const formats[] = {"svg", "png", NULL};
+    static const char *const exts[] = {".svg", ".png"};
+    int k = cli_word(text, formats);
     (void)cmd;
-    if (strcmp(text, "svg") == 0)
-        r->m.fig_ext = ".svg";
-    else if (strcmp(text, "png") == 0)
-        r->m.fig_ext = ".png";
-    else
+    if (k < 0)
         return cli_error("report: --figures: unknown format '%s' "
                          "(expected svg|png)",
                          text);
+    ((report *)o->target)->m.fig_ext = exts[k];
     return 0;
 }
 

@@ -26,7 +26,7 @@ static const char *help =
     "                      cycloidal slews of N durations F..T [s], unshaped\n"
     "                      and shaped by zv, zvd and ei for those modes (servo\n"
     "                      model, 8 modes); --plot draws it\n" CLI_FORMAT_HELP
-    "  -o, --output FILE   write to FILE instead of standard output\n"
+    CLI_OUTPUT_HELP
     "  --plot FILE         the sensitivity curves (.svg or .png), or the\n"
     "                      residuals against slew time\n"
     "  -h, --help          this text\n";
@@ -119,15 +119,11 @@ int cmd_shape(int argc, char **argv)
                       CLI_CUSTOM("slew-times", 0, &slews, slew_times_option),
                       CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_OUT(&out),
                       CLI_OPT_PLOTFILE(&plotfile, 'p'), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
-    if (plotfile && cli_plot_check(plotfile) != 0)
-        return CLI_EXIT_USAGE;
     slew_system sys;
-    if (cli_load_system(path, &sys) != 0)
+    if (cli_load_system_plotted(plotfile, path, &sys) != 0)
         return CLI_EXIT_USAGE;
     slew_detail d;
     if (slews.n) {
@@ -148,9 +144,6 @@ int cmd_shape(int argc, char **argv)
     slew_status st = slew_analysis_shaper(&sys, kind, modes, nmodes, &sh, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &d);
-    int rc = cli_write(out, write_shaper, &sh, fmt, "shape");
-    if (rc == CLI_EXIT_OK && plotfile)
-        rc = cli_plot_with(plotfile, draw_shaper, &sh) == 0 ? CLI_EXIT_OK
-                                                           : CLI_EXIT_FAIL;
-    return rc;
+    return cli_write_plot(out, write_shaper, plotfile, draw_shaper, &sh, fmt,
+                          "shape");
 }

@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
 #include "slew_nlsim.h"
@@ -52,8 +51,7 @@ static const char *help =
     "  --format F      table, csv, or json (default: from -o FILE, else\n"
     "                  table)\n"
     "  --plot FILE     hub angle, tip deflection and voltage (.svg or .png)\n"
-    "  -o, --output FILE   write to FILE instead of standard output\n"
-    "  -h, --help      this text\n";
+    CLI_OUTPUT_HELP "  -h, --help      this text\n";
 
 #define SIM_MAX_MODES ((size_t)100)
 
@@ -63,16 +61,11 @@ CLI_WRITER(write_time, slew_write_time, slew_time_response)
 static int profile_option(const cli_opt *o, const char *cmd, const char *text)
 {
     slew_nlsim_spec *spec = o->target;
+    int r = cli_profile("--profile", text, CLI_PROFILE_RELEASE,
+                        &spec->profile.kind);
     (void)cmd;
-    spec->release = strcmp(text, "release") == 0;
-    if (spec->release)
-        return 0;
-    if (strcmp(text, "free") == 0 ||
-        slew_profile_parse(text, &spec->profile.kind) != SLEW_OK)
-        return cli_error("--profile: unknown profile '%s' (expected step, "
-                         "ramp, cycloidal, quintic, sine or release)",
-                         text);
-    return 0;
+    spec->release = r == 1;
+    return r < 0 ? -1 : 0;
 }
 
 int cmd_sim(int argc, char **argv)
@@ -99,12 +92,10 @@ int cmd_sim(int argc, char **argv)
         CLI_SHAPER_OPTS(&shaper_kind, cancel, &ncancel, 0, 0),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
         CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
     int have_angle = cli_seen(opts, "angle"), shaped = cli_seen(opts, "shaper");
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        return CLI_EXIT_USAGE;
     const slew_profile_kind pk = spec.profile.kind;
     if (spec.release && have_angle)
         return cli_error("--angle: the release has theta_ref = its hub "

@@ -38,15 +38,9 @@ int cmd_slope(int argc, char **argv)
         CLI_SIZE("points", 0, &np, 2, SLOPE_MAX_POINTS),
         CLI_OPT_PLOTFILE(&plot, 0),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, NULL);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 1) != 0)
-        return CLI_EXIT_USAGE;
-    if (optind < argc)
-        return cli_error("slope: unexpected argument '%s' (see 'slew slope "
-                         "--help')",
-                         argv[optind]);
     if (!(to > from))
         return cli_error("slope: --to (%g) must be larger than --from (%g)", to,
                          from);

@@ -67,8 +67,7 @@ static const char *help =
     "  --format F      table, csv, or json (default: from -o FILE's .txt,\n"
     "                  .csv or .json, else table)\n"
     "  --plot FILE     hub angle, tip deflection and voltage against time\n"
-    "                  (.svg or .png)\n"
-    "  -o, --output FILE   write to FILE instead of standard output\n"
+    "                  (.svg or .png)\n" CLI_OUTPUT_HELP
     "  -h, --help      this text\n"
     "\n"
     "At most 10000000 samples in all (models x samples).\n";
@@ -107,7 +106,7 @@ int cmd_step(int argc, char **argv)
         CLI_SHAPER_OPTS(&shaper_kind, cancel, &ncancel, 'S', 'C'),
         CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 'f'), CLI_OPT_PLOTFILE(&plot, 'P'),
         CLI_OPT_OUT(&out), {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, &path);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
     if (cli_seen(opts, "model"))
@@ -116,8 +115,6 @@ int cmd_step(int argc, char **argv)
     spec.x0 = x0;
     const slew_profile_kind pk = spec.profile.kind;
     const size_t nm = spec.choices ? spec.nchoices : 1;
-    if (cli_options_end(argc, argv, &fmt, out, CLI_FMTS_TEXT, 1, &path) != 0)
-        goto done;
     if (x0 && pk != SLEW_PROFILE_FREE) {
         cli_error("--x0: initial states are for --profile free");
         goto done;

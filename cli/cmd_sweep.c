@@ -143,21 +143,20 @@ int cmd_sweep(int argc, char **argv)
     slew_sweep_format fmt;
     if (slew_sweep_format_parse(fmt_text, &fmt) != SLEW_OK)
         return cli_error("sweep: --format %s: expected csv or jsonl",
-                         fmt_text), CLI_EXIT_USAGE;
+                         fmt_text);
     int modes_of_points = (nvary > 0) + (samples != NULL) + (mc > 0);
     if (modes_of_points != 1)
         return cli_error("sweep: give exactly one of --vary, --samples or "
-                         "--monte-carlo"), CLI_EXIT_USAGE;
+                         "--monte-carlo");
     if ((ndist > 0) != (mc > 0))
-        return cli_error("sweep: --monte-carlo and --dist go together"),
-               CLI_EXIT_USAGE;
+        return cli_error("sweep: --monte-carlo and --dist go together");
     if (!compute)
         return cli_error("sweep: --compute is required (derived, poles, "
-                         "compare)"), CLI_EXIT_USAGE;
+                         "compare)");
     unsigned what;
     char msg[512];
     if (slew_sweep_what_parse(compute, &what, msg, sizeof msg) != SLEW_OK)
-        return cli_error("sweep: %s", msg), CLI_EXIT_USAGE;
+        return cli_error("sweep: %s", msg);
     slew_system sys;
     if (cli_load_system(path, &sys) != 0)
         return CLI_EXIT_USAGE;
@@ -166,7 +165,7 @@ int cmd_sweep(int argc, char **argv)
 
     slew_sweep *sw = NULL;
     if (slew_sweep_create(&sys, &sw) != SLEW_OK)
-        return cli_error("sweep: cannot use the system"), CLI_EXIT_USAGE;
+        return cli_error("sweep: cannot use the system");
     slew_status st = SLEW_OK;
     for (int i = 0; i < nvary && st == SLEW_OK; i++)
         st = slew_sweep_grid_parse(sw, vary.text[i], msg, sizeof msg);
@@ -196,8 +195,7 @@ int cmd_sweep(int argc, char **argv)
         return cli_error("sweep: %zu points in one run, more than %zu: spread "
                          "them with --shard I/N (N >= %zu)", count,
                          SWEEP_MAX_POINTS,
-                         (count + SWEEP_MAX_POINTS - 1) / SWEEP_MAX_POINTS),
-               CLI_EXIT_USAGE;
+                         (count + SWEEP_MAX_POINTS - 1) / SWEEP_MAX_POINTS);
     }
     cli_file f;
     if (cli_file_open(&f, out) != 0) {
@@ -229,7 +227,7 @@ int cmd_sweep_merge(int argc, char **argv)
         return CLI_OPT_EXIT(r);
     int n = argc - optind;
     if (n < 1)
-        return cli_error("sweep-merge: no files given"), CLI_EXIT_USAGE;
+        return cli_error("sweep-merge: no files given");
     const char *const *paths = (const char *const *)argv + optind;
     for (int i = 0; i < n; i++)
         if (cli_claim("sweep-merge", "FILE", paths[i]) != 0)
@@ -237,7 +235,7 @@ int cmd_sweep_merge(int argc, char **argv)
     /* every shard checked before the output is opened */
     char msg[512];
     if (slew_sweep_merge(NULL, paths, (size_t)n, msg, sizeof msg) != SLEW_OK)
-        return cli_error("sweep-merge: %s", msg), CLI_EXIT_USAGE;
+        return cli_error("sweep-merge: %s", msg);
     cli_file f;
     if (cli_file_open(&f, out) != 0)
         return CLI_EXIT_FAIL;

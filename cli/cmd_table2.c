@@ -25,15 +25,9 @@ int cmd_table2(int argc, char **argv)
     cli_format fmt = CLI_FMT_DEFAULT;
     cli_opt opts[] = {CLI_OPT_FMT(&fmt, CLI_FMTS_TEXT, 0), CLI_OPT_OUT(&out),
                       {0}};
-    int r = cli_parse(argc, argv, opts, help);
+    int r = cli_parse_command(argc, argv, opts, help, NULL);
     if (r != CLI_OPT_TAKEN)
         return CLI_OPT_EXIT(r);
-    if (cli_format_resolve(argv[0], &fmt, out, CLI_FMTS_TEXT, 0) != 0)
-        return CLI_EXIT_USAGE;
-    if (optind < argc)
-        return cli_error("table2: unexpected argument '%s' (see 'slew table2 "
-                         "--help')",
-                         argv[optind]);
 
     slew_table2 t;
     slew_detail d;

@@ -87,16 +87,23 @@ static void opt_label(const cli_opt *o, char *buf, size_t len)
         snprintf(buf, len, "-%c", o->letter);
 }
 
-static int profile_option(const cli_opt *o, const char *opt, const char *text)
+int cli_profile(const char *opt, const char *text, unsigned flags,
+                slew_profile_kind *kind)
 {
-    int free_ok = (o->flags & CLI_PROFILE_FREE) != 0;
+    int free_ok = (flags & CLI_PROFILE_FREE) != 0;
+    int release_ok = (flags & CLI_PROFILE_RELEASE) != 0;
+    if (release_ok && strcmp(text, "release") == 0)
+        return 1;
     slew_profile_kind k;
     if (slew_profile_parse(text, &k) != SLEW_OK ||
         (k == SLEW_PROFILE_FREE && !free_ok))
         return cli_error("%s: unknown profile '%s' (expected step, ramp, "
                          "cycloidal, quintic%s)",
-                         opt, text, free_ok ? ", sine or free" : " or sine");
-    *(slew_profile_kind *)o->target = k;
+                         opt, text,
+                         free_ok      ? ", sine or free"
+                         : release_ok ? ", sine or release"
+                                      : " or sine"), -1;
+    *kind = k;
     return 0;
 }
 
@@ -131,7 +138,7 @@ static int take(const cli_opt *o, const char *cmd, const char *text)
     case CLI_OPT_CHOICES:
         return cli_model_choices(text, o->max, o->target, o->count);
     case CLI_OPT_PROFILE:
-        return profile_option(o, opt, text) == 0 ? 0 : -1;
+        return cli_profile(opt, text, o->flags, o->target) == 0 ? 0 : -1;
     case CLI_OPT_FORMAT:
         return cli_format_parse(text, o->flags, o->target);
     case CLI_OPT_OUTPUT:
@@ -149,6 +156,16 @@ static int take(const cli_opt *o, const char *cmd, const char *text)
 }
 
 enum { MAX_OPTS = 40, LONG_BASE = 256 }; /* getopt_long's val: row + base */
+
+/* Frees every CLI_OPT_DOUBLES list of opts (and sets it to NULL). */
+static void free_lists(cli_opt *opts)
+{
+    for (cli_opt *o = opts; o->name || o->letter; o++)
+        if (o->kind == CLI_OPT_DOUBLES) {
+            free(*(double **)o->target);
+            *(double **)o->target = NULL;
+        }
+}
 
 int cli_parse(int argc, char **argv, cli_opt *opts, const char *help)
 {
@@ -207,12 +224,45 @@ int cli_parse(int argc, char **argv, cli_opt *opts, const char *help)
     }
     /* on an error or --help the caller returns at once: free the lists */
     if (rc != CLI_OPT_TAKEN)
-        for (cli_opt *o = opts; o->name || o->letter; o++)
-            if (o->kind == CLI_OPT_DOUBLES) {
-                free(*(double **)o->target);
-                *(double **)o->target = NULL;
-            }
+        free_lists(opts);
     return rc;
+}
+
+/* The row of kind k, or NULL. */
+static const cli_opt *row_of(const cli_opt *opts, cli_opt_kind k)
+{
+    for (const cli_opt *o = opts; o->name || o->letter; o++)
+        if (o->kind == k)
+            return o;
+    return NULL;
+}
+
+int cli_parse_command(int argc, char **argv, cli_opt *opts, const char *help,
+                      const char **path)
+{
+    int rc = cli_parse(argc, argv, opts, help);
+    if (rc != CLI_OPT_TAKEN)
+        return rc;
+    const cli_opt *f = row_of(opts, CLI_OPT_FORMAT);
+    const char *out = *(const char **)row_of(opts, CLI_OPT_OUTPUT)->target;
+    int bad = cli_format_resolve(argv[0], f->target, out, f->flags,
+                                 row_of(opts, CLI_OPT_PLOT) != NULL) != 0;
+    if (!bad && path)
+        bad = cli_system_operand(argc, argv, path) != 0;
+    else if (!bad && optind < argc) /* a command without a SYSTEM operand */
+        bad = cli_error("%s: unexpected argument '%s' (see 'slew %s --help')",
+                        argv[0], argv[optind], argv[0]) != 0;
+    if (bad)
+        free_lists(opts);
+    return bad ? CLI_OPT_BAD : CLI_OPT_TAKEN;
+}
+
+int cli_word(const char *text, const char *const *words)
+{
+    for (int i = 0; words[i]; i++)
+        if (strcmp(text, words[i]) == 0)
+            return i;
+    return -1;
 }
 
 int cli_seen(const cli_opt *opts, const char *name)
@@ -487,21 +537,14 @@ int cli_format_resolve(const char *cmd, cli_format *fmt, const char *out,
 
 int cli_bc_kind_option(const cli_opt *o, const char *cmd, const char *text)
 {
-    static const struct {
-        const char *name;
-        slew_bc_kind kind;
-    } names[] = {{"clamped", SLEW_BC_CLAMPED},
-                 {"pinned", SLEW_BC_PINNED},
-                 {"spring", SLEW_BC_SPRING}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (strcmp(text, names[i].name) == 0) {
-            *(slew_bc_kind *)o->target = names[i].kind;
-            return 0;
-        }
-    }
-    return cli_error("%s: --bc: unknown condition '%s' (expected "
-                     "clamped|pinned|spring)",
-                     cmd, text);
+    static const char *const kinds[] = {"clamped", "pinned", "spring", NULL};
+    int k = cli_word(text, kinds); /* in slew_bc_kind's order */
+    if (k < 0)
+        return cli_error("%s: --bc: unknown condition '%s' (expected "
+                         "clamped|pinned|spring)",
+                         cmd, text);
+    *(slew_bc_kind *)o->target = (slew_bc_kind)k;
+    return 0;
 }
 
 int cli_bc_seen(const cli_opt *opts)
@@ -548,15 +591,6 @@ int cli_system_operand(int argc, char **argv, const char **path)
     return 0;
 }
 
-int cli_options_end(int argc, char **argv, cli_format *fmt, const char *out,
-                    unsigned formats, int has_plot, const char **path)
-{
-    if (cli_format_resolve(argv[0], fmt, out, formats, has_plot) != 0 ||
-        cli_system_operand(argc, argv, path) != 0)
-        return -1;
-    return 0;
-}
-
 int cli_load_system(const char *path, slew_system *sys)
 {
     if (!path) {
@@ -572,6 +606,14 @@ int cli_load_system(const char *path, slew_system *sys)
         return -1;
     }
     return 0;
+}
+
+int cli_load_system_plotted(const char *plot, const char *path,
+                            slew_system *sys)
+{
+    if (plot && cli_plot_check(plot) != 0)
+        return -1;
+    return cli_load_system(path, sys);
 }
 
 /* The library's format for a CLI format (table for anything else). */
@@ -595,6 +637,17 @@ int cli_write(const char *out, cli_writer write, const void *result,
     cli_file_discard(&f);
     cli_error("%s: cannot build the output: %s", cmd, slew_status_str(st));
     return CLI_EXIT_FAIL;
+}
+
+int cli_write_plot(const char *out, cli_writer write, const char *plot,
+                   cli_plot_draw draw, const void *result, cli_format fmt,
+                   const char *cmd)
+{
+    int rc = cli_write(out, write, result, fmt, cmd);
+    if (rc == CLI_EXIT_OK && plot)
+        rc = cli_plot_with(plot, draw, result) == 0 ? CLI_EXIT_OK
+                                                     : CLI_EXIT_FAIL;
+    return rc;
 }
 
 int cli_analysis_fail(const char *cmd, slew_status st,
