@@ -326,8 +326,9 @@ int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
 /* Any library plot: draw(gp, result) (a slew_plot_* wrapper) into path. */
 typedef slew_figure_draw cli_plot_draw;
 int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
-/* cli_write of result, then (when plot is set and the data was written)
- * cli_plot_with draw into plot. CLI_EXIT_OK or CLI_EXIT_FAIL. */
+/* cli_plot_with draw into plot (when set), then, when the figure was
+ * drawn, cli_write of result: as every command with --plot does, so that
+ * a failed figure leaves no data on stdout. CLI_EXIT_OK or CLI_EXIT_FAIL. */
 int cli_write_plot(const char *out, cli_writer write, const char *plot,
                    cli_plot_draw draw, const void *result, cli_format fmt,
                    const char *cmd);

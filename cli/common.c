@@ -643,11 +643,10 @@ int cli_write_plot(const char *out, cli_writer write, const char *plot,
                    cli_plot_draw draw, const void *result, cli_format fmt,
                    const char *cmd)
 {
-    int rc = cli_write(out, write, result, fmt, cmd);
-    if (rc == CLI_EXIT_OK && plot)
-        rc = cli_plot_with(plot, draw, result) == 0 ? CLI_EXIT_OK
-                                                     : CLI_EXIT_FAIL;
-    return rc;
+    /* the figure first: when gnuplot fails, nothing has reached stdout */
+    if (plot && cli_plot_with(plot, draw, result) != 0)
+        return CLI_EXIT_FAIL;
+    return cli_write(out, write, result, fmt, cmd);
 }
 
 int cli_analysis_fail(const char *cmd, slew_status st,

@@ -184,6 +184,10 @@ for cmd in ("model", "poles"):
     bad([cmd, "--modes", ""], "empty value")
 bad(["info", "--plot", "x.png"], "unknown option")
 bad(["poles", "--plot", os.path.join(d, "x.pdf")], "must end in .svg or .png")
+# a figure that cannot be written: the one line, and no data on stdout (the
+# figure is drawn before the data is written, as for every --plot)
+for cmd in (["poles"], ["locus", "--param", "Kp", "--from", "1", "--to", "10"], ["shape"]):
+    bad(cmd + ["--plot", os.path.join(d, "nodir", "p.svg")], "cannot write")
 bad(["model", "--format", "mat"], "give -o FILE")
 bad(["model", "--format", "mat", "-o", "-"], "give -o FILE")
 bad(["model", "--format", "mat", "-o", os.path.join(d, "nodir", "m.mat")], "cannot write")
