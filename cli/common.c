@@ -563,14 +563,10 @@ int cli_bc_finish(const char *cmd, const slew_bc *bc, const cli_opt *opts)
     slew_status st = slew_bc_check(bc);
     if (st == SLEW_ERR_RANGE) {
         /* The options' own ranges hold: only the ratio's bound is left. */
-        double c1 = 1.0 + bc->tip_offset;
-        double heavy = bc->tip_mass > 0 || bc->tip_inertia > 0
-                           ? bc->tip_mass * c1 * c1 + bc->tip_inertia
-                           : 0.0;
         return cli_error("%s: --ratio must be 0 or at least %g (1e-300 "
                          "(1 + hub inertia + tip mass (1 + tip offset)^2 + "
                          "tip inertia))",
-                         cmd, SLEW_RATIO_MIN * (1.0 + bc->hub_inertia + heavy));
+                         cmd, slew_bc_ratio_min(bc));
     }
     if (st != SLEW_OK)
         return cli_fail(st, "%s: bad hub condition", cmd);

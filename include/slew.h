@@ -135,6 +135,11 @@ typedef struct {
  */
 slew_status slew_bc_check(const slew_bc *bc);
 
+/** The smallest nonzero ratio slew_bc_check accepts with bc's hub inertia
+ *  and payload, SLEW_RATIO_MIN (1 + j + MU (1 + C)^2 + IOTA): below it the
+ *  first root's beta^4 would leave the normal doubles. */
+double slew_bc_ratio_min(const slew_bc *bc);
+
 /**
  * The first n eigenvalues beta_i = a_i L (ascending, each once) of the beam
  * with hub condition bc and a free tip or a tip payload, into

@@ -75,6 +75,13 @@ double slew_clamped_root_(size_t k)
     return h * SLEW_PI_HI_ + h * SLEW_PI_LO_;
 }
 
+double slew_bc_ratio_min(const slew_bc *bc)
+{
+    double c1 = 1.0 + bc->tip_offset;
+    return SLEW_RATIO_MIN * (1.0 + bc->hub_inertia + bc->tip_mass * c1 * c1 +
+                             bc->tip_inertia);
+}
+
 slew_status slew_bc_check(const slew_bc *bc)
 {
     slew_bc_num_ num;
@@ -116,10 +123,8 @@ slew_status slew_bc_reduce_(const slew_bc *bc, slew_bc_num_ *out)
     if (isnan(k) || k < 0.0 || isnan(j) || j < 0.0 || isinf(j))
         return SLEW_ERR_ARG;
     /* beta_1^4 ~ kappa / (j + 1/3 + MU (1 + C)^2 + IOTA) must stay a
-     * normal double (without a payload the bound is the old one, 1 + j). */
-    double heavy = out->payload ? mu * (1.0 + cc) * (1.0 + cc) + io : 0.0;
-    if (j > SLEW_HUB_INERTIA_MAX ||
-        (k > 0.0 && k < SLEW_RATIO_MIN * (1.0 + j + heavy)))
+     * normal double */
+    if (j > SLEW_HUB_INERTIA_MAX || (k > 0.0 && k < slew_bc_ratio_min(bc)))
         return SLEW_ERR_RANGE;
     out->kappa = k;
     out->j = isinf(k) ? 0.0 : j;

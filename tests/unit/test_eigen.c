@@ -247,6 +247,16 @@ static void test_errors(void **state)
         for (int k = 0; k < 4; k++)
             assert_true(isfinite(b[k]));
     }
+    /* The ratio's bound with a hub inertia and a payload, and that
+     * slew_bc_check applies exactly it. */
+    slew_bc pay = {.kind = SLEW_BC_SPRING, .hub_inertia = 2.0,
+                   .tip_mass = 0.5, .tip_inertia = 0.25, .tip_offset = 1.0};
+    double lo = slew_bc_ratio_min(&pay);
+    assert_true(lo == SLEW_RATIO_MIN * (1.0 + 2.0 + 0.5 * 4.0 + 0.25));
+    pay.ratio = lo;
+    assert_int_equal(slew_bc_check(&pay), SLEW_OK);
+    pay.ratio = nextafter(lo, 0.0);
+    assert_int_equal(slew_bc_check(&pay), SLEW_ERR_RANGE);
 }
 
 int main(void)
