@@ -12,8 +12,10 @@
  *  - inputs naming a path with '/' are skipped (every file lands in the
  *    temporary directory), and so are ".svg"/".png" plot names (no
  *    gnuplot process per run);
- *  - report, bench and step are skipped (seconds per run; the library
- *    side of step is fuzzed by fuzz_system and fuzz_params);
+ *  - report, bench, step and friction-map are skipped (seconds per run,
+ *    minutes under the sanitizers: friction-map's default is seven
+ *    simulations; the library side of step is fuzzed by fuzz_system and
+ *    fuzz_params);
  *  - whole numbers are capped: cli_size is wrapped at link time
  *    (-Wl,--wrap=cli_size), parses exactly as before and then lowers
  *    --modes to at most 4 and any other count (--points, ...) to 6. */
@@ -138,7 +140,8 @@ static int skipped(char **args, size_t n)
 {
     if (n >= 2 && (strcmp(args[1], "report") == 0 ||
                    strcmp(args[1], "bench") == 0 ||
-                   strcmp(args[1], "step") == 0))
+                   strcmp(args[1], "step") == 0 ||
+                   strcmp(args[1], "friction-map") == 0))
         return 1;
     for (size_t i = 1; i < n; i++)
         if (strchr(args[i], '/') || strcasestr(args[i], ".svg") ||
