@@ -17,17 +17,6 @@ static const slew_model_kind CLOSED[] = {SLEW_MODEL_CASE1, SLEW_MODEL_CASE2,
                                          SLEW_MODEL_CASE3, SLEW_MODEL_SERVO};
 #define NCLOSED (sizeof CLOSED / sizeof *CLOSED)
 
-static slew_model *build(const slew_system *s, slew_model_kind kind,
-                         size_t modes)
-{
-    slew_model *m = NULL;
-    slew_status st = slew_model_create(s, kind, modes, &m, NULL);
-    if (st != SLEW_OK)
-        print_error("%s: %s\n", slew_model_name(kind), slew_status_str(st));
-    assert_int_equal(st, SLEW_OK);
-    return m;
-}
-
 /* The default rig with a strain gauge, structural damping and a shaft. */
 static void rig(slew_system *s, int shaft)
 {
@@ -68,7 +57,7 @@ static void static_outputs_are_exact(void **state)
             rig(&s, shaft & 1);
             s.length = 0.8;
             s.La = shaft & 2 ? 2e-3 : 0.0;
-            slew_model *m = build(&s, CLOSED[k], 4);
+            slew_model *m = model_built(&s, CLOSED[k], 4);
             double y[SLEW_OUT_COUNT];
             static_outputs(m, y);
             const double want[SLEW_OUT_COUNT] = {
@@ -98,7 +87,7 @@ static void acceleration_outputs_differentiate(void **state)
     s.Kv = 0.3;
     const double w[] = {0.5, 7.0, 40.0, 300.0};
     for (int k = 0; k < 2; k++) {
-        slew_model *m = build(&s, CLOSED[k], 3);
+        slew_model *m = model_built(&s, CLOSED[k], 3);
         double complex tip[4], acc[4], hub[4], mom[4];
         assert_int_equal(slew_model_freqresp(m, SLEW_OUT_TIP_ANGLE, w, 4, tip), SLEW_OK);
         assert_int_equal(slew_model_freqresp(m, SLEW_OUT_TIP_ACCELERATION, w, 4, acc), SLEW_OK);
@@ -128,7 +117,7 @@ static void every_output_everywhere(void **state)
     for (int kind = 0; kind < SLEW_MODEL_AUTO; kind++) {
         slew_system s;
         slew_system_default(&s);
-        slew_model *m = build(&s, (slew_model_kind)kind, 3);
+        slew_model *m = model_built(&s, (slew_model_kind)kind, 3);
         size_t ns = m->nstates;
         for (size_t i = 0; i < ns; i++) {
             assert_true(m->C[SLEW_OUT_STRAIN + i * SLEW_OUT_COUNT] == 0.0);
@@ -138,7 +127,7 @@ static void every_output_everywhere(void **state)
         }
         slew_model_free(&m);
         rig(&s, 1);
-        m = build(&s, (slew_model_kind)kind, 3);
+        m = model_built(&s, (slew_model_kind)kind, 3);
         for (int o = 0; o < SLEW_OUT_COUNT; o++) {
             assert_string_not_equal(slew_output_name((slew_output)o), "unknown");
             double norm = fabs(m->Du[o]);
@@ -169,7 +158,7 @@ static void negative_velocity_gain_is_unstable_not_refused(void **state)
     slew_system_default(&s);
     s.Kv = -0.5; /* b_v = 0.0051 - 0.025 < 0 */
     for (size_t k = 0; k < NCLOSED; k++) {
-        slew_model *m = build(&s, CLOSED[k], 3);
+        slew_model *m = model_built(&s, CLOSED[k], 3);
         assert_true(m->derived.b_v < 0);
         slew_pole *p = malloc(m->nstates * sizeof *p);
         size_t np = 0;
@@ -207,7 +196,7 @@ static void no_position_feedback(void **state)
     slew_system s;
     slew_system_default(&s);
     s.Kp = 0;
-    slew_model *m = build(&s, SLEW_MODEL_CASE1, 3);
+    slew_model *m = model_built(&s, SLEW_MODEL_CASE1, 3);
     for (size_t i = 0; i < m->ndof; i++)
         assert_true(m->B[i] == 0.0);
     slew_pole p[8];
@@ -245,7 +234,7 @@ static void payload_on_the_rigid_coordinate(void **state)
                                      SLEW_MODEL_OPEN_PINNED, SLEW_MODEL_CASE1,
                                      SLEW_MODEL_CASE2};
     for (int k = 0; k < 4; k++) {
-        slew_model *m = build(&s, kinds[k], 3);
+        slew_model *m = model_built(&s, kinds[k], 3);
         assert_close(m->derived.I_payload, Ip, 1e-15, 0);
         assert_close(m->M[0], m->derived.I_b + Ip + m->derived.J, 1e-15, 0);
         assert_close(m->C[SLEW_OUT_PAYLOAD_POSITION], 1.05, 1e-15, 0);
@@ -289,11 +278,11 @@ static void payload_modal_identities(void **state)
     s.payload_mass = 0.2;
     s.payload_inertia = 1e-4;
     s.payload_offset = 0.05;
-    slew_model *m = build(&s, SLEW_MODEL_OPEN_PINNED, 4);
+    slew_model *m = model_built(&s, SLEW_MODEL_OPEN_PINNED, 4);
     for (size_t i = 1; i < m->ndof; i++)
         assert_true(fabs(m->M[i]) < 1e-12 * sqrt(m->M[0]));
     slew_model_free(&m);
-    m = build(&s, SLEW_MODEL_CASE2, 4);
+    m = model_built(&s, SLEW_MODEL_CASE2, 4);
     size_t n = m->ndof;
     for (size_t i = 1; i < n; i++) /* K[0][i] = k Gamma_i, M[0][i] = I_i */
         assert_close(m->K[i * n], m->K[i + i * n] * m->M[i * n], 1e-12, 0);
@@ -310,7 +299,7 @@ static void structural_damping_ratios(void **state)
     slew_system_default(&s);
     s.cv = 0;
     s.kelvin_voigt = 2e-5;
-    slew_model *m = build(&s, SLEW_MODEL_OPEN_PINNED, 6);
+    slew_model *m = model_built(&s, SLEW_MODEL_OPEN_PINNED, 6);
     slew_pole p[24];
     size_t np = 0;
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
@@ -327,14 +316,14 @@ static void structural_damping_ratios(void **state)
      * the damping) the high modes, where the hub is nearly clamped, still
      * go as T w / 2. */
     s.Kb = 0; /* b_v = 0: no damper */
-    m = build(&s, SLEW_MODEL_SERVO, 10);
+    m = model_built(&s, SLEW_MODEL_SERVO, 10);
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
     for (size_t i = 4; i < np; i++)
         assert_close(p[i].zeta, s.kelvin_voigt * p[i].wn / 2, 2e-2, 0);
     slew_model_free(&m);
     s.kelvin_voigt = 0;
     s.modal_damping = 0.03;
-    m = build(&s, SLEW_MODEL_OPEN_PINNED, 6);
+    m = model_built(&s, SLEW_MODEL_OPEN_PINNED, 6);
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
     for (size_t i = 0; i < np; i++)
         if (p[i].wn > 0)
@@ -344,7 +333,7 @@ static void structural_damping_ratios(void **state)
      * flexible poles are nearly the clamped-free modes, uncoupled: they
      * carry zeta (the servo pole, above them, none: no damper). */
     s.Kp = 1.575e6;
-    m = build(&s, SLEW_MODEL_CASE1, 4);
+    m = model_built(&s, SLEW_MODEL_CASE1, 4);
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
     assert_int_equal(np, 5);
     for (size_t i = 0; i < 4; i++)
@@ -403,10 +392,10 @@ static void stiff_shaft_is_rigid(void **state)
     s.Kv = 0.2;
     const slew_model_kind kinds[] = {SLEW_MODEL_CASE1, SLEW_MODEL_SERVO};
     for (int k = 0; k < 2; k++) {
-        slew_model *rigid = build(&s, kinds[k], 4);
+        slew_model *rigid = model_built(&s, kinds[k], 4);
         slew_system t = s;
         t.shaft_stiffness = 1e9;
-        slew_model *stiff = build(&t, kinds[k], 4);
+        slew_model *stiff = model_built(&t, kinds[k], 4);
         same_poles(stiff, rigid, 1, 1e-5);
         slew_model_free(&rigid);
         slew_model_free(&stiff);
@@ -421,7 +410,7 @@ static void shaft_layout(void **state)
     slew_system s;
     rig(&s, 1);
     char buf[32];
-    slew_model *m = build(&s, SLEW_MODEL_CASE2, 2);
+    slew_model *m = model_built(&s, SLEW_MODEL_CASE2, 2);
     assert_int_equal(m->ndof, 4);
     assert_int_equal(slew_model_state_name(m, 0, buf, sizeof buf), SLEW_OK);
     assert_string_equal(buf, "twist");
@@ -430,13 +419,13 @@ static void shaft_layout(void **state)
     assert_int_equal(slew_model_state_name(m, 6, buf, sizeof buf), SLEW_OK);
     assert_string_equal(buf, "q1_dot");
     slew_model_free(&m);
-    m = build(&s, SLEW_MODEL_SERVO, 2);
+    m = model_built(&s, SLEW_MODEL_SERVO, 2);
     assert_int_equal(m->ndof, 3);
     assert_int_equal(slew_model_state_name(m, 0, buf, sizeof buf), SLEW_OK);
     assert_string_equal(buf, "theta_g");
     slew_model_free(&m);
     /* open loop: the rigid mode is deflated exactly at 0 */
-    m = build(&s, SLEW_MODEL_OPEN_CLAMPED, 2);
+    m = model_built(&s, SLEW_MODEL_OPEN_CLAMPED, 2);
     slew_pole p[8];
     size_t np;
     assert_int_equal(slew_model_poles(m, p, &np), SLEW_OK);
@@ -462,7 +451,7 @@ static void inductance_is_a_rational_servo(void **state)
             rig(&s, shaft);
             s.La = 5e-3;
             s.Kv = 0.2;
-            slew_model *m = build(&s, CLOSED[k], 3);
+            slew_model *m = model_built(&s, CLOSED[k], 3);
             size_t n = m->ndof;
             assert_int_equal(m->nstates, 2 * n + 1);
             char buf[8];
@@ -517,12 +506,12 @@ static void small_inductance_is_the_paper(void **state)
         slew_system s;
         slew_system_default(&s);
         s.Kv = 0.2;
-        slew_model *m0 = build(&s, kinds[k], 4);
+        slew_model *m0 = model_built(&s, kinds[k], 4);
         /* the error is O(La): 1e-6 / 1e-7 relative here (case 1, servo) */
         double err[2];
         for (int e = 0; e < 2; e++) {
             s.La = e ? 1e-7 : 1e-6;
-            slew_model *m1 = build(&s, kinds[k], 4);
+            slew_model *m1 = model_built(&s, kinds[k], 4);
             err[e] = pole_error(m1, m0, 1);
             slew_model_free(&m1);
         }
@@ -530,7 +519,7 @@ static void small_inductance_is_the_paper(void **state)
         assert_close(err[1] / err[0], 0.1, 0.05, 0);
         s.La = 1e-3;
         s.modal_damping = 0.05; /* so that the flexible modes settle */
-        slew_model *m1 = build(&s, kinds[k], 4);
+        slew_model *m1 = model_built(&s, kinds[k], 4);
         slew_profile prof = {SLEW_PROFILE_STEP, 1.0, 1.0};
         slew_sim *sim = NULL;
         assert_int_equal(slew_sim_create(m1, &prof, 10.0, NULL, SLEW_SIM_AUTO, &sim),
@@ -562,7 +551,7 @@ static double servo_vs_exact(const slew_system *s, size_t modes, size_t np)
     if (st == SLEW_ERR_UNSUPPORTED)
         return -1;
     assert_int_equal(st, SLEW_OK);
-    slew_model *m = build(s, SLEW_MODEL_SERVO, modes);
+    slew_model *m = model_built(s, SLEW_MODEL_SERVO, modes);
     slew_pole *p = malloc(m->nstates * sizeof *p);
     size_t n = 0;
     assert_int_equal(slew_model_poles(m, p, &n), SLEW_OK);

@@ -12,17 +12,6 @@
 #include "slew.h"
 #include "test_util.h"
 
-static slew_model *build(const slew_system *s, slew_model_kind kind,
-                         size_t modes)
-{
-    slew_model *m = NULL;
-    slew_status st = slew_model_create(s, kind, modes, &m, NULL);
-    if (st != SLEW_OK)
-        print_error("%s: %s\n", slew_model_name(kind), slew_status_str(st));
-    assert_int_equal(st, SLEW_OK);
-    return m;
-}
-
 static double *spin_matrix(const slew_model *m)
 {
     double *G = malloc(m->ndof * m->ndof * sizeof *G);
@@ -106,7 +95,7 @@ static double held_first_frequency(const slew_model *m, const double *G,
 static double case_error(const json_t *c, slew_system *s, slew_model_kind kind,
                          size_t modes, double wmax)
 {
-    slew_model *m = build(s, kind, modes);
+    slew_model *m = model_built(s, kind, modes);
     double *G = spin_matrix(m);
     double tau0 = m->derived.tau0, worst = 0;
     const json_t *rates = json_object_get(c, "rates");
@@ -203,7 +192,7 @@ static double hub_error(const json_t *h, size_t modes)
     assert_int_equal(
         slew_model_parse(json_string_value(json_object_get(h, "model")), &kind),
         SLEW_OK);
-    slew_model *m = build(&s, kind, modes);
+    slew_model *m = model_built(&s, kind, modes);
     double *G = spin_matrix(m);
     double tau0 = m->derived.tau0, worst = 0;
     const json_t *rates = json_object_get(h, "rates");
@@ -253,7 +242,7 @@ static void test_southwell_diagonal(void **state)
     const json_t *K = json_object_get(root, "southwell");
     slew_system s;
     slew_system_default(&s);
-    slew_model *m = build(&s, SLEW_MODEL_OPEN_CLAMPED, 3);
+    slew_model *m = model_built(&s, SLEW_MODEL_OPEN_CLAMPED, 3);
     double *G = spin_matrix(m);
     size_t n = m->ndof;
     for (size_t i = 0; i < 3; i++)
@@ -279,7 +268,7 @@ static void test_quadrature_converged(void **state)
         s.payload_mass = 0.3;
         s.payload_inertia = 2e-3;
         s.payload_offset = 0.05;
-        slew_model *a = build(&s, kinds[k], 60), *b = build(&s, kinds[k], 240);
+        slew_model *a = model_built(&s, kinds[k], 60), *b = model_built(&s, kinds[k], 240);
         double *Ga = spin_matrix(a), *Gb = spin_matrix(b);
         size_t na = a->ndof, nb = b->ndof, q0 = na - 60;
         double worst = 0;
@@ -310,7 +299,7 @@ static void test_symmetric_rigid_rows_zero(void **state)
                 s.payload_offset = 0.05;
                 s.shaft_stiffness = 50.0;
             }
-            slew_model *m = build(&s, (slew_model_kind)kind, 6);
+            slew_model *m = model_built(&s, (slew_model_kind)kind, 6);
             double *G = spin_matrix(m);
             size_t n = m->ndof, rigid = n - (kind == SLEW_MODEL_CASE3 ? 5 : 6);
             for (size_t i = 0; i < n; i++)
@@ -338,7 +327,7 @@ static void test_spin_state(void **state)
         slew_system_default(&s);
         s.Kb = s.Kv = s.cv = 0.0;
         s.La = elec ? 1e-3 : 0.0;
-        slew_model *m = build(&s, SLEW_MODEL_SERVO, 6);
+        slew_model *m = model_built(&s, SLEW_MODEL_SERVO, 6);
         size_t ns = m->nstates;
         double *A = malloc(ns * ns * sizeof *A);
         assert_non_null(A);
@@ -368,7 +357,7 @@ static void test_bad_arguments(void **state)
     (void)state;
     slew_system s;
     slew_system_default(&s);
-    slew_model *m = build(&s, SLEW_MODEL_CASE2, 3);
+    slew_model *m = model_built(&s, SLEW_MODEL_CASE2, 3);
     double G[16];
     assert_int_equal(slew_model_spin_stiffness(NULL, G), SLEW_ERR_ARG);
     assert_int_equal(slew_model_spin_stiffness(m, NULL), SLEW_ERR_ARG);

@@ -34,6 +34,18 @@ static inline void assert_close_at_(double a, double b, double rtol,
     }
 }
 
+/* A model of s that must build (the status named on failure). */
+static inline slew_model *model_built(const slew_system *s,
+                                      slew_model_kind kind, size_t modes)
+{
+    slew_model *m = NULL;
+    slew_status st = slew_model_create(s, kind, modes, &m, NULL);
+    if (st != SLEW_OK)
+        print_error("%s: %s\n", slew_model_name(kind), slew_status_str(st));
+    assert_int_equal(st, SLEW_OK);
+    return m;
+}
+
 /* Loads tests/ref/NAME (tests run with tests/ as working directory). */
 static inline json_t *load_ref(const char *name)
 {
