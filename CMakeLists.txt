@@ -218,7 +218,6 @@ if(SLEW_BUILD_CLI)
     cli/entry.c
     cli/main.c
     cli/output.c
-    cli/plots.c
   )
   add_executable(slew_cli ${SLEW_CLI_SOURCES})
   set_target_properties(slew_cli PROPERTIES OUTPUT_NAME slew)

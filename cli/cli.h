@@ -317,13 +317,8 @@ int cli_plot_next(cli_plot *p, const char *path);
  * must refuse a bad --plot before writing any other output. 0 or -1. */
 int cli_plot_check(const char *path);
 int cli_plot_close(cli_plot *p);
-/* Plots of library results into FILE (.svg or .png; cli/plots.c): Bode
- * magnitude and phase (hz: frequencies in Hz), the worst pole error of a
- * comparison against the mode count, the kL/EI map, and a time response
- * (hub angle, tip deflection, voltage; thinned to SLEW_PLOT_MAX_POINTS). 0
- * on success, -1 after one message. */
-int cli_plot_freqresp(const char *path, const slew_freqresp *r, int hz);
-/* Any library plot: draw(gp, result) (a slew_plot_* wrapper) into path. */
+/* A library plot into FILE (.svg or .png): draw(gp, result), a slew_plot_*
+ * script behind a common signature (CLI_DRAW). 0, or -1 after one line. */
 typedef slew_figure_draw cli_plot_draw;
 int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 /* cli_plot_with draw into plot (when set), then, when the figure was
@@ -332,9 +327,6 @@ int cli_plot_with(const char *path, cli_plot_draw draw, const void *result);
 int cli_write_plot(const char *out, cli_writer write, const char *plot,
                    cli_plot_draw draw, const void *result, cli_format fmt,
                    const char *cmd);
-int cli_plot_compare(const char *path, const slew_compare *c);
-int cli_plot_map(const char *path, const slew_map *m);
-int cli_plot_time(const char *path, const slew_time_response *r);
 
 /* Progress on stderr, only when stderr is a terminal. frac in [0,1];
  * frac >= 1 ends the line. */

@@ -79,6 +79,12 @@ static slew_status write_bode(FILE *fp, const void *b, slew_format fmt)
     return slew_write_freqresp(fp, br->r, fmt, br->hz);
 }
 
+static slew_status draw_bode(FILE *gp, const void *b)
+{
+    const bode_result *br = b;
+    return slew_plot_freqresp(gp, br->r, br->hz);
+}
+
 /* Refuses (one line, 0 otherwise) a run above the work or plot limits. */
 static int refuse(const char *cmd, const slew_freqresp_cost *cost, size_t nm,
                   const char *plotfile)
@@ -192,9 +198,8 @@ int cmd_bode(int argc, char **argv)
     }
     /* plot first: if gnuplot fails, nothing has reached stdout */
     const bode_result br = {res, hz};
-    rc = plotfile && cli_plot_freqresp(plotfile, res, hz) != 0
-             ? CLI_EXIT_FAIL
-             : cli_write(out, write_bode, &br, fmt, argv[0]);
+    rc = cli_write_plot(out, write_bode, plotfile, draw_bode, &br, fmt,
+                        argv[0]);
     slew_freqresp_free(&res);
 done:
     free(at);

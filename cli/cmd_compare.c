@@ -79,6 +79,8 @@ static slew_status write_compare(FILE *fp, const void *c, slew_format fmt)
 }
 
 CLI_WRITER(write_map, slew_write_map, slew_map)
+CLI_DRAW(draw_map, slew_plot_map, slew_map)
+CLI_DRAW(draw_compare, slew_plot_compare, slew_compare)
 
 /* One line when the work is above CLI_MAX_WORK; 0 otherwise. */
 static int refuse_work(double work, const char *cmd, int map)
@@ -101,9 +103,8 @@ static int run_map(const slew_system *sys, const slew_model_kind *k,
     slew_status st = slew_analysis_map(sys, k, nk, modes, set, &m, &detail);
     if (st != SLEW_OK)
         return cli_analysis_fail("compare", st, &detail);
-    int rc = plotfile && cli_plot_map(plotfile, m) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write(out, write_map, m, fmt, "compare");
+    int rc = cli_write_plot(out, write_map, plotfile, draw_map, m, fmt,
+                            "compare");
     slew_map_free(&m);
     return rc;
 }
@@ -173,10 +174,8 @@ int cmd_compare(int argc, char **argv)
         slew_analysis_compare(&sys, kinds, nk, lo, hi, &set, &cmp, &detail);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &detail);
-    /* plot first: if gnuplot fails, nothing has reached stdout */
-    int rc = plotfile && cli_plot_compare(plotfile, cmp) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write(out, write_compare, cmp, fmt, argv[0]);
+    int rc = cli_write_plot(out, write_compare, plotfile, draw_compare, cmp,
+                            fmt, argv[0]);
     slew_compare_free(&cmp);
     return rc;
 }

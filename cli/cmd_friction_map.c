@@ -63,9 +63,7 @@ int cmd_friction_map(int argc, char **argv)
                                                 defl, &m, &detail);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &detail);
-    int rc = plot && cli_plot_with(plot, draw_map, m) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write(out, write_map, m, fmt, argv[0]);
+    int rc = cli_write_plot(out, write_map, plot, draw_map, m, fmt, argv[0]);
     slew_friction_map_free(&m);
     return rc;
 }

@@ -133,10 +133,8 @@ int cmd_shape(int argc, char **argv)
                                                   &times, &d);
         if (st != SLEW_OK)
             return cli_analysis_fail(argv[0], st, &d);
-        /* the plot first: a failure there must not leave data written */
-        int rc = plotfile && cli_plot_with(plotfile, draw_slew_times, times)
-                     ? CLI_EXIT_FAIL
-                     : cli_write(out, write_slew_times, times, fmt, "shape");
+        int rc = cli_write_plot(out, write_slew_times, plotfile,
+                                draw_slew_times, times, fmt, "shape");
         slew_slew_times_free(&times);
         return rc;
     }

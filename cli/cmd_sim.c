@@ -56,6 +56,7 @@ static const char *help =
 #define SIM_MAX_MODES ((size_t)100)
 
 CLI_WRITER(write_time, slew_write_time, slew_time_response)
+CLI_DRAW(draw_time, slew_plot_time, slew_time_response)
 
 /* --profile: a reference profile, or the release from a static shape. */
 static int profile_option(const cli_opt *o, const char *cmd, const char *text)
@@ -127,10 +128,8 @@ int cmd_sim(int argc, char **argv)
                                          &detail);
     if (st != SLEW_OK)
         return cli_analysis_fail(argv[0], st, &detail);
-    /* The plot first: a failure there must not leave data written. */
-    int rc = plot && cli_plot_time(plot, res) != 0
-                 ? CLI_EXIT_FAIL
-                 : cli_write(out, write_time, res, fmt, argv[0]);
+    int rc = cli_write_plot(out, write_time, plot, draw_time, res, fmt,
+                            argv[0]);
     slew_time_response_free(&res);
     return rc;
 }

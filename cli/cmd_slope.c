@@ -50,10 +50,8 @@ int cmd_slope(int argc, char **argv)
     slew_status st = slew_analysis_slope(from, to, np, &s, &d);
     if (st != SLEW_OK)
         return cli_analysis_fail("slope", st, &d);
-    int rc = plot && cli_plot_with(plot, draw_slope, s) != 0 ? CLI_EXIT_FAIL
-                                                           : CLI_EXIT_OK;
-    if (rc == CLI_EXIT_OK)
-        rc = cli_write(out, write_slope, s, fmt, "slope");
+    int rc = cli_write_plot(out, write_slope, plot, draw_slope, s, fmt,
+                            "slope");
     slew_slope_free(&s);
     return rc;
 }

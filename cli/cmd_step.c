@@ -73,6 +73,7 @@ static const char *help =
     "At most 10000000 samples in all (models x samples).\n";
 
 CLI_WRITER(write_time, slew_write_time, slew_time_response)
+CLI_DRAW(draw_time, slew_plot_time, slew_time_response)
 
 int cmd_step(int argc, char **argv)
 {
@@ -174,11 +175,7 @@ int cmd_step(int argc, char **argv)
         goto done;
     }
     slew_write_time_warnings(stderr, "slew: warning: ", res, &set);
-    /* The plot first: it is a file of its own, and a failure there must
-     * not leave data already written to standard output. */
-    rc = plot && cli_plot_time(plot, res) != 0
-             ? CLI_EXIT_FAIL
-             : cli_write(out, write_time, res, fmt, argv[0]);
+    rc = cli_write_plot(out, write_time, plot, draw_time, res, fmt, argv[0]);
     slew_time_response_free(&res);
 done:
     free(x0);
